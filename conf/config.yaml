@@ -1,0 +1,21 @@
+# The paper scenario (Ning et al. 2021, IEEE Access 9): YULONG at 7.2 m/s, PM waves Hs = 3 m,
+# y_d = 300 sin(0.0004 pi x), ESO-BFTSM with the paper's gains, 64 Monte-Carlo replicates.
+# The paper's gains only survive as a continuous-time controller, a fast servo and a start on the
+# path (docs/model.md): the servo rate limit is 10 deg/s here and the run starts on the track.
+defaults:
+  - config_schema
+  - ship: yulong
+  - track: sinusoid
+  - guidance: tanh
+  - controller: eso_bftsm
+  - waves: equivalent_rudder
+  - _self_
+
+ship:
+  rate_max_deg_s: 10.0
+
+hydra:
+  run:
+    dir: results/runs/${now:%Y-%m-%d}/${now:%H-%M-%S}
+  job:
+    chdir: false

@@ -1,0 +1,7 @@
+# The paper's eq. 8 desired-heading law.
+defaults:
+  - tanh_schema
+  - _self_
+l0: 0.003
+l1: 3.0
+l2: 0.008

@@ -1,0 +1,15 @@
+# YULONG, Dalian Maritime University training ship (paper §IV; Nomoto K, T at 7.2 m/s).
+# Servo (not given by the paper): K_E = 1, T_E = 2.5 s, 35 deg, 3 deg/s (model.md §1).
+defaults:
+  - ship_schema
+  - _self_
+name: yulong
+L: 126.0
+B: 20.8
+d: 8.0
+Cb: 0.681
+U: 7.2
+K: 0.478
+T: 216.0
+alpha: 30.0
+source: "Ning et al. 2021, IEEE Access 9, §IV"

@@ -1,0 +1,170 @@
+"""Structured configs: the typed schema of every config group (units in the field names).
+
+YAML options in ``conf/<group>/`` extend these schemas (``defaults: [<name>_schema, _self_]``), so
+a misspelt key or a wrong type fails when the config is composed.  Groups whose options are
+built by ``_target_`` (track, guidance, controller) have one schema per option.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, List, Optional
+
+from hydra.core.config_store import ConfigStore
+from omegaconf import MISSING
+
+
+@dataclass
+class ShipConf:
+    """Ship data at its reference speed ``U`` [m/s]; ``speed`` [m/s] overrides it (Nomoto scaling
+    or the speed table)."""
+
+    name: str = MISSING
+    L: float = MISSING  # m
+    B: float = MISSING  # m
+    d: float = MISSING  # m
+    Cb: float = MISSING
+    U: float = MISSING  # m/s, speed of the K, T data
+    K: float = MISSING  # 1/s
+    T: float = MISSING  # s
+    alpha: float = 0.0  # s^3, Norrbin cubic coefficient
+    speed: Optional[float] = None  # m/s, None = U
+    table_U: Optional[List[float]] = None  # m/s
+    table_K: Optional[List[float]] = None  # 1/s
+    table_T: Optional[List[float]] = None  # s
+    table_n3: Optional[List[float]] = None  # s^2
+    K_E: float = 1.0
+    T_E: float = 2.5  # s, 0 = ideal servo
+    delta_max_deg: float = 35.0
+    rate_max_deg_s: float = 3.0
+    source: str = ""
+
+
+@dataclass
+class SinusoidConf:
+    _target_: str = "shipmc.tracks.Sinusoid"
+    amplitude: float = 300.0  # m
+    wavelength: float = 5000.0  # m
+    length_x: float = float("inf")  # m, extent along x
+
+
+@dataclass
+class TanhGuidanceConf:
+    _target_: str = "shipmc.guidance.TanhGuidance"
+    l0: float = 0.003  # 1/m
+    l1: float = 3.0  # m/s
+    l2: float = 0.008  # rad/s
+
+
+@dataclass
+class LOSGuidanceConf:
+    _target_: str = "shipmc.guidance.LOSGuidance"
+    lookahead: float = 500.0  # m
+
+
+@dataclass
+class EsoBftsmConf:
+    _target_: str = "shipmc.controllers.EsoBftsm"
+    c1: float = 1.0
+    tau: float = 3.0
+    gamma: float = 1.4
+    lam: float = 9 / 7
+    alpha: float = 1.0
+    beta: float = 125.0
+    m_over_n: float = 53 / 55
+    mu: float = 1.0
+    eta: float = 0.01
+    anti_windup: bool = False
+    use_r_hat: bool = False
+    w0: float = 100.0  # rad/s, ESO bandwidth
+
+
+@dataclass
+class WavesConf:
+    Hs: float = 3.0  # m, significant wave height (0 = calm)
+    chi_deg: float = 45.0  # deg, encounter angle (0 following, 180 head seas)
+    spectrum: str = "pm"
+    n_components: int = 64
+    f_lo: float = 0.5  # x omega_p
+    f_hi: float = 5.0  # x omega_p
+    yaw_model: str = "equivalent_rudder"  # equivalent_rudder | froude_krylov | mean_drift | none
+    rudder_deg_per_m: float = 6.0  # deg of equivalent rudder per m of elevation
+    ramp_s: float = 60.0  # s, smooth build-up of the sea from rest
+
+
+@dataclass
+class InitConf:
+    """Initial pose relative to the track start: lateral offset, heading error, yaw rate."""
+
+    sigma0: float = 0.0  # track parameter of the start point
+    dy_m: float = 0.0  # m, to starboard of the path
+    dpsi_deg: float = 0.0  # deg, relative to the path tangent
+    r_deg_s: float = 0.0  # deg/s
+
+
+@dataclass
+class SimConf:
+    duration_s: float = 600.0
+    dt_s: float = 0.02
+    mode: str = "continuous"  # continuous | sampled
+    Ts_s: float = 0.1  # autopilot sample time (sampled mode)
+    diverge_xte_m: float = 1000.0
+    diverge_r_deg_s: float = 30.0
+    stop_at_track_end: bool = True
+    init: InitConf = field(default_factory=InitConf)
+
+
+@dataclass
+class PerturbConf:
+    """Per-replicate model uncertainty: uniform relative factors 1 +- pct/100."""
+
+    K_pct: float = 0.0
+    T_pct: float = 0.0
+    alpha_pct: float = 0.0
+
+
+@dataclass
+class MCConf:
+    runs: int = 64
+    seed: int = 0
+    batch: int = 1024  # replicates integrated together
+    workers: int = 1  # processes inside a job
+    perturb: PerturbConf = field(default_factory=PerturbConf)
+    init_dy_std_m: float = 0.0  # Gaussian spread of the initial lateral offset
+    init_dpsi_std_deg: float = 0.0  # Gaussian spread of the initial heading error
+
+
+@dataclass
+class MetricsConf:
+    xte_band_m: float = 10.0
+    s_band: float = 1e-3
+    steady_after_s: float = 300.0
+    reversal_deadband_deg: float = 0.1
+
+
+@dataclass
+class Config:
+    ship: ShipConf = MISSING
+    track: Any = MISSING
+    guidance: Any = MISSING
+    controller: Any = MISSING
+    waves: WavesConf = MISSING
+    sim: SimConf = field(default_factory=SimConf)
+    mc: MCConf = field(default_factory=MCConf)
+    metrics: MetricsConf = field(default_factory=MetricsConf)
+
+
+SCHEMAS = {
+    ("ship", "ship_schema"): ShipConf,
+    ("track", "sinusoid_schema"): SinusoidConf,
+    ("guidance", "tanh_schema"): TanhGuidanceConf,
+    ("guidance", "los_schema"): LOSGuidanceConf,
+    ("controller", "eso_bftsm_schema"): EsoBftsmConf,
+    ("waves", "waves_schema"): WavesConf,
+}
+
+
+def register() -> None:
+    cs = ConfigStore.instance()
+    cs.store(name="config_schema", node=Config)
+    for (group, name), node in SCHEMAS.items():
+        cs.store(group=group, name=name, node=node)

@@ -1,0 +1,180 @@
+r"""Heading controllers: delta_E from the desired heading and the measured or estimated state.
+
+Interface (all batch arrays of shape (N,), angles in rad)::
+
+    n_states, state_names        internal states integrated by the simulator
+    uses_eso, w0                 whether the simulator runs an ESO of bandwidth w0 [rad/s] and feeds
+                                 h_hat = z3 (else h_hat is the model term -a1 r - a2 r^3)
+    bind(ship)                   nominal model (a1, a2, b) of the design
+    init(sig) -> (n_states, N)
+    __call__(sig, states) -> (delta_E [rad], dstates, extras: dict of diagnostics, e.g. 's')
+
+``sig`` carries ``e1`` = wrap(psi - psi_d) [rad], ``psi_d_dot`` [rad/s], ``r`` [rad/s] (gyro),
+``r_hat`` = z2 [rad/s], ``h_hat`` [rad/s^2], ``delta`` [rad].
+
+ESO-BFTSM (paper eq. 23-35, corrected law, model.md §4)::
+
+    rbar = -c1 e1 + psi_d',   tau r_d' + r_d = rbar,  r_d(0) = rbar(0)      (DSC filter)
+    e2 = r - r_d,             E' = e2                   (E frozen while |delta_E| > delta_max
+                                                          when anti_windup is on)
+    s  = E + alpha sig(E)^gamma + beta sig(e2)^lambda
+    delta_E = -(1/b) [ h_hat - r_d' + (1/(beta lambda)) (1 + alpha gamma |E|^(gamma-1)) sig(e2)^(2-lambda)
+                       + mu sig(s)^(m/n) + eta s ]
+
+sig(x)^a = sign(x) |x|^a. The printed eq. 35 has a spurious e2^(lambda-gamma) factor (singular at
+e2 = 0); the law above follows from the paper's own s and reaching law
+s' = -beta lambda |e2|^(lambda-1) (mu sig(s)^(m/n) + eta s).
+
+Units: c1 [1/s], tau [s], alpha [s^(1-gamma) rad^(1-gamma)], beta [s^lambda rad^(1-lambda)], mu, eta
+such that s is in rad.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+
+def spow(x, a):
+    """Signed power sig(x)^a = sign(x) |x|^a."""
+    return np.copysign(np.abs(x) ** a, x)
+
+
+class _DSC:
+    """Shared first step: the DSC-filtered virtual yaw rate r_d (state 0)."""
+
+    uses_eso = True
+
+    def bind(self, ship):
+        self.b, self.a1, self.a2 = ship.b, ship.a1, ship.a2
+        self.delta_max = ship.delta_max
+        return self
+
+    def _rbar(self, sig):
+        return -self.c1 * sig.e1 + sig.psi_d_dot
+
+    def _first_step(self, sig, states):
+        r_d = states[0]
+        r_d_dot = (self._rbar(sig) - r_d) / self.tau
+        r = sig.r_hat if self.use_r_hat else sig.r
+        return r - r_d, r_d_dot
+
+
+class EsoBftsm(_DSC):
+    """ESO-based backstepping fast terminal sliding mode (the paper's controller)."""
+
+    n_states = 2
+    state_names = ("r_d", "E")
+
+    def __init__(self, c1=1.0, tau=3.0, gamma=7 / 5, lam=9 / 7, alpha=1.0, beta=125.0,
+                 m_over_n=53 / 55, mu=1.0, eta=0.01, anti_windup=False, use_r_hat=False, w0=100.0):
+        self.w0 = w0
+        self.c1, self.tau, self.gamma, self.lam = c1, tau, gamma, lam
+        self.alpha, self.beta, self.m_over_n, self.mu, self.eta = alpha, beta, m_over_n, mu, eta
+        self.anti_windup, self.use_r_hat = anti_windup, use_r_hat
+
+    def init(self, sig):
+        return np.stack((self._rbar(sig), np.zeros_like(sig.e1)))
+
+    def __call__(self, sig, states):
+        e2, r_d_dot = self._first_step(sig, states)
+        E = states[1]
+        absE = np.abs(E)
+        s = E + self.alpha * spow(E, self.gamma) + self.beta * spow(e2, self.lam)
+        gain = (1 + self.alpha * self.gamma * absE ** (self.gamma - 1)) / (self.beta * self.lam)
+        delta_E = -(sig.h_hat - r_d_dot + gain * spow(e2, 2 - self.lam)
+                    + self.mu * spow(s, self.m_over_n) + self.eta * s) / self.b
+        dE = np.where(np.abs(delta_E) > self.delta_max, 0.0, e2) if self.anti_windup else e2
+        return delta_E, np.stack((r_d_dot, dE)), {"s": s, "e2": e2}
+
+
+class EsoBntsm(_DSC):
+    r"""ESO-based backstepping nonsingular terminal sliding mode (Feng, Yu, Man 2002).
+
+    On the same DSC step and ESO::
+
+        s = E + (1/beta) sig(e2)^(p/q),   1 < p/q < 2
+        delta_E = -(1/b) [ h_hat - r_d' + beta (q/p) sig(e2)^(2-p/q) + k sat(s / phi) ]
+
+    The switching term k sgn(s) of Feng et al. is smoothed by a boundary layer phi [rad];
+    k [rad/s^2].
+    """
+
+    n_states = 2
+    state_names = ("r_d", "E")
+
+    def __init__(self, c1=1.0, tau=3.0, beta=1 / 125, p_over_q=9 / 7, k=1e-3, phi=1e-3,
+                 anti_windup=False, use_r_hat=False, w0=100.0):
+        self.w0 = w0
+        self.c1, self.tau, self.beta, self.pq, self.k, self.phi = c1, tau, beta, p_over_q, k, phi
+        self.anti_windup, self.use_r_hat = anti_windup, use_r_hat
+
+    def init(self, sig):
+        return np.stack((self._rbar(sig), np.zeros_like(sig.e1)))
+
+    def __call__(self, sig, states):
+        e2, r_d_dot = self._first_step(sig, states)
+        E = states[1]
+        s = E + spow(e2, self.pq) / self.beta
+        delta_E = -(sig.h_hat - r_d_dot + self.beta / self.pq * spow(e2, 2 - self.pq)
+                    + self.k * np.clip(s / self.phi, -1, 1)) / self.b
+        dE = np.where(np.abs(delta_E) > self.delta_max, 0.0, e2) if self.anti_windup else e2
+        return delta_E, np.stack((r_d_dot, dE)), {"s": s, "e2": e2}
+
+
+class Backstepping(_DSC):
+    r"""Backstepping with dynamic surface control::
+
+        delta_E = (1/b) (-c2 e2 - e1 - h_hat + r_d')
+
+    h_hat = z3 with ``use_eso`` (ESO-backstepping), else the model term -a1 r - a2 r^3.
+    c1, c2 [1/s].
+    """
+
+    n_states = 1
+    state_names = ("r_d",)
+
+    def __init__(self, c1=0.05, c2=0.1, tau=3.0, use_eso=True, use_r_hat=False, w0=100.0):
+        self.w0 = w0
+        self.c1, self.c2, self.tau, self.uses_eso, self.use_r_hat = c1, c2, tau, use_eso, use_r_hat
+
+    def init(self, sig):
+        return self._rbar(sig)[None]
+
+    def __call__(self, sig, states):
+        e2, r_d_dot = self._first_step(sig, states)
+        delta_E = (-self.c2 * e2 - sig.e1 - sig.h_hat + r_d_dot) / self.b
+        return delta_E, r_d_dot[None], {"e2": e2}
+
+
+class PID:
+    r"""PID heading autopilot with conditional-integration anti-windup (industry baseline)::
+
+        delta_E = -(Kp e1 + Ki int e1 + Kd (r - psi_d'))
+
+    Gains by pole placement on the nominal Nomoto model (Fossen 2011, §15.2):
+    Kp = T wn^2 / K, Kd = (2 zeta wn T - 1) / K, Ki = wn Kp / 10; wn [rad/s].
+    The integral is frozen while the command exceeds the rudder limit.
+    """
+
+    n_states = 1
+    state_names = ("int_e1",)
+    uses_eso = False
+
+    def __init__(self, wn=0.05, zeta=1.0):
+        self.wn, self.zeta = wn, zeta
+
+    def bind(self, ship):
+        K, T = ship.K, ship.T
+        self.Kp = T * self.wn ** 2 / K
+        self.Kd = (2 * self.zeta * self.wn * T - 1) / K
+        self.Ki = self.wn * self.Kp / 10
+        self.delta_max = ship.delta_max
+        self.b, self.a1, self.a2 = ship.b, ship.a1, ship.a2
+        return self
+
+    def init(self, sig):
+        return np.zeros((1, sig.e1.shape[0]))
+
+    def __call__(self, sig, states):
+        delta_E = -(self.Kp * sig.e1 + self.Ki * states[0] + self.Kd * (sig.r - sig.psi_d_dot))
+        d = np.where(np.abs(delta_E) > self.delta_max, 0.0, sig.e1)
+        return delta_E, d[None], {}

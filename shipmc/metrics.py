@@ -1,0 +1,188 @@
+r"""Metrics accumulated while integrating (no trajectories kept).
+
+Every sample instant t_k (each step in continuous mode, each autopilot sample in sampled
+mode) adds to running sums; RMS values are means over the instants, IAE = sum |dy| dt.
+
+==========================  =======  ==========================================================
+column                      unit     definition
+==========================  =======  ==========================================================
+xte_rms_m, xte_max_m        m        RMS and max |dy| over the run
+xte_iae_m_s                 m s      integral of |dy|
+xte_rms_steady_m, _max_     m        the same over t >= steady_after_s
+settling_time_s             s        last time |dy| > xte_band_m (NaN: still outside at the end)
+heading_err_rms_deg         deg      RMS of e1 = psi - psi_d
+rudder_max_deg, _rms_       deg      max and RMS of the rudder angle delta
+rudder_cmd_max_deg          deg      max |delta_E| (commanded, before the limits)
+rudder_travel_deg           deg      integral of |delta'| (total variation of delta)
+rudder_reversals            -        direction changes of delta by more than the deadband
+frac_angle_limit            -        fraction of time with |delta| >= 99% of delta_max
+frac_rate_limit             -        fraction of time with |delta'| >= 99% of the rate limit
+s_conv_time_s               s        last time |s| > s_band (sliding-mode controllers)
+eso_err_rms                 rad/s^2  RMS of z3 - h, h = r' - b0 delta the true total disturbance
+progress_m                  m        along-track distance reached
+status                      -        ok, done (track completed), diverged
+diverged_reason             -        nonfinite, xte, yaw_rate, circling
+t_diverged_s                s        time the divergence was detected
+==========================  =======  ==========================================================
+
+A diverged replicate keeps only its status columns; its performance columns are NaN so that it
+can never be averaged in.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .vessel import servo
+
+REASONS = ("", "nonfinite", "xte", "yaw_rate", "circling")
+
+
+@dataclass
+class MetricSettings:
+    """Thresholds of the metrics. Bands in m and rad, times in s, deadband in rad."""
+
+    xte_band: float = 10.0  #: settling band on |dy| [m]
+    s_band: float = 1e-3  #: convergence band on |s| [rad]
+    steady_after: float = 300.0  #: start of the steady-state window [s]
+    reversal_deadband: float = np.deg2rad(0.1)  #: [rad]
+
+
+class Metrics:
+    """Running metrics of a batch of N replicates."""
+
+    def __init__(self, N, ship, track, ms: MetricSettings, diverge_xte, diverge_r, uses_eso):
+        self.N, self.ship, self.track, self.ms = N, ship, track, ms
+        self.diverge_xte, self.diverge_r, self.uses_eso = diverge_xte, diverge_r, uses_eso
+        z = lambda: np.zeros(N)  # noqa: E731
+        self.alive = np.ones(N, bool)
+        self.reason = np.zeros(N, int)
+        self.done = np.zeros(N, bool)
+        self.t_div = np.full(N, np.nan)
+        self.n, self.T, self.T_st = z(), z(), z()
+        self.dy2, self.dymax, self.iae, self.dy2_st, self.dymax_st = z(), z(), z(), z(), z()
+        self.t_out, self.last_out = z(), np.zeros(N, bool)
+        self.e12, self.dmax, self.d2, self.cmax, self.travel = z(), z(), z(), z(), z()
+        self.rev, self.dir, self.ext = z(), z(), None
+        self.t_angle, self.t_rate = z(), z()
+        self.s_out, self.s_last_out, self.has_s = z(), np.zeros(N, bool), False
+        self.eso2 = z()
+        self.prev_delta, self.prev_dpsi, self.turns = None, None, z()
+        self.sigma = np.zeros(N)
+        self.t = 0.0
+
+    def update(self, sig, dt):
+        """Add the instant t = sig.t; returns the replicates to freeze (newly diverged or done)."""
+        a = self.alive
+        t = sig.t
+        self.t = t
+        dy, delta, e1 = sig.dy, sig.delta, sig.e1
+        dpsi = sig.psi - sig.psi_p
+        # -- divergence -------------------------------------------------------------------
+        if self.prev_dpsi is None:
+            self.prev_dpsi, self.prev_delta, self.ext = dpsi, delta.copy(), delta.copy()
+        self.turns += (dpsi - self.prev_dpsi + np.pi) % (2 * np.pi) - np.pi
+        finite = np.isfinite(sig.psi + sig.r + dy + delta + sig.delta_E + sig.frame.sigma)
+        reason = np.select([~finite, np.abs(dy) > self.diverge_xte,
+                            np.abs(sig.r) > self.diverge_r, np.abs(self.turns) > 2 * np.pi],
+                           [1, 2, 3, 4], 0)
+        new = a & (reason > 0)
+        if new.any():
+            self.reason[new] = reason[new]
+            self.t_div[new] = t
+            a = self.alive = a & ~new
+        wgt = np.where(a, dt, 0.0)
+        self.n += a
+        self.T += wgt
+        # -- tracking ---------------------------------------------------------------------
+        ady = np.abs(dy)
+        self.dy2 += wgt * dy * dy
+        self.iae += wgt * ady
+        self.dymax = np.where(a, np.maximum(self.dymax, ady), self.dymax)
+        if t >= self.ms.steady_after:
+            self.T_st += wgt
+            self.dy2_st += wgt * dy * dy
+            self.dymax_st = np.where(a, np.maximum(self.dymax_st, ady), self.dymax_st)
+        out = a & (ady > self.ms.xte_band)
+        self.t_out[out] = t
+        self.last_out = np.where(a, out, self.last_out)
+        self.e12 += wgt * e1 * e1
+        # -- rudder -----------------------------------------------------------------------
+        sh = self.ship
+        ad = np.abs(delta)
+        self.dmax = np.where(a, np.maximum(self.dmax, ad), self.dmax)
+        self.cmax = np.where(a, np.maximum(self.cmax, np.abs(sig.delta_E)), self.cmax)
+        self.d2 += wgt * delta * delta
+        self.travel += np.where(a, np.abs(delta - self.prev_delta), 0.0)
+        self.t_angle += wgt * (ad >= 0.99 * sh.delta_max)
+        if sh.T_E > 0:
+            rate = getattr(sig, "delta_dot", None)
+            if rate is None:
+                rate = servo(delta, sig.delta_E, sh)
+            self.t_rate += wgt * (np.abs(rate) >= 0.99 * sh.rate_max)
+        db = self.ms.reversal_deadband
+        up = delta > self.ext + db
+        down = delta < self.ext - db
+        flip = a & (((self.dir > 0) & down) | ((self.dir < 0) & up))
+        self.rev += flip
+        newdir = np.where(a & up & (self.dir <= 0), 1.0, np.where(a & down & (self.dir >= 0), -1.0, self.dir))
+        extend = ((newdir > 0) & (delta > self.ext)) | ((newdir < 0) & (delta < self.ext))
+        self.ext = np.where(a & ((newdir != self.dir) | extend), delta, self.ext)
+        self.dir = newdir
+        # -- sliding variable and observer ------------------------------------------------
+        s = getattr(sig, "extras", {}).get("s")
+        if s is not None:
+            self.has_s = True
+            sout = a & (np.abs(s) > self.ms.s_band)
+            self.s_out[sout] = t
+            self.s_last_out = np.where(a, sout, self.s_last_out)
+        if self.uses_eso:
+            err = sig.h_hat - (sig.r_dot - self.ship.b * delta)
+            self.eso2 += wgt * err * err
+        self.prev_delta, self.prev_dpsi = delta.copy(), dpsi
+        self.sigma = np.where(a, sig.frame.sigma, self.sigma)
+        # -- track completed ----------------------------------------------------------------
+        freeze = new
+        if np.isfinite(self.track.sigma_end):
+            done = a & (sig.frame.sigma >= self.track.sigma_end)
+            if done.any():
+                self.done |= done
+                self.alive = self.alive & ~done
+                freeze = freeze | done
+        return freeze
+
+    def result(self) -> dict:
+        """Per-replicate metrics (arrays (N,)), units in the names."""
+        T = np.where(self.T > 0, self.T, np.nan)
+        Tst = np.where(self.T_st > 0, self.T_st, np.nan)
+        deg = np.rad2deg
+        nan = np.full(self.N, np.nan)
+        r = {
+            "xte_rms_m": np.sqrt(self.dy2 / T),
+            "xte_max_m": self.dymax,
+            "xte_iae_m_s": self.iae,
+            "xte_rms_steady_m": np.sqrt(self.dy2_st / Tst),
+            "xte_max_steady_m": np.where(self.T_st > 0, self.dymax_st, np.nan),
+            "settling_time_s": np.where(self.last_out, np.nan, self.t_out),
+            "heading_err_rms_deg": deg(np.sqrt(self.e12 / T)),
+            "rudder_max_deg": deg(self.dmax),
+            "rudder_rms_deg": deg(np.sqrt(self.d2 / T)),
+            "rudder_cmd_max_deg": deg(self.cmax),
+            "rudder_travel_deg": deg(self.travel),
+            "rudder_reversals": self.rev.copy(),
+            "frac_angle_limit": self.t_angle / T,
+            "frac_rate_limit": self.t_rate / T if self.ship.T_E > 0 else nan,
+            "s_conv_time_s": np.where(self.s_last_out, np.nan, self.s_out) if self.has_s else nan,
+            "eso_err_rms": np.sqrt(self.eso2 / T) if self.uses_eso else nan,
+            "progress_m": self.track.arclength(self.sigma),
+            "duration_s": np.where(self.reason > 0, self.t_div, np.where(self.done, self.T, self.t)),
+        }
+        div = self.reason > 0
+        for key, v in r.items():
+            if key != "duration_s":
+                r[key] = np.where(div, np.nan, v)
+        r["status"] = np.where(div, "diverged", np.where(self.done, "done", "ok"))
+        r["diverged_reason"] = np.array(REASONS, dtype=object)[self.reason]
+        r["t_diverged_s"] = self.t_div.copy()
+        return r

@@ -1,0 +1,115 @@
+"""Monte-Carlo: build a batch of replicates from a config and run it in chunks.
+
+Common random numbers: replicate i draws from its own generators seeded by
+SeedSequence([seed, i, stream]) with one stream per purpose (waves, model perturbation, initial
+offsets).  Replicate i therefore sees the same sea, the same perturbed ship and the same start
+whatever the controller, the number of runs, the chunking or the number of workers, and adding a
+new random feature (a new stream) changes none of the existing draws.
+"""
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+from hydra.utils import instantiate
+from omegaconf import DictConfig, OmegaConf
+
+from .integrator import Loop, Settings, simulate
+from .metrics import MetricSettings, Metrics
+from .vessel import Ship, ship_from_table
+from .waves import SeaState, realise, yaw_forcing
+
+STREAM_WAVES, STREAM_PLANT, STREAM_INIT = 0, 1, 2
+
+
+def rngs(seed: int, indices, stream: int):
+    return [np.random.default_rng([seed, int(i), stream]) for i in indices]
+
+
+def make_ship(c) -> Ship:
+    servo = dict(K_E=c.K_E, T_E=c.T_E, delta_max=np.deg2rad(c.delta_max_deg),
+                 rate_max=np.deg2rad(c.rate_max_deg_s))
+    hull = dict(L=c.L, B=c.B, d=c.d, Cb=c.Cb)
+    speed = c.U if c.speed is None else c.speed
+    if c.table_U:
+        return ship_from_table(c.name, speed, c.table_U, c.table_K, c.table_T, c.table_n3,
+                               **hull, **servo)
+    return Ship(name=c.name, U=c.U, K=c.K, T=c.T, alpha=c.alpha, **hull, **servo).at_speed(speed)
+
+
+def make_sea(c) -> SeaState:
+    return SeaState(Hs=c.Hs, chi=np.deg2rad(c.chi_deg), spectrum=c.spectrum,
+                    n_components=c.n_components, f_lo=c.f_lo, f_hi=c.f_hi)
+
+
+def settings(cfg) -> Settings:
+    s = cfg.sim
+    return Settings(duration=s.duration_s, dt=s.dt_s, mode=s.mode, Ts=s.Ts_s,
+                    diverge_xte=s.diverge_xte_m, diverge_r=np.deg2rad(s.diverge_r_deg_s),
+                    stop_at_track_end=s.stop_at_track_end, ramp=cfg.waves.ramp_s)
+
+
+def metric_settings(cfg) -> MetricSettings:
+    m = cfg.metrics
+    return MetricSettings(xte_band=m.xte_band_m, s_band=m.s_band, steady_after=m.steady_after_s,
+                          reversal_deadband=np.deg2rad(m.reversal_deadband_deg))
+
+
+def build_loop(cfg: DictConfig, indices) -> Loop:
+    """The closed loop of the replicates ``indices`` (global replicate numbers)."""
+    indices = np.asarray(indices)
+    N, seed = len(indices), cfg.mc.seed
+    ship = make_ship(cfg.ship)
+    track = instantiate(cfg.track)
+    guidance = instantiate(cfg.guidance)
+    controller = instantiate(cfg.controller)
+    # model uncertainty: uniform factors, fixed draw order within the stream
+    p = cfg.mc.perturb
+    u = np.stack([g.uniform(-1, 1, 3) for g in rngs(seed, indices, STREAM_PLANT)]).T
+    plant = ship.perturbed(1 + p.K_pct / 100 * u[0], 1 + p.T_pct / 100 * u[1],
+                           1 + p.alpha_pct / 100 * u[2])
+    sea = make_sea(cfg.waves)
+    real = realise(sea, ship.U, rngs(seed, indices, STREAM_WAVES))
+    forcing = yaw_forcing(cfg.waves.yaw_model, real, sea, ship, plant.b, cfg.waves.rudder_deg_per_m)
+    # initial pose: offset from the track point sigma0 along its normal, heading off its tangent
+    ini = cfg.sim.init
+    z = np.stack([g.standard_normal(2) for g in rngs(seed, indices, STREAM_INIT)]).T
+    dy = ini.dy_m + cfg.mc.init_dy_std_m * z[0]
+    dpsi = np.deg2rad(ini.dpsi_deg + cfg.mc.init_dpsi_std_deg * z[1])
+    px, py, dxs, dys = (float(v[0]) for v in track.curve(np.array([float(ini.sigma0)]))[:4])
+    psi_p = np.arctan2(dys, dxs)
+    x0 = np.zeros((5, N))
+    x0[0] = px - dy * np.sin(psi_p)
+    x0[1] = py + dy * np.cos(psi_p)
+    x0[2] = psi_p + dpsi
+    x0[3] = np.deg2rad(ini.r_deg_s)
+    return Loop(ship=ship, plant=plant, track=track, guidance=guidance, controller=controller,
+                forcing=forcing, x0=x0, w0=getattr(controller, "w0", 0.0))
+
+
+def run_batch(cfg: DictConfig, indices, trace=None, progress=None) -> pd.DataFrame:
+    """Simulate replicates ``indices`` together; one row of metrics per replicate."""
+    loop = build_loop(cfg, indices)
+    st = settings(cfg)
+    m = Metrics(loop.N, loop.ship, loop.track, metric_settings(cfg), st.diverge_xte,
+                st.diverge_r, loop.observer is not None)
+    simulate(loop, st, m, trace=trace, progress=progress)
+    df = pd.DataFrame(m.result())
+    df.insert(0, "replicate", np.asarray(indices))
+    return df
+
+
+def run(cfg: DictConfig, progress=None) -> pd.DataFrame:
+    """All ``mc.runs`` replicates, in chunks of ``mc.batch``."""
+    n, b = cfg.mc.runs, cfg.mc.batch
+    chunks = [np.arange(i, min(i + b, n)) for i in range(0, n, b)]
+    frames = []
+    for j, idx in enumerate(chunks):
+        def prog(frac, elapsed, j=j):
+            if progress:
+                progress((j + frac) / len(chunks), elapsed)
+        frames.append(run_batch(cfg, idx, progress=prog))
+    return pd.concat(frames, ignore_index=True)
+
+
+def to_container(cfg) -> dict:
+    return OmegaConf.to_container(cfg, resolve=True)

@@ -1,0 +1,69 @@
+"""Trace: time series of selected replicates, kept only when asked (tests, recordings, figures).
+
+``Trace(indices, every)`` keeps every ``every``-th sample instant of the batch positions
+``indices``; ``on_chunk(arrays)`` (optional) receives them in chunks of ``chunk`` instants while the
+integration runs, so a long recording need not be held in memory.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+#: signals kept: t [s]; x, y, dy, sigma [m]; psi, delta, delta_E, psi_d, psi_p, e1, s [rad];
+#: r [rad/s]; h_hat (z3), h (true r' - b0 delta) [rad/s^2]; eta (wave elevation) [m]
+SIGNALS = ("t", "x", "y", "psi", "r", "delta", "delta_E", "psi_d", "psi_p", "dy", "e1",
+           "s", "h_hat", "h", "eta", "sigma")
+
+
+def _read(sig, name):
+    if name == "t":
+        return np.asarray(sig.t)
+    if name in ("x", "y"):
+        return getattr(sig, name)
+    if name == "s":
+        return sig.extras.get("s", np.full_like(sig.psi, np.nan))
+    if name == "h":  # true total disturbance r' - b0 delta
+        return sig.r_dot - sig.b0 * sig.delta
+    if name == "sigma":
+        return sig.frame.sigma
+    if name == "eta":
+        return np.broadcast_to(sig.eta, sig.psi.shape)
+    return np.broadcast_to(getattr(sig, name), sig.psi.shape)
+
+
+class Trace:
+    def __init__(self, indices, every: int = 1, chunk: int = 0, on_chunk=None):
+        self.idx = np.asarray(indices, int)
+        self.every, self.chunk, self.on_chunk = max(1, int(every)), chunk, on_chunk
+        self.rows: dict[str, list] = {k: [] for k in SIGNALS}
+        self.count = 0
+        self.kept: dict[str, list] = {k: [] for k in SIGNALS}
+
+    def update(self, sig):
+        self.count += 1
+        if (self.count - 1) % self.every:
+            return
+        for k in SIGNALS:
+            v = _read(sig, k)
+            self.rows[k].append(v.copy() if k == "t" else np.array(v[self.idx]))
+        if self.on_chunk and len(self.rows["t"]) >= self.chunk > 0:
+            self.flush()
+
+    def _take(self) -> dict:
+        out = {k: np.stack(v) if v else np.empty((0,)) for k, v in self.rows.items()}
+        for v in self.rows.values():
+            v.clear()
+        return out
+
+    def flush(self):
+        if self.rows["t"]:
+            a = self._take()
+            if self.on_chunk:
+                self.on_chunk(a)
+            else:
+                for k, v in a.items():
+                    self.kept[k].append(v)
+
+    def arrays(self) -> dict:
+        """All kept samples: 't' (T,), every other signal (T, len(indices))."""
+        self.flush()
+        return {k: np.concatenate(v) if v else np.empty((0,)) for k, v in self.kept.items()}

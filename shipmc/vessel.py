@@ -1,0 +1,181 @@
+r"""Vessel: Norrbin yaw dynamics, planar kinematics and the steering servo.
+
+Governing equations (paper eq. 4-7, with the sign typo of a1 corrected, model.md §1)::
+
+    x'     = u cos(psi) - v sin(psi) + Vc_x
+    y'     = u sin(psi) + v cos(psi) + Vc_y
+    psi'   = r
+    r'     = -a1 r - a2 r^3 + b delta + w(t)
+    delta' = sat_rate( (sat_angle(K_E delta_E) - delta) / T_E )
+
+with the Norrbin form r' = -(K/T) H(r) + (K/T) delta, H(r) = alpha r^3 + beta r.
+The paper prints a1 = -K beta / T; only beta = 1/K gives the Nomoto damping 1/T, so
+
+    a1 = 1/T,   a2 = alpha K / T,   b = K / T.
+
+x is north (longitudinal), y east (lateral), psi is measured clockwise from north (NED).
+v (sway) is zero: a Nomoto model has no sway; current adds a kinematic drift instead.
+
+Speed scaling [choice]: the nondimensional indices K' = K L / U, T' = T U / L and
+n3' = n3 (U / L)^2 with n3 = alpha K are held fixed, so K(U) = K' U / L, T(U) = T' L / U
+(standard Nomoto scaling).  A ship with a speed table (frigate) interpolates the table instead.
+
+Servo [choice, the paper gives no values]: the commanded angle times K_E is clipped to the
+angle limit, the first-order lag's rate is clipped to the rate limit; T_E = 0 is an ideal servo
+(delta = clipped command, no state).
+
+Parameters (SI units, angles in the configs in degrees):
+
+=============  ======  ===================================================
+name           unit    meaning
+=============  ======  ===================================================
+L, B, d        m       length, beam, draught
+Cb             -       block coefficient
+U              m/s     speed (surge u)
+K              1/s     Nomoto gain
+T              s       Nomoto time constant
+alpha          s^3     Norrbin cubic coefficient of H(r) (paper's alpha' = 30 for YULONG)
+K_E            -       servo gain
+T_E            s       servo time constant (0: ideal servo)
+delta_max      rad     rudder angle limit
+rate_max       rad/s   rudder rate limit
+=============  ======  ===================================================
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+RHO_WATER = 1025.0  # kg/m^3
+
+
+@dataclass(frozen=True)
+class Ship:
+    """A ship's manoeuvring and steering-gear data at one speed (SI units)."""
+
+    name: str
+    L: float  #: length between perpendiculars [m]
+    B: float  #: beam [m]
+    d: float  #: draught [m]
+    Cb: float  #: block coefficient [-]
+    U: float  #: speed [m/s]
+    K: float  #: Nomoto gain [1/s]
+    T: float  #: Nomoto time constant [s]
+    alpha: float  #: Norrbin cubic coefficient [s^3]
+    K_E: float = 1.0  #: servo gain [-]
+    T_E: float = 2.5  #: servo time constant [s]; 0 = ideal servo
+    delta_max: float = np.deg2rad(35.0)  #: rudder angle limit [rad]
+    rate_max: float = np.deg2rad(3.0)  #: rudder rate limit [rad/s]
+
+    @property
+    def a1(self) -> float:
+        """Linear yaw damping a1 = 1/T [1/s] (beta = 1/K)."""
+        return 1.0 / self.T
+
+    @property
+    def a2(self) -> float:
+        """Cubic yaw damping a2 = alpha K / T [s/rad^2]."""
+        return self.alpha * self.K / self.T
+
+    @property
+    def b(self) -> float:
+        """Rudder effectiveness b = K/T [1/s^2]."""
+        return self.K / self.T
+
+    @property
+    def mass(self) -> float:
+        """Displacement mass rho Cb L B d [kg]."""
+        return RHO_WATER * self.Cb * self.L * self.B * self.d
+
+    @property
+    def yaw_inertia(self) -> float:
+        """Yaw inertia plus added inertia [kg m^2].
+
+        Rigid body: radius of gyration 0.25 L. Added inertia: Clarke's (1982) regression
+        -N_rdot' = pi (d/L)^2 (1/12 + 0.017 Cb B/d - 0.33 B/L), scaled by rho/2 L^5.
+        For YULONG this gives 2.67e10 kg m^2 (model.md §6).
+        """
+        rigid = self.mass * (0.25 * self.L) ** 2
+        added = (np.pi * (self.d / self.L) ** 2
+                 * (1 / 12 + 0.017 * self.Cb * self.B / self.d - 0.33 * self.B / self.L)
+                 * 0.5 * RHO_WATER * self.L ** 5)
+        return rigid + added
+
+    def at_speed(self, U: float) -> "Ship":
+        """The same ship at speed U, by Nomoto scaling (K', T', n3' held fixed)."""
+        ratio = U / self.U
+        K = self.K * ratio
+        T = self.T / ratio
+        n3 = self.alpha * self.K / ratio ** 2  # n3 = alpha K scales with (L/U)^2
+        return replace(self, U=U, K=K, T=T, alpha=n3 / K)
+
+    def perturbed(self, fK, fT, falpha) -> "ShipBatch":
+        """Per-replicate multiplicative perturbations of K, T, alpha (arrays)."""
+        return ShipBatch(self, self.K * np.asarray(fK), self.T * np.asarray(fT),
+                         self.alpha * np.asarray(falpha))
+
+
+@dataclass(frozen=True)
+class ShipBatch:
+    """Per-replicate manoeuvring coefficients (arrays of shape (N,)) of one nominal ship."""
+
+    nominal: Ship
+    K: np.ndarray
+    T: np.ndarray
+    alpha: np.ndarray
+
+    @property
+    def a1(self):
+        return 1.0 / self.T
+
+    @property
+    def a2(self):
+        return self.alpha * self.K / self.T
+
+    @property
+    def b(self):
+        return self.K / self.T
+
+    def take(self, idx) -> "ShipBatch":
+        return ShipBatch(self.nominal, self.K[idx], self.T[idx], self.alpha[idx])
+
+
+def ship_from_table(name: str, U: float, table_U, table_K, table_T, table_n3, **kw) -> Ship:
+    """A ship whose K, T, n3 are tabulated against speed; linear interpolation in U.
+
+    Outside the table the rows are extrapolated by Nomoto scaling from the nearest row.
+    """
+    tU, tK, tT, tn3 = (np.asarray(a, float) for a in (table_U, table_K, table_T, table_n3))
+    if tU[0] <= U <= tU[-1]:
+        K, T, n3 = (float(np.interp(U, tU, a)) for a in (tK, tT, tn3))
+    else:
+        j = 0 if U < tU[0] else -1
+        ratio = U / tU[j]
+        K, T, n3 = tK[j] * ratio, tT[j] / ratio, tn3[j] / ratio ** 2
+    return Ship(name=name, U=U, K=K, T=T, alpha=n3 / K, **kw)
+
+
+def yaw_accel(r, delta, w, a1, a2, b):
+    """Norrbin yaw acceleration r' = -a1 r - a2 r^3 + b delta + w  [rad/s^2]."""
+    return -a1 * r - a2 * r * r * r + b * delta + w
+
+
+def servo(delta, delta_E, ship: Ship):
+    """Rudder rate [rad/s] of the first-order servo with angle and rate limits.
+
+    The target K_E delta_E is clipped to +-delta_max, so delta never leaves the limits
+    (it approaches the clipped target monotonically).
+    """
+    target = np.clip(ship.K_E * delta_E, -ship.delta_max, ship.delta_max)
+    return np.clip((target - delta) / ship.T_E, -ship.rate_max, ship.rate_max)
+
+
+def ideal_rudder(delta_E, ship: Ship):
+    """Rudder angle of an ideal servo (T_E = 0): the clipped command [rad]."""
+    return np.clip(ship.K_E * delta_E, -ship.delta_max, ship.delta_max)
+
+
+def kinematics(psi, U, current_x=0.0, current_y=0.0):
+    """Ground velocity (x', y') [m/s] for surge U, no sway, plus a current drift."""
+    return U * np.cos(psi) + current_x, U * np.sin(psi) + current_y

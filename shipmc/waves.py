@@ -1,0 +1,183 @@
+r"""Waves: sea spectra, encounter frequency, seeded realisations and the yaw disturbance w(t).
+
+Pierson-Moskowitz spectrum (paper eq. 38, 40; model.md §6)::
+
+    S(omega) = A omega^-5 exp(-B omega^-4),  A = 8.1e-3 g^2,  B = 3.11 / Hs^2     [m^2 s]
+    omega_p  = (4 B / 5)^(1/4) = 1.2559 / sqrt(Hs)                                [rad/s]
+    m0       = A / (4 B) = 1.0025 Hs^2 / 16,   so 4 sqrt(m0) = 1.0013 Hs
+    (the paper's 3.11 rounds 4 A / g^2 = 3.118, which would make 4 sqrt(m0) = Hs exact)
+
+Encounter frequency (Fossen, MSS ``encounter.m``): omega_e = omega - omega^2 U cos(chi) / g,
+chi = 0 following seas, 180 deg head seas.  The paper's eq. 39 uses the opposite angle origin.
+
+Realisation per replicate: eta(t) = sum_i a_i cos(omega_e,i t + phi_i), a_i = sqrt(2 S(omega_i) dw),
+omega_i jittered uniformly inside equal bins of [f_lo, f_hi] * omega_p, phi_i uniform.
+
+Encounter angle [choice]: chi is fixed for a run: the wave direction relative to the track's
+mean course.  On the paper's sinusoid the heading swings +-20.7 deg about that course; the
+change of encounter frequency and of the yaw-moment transfer with heading is neglected so that
+the forcing is an exact sum of cosines that can be advanced by phasor rotation.
+
+Yaw disturbance w(t) [rad/s^2] (the paper says nothing; model.md §6):
+
+* ``equivalent_rudder`` (default, calibrated to the paper's rudder response): the wave acts like
+  a rudder angle proportional to the elevation at the ship: w = b * k_eta * eta(t),
+  k_eta [rad/m] from ``rudder_deg_per_m``.
+* ``froude_krylov``: first-order Froude-Krylov yaw moment on a box L x B x d, closed form
+  (derived by integrating the undisturbed pressure rho g a e^{kz} cos(...) over the box sides):
+  N = 4 rho g a D(k) [ sin(k_y B/2) G(k_x, L/2) - sin(k_x L/2) G(k_y, B/2) ],
+  D(k) = (1 - e^{-k d}) / k, G(q, l) = sin(q l)/q^2 - l cos(q l)/q, k_x = k cos chi,
+  k_y = k sin chi; long-wave limit (1/24) rho g d B L (L^2 - B^2) a k^2 sin(2 chi).
+  w = N / I_zz (rigid plus added yaw inertia, see ``vessel.Ship.yaw_inertia``).
+* ``mean_drift``: second-order mean yaw moment, Daidola coefficients
+  C_N(x) = -0.11 + 0.68 x - 0.79 x^2 + 0.21 x^3, x = wavelength / L,
+  N = sum_i 0.5 rho g L^2 sin(chi) C_N(x_i) a_i^2, a constant per replicate.
+* ``none``: the sea is realised (elevation recorded) but does not act on yaw.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .vessel import RHO_WATER, Ship
+
+G = 9.81  # m/s^2
+
+
+def pm_spectrum(omega, Hs):
+    """Pierson-Moskowitz spectrum S(omega) [m^2 s] for significant wave height Hs [m]."""
+    omega = np.asarray(omega, float)
+    if Hs <= 0:
+        return np.zeros_like(omega)
+    A = 8.1e-3 * G ** 2
+    B = 3.11 / Hs ** 2
+    with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
+        S = A * omega ** -5.0 * np.exp(-B * omega ** -4.0)
+    return np.where(omega > 0, S, 0.0)
+
+
+def pm_peak_frequency(Hs):
+    """PM peak frequency omega_p = (4B/5)^(1/4) [rad/s] (paper eq. 40)."""
+    return (0.8 * 3.11 / np.asarray(Hs, float) ** 2) ** 0.25
+
+
+def encounter_frequency(omega, U, chi):
+    """Encounter frequency omega_e = omega - omega^2 U cos(chi) / g [rad/s]; chi [rad], 0 = following."""
+    return omega - omega ** 2 * U * np.cos(chi) / G
+
+
+SPECTRA = {"pm": (pm_spectrum, pm_peak_frequency)}
+
+
+@dataclass(frozen=True)
+class SeaState:
+    """Sea-state parameters. Hs [m], chi [rad] encounter angle (0 following, pi head seas)."""
+
+    Hs: float
+    chi: float
+    spectrum: str = "pm"
+    n_components: int = 64
+    f_lo: float = 0.5  #: lowest frequency as a multiple of omega_p
+    f_hi: float = 5.0  #: highest frequency as a multiple of omega_p
+
+    @property
+    def omega_p(self) -> float:
+        return float(SPECTRA[self.spectrum][1](self.Hs)) if self.Hs > 0 else 0.0
+
+    def density(self, omega):
+        return SPECTRA[self.spectrum][0](omega, self.Hs)
+
+
+@dataclass
+class Realisation:
+    """Wave components of a batch of replicates, arrays of shape (N, n).
+
+    omega: wave frequency [rad/s], omega_e: encounter frequency [rad/s], a: amplitude [m],
+    phi: phase [rad].
+    """
+
+    omega: np.ndarray
+    omega_e: np.ndarray
+    a: np.ndarray
+    phi: np.ndarray
+
+    def elevation(self, t):
+        """eta(t) [m] at the ship for scalar t, shape (N,)."""
+        return np.sum(self.a * np.cos(self.omega_e * t + self.phi), axis=-1)
+
+
+def realise(sea: SeaState, U: float, rngs) -> Realisation:
+    """One realisation per replicate; ``rngs`` is a sequence of numpy Generators (one per replicate)."""
+    n = sea.n_components
+    N = len(rngs)
+    if sea.Hs <= 0 or n == 0:
+        z = np.zeros((N, max(n, 0)))
+        return Realisation(z, z.copy(), z.copy(), z.copy())
+    lo, hi = sea.f_lo * sea.omega_p, sea.f_hi * sea.omega_p
+    dw = (hi - lo) / n
+    edges = lo + dw * np.arange(n)
+    draws = np.stack([r.random(2 * n) for r in rngs])  # per replicate: jitter then phase
+    omega = edges + dw * draws[:, :n]
+    phi = 2 * np.pi * draws[:, n:]
+    a = np.sqrt(2 * sea.density(omega) * dw)
+    return Realisation(omega, encounter_frequency(omega, U, sea.chi), a, phi)
+
+
+def fk_box_yaw_moment_rao(omega, chi, ship: Ship):
+    """First-order Froude-Krylov yaw moment per unit wave amplitude on a box [N m / m].
+
+    Deep water, k = omega^2 / g. Sign: positive moment turns the bow to starboard when the
+    crest is at the ship's centre.
+    """
+    k = omega ** 2 / G
+    kx, ky = k * np.cos(chi), k * np.sin(chi)
+    depth = -np.expm1(-k * ship.d) / k
+
+    def gfun(q, l):
+        # sin(q l)/q^2 - l cos(q l)/q, with its series q l^3/3 where q l is small
+        ql = q * l
+        small = np.abs(ql) < 1e-3
+        qs = np.where(small, 1.0, q)
+        exact = np.sin(ql) / qs ** 2 - l * np.cos(ql) / qs
+        return np.where(small, q * l ** 3 / 3 * (1 - ql ** 2 / 10), exact)
+
+    return 4 * RHO_WATER * G * depth * (np.sin(ky * ship.B / 2) * gfun(kx, ship.L / 2)
+                                        - np.sin(kx * ship.L / 2) * gfun(ky, ship.B / 2))
+
+
+def daidola_cn(x):
+    """Daidola's mean-drift yaw-moment coefficient C_N(wavelength / L)."""
+    return -0.11 + 0.68 * x - 0.79 * x ** 2 + 0.21 * x ** 3
+
+
+@dataclass
+class YawForcing:
+    """w(t) = mean + sum_i c_i cos(omega_e,i t + phi_i) [rad/s^2], arrays (N,), (N, n)."""
+
+    mean: np.ndarray
+    c: np.ndarray
+    real: Realisation
+
+
+def yaw_forcing(model: str, real: Realisation, sea: SeaState, ship: Ship, b,
+                rudder_deg_per_m: float = 0.0) -> YawForcing:
+    """The yaw disturbance of a realisation under one of the wave-to-yaw models (module doc)."""
+    N = real.a.shape[0]
+    zero = np.zeros(N)
+    if model == "none":
+        return YawForcing(zero, np.zeros_like(real.a), real)
+    if model == "equivalent_rudder":
+        k_eta = np.deg2rad(rudder_deg_per_m)
+        return YawForcing(zero, np.asarray(b)[:, None] * k_eta * real.a
+                          if np.ndim(b) else b * k_eta * real.a, real)
+    if model == "froude_krylov":
+        return YawForcing(zero, fk_box_yaw_moment_rao(real.omega, sea.chi, ship) * real.a
+                          / ship.yaw_inertia, real)
+    if model == "mean_drift":
+        wavelength = 2 * np.pi * G / np.where(real.omega > 0, real.omega, np.inf) ** 2
+        N_mean = np.sum(0.5 * RHO_WATER * G * ship.L ** 2 * np.sin(sea.chi)
+                        * daidola_cn(wavelength / ship.L) * real.a ** 2, axis=-1)
+        return YawForcing(N_mean / ship.yaw_inertia, np.zeros_like(real.a), real)
+    raise ValueError(f"waves.yaw_model: unknown '{model}'; allowed: "
+                     "equivalent_rudder, froude_krylov, mean_drift, none")

@@ -1,0 +1,55 @@
+"""The Hydra app end to end: composition, outputs, errors."""
+import subprocess
+import sys
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from shipmc.app import ConfigError, run_job
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def test_default_config_is_the_paper_scenario(cfg):
+    c = cfg()
+    assert (c.ship.name, c.ship.U, c.ship.K, c.ship.T) == ("yulong", 7.2, 0.478, 216.0)
+    assert c.waves.Hs == 3.0 and c.mc.runs == 64
+    assert c.controller._target_.endswith("EsoBftsm") and c.controller.c1 == 1.0
+
+
+def test_run_job_writes_metrics_summary_config(cfg, tmp_path):
+    c = cfg("mc.runs=3", "sim.duration_s=20")
+    run_job(c, tmp_path)
+    m = pd.read_csv(tmp_path / "metrics.csv")
+    s = pd.read_csv(tmp_path / "summary.csv")
+    assert len(m) == 3 and {"xte_rms_m", "rudder_travel_deg", "status"} <= set(m.columns)
+    assert {"metric", "mean", "std", "p5", "p50", "p95", "n_ok", "n_diverged"} <= set(s.columns)
+    assert (tmp_path / "config.yaml").read_text().startswith("ship:")
+
+
+@pytest.mark.parametrize("override, field", [("waves.Hs=-1", "waves.Hs"), ("waves.Hs=nan", "waves.Hs"),
+                                             ("ship.speed=0", "ship.speed"), ("mc.runs=0", "mc.runs"),
+                                             ("sim.dt_s=0.05", "sim.dt_s")])
+def test_bad_values_name_the_field(cfg, tmp_path, override, field):
+    with pytest.raises(ConfigError, match=field):
+        run_job(cfg(override), tmp_path / "out")
+    assert not (tmp_path / "out").exists()
+
+
+def test_typo_fails_at_composition(cfg):
+    with pytest.raises(Exception, match="wave_height"):
+        cfg("waves.wave_height=3")
+
+
+def test_cli_end_to_end(tmp_path):
+    out = tmp_path / "run"
+    p = subprocess.run([sys.executable, "-m", "shipmc", "mc.runs=2", "sim.duration_s=10",
+                        f"hydra.run.dir={out}"], cwd=ROOT, capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0, p.stderr
+    assert "xte_rms_m" in p.stdout and (out / "metrics.csv").exists()
+    bad = subprocess.run([sys.executable, "-m", "shipmc", "waves.Hs=-2", f"hydra.run.dir={out}_bad"],
+                         cwd=ROOT, capture_output=True, text=True, timeout=120)
+    assert bad.returncode != 0
+    assert bad.stderr.strip().splitlines()[-1].startswith("error: waves.Hs=-2.0 is out of range")
+    assert not (Path(f"{out}_bad") / "metrics.csv").exists()

@@ -1,0 +1,178 @@
+"""Closed-loop dynamics against closed forms and independent integrations."""
+import numpy as np
+import pandas as pd
+import pytest
+from scipy.integrate import solve_ivp
+
+from shipmc import montecarlo
+from shipmc.controllers import EsoBftsm
+from shipmc.guidance import TanhGuidance
+from shipmc.integrator import Loop, Settings, simulate
+from shipmc.metrics import MetricSettings, Metrics
+from shipmc.observer import LESO
+from shipmc.tracks import Sinusoid
+from shipmc.vessel import Ship
+from shipmc.waves import SeaState, realise, yaw_forcing
+
+
+class Constant:
+    """A controller that holds delta_E (tests only)."""
+
+    n_states, state_names, uses_eso = 0, (), False
+
+    def __init__(self, delta_E):
+        self.delta_E = delta_E
+
+    def bind(self, ship):
+        return self
+
+    def init(self, sig):
+        return np.zeros((0, sig.e1.shape[0]))
+
+    def __call__(self, sig, states):
+        return np.full_like(sig.e1, self.delta_E), states, {}
+
+
+class Recorder:
+    """Keeps every signal named in ``keys`` (extras included)."""
+
+    def __init__(self, keys):
+        self.keys, self.rows = keys, {k: [] for k in keys}
+
+    def update(self, sig):
+        for k in self.keys:
+            v = sig.extras[k] if k in getattr(sig, "extras", {}) else getattr(sig, k)
+            self.rows[k].append(np.array(v, float).copy())
+
+    def flush(self):
+        pass
+
+    def __getitem__(self, k):
+        return np.array(self.rows[k])
+
+
+def calm_loop(ship, controller, N=1, dpsi=0.0):
+    real = realise(SeaState(Hs=0.0, chi=0.0), ship.U, [np.random.default_rng(i) for i in range(N)])
+    forcing = yaw_forcing("none", real, SeaState(0.0, 0.0), ship, ship.b)
+    x0 = np.zeros((5, N))
+    x0[2] = np.arctan(300 * 2 * np.pi / 5000) + dpsi
+    one = np.ones(N)
+    return Loop(ship=ship, plant=ship.perturbed(one, one, one), track=Sinusoid(), guidance=TanhGuidance(),
+                controller=controller, forcing=forcing, x0=x0, w0=getattr(controller, "w0", 0.0))
+
+
+def run(loop, st, rec):
+    m = Metrics(loop.N, loop.ship, loop.track, MetricSettings(), st.diverge_xte, st.diverge_r,
+                loop.observer is not None)
+    simulate(loop, st, m, trace=rec)
+    return m
+
+
+def nomoto_psi(t, K, T, T_E, dE):
+    """Heading of the linear Nomoto ship behind a first-order servo, step command dE."""
+    return K * dE * (t - (T ** 2 * (1 - np.exp(-t / T)) - T_E ** 2 * (1 - np.exp(-t / T_E))) / (T - T_E))
+
+
+def test_nomoto_step_response_and_rk4_order():
+    ship = Ship("lin", 126, 20.8, 8, 0.68, 7.2, 0.478, 216, 0.0, T_E=2.5, rate_max=np.deg2rad(10))
+    dE = np.deg2rad(5)
+    errs = []
+    for dt in (1.0, 0.5, 0.25):
+        rec = Recorder(["t", "psi", "r", "delta"])
+        loop = calm_loop(ship, Constant(dE))
+        run(loop, Settings(duration=100.0, dt=dt, diverge_xte=1e9), rec)
+        t, psi = rec["t"], rec["psi"][:, 0] - loop.x0[2, 0]
+        exact = nomoto_psi(t, ship.K, ship.T, ship.T_E, dE)
+        errs.append(np.max(np.abs(psi - exact)))
+        np.testing.assert_allclose(rec["delta"][:, 0], dE * (1 - np.exp(-t / ship.T_E)), atol=1e-5)
+    assert errs[-1] < 1e-6 * np.max(np.abs(exact))
+    # fourth order: halving the step divides the error by ~16
+    for a, b in zip(errs, errs[1:]):
+        assert 13 < a / b < 19
+
+
+def test_ideal_servo_step_response():
+    ship = Ship("lin", 126, 20.8, 8, 0.68, 7.2, 0.478, 216, 0.0, T_E=0.0)
+    rec = Recorder(["t", "r"])
+    run(calm_loop(ship, Constant(np.deg2rad(2))), Settings(duration=300.0, dt=0.5, diverge_xte=1e9), rec)
+    t = rec["t"]
+    np.testing.assert_allclose(rec["r"][:, 0], ship.K * np.deg2rad(2) * (1 - np.exp(-t / ship.T)),
+                               rtol=1e-8)
+
+
+@pytest.mark.parametrize("mode", ["continuous", "sampled"])
+def test_batch_equals_single_runs(cfg, mode):
+    c = cfg(f"sim.mode={mode}", "sim.duration_s=40", "mc.perturb.K_pct=10", "mc.perturb.T_pct=10",
+            "mc.init_dy_std_m=1", "ship.rate_max_deg_s=3", "controller.w0=20")
+    batch = montecarlo.run_batch(c, np.arange(5))
+    singles = pd.concat([montecarlo.run_batch(c, [i]) for i in range(5)], ignore_index=True)
+    pd.testing.assert_frame_equal(batch, singles, check_exact=True)
+    # and a replicate's numbers do not depend on which others share its batch
+    pd.testing.assert_frame_equal(montecarlo.run_batch(c, [3, 1]).iloc[[1]].reset_index(drop=True),
+                                  singles.iloc[[1]].reset_index(drop=True), check_exact=True)
+
+
+def test_eso_estimates_an_injected_disturbance():
+    """psi'' = h + b0 u with a known h(t): z3 converges to h (continuous and exact-ZOH forms)."""
+    w0, b0 = 2.0, 0.01
+    h = lambda t: 1e-3 + 2e-4 * np.sin(0.05 * t)  # noqa: E731
+    u = lambda t: np.sin(0.1 * t)  # noqa: E731
+
+    def plant(t, x):
+        return [x[1], h(t) + b0 * u(t)]
+
+    t_end = 60.0
+    sol = solve_ivp(plant, (0, t_end), [0.0, 0.0], rtol=1e-11, atol=1e-13, dense_output=True)
+    obs = LESO(w0, b0)
+
+    def full(t, z):
+        return obs.derivative(z[:, None], sol.sol(t)[0], u(t))[:, 0]
+
+    z = solve_ivp(full, (0, t_end), [0.0, 0.0, 0.0], rtol=1e-10, atol=1e-13).y[:, -1]
+    # the lag of a third-order filter of bandwidth w0 on a slowly varying h: far below its size
+    assert z[2] == pytest.approx(h(t_end), abs=2e-5)
+    assert z[1] == pytest.approx(sol.sol(t_end)[1], abs=1e-5)
+
+
+@pytest.mark.parametrize("Ts", [0.01, 0.1, 1.0])
+def test_discrete_eso(Ts):
+    """Digital ESO on a plant with the input held over each sample (a real autopilot): its error
+    poles sit at exp(-w0 Ts), it is exact for a constant h, and tracks a slowly varying one."""
+    w0, b0 = 2.0, 0.01
+    obs = LESO(w0, b0)
+    Phi, Gamma, L = obs.discretise(Ts)
+    C = np.array([[1.0, 0, 0]])
+    poles = np.linalg.eigvals((np.eye(3) - np.outer(L, C)) @ Phi)
+    np.testing.assert_allclose(np.poly(poles), np.poly([np.exp(-w0 * Ts)] * 3), atol=1e-9)
+    for h, tol in ((lambda t: 1e-3 + 0 * t, 1e-12), (lambda t: 1e-3 + 2e-4 * np.sin(0.05 * t), 2e-5)):
+        x = np.array([0.0, 0.0])
+        zbar = np.zeros((3, 1))
+        t_end = 80.0
+        for k in range(int(round(t_end / Ts))):
+            t = k * Ts
+            z = obs.correct(zbar, x[0], L)
+            uk = np.sin(0.1 * t)
+            zbar = obs.predict(z, uk, Phi, Gamma)
+            x = solve_ivp(lambda s, y: [y[1], h(s) + b0 * uk], (t, t + Ts), x, rtol=1e-12,
+                          atol=1e-15).y[:, -1]
+        z = obs.correct(zbar, x[0], L)
+        assert z[2, 0] == pytest.approx(h(t_end), abs=tol)
+
+
+def test_sliding_variable_follows_the_reaching_law():
+    """Ideal plant (no servo, no limits) with an exact model term: s' equals the reaching law."""
+
+    class Exact(EsoBftsm):
+        uses_eso = False  # h_hat = the exact model term: no estimation error
+
+    ship = Ship("yulong", 126, 20.8, 8, 0.681, 7.2, 0.478, 216, 30, T_E=0.0, delta_max=1e3)
+    c = Exact()
+    rec = Recorder(["t", "s", "e2"])
+    run(calm_loop(ship, c, dpsi=np.deg2rad(2)), Settings(duration=20.0, dt=0.002, diverge_xte=1e9), rec)
+    t, s, e2 = rec["t"], rec["s"][:, 0], rec["e2"][:, 0]
+    rhs = -c.beta * c.lam * np.abs(e2) ** (c.lam - 1) * (
+        c.mu * np.copysign(np.abs(s) ** c.m_over_n, s) + c.eta * s)
+    assert np.max(np.abs(s)) > 1e-3  # the test starts off the sliding surface
+    # s(t) - s(0) against the integral of the reaching law (trapezoid), on 1-s windows
+    integral = np.concatenate([[0], np.cumsum(0.5 * (rhs[1:] + rhs[:-1]) * np.diff(t))])
+    np.testing.assert_allclose(s - s[0], integral, atol=2e-3 * np.max(np.abs(s)))

@@ -1,0 +1,75 @@
+"""Projection onto tracks against brute force; frame quantities against closed forms."""
+import numpy as np
+import pytest
+from scipy.optimize import minimize_scalar
+
+from shipmc.tracks import Sinusoid
+
+
+def brute_force(track, x, y, lo, hi):
+    grid = np.linspace(lo, hi, 200001)
+    cx, cy = track.curve(grid)[:2]
+    j = np.argmin((cx - x) ** 2 + (cy - y) ** 2)
+    res = minimize_scalar(lambda s: float(np.sum((np.array(track.curve(np.array([s]))[:2]).ravel()
+                                                   - (x, y)) ** 2)),
+                          bounds=(grid[max(j - 1, 0)], grid[min(j + 1, len(grid) - 1)]),
+                          method="bounded", options={"xatol": 1e-10})
+    return res.x
+
+
+def test_sinusoid_projection_matches_brute_force():
+    tr = Sinusoid(300, 5000)
+    rng = np.random.default_rng(0)
+    x = rng.uniform(1000, 10000, 40)  # away from the start point, where the nearest point is the end
+    y = 300 * np.sin(2 * np.pi * x / 5000) + rng.uniform(-400, 400, 40)
+    sigma = tr.initial_sigma(x, y)
+    for i in range(len(x)):
+        ref = brute_force(tr, x[i], y[i], 0, 12000)
+        assert sigma[i] == pytest.approx(ref, abs=1e-4)
+        cx, cy = tr.curve(np.array([ref]))[:2]
+        dist = np.hypot(x[i] - cx[0], y[i] - cy[0])
+        fr = tr.frame(x[i:i + 1], y[i:i + 1], sigma[i:i + 1])
+        assert abs(fr.dy[0]) == pytest.approx(dist, abs=1e-6)
+
+
+def test_warm_started_projection_follows_a_moving_point():
+    tr = Sinusoid(300, 5000)
+    x, y = np.array([0.0]), np.array([50.0])
+    sigma = tr.initial_sigma(x, y)
+    for _ in range(500):
+        x = x + 7.0
+        y = 300 * np.sin(2 * np.pi * x / 5000) + 50
+        sigma = tr.project(x, y, sigma).sigma
+    assert sigma[0] == pytest.approx(brute_force(tr, x[0], y[0], 3000, 4000), abs=1e-6)
+
+
+def test_sinusoid_frame_closed_forms():
+    A, lam = 300.0, 5000.0
+    tr = Sinusoid(A, lam)
+    k = 2 * np.pi / lam
+    s = np.linspace(0, lam, 11)
+    cx, cy = tr.curve(s)[:2]
+    fr = tr.frame(cx, cy, s)
+    np.testing.assert_allclose(fr.psi_p, np.arctan(A * k * np.cos(k * s)), atol=1e-12)
+    kappa = -A * k ** 2 * np.sin(k * s) / (1 + (A * k * np.cos(k * s)) ** 2) ** 1.5
+    np.testing.assert_allclose(fr.kappa, kappa, atol=1e-15)
+    np.testing.assert_allclose(fr.dy, 0, atol=1e-9)
+    # max tangent angle 20.7 deg and min radius ~2110 m (model.md §2)
+    assert np.rad2deg(np.max(fr.psi_p)) == pytest.approx(20.65, abs=0.05)
+    assert 1 / (A * k ** 2) == pytest.approx(2111, abs=1)
+
+
+def test_cross_track_sign_is_starboard_positive():
+    tr = Sinusoid(300, 5000)
+    # at x = 0 the path heads north-east-ish; a point to its east is to starboard
+    fr = tr.frame(np.array([0.0]), np.array([10.0]), np.array([0.0]))
+    assert fr.dy[0] > 0
+
+
+def test_arclength_of_one_period():
+    A, lam = 300.0, 5000.0
+    tr = Sinusoid(A, lam, length_x=lam)
+    from scipy.integrate import quad
+    k = 2 * np.pi / lam
+    ref = quad(lambda x: np.sqrt(1 + (A * k * np.cos(k * x)) ** 2), 0, lam)[0]
+    assert tr.length == pytest.approx(ref, rel=1e-9)
