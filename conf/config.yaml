@@ -9,6 +9,8 @@ defaults:
   - guidance: tanh
   - controller: eso_bftsm
   - waves: equivalent_rudder
+  - wind: none
+  - current: none
   - _self_
 
 ship:

@@ -106,10 +106,7 @@ def run_job(cfg: DictConfig, out: Path) -> pd.DataFrame:
 
 
 # an absolute path: with ``python -m`` Hydra would resolve a relative one as a Python module
-CONF_DIR = str(Path(__file__).resolve().parent.parent / "conf")
-
-
-@hydra.main(config_path=CONF_DIR, config_name="config", version_base="1.3")
+@hydra.main(config_path=config.CONF_DIR, config_name="config", version_base="1.3")
 def main(cfg: DictConfig) -> None:
     try:
         run_job(cfg, Path(HydraConfig.get().runtime.output_dir))

@@ -7,10 +7,11 @@ built by ``_target_`` (track, guidance, controller) have one schema per option.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any, List, Optional
 
 from hydra.core.config_store import ConfigStore
-from omegaconf import MISSING
+from omegaconf import MISSING, OmegaConf
 
 
 @dataclass
@@ -36,6 +37,7 @@ class ShipConf:
     T_E: float = 2.5  # s, 0 = ideal servo
     delta_max_deg: float = 35.0
     rate_max_deg_s: float = 3.0
+    A_L: Optional[float] = None  # m^2, lateral windage area (None: 0.1 L^2)
     source: str = ""
 
 
@@ -45,6 +47,48 @@ class SinusoidConf:
     amplitude: float = 300.0  # m
     wavelength: float = 5000.0  # m
     length_x: float = float("inf")  # m, extent along x
+
+
+@dataclass
+class MultisineConf:
+    _target_: str = "shipmc.tracks.Multisine"
+    _convert_: str = "all"
+    amplitudes: List[float] = field(default_factory=lambda: [300.0])  # m
+    wavelengths: List[float] = field(default_factory=lambda: [5000.0])  # m
+    phases: Optional[List[float]] = None  # rad
+    length_x: float = float("inf")  # m
+
+
+@dataclass
+class CircleConf:
+    _target_: str = "shipmc.tracks.Circle"
+    radius: float = 2000.0  # m
+    direction: int = 1  # +1 starboard (clockwise), -1 port
+    laps: float = 1.0
+
+
+@dataclass
+class FigureEightConf:
+    _target_: str = "shipmc.tracks.FigureEight"
+    size: float = 3000.0  # m, half-width a of the lemniscate
+    laps: float = 1.0
+
+
+@dataclass
+class WaypointRouteConf:
+    _target_: str = "shipmc.tracks.WaypointRoute"
+    _convert_: str = "all"
+    waypoints: List[Any] = MISSING  # [[x, y], ...] m (checked by the track)
+    turn_radius: float = 500.0  # m
+    window: float = 1000.0  # m
+
+
+@dataclass
+class CsvRouteConf:
+    _target_: str = "shipmc.tracks.CsvRoute"
+    path: str = MISSING  # CSV with columns x_m, y_m
+    turn_radius: float = 500.0  # m
+    window: float = 1000.0  # m
 
 
 @dataclass
@@ -79,6 +123,39 @@ class EsoBftsmConf:
 
 
 @dataclass
+class EsoBntsmConf:
+    _target_: str = "shipmc.controllers.EsoBntsm"
+    c1: float = 1.0
+    tau: float = 3.0
+    beta: float = 1 / 125
+    p_over_q: float = 9 / 7
+    k: float = 1e-3  # rad/s^2
+    phi: float = 1e-3  # rad, boundary layer
+    anti_windup: bool = False
+    use_r_hat: bool = False
+    w0: float = 100.0
+
+
+@dataclass
+class BacksteppingConf:
+    _target_: str = "shipmc.controllers.Backstepping"
+    c1: float = 0.05  # 1/s
+    c2: float = 0.2  # 1/s
+    k1: float = 0.01  # 1/s^2, weight of e1 in V (textbook: 1)
+    tau: float = 3.0  # s
+    use_eso: bool = True
+    use_r_hat: bool = False
+    w0: float = 100.0
+
+
+@dataclass
+class PIDConf:
+    _target_: str = "shipmc.controllers.PID"
+    wn: float = 0.05  # rad/s, closed-loop natural frequency
+    zeta: float = 1.0
+
+
+@dataclass
 class WavesConf:
     Hs: float = 3.0  # m, significant wave height (0 = calm)
     chi_deg: float = 45.0  # deg, encounter angle (0 following, 180 head seas)
@@ -89,6 +166,21 @@ class WavesConf:
     yaw_model: str = "equivalent_rudder"  # equivalent_rudder | froude_krylov | mean_drift | none
     rudder_deg_per_m: float = 6.0  # deg of equivalent rudder per m of elevation
     ramp_s: float = 60.0  # s, smooth build-up of the sea from rest
+
+
+@dataclass
+class WindConf:
+    speed_m_s: float = 0.0  # mean true wind speed (0 = no wind)
+    gamma_deg: float = 90.0  # direction the wind blows towards, relative to the course
+    gusts: bool = True  # Harris-spectrum gusts
+    n_components: int = 32
+    c_N: float = 0.1  # yaw-moment coefficient amplitude
+
+
+@dataclass
+class CurrentConf:
+    speed_m_s: float = 0.0
+    direction_deg: float = 90.0  # direction the water flows towards, from north (NED)
 
 
 @dataclass
@@ -148,6 +240,8 @@ class Config:
     guidance: Any = MISSING
     controller: Any = MISSING
     waves: WavesConf = MISSING
+    wind: WindConf = MISSING
+    current: CurrentConf = MISSING
     sim: SimConf = field(default_factory=SimConf)
     mc: MCConf = field(default_factory=MCConf)
     metrics: MetricsConf = field(default_factory=MetricsConf)
@@ -156,14 +250,30 @@ class Config:
 SCHEMAS = {
     ("ship", "ship_schema"): ShipConf,
     ("track", "sinusoid_schema"): SinusoidConf,
+    ("track", "multisine_schema"): MultisineConf,
+    ("track", "circle_schema"): CircleConf,
+    ("track", "figure_eight_schema"): FigureEightConf,
+    ("track", "route_schema"): WaypointRouteConf,
+    ("track", "route_csv_schema"): CsvRouteConf,
     ("guidance", "tanh_schema"): TanhGuidanceConf,
     ("guidance", "los_schema"): LOSGuidanceConf,
     ("controller", "eso_bftsm_schema"): EsoBftsmConf,
+    ("controller", "eso_bntsm_schema"): EsoBntsmConf,
+    ("controller", "backstepping_schema"): BacksteppingConf,
+    ("controller", "pid_schema"): PIDConf,
     ("waves", "waves_schema"): WavesConf,
+    ("wind", "wind_schema"): WindConf,
+    ("current", "current_schema"): CurrentConf,
 }
 
 
+CONF_DIR = str(Path(__file__).resolve().parent.parent / "conf")
+
+
 def register() -> None:
+    if not OmegaConf.has_resolver("shipmc_conf"):
+        # ${shipmc_conf:} is the conf/ folder, for data files shipped beside the configs
+        OmegaConf.register_new_resolver("shipmc_conf", lambda: CONF_DIR)
     cs = ConfigStore.instance()
     cs.store(name="config_schema", node=Config)
     for (group, name), node in SCHEMAS.items():

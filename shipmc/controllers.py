@@ -121,19 +121,22 @@ class EsoBntsm(_DSC):
 
 
 class Backstepping(_DSC):
-    r"""Backstepping with dynamic surface control::
+    r"""Backstepping with dynamic surface control, Lyapunov function V = k1 e1^2/2 + e2^2/2::
 
-        delta_E = (1/b) (-c2 e2 - e1 - h_hat + r_d')
+        delta_E = (1/b) (-c2 e2 - k1 e1 - h_hat + r_d')
 
-    h_hat = z3 with ``use_eso`` (ESO-backstepping), else the model term -a1 r - a2 r^3.
-    c1, c2 [1/s].
+    so that V' = -k1 c1 e1^2 - c2 e2^2 and the error poles solve
+    lambda^2 + (c1 + c2) lambda + c1 c2 + k1 = 0.  The textbook form has k1 = 1 [1/s^2], which puts
+    the poles at |lambda| >= 1 rad/s whatever c1, c2: far faster than YULONG's 2.5 s servo can
+    follow.  h_hat = z3 with ``use_eso`` (ESO-backstepping), else the model term -a1 r - a2 r^3.
+    c1, c2 [1/s], k1 [1/s^2].
     """
 
     n_states = 1
     state_names = ("r_d",)
 
-    def __init__(self, c1=0.05, c2=0.1, tau=3.0, use_eso=True, use_r_hat=False, w0=100.0):
-        self.w0 = w0
+    def __init__(self, c1=0.05, c2=0.2, k1=0.01, tau=3.0, use_eso=True, use_r_hat=False, w0=100.0):
+        self.w0, self.k1 = w0, k1
         self.c1, self.c2, self.tau, self.uses_eso, self.use_r_hat = c1, c2, tau, use_eso, use_r_hat
 
     def init(self, sig):
@@ -141,7 +144,7 @@ class Backstepping(_DSC):
 
     def __call__(self, sig, states):
         e2, r_d_dot = self._first_step(sig, states)
-        delta_E = (-self.c2 * e2 - sig.e1 - sig.h_hat + r_d_dot) / self.b
+        delta_E = (-self.c2 * e2 - self.k1 * sig.e1 - sig.h_hat + r_d_dot) / self.b
         return delta_E, r_d_dot[None], {"e2": e2}
 
 

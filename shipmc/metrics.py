@@ -60,7 +60,7 @@ class Metrics:
         self.reason = np.zeros(N, int)
         self.done = np.zeros(N, bool)
         self.t_div = np.full(N, np.nan)
-        self.n, self.T, self.T_st = z(), z(), z()
+        self.T, self.T_st = z(), z()
         self.dy2, self.dymax, self.iae, self.dy2_st, self.dymax_st = z(), z(), z(), z(), z()
         self.t_out, self.last_out = z(), np.zeros(N, bool)
         self.e12, self.dmax, self.d2, self.cmax, self.travel = z(), z(), z(), z(), z()
@@ -83,20 +83,23 @@ class Metrics:
         if self.prev_dpsi is None:
             self.prev_dpsi, self.prev_delta, self.ext = dpsi, delta.copy(), delta.copy()
         self.turns += (dpsi - self.prev_dpsi + np.pi) % (2 * np.pi) - np.pi
-        finite = np.isfinite(sig.psi + sig.r + dy + delta + sig.delta_E + sig.frame.sigma)
-        reason = np.select([~finite, np.abs(dy) > self.diverge_xte,
-                            np.abs(sig.r) > self.diverge_r, np.abs(self.turns) > 2 * np.pi],
-                           [1, 2, 3, 4], 0)
-        new = a & (reason > 0)
+        ady, ar = np.abs(dy), np.abs(sig.r)
+        bad = ~np.isfinite(sig.psi + sig.r + dy + delta + sig.delta_E + sig.frame.sigma)
+        bad |= (ady > self.diverge_xte) | (ar > self.diverge_r) | (np.abs(self.turns) > 2 * np.pi)
+        new = a & bad
         if new.any():
+            reason = np.select([~np.isfinite(sig.psi + sig.r + dy + delta + sig.delta_E),
+                                ady > self.diverge_xte, ar > self.diverge_r], [1, 2, 3], 4)
             self.reason[new] = reason[new]
             self.t_div[new] = t
-            a = self.alive = a & ~new
-        wgt = np.where(a, dt, 0.0)
-        self.n += a
+            self.alive = a & ~new
+        if self.alive.all():
+            a, wgt = True, dt  # the common case: a scalar mask and weight
+        else:
+            a = self.alive
+            wgt = np.where(a, dt, 0.0)
         self.T += wgt
         # -- tracking ---------------------------------------------------------------------
-        ady = np.abs(dy)
         self.dy2 += wgt * dy * dy
         self.iae += wgt * ady
         self.dymax = np.where(a, np.maximum(self.dymax, ady), self.dymax)

@@ -17,8 +17,9 @@ from .integrator import Loop, Settings, simulate
 from .metrics import MetricSettings, Metrics
 from .vessel import Ship, ship_from_table
 from .waves import SeaState, realise, yaw_forcing
+from .wind import Wind, combine, wind_forcing
 
-STREAM_WAVES, STREAM_PLANT, STREAM_INIT = 0, 1, 2
+STREAM_WAVES, STREAM_PLANT, STREAM_INIT, STREAM_WIND = 0, 1, 2, 3
 
 
 def rngs(seed: int, indices, stream: int):
@@ -70,6 +71,15 @@ def build_loop(cfg: DictConfig, indices) -> Loop:
     sea = make_sea(cfg.waves)
     real = realise(sea, ship.U, rngs(seed, indices, STREAM_WAVES))
     forcing = yaw_forcing(cfg.waves.yaw_model, real, sea, ship, plant.b, cfg.waves.rudder_deg_per_m)
+    wc = cfg.wind
+    if wc.speed_m_s > 0:
+        wind = Wind(speed=wc.speed_m_s, gamma=np.deg2rad(wc.gamma_deg), gusts=wc.gusts,
+                    n_components=wc.n_components, c_N=wc.c_N)
+        A_L = cfg.ship.A_L if cfg.ship.A_L is not None else 0.1 * ship.L ** 2
+        forcing = combine(forcing, wind_forcing(wind, ship, A_L, rngs(seed, indices, STREAM_WIND)))
+    cur = cfg.current
+    current = (cur.speed_m_s * np.cos(np.deg2rad(cur.direction_deg)),
+               cur.speed_m_s * np.sin(np.deg2rad(cur.direction_deg)))
     # initial pose: offset from the track point sigma0 along its normal, heading off its tangent
     ini = cfg.sim.init
     z = np.stack([g.standard_normal(2) for g in rngs(seed, indices, STREAM_INIT)]).T
@@ -83,7 +93,7 @@ def build_loop(cfg: DictConfig, indices) -> Loop:
     x0[2] = psi_p + dpsi
     x0[3] = np.deg2rad(ini.r_deg_s)
     return Loop(ship=ship, plant=plant, track=track, guidance=guidance, controller=controller,
-                forcing=forcing, x0=x0, w0=getattr(controller, "w0", 0.0))
+                forcing=forcing, x0=x0, w0=getattr(controller, "w0", 0.0), current=current)
 
 
 def run_batch(cfg: DictConfig, indices, trace=None, progress=None) -> pd.DataFrame:

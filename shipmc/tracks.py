@@ -20,6 +20,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.interpolate import CubicHermiteSpline
 
 
 @dataclass
@@ -38,7 +39,9 @@ class Track:
 
     sigma_start: float = 0.0
     sigma_end: float = np.inf
-    newton_iters: int = 3
+    #: Newton iterations per evaluation: warm-started from the previous RK stage, <= 1 m away,
+    #: two quadratic steps reach machine precision
+    newton_iters: int = 2
 
     def curve(self, sigma):
         """(x, y, x', y', x'', y'') at sigma; derivatives with respect to sigma."""
@@ -68,8 +71,8 @@ class Track:
         g = ex * dx + ey * dy
         gp = dx * dx + dy * dy + ex * ddx + ey * ddy
         # gp > 0 near the nearest point; guard the far field, where Newton would step to a maximum
-        gp = np.where(gp > 0.1 * (dx * dx + dy * dy), gp, dx * dx + dy * dy)
-        return np.clip(sigma - g / gp, self.sigma_start, self.sigma_end)
+        gp = np.maximum(gp, 0.1 * (dx * dx + dy * dy))
+        return np.minimum(np.maximum(sigma - g / gp, self.sigma_start), self.sigma_end)
 
     def project(self, x, y, sigma0) -> Frame:
         """Frame at the nearest point, warm-started from sigma0 (a fixed number of iterations,
@@ -88,19 +91,22 @@ class Track:
         return Frame(sigma, psi_p, kappa, e, speed)
 
     def arclength(self, sigma):
-        """Along-track distance [m] from the start to sigma (Gauss-Legendre, 8 nodes per cell)."""
+        """Along-track distance [m] from the start to sigma: Gauss-Legendre quadrature (8 nodes)
+        on 8192 cells, cubic Hermite interpolation with the exact ds/dsigma = |c'| between them.
+        An unbounded track is tabulated over 2e5 units of sigma (200 km for the sinusoid)."""
         sigma = np.asarray(sigma, float)
         if not hasattr(self, "_s_table"):
-            hi = self.sigma_end if np.isfinite(self.sigma_end) else self.sigma_start + 1e6
-            knots = np.linspace(self.sigma_start, hi, 4097)
+            hi = self.sigma_end if np.isfinite(self.sigma_end) else self.sigma_start + 2e5
+            knots = np.linspace(self.sigma_start, hi, 8193)
             xg, wg = np.polynomial.legendre.leggauss(8)
             a, b = knots[:-1, None], knots[1:, None]
             nodes = 0.5 * (a + b) + 0.5 * (b - a) * xg
             dx, dy = self.curve(nodes.ravel())[2:4]
             seg = 0.5 * (knots[1:] - knots[:-1]) * (np.hypot(dx, dy).reshape(nodes.shape) @ wg)
-            self._s_table = (knots, np.concatenate([[0.0], np.cumsum(seg)]))
-        knots, s = self._s_table
-        return np.interp(sigma, knots, s)
+            kx, ky = self.curve(knots)[2:4]
+            self._s_table = CubicHermiteSpline(knots, np.concatenate([[0.0], np.cumsum(seg)]),
+                                               np.hypot(kx, ky))
+        return self._s_table(sigma)
 
     @property
     def length(self) -> float:
@@ -108,18 +114,205 @@ class Track:
         return float(self.arclength(self.sigma_end)) if np.isfinite(self.sigma_end) else np.inf
 
 
-class Sinusoid(Track):
+class Multisine(Track):
+    """y = sum_j A_j sin(2 pi x / lambda_j + phi_j), parametrised by x [m]: the paper's "complex
+    curve" as a sum of sinusoids. amplitudes [m], wavelengths [m], phases [rad]."""
+
+    def __init__(self, amplitudes=(300.0,), wavelengths=(5000.0,), phases=None,
+                 length_x: float = np.inf):
+        self.A = np.asarray(amplitudes, float)[:, None]
+        self.k = 2 * np.pi / np.asarray(wavelengths, float)[:, None]
+        self.phi = np.zeros_like(self.A) if phases is None else np.asarray(phases, float)[:, None]
+        if not (self.A.shape == self.k.shape == self.phi.shape):
+            raise ValueError("track: amplitudes, wavelengths and phases must have the same length")
+        self.sigma_end = length_x
+
+    def curve(self, sigma):
+        if self.A.shape[0] == 1:  # one sinusoid: no component axis (the paper's hot path)
+            A, k, phi = self.A[0, 0], self.k[0, 0], self.phi[0, 0]
+            arg = k * sigma + phi if phi else k * sigma
+            s, c = np.sin(arg), np.cos(arg)
+            Ak = A * k
+            return sigma, A * s, np.ones_like(sigma), Ak * c, np.zeros_like(sigma), -(Ak * k) * s
+        arg = self.k * sigma[None] + self.phi
+        s, c = np.sin(arg), np.cos(arg)
+        one = np.ones_like(sigma)
+        return (sigma, (self.A * s).sum(0), one, (self.A * self.k * c).sum(0),
+                0.0 * one, -(self.A * self.k ** 2 * s).sum(0))
+
+
+class Sinusoid(Multisine):
     """y = A sin(2 pi x / wavelength), parametrised by x [m]; the paper's track by default."""
 
     def __init__(self, amplitude: float = 300.0, wavelength: float = 5000.0,
                  length_x: float = np.inf):
-        self.A = amplitude
-        self.k = 2 * np.pi / wavelength
-        self.sigma_end = length_x
+        super().__init__((amplitude,), (wavelength,), None, length_x)
+
+
+class Circle(Track):
+    """Circle of radius R [m] entered at the origin heading north (psi = 0), turning to starboard
+    (direction +1, clockwise seen from above) or port (-1), for ``laps`` laps.
+    Parametrised by arc length sigma [m]: heading psi_p = direction sigma / R."""
+
+    def __init__(self, radius: float = 2000.0, direction: int = 1, laps: float = 1.0):
+        if radius <= 0 or direction not in (1, -1):
+            raise ValueError("track: radius must be > 0 m and direction +1 or -1")
+        self.R, self.dir = float(radius), int(direction)
+        self.sigma_end = 2 * np.pi * self.R * laps
 
     def curve(self, sigma):
-        kx = self.k * sigma
-        s, c = np.sin(kx), np.cos(kx)
-        one = np.ones_like(sigma)
-        return (sigma, self.A * s, one, self.A * self.k * c,
-                0.0 * one, -self.A * self.k ** 2 * s)
+        psi = self.dir * sigma / self.R
+        s, c = np.sin(psi), np.cos(psi)
+        k = self.dir / self.R
+        return (self.dir * self.R * s, self.dir * self.R * (1 - c), c, s, -k * s, k * c)
+
+
+class FigureEight(Track):
+    """Lemniscate of Gerono x = a sin t, y = (a/2) sin 2t [m] (parameter t [rad]), ``laps`` times
+    around; it crosses itself at the origin, where the warm-started projection keeps the branch."""
+
+    def __init__(self, size: float = 3000.0, laps: float = 1.0):
+        self.a = float(size)
+        self.sigma_end = 2 * np.pi * laps
+
+    def curve(self, t):
+        a = self.a
+        s, c, s2, c2 = np.sin(t), np.cos(t), np.sin(2 * t), np.cos(2 * t)
+        return (a * s, 0.5 * a * s2, a * c, a * c2, -a * s, -2 * a * s2)
+
+
+class WaypointRoute(Track):
+    """Polyline through waypoints [m] with circular-arc fillets of radius ``turn_radius`` [m] at
+    the inner waypoints, parametrised by arc length.  Projection is closed form per segment (line
+    or arc); among the segments within ``window`` [m] of along-track distance of the previous
+    projection the nearest wins, so a route that crosses itself keeps its branch."""
+
+
+    def __init__(self, waypoints, turn_radius: float = 500.0, window: float = 1000.0):
+        P = np.asarray(waypoints, float)
+        if P.ndim != 2 or P.shape[1] != 2 or not np.all(np.isfinite(P)):
+            raise ValueError("track.waypoints: need a list of [x, y] pairs in metres")
+        if len(P) < 2:
+            raise ValueError(f"track.waypoints: {len(P)} waypoint(s); a route needs at least 2")
+        legs = np.diff(P, axis=0)
+        lengths = np.hypot(legs[:, 0], legs[:, 1])
+        if np.any(lengths < 1e-6):
+            j = int(np.argmax(lengths < 1e-6))
+            raise ValueError(f"track.waypoints: waypoints {j} and {j + 1} repeat the point {P[j].tolist()}")
+        if turn_radius < 0:
+            raise ValueError(f"track.turn_radius={turn_radius}: must be >= 0 m")
+        head = np.arctan2(legs[:, 1], legs[:, 0])
+        turn = (np.diff(head) + np.pi) % (2 * np.pi) - np.pi  # signed turn at inner waypoints
+        cut = turn_radius * np.tan(np.abs(turn) / 2)  # tangent length of each fillet
+        room = lengths.copy()
+        for j, c in enumerate(cut):  # fillet j sits at waypoint j + 1, between legs j and j + 1
+            room[j] -= c
+            room[j + 1] -= c
+        if np.any(room < -1e-9):
+            j = int(np.argmax(room < -1e-9))
+            raise ValueError(f"track.turn_radius={turn_radius}: fillets do not fit on leg {j} "
+                             f"({lengths[j]:.1f} m long); use a smaller radius or fewer sharp turns")
+        # segments: kind (0 line, 1 arc), start point, start heading, length, signed curvature
+        segs = []
+        start = P[0]
+        for j in range(len(legs)):
+            end = P[j + 1] - (cut[j] if j < len(cut) else 0.0) * np.array([np.cos(head[j]), np.sin(head[j])])
+            L = float(np.hypot(*(end - start)))
+            if L > 1e-9:
+                segs.append((start, head[j], L, 0.0))
+            if j < len(cut) and abs(turn[j]) > 1e-12:
+                kappa = np.sign(turn[j]) / turn_radius
+                segs.append((end, head[j], abs(turn[j]) * turn_radius, kappa))
+                start = P[j + 1] + cut[j] * np.array([np.cos(head[j + 1]), np.sin(head[j + 1])])
+            else:
+                start = end
+        self.seg_p = np.array([s[0] for s in segs])
+        self.seg_h = np.array([s[1] for s in segs])
+        self.seg_L = np.array([s[2] for s in segs])
+        self.seg_k = np.array([s[3] for s in segs])
+        self.seg_s0 = np.concatenate([[0.0], np.cumsum(self.seg_L)[:-1]])
+        self.sigma_end = float(self.seg_L.sum())
+        self.window = window
+
+    def _seg_eval(self, j, u):
+        """Point, unit tangent and curvature at distance u along segment j (arrays)."""
+        (px, py), h, k = self.seg_p[j], self.seg_h[j], self.seg_k[j]
+        if k == 0.0:
+            c, s = np.cos(h), np.sin(h)
+            return px + u * c, py + u * s, c + 0 * u, s + 0 * u
+        psi = h + k * u
+        return (px + (np.sin(psi) - np.sin(h)) / k, py - (np.cos(psi) - np.cos(h)) / k,
+                np.cos(psi), np.sin(psi))
+
+    def curve(self, sigma):
+        sigma = np.asarray(sigma, float)
+        j = np.clip(np.searchsorted(self.seg_s0, sigma, side="right") - 1, 0, len(self.seg_L) - 1)
+        out = [np.empty_like(sigma) for _ in range(6)]
+        for jj in np.unique(j):
+            m = j == jj
+            x, y, tx, ty = self._seg_eval(jj, sigma[m] - self.seg_s0[jj])
+            k = self.seg_k[jj]
+            for o, v in zip(out, (x, y, tx, ty, -k * ty, k * tx)):
+                o[m] = v
+        return tuple(out)
+
+    def _nearest_on(self, j, x, y):
+        """Arc length along segment j of the nearest point to (x, y), and its squared distance."""
+        (px, py), h, L, k = self.seg_p[j], self.seg_h[j], self.seg_L[j], self.seg_k[j]
+        if k == 0.0:
+            u = np.clip((x - px) * np.cos(h) + (y - py) * np.sin(h), 0, L)
+        else:
+            cx, cy = px - np.sin(h) / k, py + np.cos(h) / k  # arc centre
+            ang = np.arctan2(y - cy, x - cx)
+            ang0 = np.arctan2(py - cy, px - cx)
+            du = ((ang - ang0) * np.sign(k) + np.pi) % (2 * np.pi) - np.pi
+            u = np.clip(du / abs(k), 0, L)
+            # a point beyond the arc's ends projects on the nearer end
+        qx, qy = self._seg_eval(j, u)[:2]
+        return self.seg_s0[j] + u, (qx - x) ** 2 + (qy - y) ** 2
+
+    def _project_sigma(self, x, y, sigma0):
+        best_s = np.zeros_like(x)
+        best_d = np.full_like(x, np.inf)
+        for j in range(len(self.seg_L)):
+            s, d = self._nearest_on(j, x, y)
+            if sigma0 is not None:
+                lo, hi = self.seg_s0[j], self.seg_s0[j] + self.seg_L[j]
+                near = (sigma0 > lo - self.window) & (sigma0 < hi + self.window)
+                d = np.where(near, d, np.inf)
+            better = d < best_d
+            best_s = np.where(better, s, best_s)
+            best_d = np.where(better, d, best_d)
+        return best_s
+
+    def initial_sigma(self, x, y, window=None, n=None):
+        return self._project_sigma(np.asarray(x, float), np.asarray(y, float), None)
+
+    def project(self, x, y, sigma0) -> Frame:
+        return self.frame(x, y, self._project_sigma(x, y, sigma0))
+
+
+def load_route_csv(path: str):
+    """Waypoints from a CSV file with header columns x_m, y_m (one waypoint per row)."""
+    import pandas as pd
+
+    try:
+        df = pd.read_csv(path)
+    except FileNotFoundError:
+        raise ValueError(f"track.path={path!r}: no such file") from None
+    except Exception as e:  # pandas' parser errors
+        raise ValueError(f"track.path={path!r}: not a readable CSV ({e})") from None
+    if not {"x_m", "y_m"} <= set(df.columns):
+        raise ValueError(f"track.path={path!r}: needs columns x_m, y_m; has {list(df.columns)}")
+    P = df[["x_m", "y_m"]].apply(pd.to_numeric, errors="coerce").to_numpy()
+    if not np.all(np.isfinite(P)):
+        row = int(np.argmax(~np.all(np.isfinite(P), axis=1)))
+        raise ValueError(f"track.path={path!r}: row {row + 1} is not a pair of finite numbers")
+    return P
+
+
+class CsvRoute(WaypointRoute):
+    """A :class:`WaypointRoute` whose waypoints come from a CSV file (columns x_m, y_m)."""
+
+    def __init__(self, path: str, turn_radius: float = 500.0, window: float = 1000.0):
+        super().__init__(load_route_csv(path), turn_radius, window)

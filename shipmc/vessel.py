@@ -167,8 +167,9 @@ def servo(delta, delta_E, ship: Ship):
     The target K_E delta_E is clipped to +-delta_max, so delta never leaves the limits
     (it approaches the clipped target monotonically).
     """
-    target = np.clip(ship.K_E * delta_E, -ship.delta_max, ship.delta_max)
-    return np.clip((target - delta) / ship.T_E, -ship.rate_max, ship.rate_max)
+    dm, rm = ship.delta_max, ship.rate_max
+    target = np.minimum(np.maximum(ship.K_E * delta_E, -dm), dm)
+    return np.minimum(np.maximum((target - delta) * (1.0 / ship.T_E), -rm), rm)
 
 
 def ideal_rudder(delta_E, ship: Ship):

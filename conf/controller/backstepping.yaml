@@ -1,0 +1,12 @@
+# Backstepping with dynamic surface control and the ESO (the paper's third comparison):
+# delta_E = (1/b)(-c2 e2 - k1 e1 - z3 + r_d'),
+# poles of lambda^2 + (c1 + c2) lambda + c1 c2 + k1: -0.125 +- 0.066i rad/s here.
+defaults:
+  - backstepping_schema
+  - _self_
+c1: 0.05
+c2: 0.2
+k1: 0.01   # weight of e1; the textbook 1 gives poles >= 1 rad/s the servo cannot follow
+tau: 3.0
+use_eso: true
+w0: 100.0

@@ -1,0 +1,7 @@
+# A circle of 2 km radius entered heading north, turning to starboard.
+defaults:
+  - circle_schema
+  - _self_
+radius: 2000.0
+direction: 1
+laps: 1.0

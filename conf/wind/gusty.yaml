@@ -1,0 +1,7 @@
+# A fresh breeze on the beam (Beaufort 5, 10 m/s mean) with Harris-spectrum gusts.
+defaults:
+  - wind_schema
+  - _self_
+speed_m_s: 10.0
+gamma_deg: 90.0
+gusts: true

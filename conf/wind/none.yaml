@@ -1,0 +1,5 @@
+# No wind.
+defaults:
+  - wind_schema
+  - _self_
+speed_m_s: 0.0
