@@ -11,7 +11,11 @@ defaults:
   - waves: equivalent_rudder
   - wind: none
   - current: none
+  - override hydra/launcher: joblib   # multiruns in parallel, one job per core (n_jobs -1)
   - _self_
+
+# name of a multirun's folder under results/sweeps/ (the sweep presets set it)
+sweep_name: adhoc
 
 ship:
   rate_max_deg_s: 10.0
@@ -19,5 +23,11 @@ ship:
 hydra:
   run:
     dir: results/runs/${now:%Y-%m-%d}/${now:%H-%M-%S}
+  sweep:
+    dir: results/sweeps/${sweep_name}/${now:%Y-%m-%d_%H-%M-%S}
+    subdir: ${hydra.job.num}
   job:
     chdir: false
+  callbacks:
+    aggregate:
+      _target_: shipmc.aggregation.AggregateCallback

@@ -68,13 +68,6 @@ def validate(cfg: DictConfig) -> None:
     _check(mc.workers >= 1, "mc.workers", mc.workers, ">= 1")
 
 
-def write_csv(df: pd.DataFrame, path: Path) -> None:
-    """Atomic: a reader never sees half a file."""
-    tmp = path.with_suffix(path.suffix + ".tmp")
-    df.to_csv(tmp, index=False)
-    os.replace(tmp, path)
-
-
 def run_job(cfg: DictConfig, out: Path) -> pd.DataFrame:
     """Validate, simulate, write metrics.csv, summary.csv and config.yaml into ``out``."""
     validate(cfg)
@@ -92,8 +85,9 @@ def run_job(cfg: DictConfig, out: Path) -> pd.DataFrame:
     summary = aggregation.summarise(df)
     (out / "config.yaml.tmp").write_text(OmegaConf.to_yaml(cfg, resolve=True))
     os.replace(out / "config.yaml.tmp", out / "config.yaml")
-    write_csv(df, out / "metrics.csv")
-    write_csv(summary, out / "summary.csv")
+    # summary before metrics: a job counts as finished when metrics.csv exists
+    aggregation.write_csv(summary, out / "summary.csv")
+    aggregation.write_csv(df, out / "metrics.csv")
     elapsed = time.perf_counter() - t0
     show = summary[summary.metric.isin(aggregation.HEADLINE)].set_index("metric")
     n_ok, n_div = int(show.n_ok.iloc[0]), int(show.n_diverged.iloc[0])

@@ -245,6 +245,7 @@ class Config:
     sim: SimConf = field(default_factory=SimConf)
     mc: MCConf = field(default_factory=MCConf)
     metrics: MetricsConf = field(default_factory=MetricsConf)
+    sweep_name: str = "adhoc"
 
 
 SCHEMAS = {

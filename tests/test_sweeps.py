@@ -1,0 +1,121 @@
+"""Sweeps end to end on each launcher, and the statistics of the aggregation."""
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from shipmc import aggregation
+
+from conftest import make_cfg
+
+ROOT = Path(__file__).resolve().parents[1]
+TINY = ["mc.runs=3", "sim.duration_s=10"]
+
+
+def sweep(tmp, name, *over, launcher="joblib"):
+    out = tmp / f"{name}_{launcher}"
+    p = subprocess.run([sys.executable, "-m", "shipmc", f"+sweep={name}", *TINY, *over,
+                        f"hydra/launcher={launcher}", f"hydra.sweep.dir={out}"],
+                       cwd=ROOT, capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stderr[-3000:]
+    return out
+
+
+@pytest.mark.parametrize("name, n", [("waves", 6), ("speeds", 5), ("tracks", 6), ("controllers", 6),
+                                     ("paper", 18), ("grid", 1080)])
+def test_sweep_presets_compose_as_multiruns(name, n):
+    from hydra import compose, initialize_config_dir
+    from hydra.core.override_parser.overrides_parser import OverridesParser
+    with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
+        c = compose("config", overrides=[f"+sweep={name}"], return_hydra_config=True)
+    assert c.sweep_name == name
+    assert str(c.hydra.mode) in ("MULTIRUN", "RunMode.MULTIRUN")
+    params = c.hydra.sweeper.params
+    parsed = OverridesParser.create().parse_overrides([f"{k}={v}" for k, v in params.items()])
+    assert np.prod([len(list(o.sweep_iterator())) for o in parsed]) == n
+
+
+@pytest.fixture(scope="module")
+def launcher_sweeps(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("sweeps")
+    return {L: sweep(tmp, "waves", launcher=L) for L in ("basic", "joblib", "submitit_local")}
+
+
+def test_waves_sweep_writes_jobs_and_aggregates(launcher_sweeps):
+    out = launcher_sweeps["joblib"]
+    jobs = sorted(p.name for p in out.iterdir() if (p / "metrics.csv").exists())
+    assert jobs == [str(i) for i in range(6)]
+    rep = pd.read_csv(out / "replicates.csv")
+    assert len(rep) == 6 * 3 and "waves.Hs" in rep.columns
+    assert sorted(rep["waves.Hs"].unique()) == [1, 2, 3, 4, 5, 6]
+    summ = pd.read_csv(out / "summary.csv")
+    assert {"waves.Hs", "metric", "n", "n_diverged", "mean", "std", "ci_lo", "ci_hi", "p5", "p50", "p95"} <= set(summ.columns)
+    assert len(summ[summ.metric == "xte_rms_m"]) == 6
+    t = pd.read_csv(out / "tables" / "rudder_max_deg.csv", index_col=0)
+    assert list(t.index) == [1, 2, 3, 4, 5, 6]
+    tex = (out / "tables" / "rudder_max_deg.tex").read_text()
+    assert r"\begin{tabular}" in tex and r"\end{table}" in tex and "±" not in tex
+    # an unescaped % would comment out the rest of the LaTeX line, a bare _ would not compile
+    body = "\n".join(line for line in tex.splitlines() if not line.startswith(r"\label"))  # labels may hold _
+    assert re.search(r"(?<!\\)%", body) is None and re.search(r"(?<!\\)_", body) is None
+    md = (out / "tables" / "rudder_max_deg.md").read_text()
+    assert md.count("\n|") == 6 + 2
+
+
+def test_the_launchers_give_identical_numbers(launcher_sweeps):
+    reps = {L: pd.read_csv(d / "replicates.csv") for L, d in launcher_sweeps.items()}
+    pd.testing.assert_frame_equal(reps["basic"], reps["joblib"], check_exact=True)
+    pd.testing.assert_frame_equal(reps["basic"], reps["submitit_local"], check_exact=True)
+
+
+def test_paired_controller_comparison(tmp_path):
+    # a command-line sweep of the same key narrows the preset (Hydra merges it over the params)
+    out = sweep(tmp_path, "controllers", "controller=eso_bftsm,pid", "mc.runs=8")
+    paired = pd.read_csv(out / "paired.csv")
+    row = paired[(paired.metric == "rudder_travel_deg")].iloc[0]
+    rep = pd.read_csv(out / "replicates.csv")
+    a = rep[rep.controller == row.A].set_index("replicate").rudder_travel_deg
+    b = rep[rep.controller == row.B].set_index("replicate").rudder_travel_deg
+    assert row.mean_diff == pytest.approx((a - b).mean())
+    assert row.n_pairs == 8
+    tab = pd.read_csv(out / "tables" / "rudder_travel_deg.csv", index_col=0)
+    assert set(tab.columns) == {"eso_bftsm", "pid"}
+
+
+def test_partial_sweep_aggregates(tmp_path, launcher_sweeps):
+    import shutil
+    d = tmp_path / "partial"
+    shutil.copytree(launcher_sweeps["basic"], d)
+    (d / "4" / "metrics.csv").unlink()  # as if job 4 had been killed
+    p = subprocess.run([sys.executable, "-m", "pipelines.aggregate", str(d)], cwd=ROOT,
+                       capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0, p.stderr
+    assert "5 jobs" in p.stdout
+    assert sorted(pd.read_csv(d / "replicates.csv")["waves.Hs"].unique()) == [1, 2, 3, 4, 6]
+
+
+def test_bootstrap_ci_covers_the_mean():
+    rng = np.random.default_rng(3)
+    hits = 0
+    for k in range(300):
+        v = rng.normal(5.0, 2.0, 40)
+        lo, hi = aggregation.bootstrap_ci(v, seed=k)
+        hits += lo <= 5.0 <= hi
+    assert 0.90 <= hits / 300 <= 0.985
+
+
+def test_paired_statistics_on_synthetic_replicates():
+    rng = np.random.default_rng(0)
+    base = rng.normal(10, 3, 30)
+    rows = [dict(controller=c, replicate=i, status="ok", **{m: base[i] + shift + 0.01 * rng.normal()
+                                                              for m in aggregation.TABLE_METRICS})
+            for c, shift in (("a", 1.0), ("b", 0.0)) for i in range(30)]
+    p = aggregation.paired_comparisons(pd.DataFrame(rows), ["controller"])
+    r = p[p.metric == "xte_rms_m"].iloc[0]
+    # the common base cancels in the pairs: the difference is known to within the small noise
+    assert r.mean_diff == pytest.approx(1.0, abs=0.01) and r.ci_lo < 1.0 < r.ci_hi
+    assert r.ci_hi - r.ci_lo < 0.02 and r.wilcoxon_p < 1e-6
