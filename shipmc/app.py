@@ -57,15 +57,25 @@ def validate(cfg: DictConfig) -> None:
         ratio = s.Ts_s / s.dt_s
         _check(abs(ratio - round(ratio)) < 1e-9, "sim.dt_s", s.dt_s,
                f"a whole fraction of sim.Ts_s = {s.Ts_s} s")
+    _check(s.scheme in ("rk4", "etdrk4"), "sim.scheme", s.scheme, "rk4, etdrk4")
     w0 = cfg.controller.get("w0")
-    if s.mode == "continuous" and w0 is not None:
+    if s.mode == "continuous" and s.scheme == "rk4" and w0 is not None:
         from .observer import RK4_STABILITY
         _check(w0 * s.dt_s <= RK4_STABILITY, "sim.dt_s", s.dt_s,
                f"<= {RK4_STABILITY / w0:.4g} s for the ESO bandwidth controller.w0 = {w0} rad/s "
-               "(or sim.mode=sampled)")
+               "(or sim.scheme=etdrk4)")
     _check(mc.runs >= 1, "mc.runs", mc.runs, ">= 1")
     _check(mc.batch >= 1, "mc.batch", mc.batch, ">= 1")
-    _check(mc.workers >= 1, "mc.workers", mc.workers, ">= 1")
+    _check(mc.workers >= 0, "mc.workers", mc.workers, ">= 0 (0 = automatic)")
+
+
+def workers(cfg: DictConfig) -> int:
+    """mc.workers, with 0 meaning all cores for a single run and 1 inside a multirun (whose
+    launcher already runs one job per core)."""
+    if cfg.mc.workers:
+        return cfg.mc.workers
+    multirun = HydraConfig.initialized() and str(HydraConfig.get().mode).endswith("MULTIRUN")
+    return 1 if multirun else (os.cpu_count() or 1)
 
 
 def run_job(cfg: DictConfig, out: Path) -> pd.DataFrame:
@@ -81,7 +91,7 @@ def run_job(cfg: DictConfig, out: Path) -> pd.DataFrame:
             last[0] = pct
             log.info("%3d%% simulated (%.1f s)", pct, time.perf_counter() - t0)
 
-    df = montecarlo.run(cfg, progress=progress)
+    df = montecarlo.run(cfg, workers=workers(cfg), progress=progress)
     summary = aggregation.summarise(df)
     (out / "config.yaml.tmp").write_text(OmegaConf.to_yaml(cfg, resolve=True))
     os.replace(out / "config.yaml.tmp", out / "config.yaml")

@@ -196,8 +196,9 @@ class InitConf:
 @dataclass
 class SimConf:
     duration_s: float = 600.0
-    dt_s: float = 0.02
+    dt_s: float = 0.1  # integration step; ETD-RK4 is within 0.1 % of RK4 at 0.01 s here
     mode: str = "continuous"  # continuous | sampled
+    scheme: str = "etdrk4"  # continuous mode: etdrk4 (ESO linear part exact) | rk4
     Ts_s: float = 0.1  # autopilot sample time (sampled mode)
     diverge_xte_m: float = 1000.0
     diverge_r_deg_s: float = 30.0
@@ -219,7 +220,7 @@ class MCConf:
     runs: int = 64
     seed: int = 0
     batch: int = 1024  # replicates integrated together
-    workers: int = 1  # processes inside a job
+    workers: int = 0  # processes inside a job; 0 = all cores in a single run, 1 in a multirun
     perturb: PerturbConf = field(default_factory=PerturbConf)
     init_dy_std_m: float = 0.0  # Gaussian spread of the initial lateral offset
     init_dpsi_std_deg: float = 0.0  # Gaussian spread of the initial heading error

@@ -6,7 +6,11 @@ controller states).  Two controller modes (model.md §5):
 ``continuous``
     guidance, observer and controller are evaluated inside every RK4 stage and integrated with
     the plant: the analog idealisation the paper simulates, and the only mode its gains survive.
-    The explicit ESO limits the step: w0 dt <= 2.78 (so dt <= 0.0278 s at w0 = 100 rad/s).
+    ``scheme=rk4``: classical RK4 on everything; the explicit ESO limits the step to
+    w0 dt <= 2.78 (dt <= 0.0278 s at w0 = 100 rad/s).  ``scheme=etdrk4`` (default): the ESO's
+    stiff linear part is integrated exactly (Cox-Matthews ETD-RK4, which is classical RK4 on every
+    other state), so the step is set by the plant and controller alone; at the paper's gains
+    dt = 0.1 s agrees with RK4 at dt = 0.01 s to well under 1 % (``pipelines.bench``).
 ``sampled``
     a digital autopilot at sample time Ts (a multiple of dt): position, heading, yaw rate and
     rudder angle are sampled, the command is held (zero-order hold) between samples, the ESO is
@@ -48,8 +52,9 @@ class Settings:
     """Integration settings. duration, dt, Ts [s]; bounds in SI units."""
 
     duration: float = 600.0
-    dt: float = 0.02
+    dt: float = 0.1
     mode: str = "continuous"
+    scheme: str = "etdrk4"
     Ts: float = 0.1
     diverge_xte: float = 1000.0  #: [m]
     diverge_r: float = np.deg2rad(30.0)  #: [rad/s]
@@ -102,6 +107,8 @@ class ClosedLoop:
         self.nx = self.ic.stop
         self.ideal_servo = loop.ship.T_E <= 0
         self.sigma = None
+        #: ETD-RK4: the observer rows hold eps = z - (psi, r, 0) and rhs() gives only their input
+        self.split = False
 
     def initial_state(self):
         L = self.L
@@ -145,7 +152,9 @@ class ClosedLoop:
         sig.psi_d, sig.psi_d_dot, sig.dg = L.guidance(sig, X[self.ig])
         sig.e1 = wrap(sig.psi - sig.psi_d)
         if L.observer:
-            sig.r_hat, sig.h_hat = X[self.iz][1], X[self.iz][2]
+            z = X[self.iz]
+            sig.r_hat = z[1] + sig.r if self.split else z[1]
+            sig.h_hat = z[2]
         else:
             sig.r_hat = sig.r
             sig.h_hat = -L.ship.a1 * sig.r - L.ship.a2 * sig.r ** 3
@@ -178,7 +187,9 @@ class ClosedLoop:
         sig.delta_dot = out[4]
         out[self.ig] = sig.dg
         if self.L.observer:
-            out[self.iz] = self.L.observer.derivative(X[self.iz], X[2], sig.delta)
+            obs = self.L.observer
+            out[self.iz] = (obs.error_inputs(sig.delta, sig.r_dot) if self.split
+                            else obs.derivative(X[self.iz], X[2], sig.delta))
         out[self.ic] = sig.dc
         return sig
 
@@ -194,16 +205,20 @@ class Forcing:
         self.R = np.exp(0.5j * dt * f.real.omega_e)
         self.active = self.c.size > 0 and np.any(self.c != 0)
         self.half, self.ramp, self.k = 0.5 * dt, ramp, 0
+        self._cached = (-1, None)
 
     def gain(self):
         t = self.k * self.half
         return 0.5 * (1 - np.cos(np.pi * t / self.ramp)) if t < self.ramp else 1.0
 
     def value(self):
-        g = self.gain()
-        if not self.active:
-            return g * self.mean
-        return g * (self.mean + np.einsum("ij,ij->i", self.c, self.Z.real))
+        """w at the current half step, computed once per half step (stage 4 and the next
+        step's stage 1 share it)."""
+        if self._cached[0] != self.k:
+            g = self.gain()
+            w = g * self.mean if not self.active else g * (self.mean + np.einsum("ij,ij->i", self.c, self.Z.real))
+            self._cached = (self.k, w)
+        return self._cached[1]
 
     def elevation(self):
         if self.a is None or not self.a.size:
@@ -216,6 +231,12 @@ class Forcing:
             self.Z *= self.R
 
 
+def mat3(M, v):
+    """M @ v for a 3x3 matrix and (3, N) rows, written out: einsum or BLAS change the rounding
+    with the batch size (caught by the batch = single-runs test)."""
+    return np.stack([M[i, 0] * v[0] + M[i, 1] * v[1] + M[i, 2] * v[2] for i in range(3)])
+
+
 def check_settings(loop: Loop, st: Settings):
     """Reject settings the scheme cannot integrate (one line naming the field and the range)."""
     if st.mode not in ("continuous", "sampled"):
@@ -224,9 +245,11 @@ def check_settings(loop: Loop, st: Settings):
         m = st.Ts / st.dt
         if st.Ts < st.dt or abs(m - round(m)) > 1e-9:
             raise ValueError(f"sim.dt={st.dt}: must divide sim.Ts={st.Ts} (a whole number of steps per sample)")
-    elif loop.observer and loop.w0 * st.dt > RK4_STABILITY:
+    elif st.scheme not in ("rk4", "etdrk4"):
+        raise ValueError(f"sim.scheme={st.scheme!r}: allowed rk4, etdrk4")
+    elif st.scheme == "rk4" and loop.observer and loop.w0 * st.dt > RK4_STABILITY:
         raise ValueError(f"sim.dt={st.dt}: explicit RK4 of the ESO (w0={loop.w0}) needs "
-                         f"dt <= {RK4_STABILITY / loop.w0:.4g} s; lower dt, lower w0 or use sim.mode=sampled")
+                         f"dt <= {RK4_STABILITY / loop.w0:.4g} s; lower dt or w0, or use sim.scheme=etdrk4")
 
 
 def simulate(loop: Loop, st: Settings, metrics, trace=None,
@@ -247,6 +270,12 @@ def simulate(loop: Loop, st: Settings, metrics, trace=None,
     if sampled:
         Phi, Gamma, Lobs = loop.observer.discretise(st.Ts) if loop.observer else (None,) * 3
         Xa = np.empty((5, N))
+    etd = not sampled and st.scheme == "etdrk4" and loop.observer is not None
+    if etd:
+        cl.split = True
+        C = loop.observer.etd_coefficients(h)
+        iz = cl.iz
+        X[iz] -= np.stack((X[2], X[3], 0 * X[3]))  # z -> eps
     report = max(1, n_steps // 10)
     t0 = time.perf_counter()
     for n in range(n_steps + 1):
@@ -291,6 +320,26 @@ def simulate(loop: Loop, st: Settings, metrics, trace=None,
             np.multiply(k[2][:5], h, out=Xa); Xa += Xp
             cl.plant_rates(Xa, delta_E, F.value(), k[3])
             X[:5] += (k[0][:5] + 2 * k[1][:5] + 2 * k[2][:5] + k[3][:5]) * ((h / 6) * live)
+        elif etd:
+            # Cox-Matthews ETD-RK4: RK4 on every row but the ESO's, exact linear part on those
+            z = X[iz]
+            Ez = mat3(C["E2"], z)
+            F.half_step()
+            wm = F.value()
+            Xa = X + (0.5 * h) * k[0]
+            za = Xa[iz] = Ez + mat3(C["P2"], k[0][iz])
+            cl.rhs(Xa, wm, k[1])
+            Xb = X + (0.5 * h) * k[1]
+            Xb[iz] = Ez + mat3(C["P2"], k[1][iz])
+            cl.rhs(Xb, wm, k[2])
+            F.half_step()
+            Xc = X + h * k[2]
+            Xc[iz] = mat3(C["E2"], za) + mat3(C["P2"], 2 * k[2][iz] - k[0][iz])
+            cl.rhs(Xc, F.value(), k[3])
+            znew = (mat3(C["E"], z) + mat3(C["F1"], k[0][iz]) + mat3(C["F2"], k[1][iz] + k[2][iz])
+                    + mat3(C["F3"], k[3][iz]))
+            X += (k[0] + 2 * k[1] + 2 * k[2] + k[3]) * ((h / 6) * live)
+            X[iz] = np.where(live > 0, znew, z)
         else:
             F.half_step()
             wm = F.value()

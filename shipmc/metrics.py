@@ -39,6 +39,14 @@ from .vessel import servo
 REASONS = ("", "nonfinite", "xte", "yaw_rate", "circling")
 
 
+def _max_into(acc, v, a):
+    """acc = max(acc, v) where a (a mask, or True for all), in place."""
+    if a is True:
+        np.maximum(acc, v, out=acc)
+    else:
+        np.copyto(acc, np.maximum(acc, v), where=a)
+
+
 @dataclass
 class MetricSettings:
     """Thresholds of the metrics. Bands in m and rad, times in s, deadband in rad."""
@@ -100,24 +108,26 @@ class Metrics:
             wgt = np.where(a, dt, 0.0)
         self.T += wgt
         # -- tracking ---------------------------------------------------------------------
-        self.dy2 += wgt * dy * dy
+        dy2 = dy * dy
+        self.dy2 += wgt * dy2
         self.iae += wgt * ady
-        self.dymax = np.where(a, np.maximum(self.dymax, ady), self.dymax)
+        _max_into(self.dymax, ady, a)
         if t >= self.ms.steady_after:
             self.T_st += wgt
-            self.dy2_st += wgt * dy * dy
-            self.dymax_st = np.where(a, np.maximum(self.dymax_st, ady), self.dymax_st)
+            self.dy2_st += wgt * dy2
+            _max_into(self.dymax_st, ady, a)
         out = a & (ady > self.ms.xte_band)
-        self.t_out[out] = t
-        self.last_out = np.where(a, out, self.last_out)
+        np.copyto(self.t_out, t, where=out)
+        np.copyto(self.last_out, out, where=a)
         self.e12 += wgt * e1 * e1
         # -- rudder -----------------------------------------------------------------------
         sh = self.ship
         ad = np.abs(delta)
-        self.dmax = np.where(a, np.maximum(self.dmax, ad), self.dmax)
-        self.cmax = np.where(a, np.maximum(self.cmax, np.abs(sig.delta_E)), self.cmax)
+        _max_into(self.dmax, ad, a)
+        _max_into(self.cmax, np.abs(sig.delta_E), a)
         self.d2 += wgt * delta * delta
-        self.travel += np.where(a, np.abs(delta - self.prev_delta), 0.0)
+        step = np.abs(delta - self.prev_delta)
+        self.travel += step if a is True else step * a
         self.t_angle += wgt * (ad >= 0.99 * sh.delta_max)
         if sh.T_E > 0:
             rate = getattr(sig, "delta_dot", None)
@@ -138,13 +148,14 @@ class Metrics:
         if s is not None:
             self.has_s = True
             sout = a & (np.abs(s) > self.ms.s_band)
-            self.s_out[sout] = t
-            self.s_last_out = np.where(a, sout, self.s_last_out)
+            np.copyto(self.s_out, t, where=sout)
+            np.copyto(self.s_last_out, sout, where=a)
         if self.uses_eso:
             err = sig.h_hat - (sig.r_dot - self.ship.b * delta)
             self.eso2 += wgt * err * err
-        self.prev_delta, self.prev_dpsi = delta.copy(), dpsi
-        self.sigma = np.where(a, sig.frame.sigma, self.sigma)
+        np.copyto(self.prev_delta, delta)
+        self.prev_dpsi = dpsi
+        np.copyto(self.sigma, sig.frame.sigma, where=a)
         # -- track completed ----------------------------------------------------------------
         freeze = new
         if np.isfinite(self.track.sigma_end):

@@ -44,7 +44,7 @@ def make_sea(c) -> SeaState:
 
 def settings(cfg) -> Settings:
     s = cfg.sim
-    return Settings(duration=s.duration_s, dt=s.dt_s, mode=s.mode, Ts=s.Ts_s,
+    return Settings(duration=s.duration_s, dt=s.dt_s, mode=s.mode, scheme=s.scheme, Ts=s.Ts_s,
                     diverge_xte=s.diverge_xte_m, diverge_r=np.deg2rad(s.diverge_r_deg_s),
                     stop_at_track_end=s.stop_at_track_end, ramp=cfg.waves.ramp_s)
 
@@ -108,16 +108,36 @@ def run_batch(cfg: DictConfig, indices, trace=None, progress=None) -> pd.DataFra
     return df
 
 
-def run(cfg: DictConfig, progress=None) -> pd.DataFrame:
-    """All ``mc.runs`` replicates, in chunks of ``mc.batch``."""
-    n, b = cfg.mc.runs, cfg.mc.batch
-    chunks = [np.arange(i, min(i + b, n)) for i in range(0, n, b)]
-    frames = []
-    for j, idx in enumerate(chunks):
-        def prog(frac, elapsed, j=j):
+def chunks(n: int, batch: int, workers: int):
+    """Replicate indices in chunks of at most ``batch``, at least one chunk per worker."""
+    size = max(1, min(batch, -(-n // max(workers, 1))))
+    return [np.arange(i, min(i + size, n)) for i in range(0, n, size)]
+
+
+def run(cfg: DictConfig, workers: int = 1, progress=None) -> pd.DataFrame:
+    """All ``mc.runs`` replicates, in chunks of ``mc.batch``, over ``workers`` processes.
+
+    Each replicate's numbers depend only on (seed, replicate), so the result is the same for any
+    chunking or number of workers."""
+    parts = chunks(cfg.mc.runs, cfg.mc.batch, workers)
+    if workers <= 1 or len(parts) == 1:
+        frames = []
+        for j, idx in enumerate(parts):
+            def prog(frac, elapsed, j=j):
+                if progress:
+                    progress((j + frac) / len(parts), elapsed)
+            frames.append(run_batch(cfg, idx, progress=prog))
+        return pd.concat(frames, ignore_index=True)
+    from concurrent.futures import ProcessPoolExecutor, as_completed
+
+    plain = OmegaConf.create(to_container(cfg))  # resolved: workers need no Hydra context
+    frames = [None] * len(parts)
+    with ProcessPoolExecutor(max_workers=min(workers, len(parts))) as pool:
+        futures = {pool.submit(run_batch, plain, idx): j for j, idx in enumerate(parts)}
+        for done, f in enumerate(as_completed(futures), 1):
+            frames[futures[f]] = f.result()
             if progress:
-                progress((j + frac) / len(chunks), elapsed)
-        frames.append(run_batch(cfg, idx, progress=prog))
+                progress(done / len(parts), 0.0)
     return pd.concat(frames, ignore_index=True)
 
 

@@ -13,7 +13,15 @@ It is fed the actual rudder angle delta (measured at the steering gear), not the
 and the nominal b0 of the controller's model: any mismatch of b goes into h.
 
 Continuous form: ``derivative``; explicit RK4 integrates it stably only for w0 dt <= 2.78
-(eigenvalue -w0, triple).
+(eigenvalue -w0, triple).  Error form for exponential integrators: with eps = z - (psi, r, 0),
+
+    eps' = A eps + (0, b0 delta - r', 0),   A = [[-3 w0, 1, 0], [-3 w0^2, 0, 1], [-w0^3, 0, 0]]
+
+(the same observer in other coordinates; ``error_inputs``).  Its input is small and smooth,
+whereas z' = A z + (3 w0 psi, ...) feeds psi through the gain w0^3, which amplifies the O(h^2)
+errors of the intermediate stage values of psi (stiff order reduction: at w0 = 100 and
+h = 0.01 s an ETD-RK4 step in z coordinates is 20 % off in z3).  ``etd_coefficients`` gives the
+Cox-Matthews ETD-RK4 matrices, which integrate the stiff linear part exactly.
 
 Sampled form (a digital autopilot at sample time Ts): the discrete ESO of Miklosovic, Radke and
 Gao (2006), current-estimator form.  The extended plant psi'' = h + b0 delta with h and delta held
@@ -26,6 +34,7 @@ observer itself with psi held would treat psi as a staircase, which biases z3 by
 from __future__ import annotations
 
 import numpy as np
+from scipy.linalg import expm
 
 RK4_STABILITY = 2.78  # RK4's stability bound on the negative real axis, |lambda| dt
 
@@ -47,6 +56,35 @@ class LESO:
     def derivative(self, z, psi, delta):
         e = z[0] - psi
         return np.stack((z[1] - self.l1 * e, z[2] - self.l2 * e + self.b0 * delta, -self.l3 * e))
+
+    @property
+    def matrix(self):
+        return np.array([[-self.l1, 1.0, 0.0], [-self.l2, 0.0, 1.0], [-self.l3, 0.0, 0.0]])
+
+    def error_inputs(self, delta, r_dot):
+        """The input (0, b0 delta - r', 0) of the error form eps' = A eps + n."""
+        z = np.zeros_like(delta)
+        return np.stack((z, self.b0 * delta - r_dot, z))
+
+    def etd_coefficients(self, h: float) -> dict:
+        """ETD-RK4 (Cox and Matthews 2002) matrices for step h, from phi_k(A h) computed exactly
+        as blocks of the exponential of an augmented matrix (Saad 1992):
+        E = e^{Ah}, E2 = e^{Ah/2}, P2 = (h/2) phi1(Ah/2), F1 = h(phi1 - 3 phi2 + 4 phi3),
+        F2 = 2h(phi2 - 2 phi3), F3 = h(4 phi3 - phi2)."""
+
+        def phis(M):
+            W = np.zeros((12, 12))
+            W[:3, :3] = M
+            for k in range(3):
+                W[3 * k:3 * k + 3, 3 * k + 3:3 * k + 6] = np.eye(3)
+            X = expm(W)
+            return [X[:3, 3 * k:3 * k + 3] for k in range(4)]  # e^M, phi1, phi2, phi3
+
+        A = self.matrix
+        E, p1, p2, p3 = phis(A * h)
+        E2, q1, _, _ = phis(A * h / 2)
+        return dict(E=E, E2=E2, P2=0.5 * h * q1, F1=h * (p1 - 3 * p2 + 4 * p3),
+                    F2=2 * h * (p2 - 2 * p3), F3=h * (4 * p3 - p2))
 
     def discretise(self, Ts: float):
         """(Phi, Gamma, L) of the current-estimator discrete ESO at sample time Ts."""

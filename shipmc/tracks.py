@@ -59,8 +59,11 @@ class Track:
         hi = self.sigma_end if np.isfinite(self.sigma_end) else lo + (window or 1e4)
         grid = np.linspace(lo, hi, n)
         gx, gy = self.curve(grid)[:2]
-        d2 = (gx[None, :] - np.asarray(x)[:, None]) ** 2 + (gy[None, :] - np.asarray(y)[:, None]) ** 2
-        sigma = grid[np.argmin(d2, axis=1)]
+        x, y = np.asarray(x, float), np.asarray(y, float)
+        sigma = np.empty_like(x)
+        for i in range(0, x.size, 256):  # in chunks: the distance table stays a few MB
+            d2 = (gx[None, :] - x[i:i + 256, None]) ** 2 + (gy[None, :] - y[i:i + 256, None]) ** 2
+            sigma[i:i + 256] = grid[np.argmin(d2, axis=1)]
         for _ in range(20):
             sigma = self._newton(x, y, sigma)
         return sigma

@@ -30,7 +30,7 @@ def test_run_job_writes_metrics_summary_config(cfg, tmp_path):
 
 @pytest.mark.parametrize("override, field", [("waves.Hs=-1", "waves.Hs"), ("waves.Hs=nan", "waves.Hs"),
                                              ("ship.speed=0", "ship.speed"), ("mc.runs=0", "mc.runs"),
-                                             ("sim.dt_s=0.05", "sim.dt_s")])
+                                             ("sim.dt_s=0", "sim.dt_s"), ("sim.duration_s=-5", "sim.duration_s")])
 def test_bad_values_name_the_field(cfg, tmp_path, override, field):
     with pytest.raises(ConfigError, match=field):
         run_job(cfg(override), tmp_path / "out")

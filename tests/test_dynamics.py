@@ -176,3 +176,28 @@ def test_sliding_variable_follows_the_reaching_law():
     # s(t) - s(0) against the integral of the reaching law (trapezoid), on 1-s windows
     integral = np.concatenate([[0], np.cumsum(0.5 * (rhs[1:] + rhs[:-1]) * np.diff(t))])
     np.testing.assert_allclose(s - s[0], integral, atol=2e-3 * np.max(np.abs(s)))
+
+
+def test_etdrk4_matches_rk4_on_the_paper_preset(cfg):
+    """The paper's stiff ESO (w0 = 100): ETD-RK4 at the default dt = 0.1 s against classical RK4
+    at dt = 0.01 s (within RK4's stability limit), over 120 s of waves."""
+    over = ("sim.duration_s=120", "mc.runs=2")
+    ref = montecarlo.run_batch(cfg(*over, "sim.scheme=rk4", "sim.dt_s=0.01"), [0, 1])
+    etd = montecarlo.run_batch(cfg(*over), [0, 1])
+    for m in ("xte_rms_m", "rudder_travel_deg", "rudder_max_deg", "eso_err_rms"):
+        np.testing.assert_allclose(etd[m], ref[m], rtol=1e-2)
+    # and the same ODE: at a small step the two schemes agree to many digits
+    a = montecarlo.run_batch(cfg("sim.duration_s=5", "sim.scheme=rk4", "sim.dt_s=0.002"), [0])
+    b = montecarlo.run_batch(cfg("sim.duration_s=5", "sim.dt_s=0.002"), [0])
+    np.testing.assert_allclose(a.rudder_travel_deg, b.rudder_travel_deg, rtol=1e-7)
+
+
+def test_workers_and_chunking_do_not_change_the_numbers(cfg):
+    c = cfg("sim.duration_s=30", "mc.runs=7", "mc.batch=3")
+    one = montecarlo.run(c, workers=1)
+    two = montecarlo.run(c, workers=2)
+    whole = montecarlo.run_batch(c, np.arange(7))
+    pd.testing.assert_frame_equal(one, two, check_exact=True)
+    pd.testing.assert_frame_equal(one, whole, check_exact=True)
+    assert [len(p) for p in montecarlo.chunks(7, 3, 2)] == [3, 3, 1]
+    assert [len(p) for p in montecarlo.chunks(64, 1024, 2)] == [32, 32]
