@@ -11,6 +11,7 @@ defaults:
   - waves: equivalent_rudder
   - wind: none
   - current: none
+  - record: save
   - override hydra/launcher: joblib   # multiruns in parallel, one job per core (n_jobs -1)
   - _self_
 

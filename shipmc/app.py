@@ -91,7 +91,7 @@ def run_job(cfg: DictConfig, out: Path) -> pd.DataFrame:
             last[0] = pct
             log.info("%3d%% simulated (%.1f s)", pct, time.perf_counter() - t0)
 
-    df = montecarlo.run(cfg, workers=workers(cfg), progress=progress)
+    df = montecarlo.run(cfg, workers=workers(cfg), progress=progress, out=out)
     summary = aggregation.summarise(df)
     (out / "config.yaml.tmp").write_text(OmegaConf.to_yaml(cfg, resolve=True))
     os.replace(out / "config.yaml.tmp", out / "config.yaml")
@@ -105,6 +105,9 @@ def run_job(cfg: DictConfig, out: Path) -> pd.DataFrame:
           f"{len(df)} replicates, {n_ok} ok, {n_div} diverged, {cfg.sim.duration_s:g} s simulated "
           f"in {elapsed:.1f} s")
     print(show[["mean", "std", "p5", "p50", "p95", "n"]].to_string(float_format=lambda v: f"{v:.4g}"))
+    rrds = sorted(out.glob("*.rrd"))
+    if rrds:
+        print(f"recordings: rerun {rrds[0]}" + (f" (and {len(rrds) - 1} more)" if len(rrds) > 1 else ""))
     print(f"results: {out}")
     return df
 

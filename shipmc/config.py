@@ -235,6 +235,17 @@ class MetricsConf:
 
 
 @dataclass
+class RecordConf:
+    """Which replicates of each job stream to Rerun, and where."""
+
+    sink: str = "save"  # save (an .rrd beside metrics.csv) | spawn (a viewer) | connect | none
+    replicates: List[int] = field(default_factory=lambda: [0])
+    every: int = 1  # keep every n-th sample instant
+    chunk: int = 1000  # sample instants per columnar send
+    url: str = "rerun+http://127.0.0.1:9876/proxy"  # connect: a running viewer's gRPC address
+
+
+@dataclass
 class Config:
     ship: ShipConf = MISSING
     track: Any = MISSING
@@ -246,6 +257,7 @@ class Config:
     sim: SimConf = field(default_factory=SimConf)
     mc: MCConf = field(default_factory=MCConf)
     metrics: MetricsConf = field(default_factory=MetricsConf)
+    record: RecordConf = MISSING
     sweep_name: str = "adhoc"
 
 
@@ -266,6 +278,7 @@ SCHEMAS = {
     ("waves", "waves_schema"): WavesConf,
     ("wind", "wind_schema"): WindConf,
     ("current", "current_schema"): CurrentConf,
+    ("record", "record_schema"): RecordConf,
 }
 
 

@@ -184,7 +184,7 @@ class ClosedLoop:
         sig = self.signals(X, w)
         sig.delta = self.plant_rates(X, sig.delta_E, w, out)
         sig.r_dot = out[3].copy()
-        sig.delta_dot = out[4]
+        sig.delta_dot = None if self.ideal_servo else out[4].copy()
         out[self.ig] = sig.dg
         if self.L.observer:
             obs = self.L.observer
@@ -288,6 +288,7 @@ def simulate(loop: Loop, st: Settings, metrics, trace=None,
                     X[cl.iz] = LESO.correct(X[cl.iz], X[2], Lobs)
                 sig = cl.signals(X, w)
                 sig.r_dot = yaw_accel(X[3], sig.delta, w, loop.plant.a1, loop.plant.a2, loop.plant.b)
+                sig.delta_dot = None if cl.ideal_servo else servo(X[4], sig.delta_E, loop.ship)
             sig.t = n * h
             if trace is not None:
                 sig.eta = F.elevation()

@@ -34,7 +34,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .vessel import servo
 
 REASONS = ("", "nonfinite", "xte", "yaw_rate", "circling")
 
@@ -130,10 +129,7 @@ class Metrics:
         self.travel += step if a is True else step * a
         self.t_angle += wgt * (ad >= 0.99 * sh.delta_max)
         if sh.T_E > 0:
-            rate = getattr(sig, "delta_dot", None)
-            if rate is None:
-                rate = servo(delta, sig.delta_E, sh)
-            self.t_rate += wgt * (np.abs(rate) >= 0.99 * sh.rate_max)
+            self.t_rate += wgt * (np.abs(sig.delta_dot) >= 0.99 * sh.rate_max)
         db = self.ms.reversal_deadband
         up = delta > self.ext + db
         down = delta < self.ext - db

@@ -96,15 +96,36 @@ def build_loop(cfg: DictConfig, indices) -> Loop:
                 forcing=forcing, x0=x0, w0=getattr(controller, "w0", 0.0), current=current)
 
 
-def run_batch(cfg: DictConfig, indices, trace=None, progress=None) -> pd.DataFrame:
-    """Simulate replicates ``indices`` together; one row of metrics per replicate."""
+def recorder(cfg: DictConfig, loop, indices, out):
+    """A Rerun recorder for the replicates of ``cfg.record.replicates`` in this batch, or None
+    (no sink, none of them here, or ``save`` without a job folder)."""
+    rc = cfg.get("record")
+    if rc is None or rc.sink == "none" or (rc.sink == "save" and out is None):
+        return None
+    indices = list(np.asarray(indices))
+    wanted = [r for r in rc.replicates if r in indices]
+    if not wanted:
+        return None
+    from .recording import Recorder
+
+    return Recorder([indices.index(r) for r in wanted], wanted, loop.ship, loop.track,
+                    OmegaConf.to_yaml(cfg), sink=rc.sink, out=out, url=rc.url, every=rc.every,
+                    chunk=rc.chunk, extent=1.2 * loop.ship.U * cfg.sim.duration_s)
+
+
+def run_batch(cfg: DictConfig, indices, trace=None, progress=None, out=None) -> pd.DataFrame:
+    """Simulate replicates ``indices`` together; one row of metrics per replicate.  With a job
+    folder ``out`` the replicates of ``record.replicates`` are streamed to Rerun."""
     loop = build_loop(cfg, indices)
     st = settings(cfg)
     m = Metrics(loop.N, loop.ship, loop.track, metric_settings(cfg), st.diverge_xte,
                 st.diverge_r, loop.observer is not None)
-    simulate(loop, st, m, trace=trace, progress=progress)
+    rec = recorder(cfg, loop, indices, out) if trace is None else None
+    simulate(loop, st, m, trace=rec.trace if rec else trace, progress=progress)
     df = pd.DataFrame(m.result())
     df.insert(0, "replicate", np.asarray(indices))
+    if rec:
+        rec.finish([df.iloc[p].to_dict() for p in rec.trace.idx])
     return df
 
 
@@ -114,7 +135,7 @@ def chunks(n: int, batch: int, workers: int):
     return [np.arange(i, min(i + size, n)) for i in range(0, n, size)]
 
 
-def run(cfg: DictConfig, workers: int = 1, progress=None) -> pd.DataFrame:
+def run(cfg: DictConfig, workers: int = 1, progress=None, out=None) -> pd.DataFrame:
     """All ``mc.runs`` replicates, in chunks of ``mc.batch``, over ``workers`` processes.
 
     Each replicate's numbers depend only on (seed, replicate), so the result is the same for any
@@ -126,14 +147,14 @@ def run(cfg: DictConfig, workers: int = 1, progress=None) -> pd.DataFrame:
             def prog(frac, elapsed, j=j):
                 if progress:
                     progress((j + frac) / len(parts), elapsed)
-            frames.append(run_batch(cfg, idx, progress=prog))
+            frames.append(run_batch(cfg, idx, progress=prog, out=out))
         return pd.concat(frames, ignore_index=True)
     from concurrent.futures import ProcessPoolExecutor, as_completed
 
     plain = OmegaConf.create(to_container(cfg))  # resolved: workers need no Hydra context
     frames = [None] * len(parts)
     with ProcessPoolExecutor(max_workers=min(workers, len(parts))) as pool:
-        futures = {pool.submit(run_batch, plain, idx): j for j, idx in enumerate(parts)}
+        futures = {pool.submit(run_batch, plain, idx, None, None, out): j for j, idx in enumerate(parts)}
         for done, f in enumerate(as_completed(futures), 1):
             frames[futures[f]] = f.result()
             if progress:

@@ -9,8 +9,8 @@ from __future__ import annotations
 import numpy as np
 
 #: signals kept: t [s]; x, y, dy, sigma [m]; psi, delta, delta_E, psi_d, psi_p, e1, s [rad];
-#: r [rad/s]; h_hat (z3), h (true r' - b0 delta) [rad/s^2]; eta (wave elevation) [m]
-SIGNALS = ("t", "x", "y", "psi", "r", "delta", "delta_E", "psi_d", "psi_p", "dy", "e1",
+#: r, delta_dot [rad/s]; h_hat (z3), h (true r' - b0 delta) [rad/s^2]; eta (wave elevation) [m]
+SIGNALS = ("t", "x", "y", "psi", "r", "delta", "delta_E", "delta_dot", "psi_d", "psi_p", "dy", "e1",
            "s", "h_hat", "h", "eta", "sigma")
 
 
@@ -27,6 +27,8 @@ def _read(sig, name):
         return sig.frame.sigma
     if name == "eta":
         return np.broadcast_to(sig.eta, sig.psi.shape)
+    if name == "delta_dot" and getattr(sig, "delta_dot", None) is None:
+        return np.zeros_like(sig.psi)  # ideal servo: no rudder state
     return np.broadcast_to(getattr(sig, name), sig.psi.shape)
 
 

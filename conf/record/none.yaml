@@ -1,0 +1,5 @@
+# Record nothing.
+defaults:
+  - record_schema
+  - _self_
+sink: none

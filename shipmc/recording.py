@@ -1,0 +1,171 @@
+"""Recording: stream selected replicates to Rerun while the integration runs.
+
+One recording per replicate (``replicate_000.rrd`` beside the job's metrics with ``sink=save``;
+``spawn`` opens a viewer, ``connect`` streams to a running one at ``url``).  Samples arrive from a
+:class:`~shipmc.trace.Trace` in chunks and go out with Rerun's columnar ``send_columns``, one call
+per entity and chunk, never one log call per sample.  Timeline ``time``: simulated seconds.
+
+Entities (units in the names):
+
+=====================================  ==================================================
+``map/track``                          desired track (static), east right, north up [m]
+``map/path``                           the ship's path so far (static, at the end) [m]
+``map/ship/position``                  ship position [m]
+``map/ship/hull``                      hull outline (L x B), oriented by psi [m]
+``map/ship/desired_heading``           arrow along psi_d, one ship length [m]
+``map/ship/cross_track``               segment from the ship to its nearest track point [m]
+``plots/cross_track/xte_m``            dy [m]
+``plots/heading/psi_deg``, ``psi_d_deg``  heading and desired heading [deg]
+``plots/rudder/delta_deg``, ``delta_E_deg``  rudder angle and command [deg]
+``plots/rudder_rate/delta_dot_deg_s``  rudder rate [deg/s]
+``plots/sliding/s``                    sliding variable s [rad]
+``plots/eso/z3_rad_s2``, ``h_rad_s2``  ESO estimate z3 and the true total disturbance h [rad/s^2]
+``plots/waves/eta_m``                  wave elevation at the ship [m]
+``meta/config``, ``meta/metrics``      the run's config (YAML) and final metrics (Markdown)
+=====================================  ==================================================
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import rerun as rr
+import rerun.blueprint as rrb
+
+from .trace import Trace
+
+#: plot entity -> (trace signal, scale to the unit in the name)
+SERIES = {
+    "plots/cross_track/xte_m": ("dy", 1.0),
+    "plots/heading/psi_deg": ("psi", np.rad2deg(1.0)),
+    "plots/heading/psi_d_deg": ("psi_d", np.rad2deg(1.0)),
+    "plots/rudder/delta_deg": ("delta", np.rad2deg(1.0)),
+    "plots/rudder/delta_E_deg": ("delta_E", np.rad2deg(1.0)),
+    "plots/rudder_rate/delta_dot_deg_s": ("delta_dot", np.rad2deg(1.0)),
+    "plots/sliding/s": ("s", 1.0),
+    "plots/eso/z3_rad_s2": ("h_hat", 1.0),
+    "plots/eso/h_rad_s2": ("h", 1.0),
+    "plots/waves/eta_m": ("eta", 1.0),
+}
+
+
+def to_map(x, y):
+    """NED (x north, y east) to the viewer's 2-D frame (u right, v down): east right, north up."""
+    return np.stack([y, -x], axis=-1)
+
+
+def blueprint():
+    plots = [rrb.TimeSeriesView(origin=f"/plots/{g}", name=name) for g, name in (
+        ("cross_track", "cross-track error [m]"), ("heading", "heading psi, psi_d [deg]"),
+        ("rudder", "rudder delta, command [deg]"), ("rudder_rate", "rudder rate [deg/s]"),
+        ("sliding", "sliding variable s"), ("eso", "ESO z3 vs true h [rad/s^2]"),
+        ("waves", "wave elevation [m]"))]
+    return rrb.Blueprint(rrb.Horizontal(
+        rrb.Vertical(rrb.Spatial2DView(origin="/map", name="map (east right, north up) [m]"),
+                     rrb.TextDocumentView(origin="/meta", name="config and metrics"),
+                     row_shares=[3, 1]),
+        rrb.Grid(*plots), column_shares=[2, 3]), collapse_panels=True)
+
+
+class Recorder:
+    """Streams the replicates at batch positions ``positions`` (global numbers ``replicates``)."""
+
+    def __init__(self, positions, replicates, ship, track, config_yaml: str, sink: str = "save",
+                 out: Path | None = None, url: str = "", every: int = 1, chunk: int = 1000,
+                 extent: float = 10000.0):
+        self.ship, self.streams, self.paths = ship, [], []
+        for rep in replicates:
+            rec = rr.RecordingStream("shipmc", recording_id=f"replicate_{rep:03d}")
+            if sink == "save":
+                path = Path(out) / f"replicate_{rep:03d}.rrd"
+                rec.save(path, default_blueprint=blueprint())
+                self.paths.append(path)
+            elif sink == "spawn":
+                rec.spawn(default_blueprint=blueprint())
+            elif sink == "connect":
+                rec.connect_grpc(url, default_blueprint=blueprint())
+            else:
+                raise ValueError(f"record.sink={sink!r}: allowed save, spawn, connect, none")
+            rec.log("meta/config", rr.TextDocument(config_yaml, media_type="text/plain"), static=True)
+            self._log_track(rec, track, extent)
+            self.streams.append(rec)
+        self.trace = Trace(positions, every=every, chunk=chunk, on_chunk=self._send)
+        self.xy = [[] for _ in replicates]
+
+    @staticmethod
+    def _log_track(rec, track, extent):
+        hi = track.sigma_end if np.isfinite(track.sigma_end) else None
+        s = np.linspace(track.sigma_start, hi if hi is not None else track.sigma_start + extent, 4000)
+        x, y = track.curve(s)[:2]
+        rec.log("map/track", rr.LineStrips2D([to_map(x, y)], colors=[(120, 120, 120)], radii=[2.0]),
+                static=True)
+
+    def _hull(self, x, y, psi):
+        L, B = self.ship.L, self.ship.B
+        shape = np.array([[L / 2, 0], [L / 4, B / 2], [-L / 2, B / 2], [-L / 2, -B / 2],
+                          [L / 4, -B / 2], [L / 2, 0]])
+        c, s = np.cos(psi)[:, None], np.sin(psi)[:, None]
+        hx = x[:, None] + c * shape[:, 0] - s * shape[:, 1]
+        hy = y[:, None] + s * shape[:, 0] + c * shape[:, 1]
+        return to_map(hx, hy)  # (T, 6, 2)
+
+    def _send(self, a):
+        times = [rr.TimeColumn("time", duration=a["t"])]
+        T = len(a["t"])
+        for j, rec in enumerate(self.streams):
+            x, y, psi = a["x"][:, j], a["y"][:, j], a["psi"][:, j]
+            pos = to_map(x, y)
+            self.xy[j].append(pos)
+            rec.send_columns("map/ship/position", indexes=times,
+                             columns=rr.Points2D.columns(positions=pos))
+            rec.send_columns("map/ship/hull", indexes=times,
+                             columns=rr.LineStrips2D.columns(strips=list(self._hull(x, y, psi)))
+                             .partition([1] * T))
+            psi_d = a["psi_d"][:, j]
+            arrow = to_map(self.ship.L * np.cos(psi_d), self.ship.L * np.sin(psi_d))
+            rec.send_columns("map/ship/desired_heading", indexes=times,
+                             columns=rr.Arrows2D.columns(origins=pos, vectors=arrow))
+            # the nearest track point: back along the normal by dy
+            psi_p, dy = a["psi_p"][:, j], a["dy"][:, j]
+            foot = to_map(x + dy * np.sin(psi_p), y - dy * np.cos(psi_p))
+            rec.send_columns("map/ship/cross_track", indexes=times,
+                             columns=rr.LineStrips2D.columns(strips=list(np.stack([pos, foot], 1)))
+                             .partition([1] * T))
+            for entity, (name, scale) in SERIES.items():
+                rec.send_columns(entity, indexes=times,
+                                 columns=rr.Scalars.columns(scalars=a[name][:, j] * scale))
+
+    def finish(self, metrics_rows):
+        """Flush, then log each replicate's path and final metrics (dicts) as static data."""
+        self.trace.flush()
+        for j, rec in enumerate(self.streams):
+            if self.xy[j]:
+                rec.log("map/path", rr.LineStrips2D([np.concatenate(self.xy[j])], colors=[(30, 110, 220)]),
+                        static=True)
+            table = "\n".join(["| metric | value |", "|---|---|"]
+                              + [f"| {k} | {v} |" for k, v in metrics_rows[j].items()])
+            rec.log("meta/metrics", rr.TextDocument(table, media_type="text/markdown"), static=True)
+            rec.flush()
+            rec.disconnect()
+
+
+def read_back(path) -> dict:
+    """{entity: {component: (times [s] or None, values)}} from an .rrd, for tests and scripts."""
+    from rerun.chunk import RrdReader
+
+    out: dict = {}
+    for ch in RrdReader(str(path)).stream():
+        rb = ch.to_record_batch()
+        names = rb.schema.names
+        t = (np.asarray(rb.column(names.index("time")).cast("int64")) / 1e9) if "time" in names else None
+        for n in names:
+            if n in ("time", "rerun.controls.RowId") or n.startswith("rerun."):
+                continue
+            vals = rb.column(names.index(n)).to_pylist()
+            ent = out.setdefault(ch.entity_path, {})
+            if n in ent and t is not None:
+                t0, v0 = ent[n]
+                ent[n] = (np.concatenate([t0, t]), v0 + vals)
+            else:
+                ent[n] = (t, vals)
+    return out
