@@ -110,7 +110,8 @@ def test_track_completion_ends_the_run():
                  "waves.Hs=0", "mc.runs=2")
     df = montecarlo.run_batch(c, [0, 1])
     assert list(df.status) == ["done", "done"]
-    assert df.duration_s.iloc[0] == pytest.approx(1000 / 7.2, abs=0.1)
+    # completion is detected at the first sample instant past the end: within one step
+    assert 0 <= df.duration_s.iloc[0] - 1000 / 7.2 <= c.sim.dt_s + 1e-9
     assert df.progress_m.iloc[0] == pytest.approx(1000, abs=0.1)
 
 
