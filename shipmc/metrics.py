@@ -66,6 +66,7 @@ class Metrics:
         self.alive = np.ones(N, bool)
         self.reason = np.zeros(N, int)
         self.done = np.zeros(N, bool)
+        self.t_done = np.full(N, np.nan)
         self.t_div = np.full(N, np.nan)
         self.T, self.T_st = z(), z()
         self.dy2, self.dymax, self.iae, self.dy2_st, self.dymax_st = z(), z(), z(), z(), z()
@@ -158,6 +159,7 @@ class Metrics:
             done = a & (sig.frame.sigma >= self.track.sigma_end)
             if done.any():
                 self.done |= done
+                self.t_done[done] = t
                 self.alive = self.alive & ~done
                 freeze = freeze | done
         return freeze
@@ -186,7 +188,7 @@ class Metrics:
             "s_conv_time_s": np.where(self.s_last_out, np.nan, self.s_out) if self.has_s else nan,
             "eso_err_rms": np.sqrt(self.eso2 / T) if self.uses_eso else nan,
             "progress_m": self.track.arclength(self.sigma),
-            "duration_s": np.where(self.reason > 0, self.t_div, np.where(self.done, self.T, self.t)),
+            "duration_s": np.where(self.reason > 0, self.t_div, np.where(self.done, self.t_done, self.t)),
         }
         div = self.reason > 0
         for key, v in r.items():
