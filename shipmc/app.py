@@ -15,6 +15,7 @@ from pathlib import Path
 import hydra
 import pandas as pd
 from hydra.core.hydra_config import HydraConfig
+from hydra.errors import InstantiationException
 from omegaconf import DictConfig, OmegaConf
 
 from . import aggregation, config, montecarlo
@@ -78,9 +79,28 @@ def workers(cfg: DictConfig) -> int:
     return 1 if multirun else (os.cpu_count() or 1)
 
 
+def _config_text(cfg: DictConfig) -> str:
+    c = OmegaConf.to_container(cfg, resolve=True)
+    c.pop("resume", None)
+    return OmegaConf.to_yaml(c)
+
+
 def run_job(cfg: DictConfig, out: Path) -> pd.DataFrame:
-    """Validate, simulate, write metrics.csv, summary.csv and config.yaml into ``out``."""
+    """Validate, simulate, write metrics.csv, summary.csv and config.yaml into ``out``.
+
+    With ``resume=true`` a folder that already holds this job's results (same config) is kept
+    as it is and the job is skipped: re-running a killed sweep into its folder runs only the
+    jobs that had not finished."""
     validate(cfg)
+    montecarlo.build_loop(cfg, [0])  # construction errors (a bad route file...) here, not in a worker
+    done = out / "metrics.csv"
+    if cfg.get("resume") and done.exists():
+        saved = (out / "config.yaml").read_text() if (out / "config.yaml").exists() else ""
+        if saved != _config_text(cfg):
+            raise ConfigError(f"resume=true: {out} holds results of a different config; "
+                              "allowed: the same config, or a new folder")
+        log.info("resume: %s is complete, skipped", out)
+        return pd.read_csv(done)
     out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
     last = [-1]
@@ -93,7 +113,7 @@ def run_job(cfg: DictConfig, out: Path) -> pd.DataFrame:
 
     df = montecarlo.run(cfg, workers=workers(cfg), progress=progress, out=out)
     summary = aggregation.summarise(df)
-    (out / "config.yaml.tmp").write_text(OmegaConf.to_yaml(cfg, resolve=True))
+    (out / "config.yaml.tmp").write_text(_config_text(cfg))
     os.replace(out / "config.yaml.tmp", out / "config.yaml")
     # summary before metrics: a job counts as finished when metrics.csv exists
     aggregation.write_csv(summary, out / "summary.csv")
@@ -117,6 +137,10 @@ def run_job(cfg: DictConfig, out: Path) -> pd.DataFrame:
 def main(cfg: DictConfig) -> None:
     try:
         run_job(cfg, Path(HydraConfig.get().runtime.output_dir))
-    except ConfigError as e:
-        print(f"error: {e}", file=sys.stderr)
+    except (ConfigError, InstantiationException, ValueError) as e:
+        # one line: the innermost message names the field (e.g. track.path=...: row 3 ...)
+        while e.__cause__ is not None:
+            e = e.__cause__
+        msg = str(e).strip().splitlines()[-1] if str(e).strip() else type(e).__name__
+        print(f"error: {msg}", file=sys.stderr)
         sys.exit(2)

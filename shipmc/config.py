@@ -259,6 +259,7 @@ class Config:
     metrics: MetricsConf = field(default_factory=MetricsConf)
     record: RecordConf = MISSING
     sweep_name: str = "adhoc"
+    resume: bool = False  # skip jobs whose folder already holds their results
 
 
 SCHEMAS = {

@@ -20,6 +20,7 @@ frac_rate_limit             -        fraction of time with |delta'| >= 99% of th
 s_conv_time_s               s        last time |s| > s_band (sliding-mode controllers)
 eso_err_rms                 rad/s^2  RMS of z3 - h, h = r' - b0 delta the true total disturbance
 progress_m                  m        along-track distance reached
+duration_s                  s        time simulated (to completion or divergence)
 status                      -        ok, done (track completed), diverged
 diverged_reason             -        nonfinite, xte, yaw_rate, circling
 t_diverged_s                s        time the divergence was detected

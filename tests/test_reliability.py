@@ -1,0 +1,128 @@
+"""Bad input, diverging replicates, and a sweep killed midway then resumed."""
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from shipmc import montecarlo
+
+from conftest import make_cfg
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def cli(*args, timeout=120):
+    return subprocess.run([sys.executable, "-m", "shipmc", *args], cwd=ROOT, capture_output=True,
+                          text=True, timeout=timeout)
+
+
+@pytest.mark.parametrize("override, field", [
+    ("waves.Hs=-1", "waves.Hs"), ("waves.Hs=nan", "waves.Hs"), ("ship.speed=-3", "ship.speed"),
+    ("sim.duration_s=0", "sim.duration_s"), ("sim.dt_s=-0.1", "sim.dt_s"), ("mc.runs=0", "mc.runs"),
+    ("sim.mode=sampled sim.Ts_s=0.05", "sim.dt_s"),
+    ("sim.scheme=rk4 sim.dt_s=0.05", "sim.dt_s"),
+    ("track=route track.turn_radius=5000", "track.turn_radius"),
+    ("track=route track.waypoints=[[0,0]]", "track.waypoints"),
+    ("track=route track.waypoints=[[0,0],[0,0],[5,5]]", "track.waypoints"),
+    ("track=route_csv track.path=/nonexistent.csv", "track.path"),
+    ("waves.yaw_model=foo", "waves.yaw_model"),
+])
+def test_bad_input_is_one_line_naming_the_field(tmp_path, override, field):
+    p = cli(*override.split(), f"hydra.run.dir={tmp_path}/run")
+    assert p.returncode == 2
+    last = p.stderr.strip().splitlines()
+    assert len(last) == 1 and last[0].startswith("error: ") and field in last[0], p.stderr
+    assert "Traceback" not in p.stderr
+    assert not (tmp_path / "run" / "metrics.csv").exists()
+
+
+@pytest.mark.parametrize("override, says", [("controller=foo", "Available options in 'controller'"),
+                                            ("waves.wave_height=3", "wave_height"),
+                                            ("mc.runs=many", "mc.runs")])
+def test_composition_errors_are_short_and_list_options(override, says):
+    p = cli(override)
+    assert p.returncode != 0 and says in p.stderr and "Traceback" not in p.stderr
+
+
+def test_a_calm_sea_works(tmp_path):
+    p = cli("waves.Hs=0", "mc.runs=2", "sim.duration_s=10", f"hydra.run.dir={tmp_path}")
+    assert p.returncode == 0 and (tmp_path / "metrics.csv").exists()
+
+
+def test_a_diverging_replicate_is_flagged_frozen_and_excluded():
+    # paper gains from a 30 deg heading error diverge; a batch mixes them with healthy ones
+    loop_cfg = [make_cfg("sim.duration_s=400", f"sim.init.dpsi_deg={d}") for d in (0, 30)]
+    ok = montecarlo.run_batch(loop_cfg[0], [0, 1])
+    bad = montecarlo.run_batch(loop_cfg[1], [0, 1])
+    assert (ok.status == "ok").all() and (bad.status == "diverged").all()
+    assert bad.t_diverged_s.notna().all() and bad.xte_rms_m.isna().all()
+    assert set(bad.diverged_reason) <= {"circling", "xte", "yaw_rate", "nonfinite"}
+    from shipmc.aggregation import summarise
+    s = summarise(pd.concat([ok, bad])).set_index("metric")
+    assert s.loc["xte_rms_m", "n_diverged"] == 2 and s.loc["xte_rms_m", "n"] == 2
+    assert s.loc["xte_rms_m", "mean"] == pytest.approx(ok.xte_rms_m.mean())
+
+
+def test_nonfinite_state_cannot_poison_the_batch():
+    """A replicate whose state turns NaN mid-run is flagged 'nonfinite'; the others are exactly
+    what they are when run alone."""
+    c = make_cfg("sim.duration_s=60", "mc.runs=3", "controller.w0=20")
+    loop = montecarlo.build_loop(c, [0, 1, 2])
+    orig = loop.controller.__class__.__call__
+
+    def poisoned(self, sig, states):
+        d, ds, ex = orig(self, sig, states)
+        if np.abs(sig.r[1]) > 1e-4:  # once replicate 1 has started to turn
+            d = d.copy()
+            d[1] = np.nan
+        return d, ds, ex
+
+    from shipmc.integrator import simulate
+    from shipmc.metrics import Metrics
+    loop.controller.__class__ = type("Poisoned", (loop.controller.__class__,), {"__call__": poisoned})
+    st = montecarlo.settings(c)
+    m = Metrics(3, loop.ship, loop.track, montecarlo.metric_settings(c), st.diverge_xte, st.diverge_r, True)
+    simulate(loop, st, m)
+    r = pd.DataFrame(m.result())
+    assert list(r.status) == ["ok", "diverged", "ok"] and r.diverged_reason[1] == "nonfinite"
+    alone = montecarlo.run_batch(c, [0, 2])
+    for col in ("xte_rms_m", "rudder_travel_deg", "rudder_max_deg"):
+        np.testing.assert_array_equal(r[col].to_numpy()[[0, 2]], alone[col].to_numpy())
+
+
+def test_a_killed_sweep_keeps_finished_jobs_and_resumes(tmp_path):
+    out = tmp_path / "sweep"
+    args = [sys.executable, "-m", "shipmc", "+sweep=waves", "mc.runs=4", "sim.duration_s=150",
+            "hydra/launcher=basic", "record=none", f"hydra.sweep.dir={out}"]
+    p = subprocess.Popen(args, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                         start_new_session=True)
+    t0 = time.time()
+    while len(list(out.glob("*/metrics.csv"))) < 2 and time.time() - t0 < 120:
+        time.sleep(0.05)
+    os.killpg(p.pid, signal.SIGKILL)
+    p.wait()
+    finished = sorted(out.glob("*/metrics.csv"))
+    assert 2 <= len(finished) < 6, "the sweep should have been killed midway"
+    stamps = {f: f.stat().st_mtime_ns for f in finished}
+    for f in finished:
+        assert len(pd.read_csv(f)) == 4  # complete files: written atomically
+    assert not (out / "replicates.csv").exists()
+    # re-run into the same folder: only the missing jobs run, then all six are aggregated
+    r = subprocess.run(args + ["resume=true"], cwd=ROOT, capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr[-2000:]
+    assert all(f.stat().st_mtime_ns == stamps[f] for f in finished)
+    assert len(list(out.glob("*/metrics.csv"))) == 6
+    rep = pd.read_csv(out / "replicates.csv")
+    assert sorted(rep["waves.Hs"].unique()) == [1, 2, 3, 4, 5, 6] and len(rep) == 24
+
+
+def test_resume_refuses_a_different_config(tmp_path):
+    assert cli("mc.runs=2", "sim.duration_s=5", f"hydra.run.dir={tmp_path}").returncode == 0
+    again = cli("mc.runs=3", "sim.duration_s=5", "resume=true", f"hydra.run.dir={tmp_path}")
+    assert again.returncode == 2 and "different config" in again.stderr
