@@ -159,13 +159,34 @@ class PIDConf:
 class WavesConf:
     Hs: float = 3.0  # m, significant wave height (0 = calm)
     chi_deg: float = 45.0  # deg, encounter angle (0 following, 180 head seas)
-    spectrum: str = "pm"
+    spectrum: Any = MISSING  # group waves/spectrum: pm | jonswap | ittc (a _target_ node)
     n_components: int = 64
     f_lo: float = 0.5  # x omega_p
     f_hi: float = 5.0  # x omega_p
     yaw_model: str = "equivalent_rudder"  # equivalent_rudder | froude_krylov | mean_drift | none
     rudder_deg_per_m: float = 6.0  # deg of equivalent rudder per m of elevation
     ramp_s: float = 60.0  # s, smooth build-up of the sea from rest
+
+
+@dataclass
+class PMConf:
+    _target_: str = "shipmc.waves.PiersonMoskowitz"
+    Hs: float = "${..Hs}"  # type: ignore[assignment]
+
+
+@dataclass
+class JonswapConf:
+    _target_: str = "shipmc.waves.Jonswap"
+    Hs: float = "${..Hs}"  # type: ignore[assignment]
+    Tp: Optional[float] = None  # s, None: the PM peak period of Hs
+    gamma: float = 3.3
+
+
+@dataclass
+class ITTCConf:
+    _target_: str = "shipmc.waves.ITTC"
+    Hs: float = "${..Hs}"  # type: ignore[assignment]
+    T1: Optional[float] = None  # s, mean period; None: 0.772 x the PM peak period
 
 
 @dataclass
@@ -277,6 +298,9 @@ SCHEMAS = {
     ("controller", "backstepping_schema"): BacksteppingConf,
     ("controller", "pid_schema"): PIDConf,
     ("waves", "waves_schema"): WavesConf,
+    ("waves/spectrum", "pm_schema"): PMConf,
+    ("waves/spectrum", "jonswap_schema"): JonswapConf,
+    ("waves/spectrum", "ittc_schema"): ITTCConf,
     ("wind", "wind_schema"): WindConf,
     ("current", "current_schema"): CurrentConf,
     ("record", "record_schema"): RecordConf,

@@ -16,7 +16,9 @@ from omegaconf import DictConfig, OmegaConf
 from .integrator import Loop, Settings, simulate
 from .metrics import MetricSettings, Metrics
 from .vessel import Ship, ship_from_table
-from .waves import SeaState, realise, yaw_forcing
+from .waves import ITTC, Jonswap, PiersonMoskowitz, SeaState, realise, yaw_forcing
+
+SPECTRA = {"pm": PiersonMoskowitz, "jonswap": Jonswap, "ittc": ITTC}
 from .wind import Wind, combine, wind_forcing
 
 STREAM_WAVES, STREAM_PLANT, STREAM_INIT, STREAM_WIND = 0, 1, 2, 3
@@ -37,8 +39,19 @@ def make_ship(c) -> Ship:
     return Ship(name=c.name, U=c.U, K=c.K, T=c.T, alpha=c.alpha, **hull, **servo).at_speed(speed)
 
 
+def make_spectrum(c):
+    """waves.spectrum: a name (pm, jonswap, ittc: that spectrum with its defaults) or a node with
+    a _target_ (the waves/spectrum group, or a user's own class)."""
+    if isinstance(c.spectrum, str):
+        if c.spectrum not in SPECTRA:
+            raise ValueError(f"waves.spectrum={c.spectrum!r}: allowed {', '.join(SPECTRA)} "
+                             "or a node with a _target_")
+        return SPECTRA[c.spectrum](c.Hs)
+    return instantiate(c.spectrum)
+
+
 def make_sea(c) -> SeaState:
-    return SeaState(Hs=c.Hs, chi=np.deg2rad(c.chi_deg), spectrum=c.spectrum,
+    return SeaState(spectrum=make_spectrum(c), chi=np.deg2rad(c.chi_deg),
                     n_components=c.n_components, f_lo=c.f_lo, f_hi=c.f_hi)
 
 

@@ -10,6 +10,10 @@ Pierson-Moskowitz spectrum (paper eq. 38, 40; model.md §6)::
 Encounter frequency (Fossen, MSS ``encounter.m``): omega_e = omega - omega^2 U cos(chi) / g,
 chi = 0 following seas, 180 deg head seas.  The paper's eq. 39 uses the opposite angle origin.
 
+Other spectra behind the same interface (:class:`Spectrum`): JONSWAP and the ITTC
+two-parameter spectrum; ``waves.spectrum=jonswap`` selects, ``waves.spectrum._target_=...`` a
+user's own.
+
 Realisation per replicate: eta(t) = sum_i a_i cos(omega_e,i t + phi_i), a_i = sqrt(2 S(omega_i) dw),
 omega_i jittered uniformly inside equal bins of [f_lo, f_hi] * omega_p, phi_i uniform.
 
@@ -67,26 +71,101 @@ def encounter_frequency(omega, U, chi):
     return omega - omega ** 2 * U * np.cos(chi) / G
 
 
-SPECTRA = {"pm": (pm_spectrum, pm_peak_frequency)}
+class Spectrum:
+    """Interface of a sea spectrum (``waves.spectrum``, built by ``_target_``): ``Hs`` [m],
+    ``peak_frequency`` [rad/s] and ``__call__(omega)`` -> S(omega) [m^2 s] for omega [rad/s]."""
+
+    Hs: float
+    peak_frequency: float
+
+    def __call__(self, omega):
+        raise NotImplementedError
+
+
+class PiersonMoskowitz(Spectrum):
+    """The paper's PM spectrum (eq. 38) for significant wave height Hs [m]."""
+
+    def __init__(self, Hs: float):
+        self.Hs = float(Hs)
+        self.peak_frequency = float(pm_peak_frequency(Hs)) if Hs > 0 else 0.0
+
+    def __call__(self, omega):
+        return pm_spectrum(omega, self.Hs)
+
+
+class Jonswap(Spectrum):
+    r"""JONSWAP (DNV-RP-C205 §3.5.5), Hs [m], peak period Tp [s] (None: the PM peak of Hs), peak
+    enhancement gamma [-]::
+
+        S(w) = A_gamma S_PM(w) gamma^exp(-(w - wp)^2 / (2 sigma^2 wp^2)),
+        S_PM(w) = 5/16 Hs^2 wp^4 w^-5 exp(-5/4 (wp/w)^4),  A_gamma = 1 - 0.287 ln(gamma),
+        sigma = 0.07 (w <= wp), 0.09 (w > wp)
+
+    A_gamma keeps 4 sqrt(m0) = Hs to about 1 % for 1 <= gamma <= 7; gamma = 1 is PM.
+    """
+
+    def __init__(self, Hs: float, Tp: float | None = None, gamma: float = 3.3):
+        self.Hs, self.gamma = float(Hs), float(gamma)
+        self.peak_frequency = (2 * np.pi / Tp if Tp else float(pm_peak_frequency(Hs))) if Hs > 0 else 0.0
+
+    def __call__(self, omega):
+        w = np.asarray(omega, float)
+        if self.Hs <= 0:
+            return np.zeros_like(w)
+        wp = self.peak_frequency
+        with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
+            pm = 5 / 16 * self.Hs ** 2 * wp ** 4 * w ** -5.0 * np.exp(-1.25 * (wp / w) ** 4)
+            sigma = np.where(w <= wp, 0.07, 0.09)
+            peak = self.gamma ** np.exp(-((w - wp) ** 2) / (2 * sigma ** 2 * wp ** 2))
+            S = (1 - 0.287 * np.log(self.gamma)) * pm * peak
+        return np.where(w > 0, S, 0.0)
+
+
+class ITTC(Spectrum):
+    r"""ITTC two-parameter spectrum (15th ITTC, 1978), Hs [m], mean period T1 [s] (None: the
+    PM value 1.086^-1 * 2 pi / wp ... i.e. T1 = 0.772 Tp of the PM peak)::
+
+        S(w) = 173 Hs^2 T1^-4 w^-5 exp(-691 T1^-4 w^-4),   peak at (4 * 691 / 5)^(1/4) / T1,
+        m0 = 173 Hs^2 / (4 * 691) = 0.0626 Hs^2, so 4 sqrt(m0) = 1.0008 Hs
+    """
+
+    def __init__(self, Hs: float, T1: float | None = None):
+        self.Hs = float(Hs)
+        if Hs > 0 and not T1:
+            T1 = 0.772 * 2 * np.pi / float(pm_peak_frequency(Hs))
+        self.T1 = T1
+        self.peak_frequency = (4 * 691 / 5) ** 0.25 / T1 if Hs > 0 else 0.0
+
+    def __call__(self, omega):
+        w = np.asarray(omega, float)
+        if self.Hs <= 0:
+            return np.zeros_like(w)
+        with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
+            S = 173 * self.Hs ** 2 / self.T1 ** 4 * w ** -5.0 * np.exp(-691 / self.T1 ** 4 * w ** -4.0)
+        return np.where(w > 0, S, 0.0)
 
 
 @dataclass(frozen=True)
 class SeaState:
-    """Sea-state parameters. Hs [m], chi [rad] encounter angle (0 following, pi head seas)."""
+    """Sea-state parameters. chi [rad] encounter angle (0 following, pi head seas); the spectrum
+    (any :class:`Spectrum`) carries Hs; components span [f_lo, f_hi] x its peak frequency."""
 
-    Hs: float
+    spectrum: Spectrum
     chi: float
-    spectrum: str = "pm"
     n_components: int = 64
     f_lo: float = 0.5  #: lowest frequency as a multiple of omega_p
     f_hi: float = 5.0  #: highest frequency as a multiple of omega_p
 
     @property
+    def Hs(self) -> float:
+        return self.spectrum.Hs
+
+    @property
     def omega_p(self) -> float:
-        return float(SPECTRA[self.spectrum][1](self.Hs)) if self.Hs > 0 else 0.0
+        return self.spectrum.peak_frequency
 
     def density(self, omega):
-        return SPECTRA[self.spectrum][0](omega, self.Hs)
+        return self.spectrum(omega)
 
 
 @dataclass

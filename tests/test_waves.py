@@ -5,7 +5,7 @@ from scipy.integrate import quad
 from scipy.optimize import minimize_scalar
 
 from shipmc.vessel import Ship
-from shipmc.waves import (G, SeaState, encounter_frequency, fk_box_yaw_moment_rao, pm_peak_frequency,
+from shipmc.waves import (G, PiersonMoskowitz, SeaState, encounter_frequency, fk_box_yaw_moment_rao, pm_peak_frequency,
                           pm_spectrum, realise)
 
 YULONG = Ship("yulong", 126, 20.8, 8.0, 0.681, 7.2, 0.478, 216, 30)
@@ -28,7 +28,7 @@ def test_pm_moment_and_peak(Hs):
 def test_realisation_statistics(Hs):
     """Time-domain elevation of seeded realisations: 4 std = Hs within sampling error,
     and the periodogram peaks at the PM peak frequency."""
-    sea = SeaState(Hs=Hs, chi=np.pi / 2, n_components=200)  # beam seas: omega_e = omega
+    sea = SeaState(PiersonMoskowitz(Hs), chi=np.pi / 2, n_components=200)  # beam seas: omega_e = omega
     real = realise(sea, 7.2, [np.random.default_rng([5, i]) for i in range(8)])
     t = np.arange(0, 4 * 3600, 0.5)
     eta = np.stack([real.elevation(tk) for tk in t])  # (T, N)
@@ -45,7 +45,7 @@ def test_realisation_statistics(Hs):
 
 
 def test_same_replicate_same_sea():
-    sea = SeaState(Hs=3.0, chi=0.3)
+    sea = SeaState(PiersonMoskowitz(3.0), chi=0.3)
     a = realise(sea, 7.2, [np.random.default_rng([1, i, 0]) for i in range(5)])
     b = realise(sea, 7.2, [np.random.default_rng([1, i, 0]) for i in (3,)])
     np.testing.assert_array_equal(a.phi[3], b.phi[0])
@@ -53,7 +53,7 @@ def test_same_replicate_same_sea():
 
 
 def test_calm_sea():
-    real = realise(SeaState(Hs=0.0, chi=0.0), 7.2, [np.random.default_rng(0)])
+    real = realise(SeaState(PiersonMoskowitz(0.0), chi=0.0), 7.2, [np.random.default_rng(0)])
     assert real.elevation(10.0)[0] == 0.0
 
 
@@ -88,3 +88,43 @@ def test_froude_krylov_long_wave_limit():
 def test_yulong_yaw_inertia():
     # model.md §6: rigid plus added (Clarke) yaw inertia of about 2.67e10 kg m^2
     assert YULONG.yaw_inertia == pytest.approx(2.67e10, rel=0.01)
+
+
+@pytest.mark.parametrize("gamma", [1.0, 3.3, 7.0])
+def test_jonswap_moments_and_peak(gamma):
+    from shipmc.waves import Jonswap
+    S = Jonswap(Hs=4.0, Tp=10.0, gamma=gamma)
+    m0 = quad(S, 1e-3, 2.0, limit=400, points=[2 * np.pi / 10])[0] + quad(S, 2.0, np.inf)[0]
+    assert 4 * np.sqrt(m0) == pytest.approx(4.0, rel=0.015)
+    peak = minimize_scalar(lambda w: -S(w), bounds=(0.3, 1.2), method="bounded", options={"xatol": 1e-9}).x
+    assert peak == pytest.approx(2 * np.pi / 10, rel=1e-4)
+
+
+def test_jonswap_with_gamma_one_is_pm():
+    from shipmc.waves import Jonswap
+    w = np.linspace(0.2, 3, 50)
+    np.testing.assert_allclose(Jonswap(3.0, gamma=1.0)(w), pm_spectrum(w, 3.0), rtol=3e-3)
+
+
+def test_ittc_moments_and_peak():
+    from shipmc.waves import ITTC
+    S = ITTC(Hs=5.0, T1=8.0)
+    m0 = quad(S, 1e-3, np.inf, limit=400)[0]
+    assert m0 == pytest.approx(173 * 25 / (4 * 691), rel=1e-8)
+    assert 4 * np.sqrt(m0) == pytest.approx(5.0, rel=1e-3)
+    peak = minimize_scalar(lambda w: -S(w), bounds=(0.2, 2), method="bounded", options={"xatol": 1e-9}).x
+    assert S.peak_frequency == pytest.approx(peak, rel=1e-5)
+
+
+@pytest.mark.parametrize("name", ["pm", "jonswap", "ittc"])
+def test_every_spectrum_realises_its_variance(name):
+    from shipmc import montecarlo
+    from tests_support import cfg_waves
+    c = cfg_waves(name)
+    sea = montecarlo.make_sea(c.waves)
+    real = realise(sea, 7.2, [np.random.default_rng([2, i]) for i in range(64)])
+    m0 = np.sum(real.a ** 2, axis=1) / 2  # exact variance of each random-phase realisation
+    wp = sea.omega_p
+    ref = quad(sea.density, 0.5 * wp, 5 * wp, limit=400, points=[wp])[0]
+    # jittered bins make the realised variance unbiased (per replicate it scatters: docs/model.md)
+    assert m0.mean() == pytest.approx(ref, rel=0.01)

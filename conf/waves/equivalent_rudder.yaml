@@ -3,6 +3,7 @@
 # +-15 deg, as the paper reports (docs/model.md).
 defaults:
   - waves_schema
+  - spectrum: pm
   - _self_
 Hs: 3.0
 chi_deg: 45.0

@@ -1,6 +1,7 @@
 # PM sea, Hs = 3 m, acting on yaw through the mean_drift model (shipmc/waves.py).
 defaults:
   - waves_schema
+  - spectrum: pm
   - _self_
 Hs: 3.0
 chi_deg: 45.0

@@ -1,0 +1,55 @@
+"""Helpers shared by the pipelines: composing configs, running controllers on common random
+numbers, and the figure style."""
+from __future__ import annotations
+
+import os
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+from hydra import compose, initialize_config_dir  # noqa: E402
+
+from shipmc import config, montecarlo  # noqa: E402
+from shipmc.trace import Trace  # noqa: E402
+
+config.register()
+CORES = os.cpu_count() or 1
+LABELS = {"eso_bftsm": "ESO-BFTSM", "eso_bntsm": "ESO-BNTSM", "backstepping": "ESO-backstepping",
+          "eso_bftsm_robust": "ESO-BFTSM (robust)", "backstepping_noeso": "backstepping",
+          "pid": "PID"}
+
+
+def cfg_of(*overrides):
+    with initialize_config_dir(config_dir=config.CONF_DIR, version_base="1.3"):
+        return compose("config", overrides=["record=none", *overrides])
+
+
+def monte_carlo(cells: dict, workers: int = CORES) -> pd.DataFrame:
+    """{label columns (dict) : overrides (list)} -> tidy replicates with the label columns."""
+    frames = []
+    for labels, over in cells.items():
+        df = montecarlo.run(cfg_of(*over), workers=workers)
+        for k, v in reversed(dict(labels).items()):
+            df.insert(0, k, v)
+        frames.append(df)
+    return pd.concat(frames, ignore_index=True)
+
+
+def trajectory(*overrides, replicate: int = 0) -> dict:
+    """Time series of one replicate (see shipmc.trace.SIGNALS), 1-D arrays."""
+    tr = Trace([0])
+    montecarlo.run_batch(cfg_of(*overrides), [replicate], trace=tr)
+    return {k: (v[:, 0] if v.ndim == 2 else v) for k, v in tr.arrays().items()}
+
+
+def save(fig, path):
+    fig.tight_layout()
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+
+
+def deg(a):
+    return np.rad2deg(a)

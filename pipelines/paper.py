@@ -1,0 +1,132 @@
+"""Reproduce the paper: python -m pipelines.paper [--quick] [--out DIR] regenerates results/paper/.
+
+Writes ``table1.csv`` (Hs, PM peak frequency and period, encounter peak frequencies), the figures
+``fig04_spectra.png`` ... ``fig11_heading_comparison.png`` in the spirit of the paper's Figs 4-11,
+and ``comparison.csv``/``comparison.md``: ESO-BFTSM vs ESO-BNTSM vs ESO-backstepping over
+Monte-Carlo replicates on common random numbers (mean ± 95 % bootstrap CI).
+Scenario: the default config (the paper's YULONG, 7.2 m/s, Hs = 3 m, its track and gains).
+"""
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from pipelines.common import LABELS, cfg_of, deg, monte_carlo, plt, save, trajectory
+from shipmc import aggregation
+from shipmc.waves import encounter_frequency, pm_peak_frequency, pm_spectrum
+
+CONTROLLERS = ("eso_bftsm", "eso_bntsm", "backstepping")
+METRICS = ("xte_rms_m", "settling_time_s", "s_conv_time_s", "rudder_max_deg", "rudder_travel_deg",
+           "rudder_reversals")
+
+
+def table1(U=7.2):
+    Hs = np.arange(1, 7, dtype=float)
+    wp = pm_peak_frequency(Hs)
+    return pd.DataFrame({"Hs_m": Hs, "omega_p_rad_s": wp.round(4), "T_p_s": (2 * np.pi / wp).round(2),
+                         "omega_e_peak_head_seas_rad_s": encounter_frequency(wp, U, np.pi).round(4),
+                         "omega_e_peak_chi45_rad_s": encounter_frequency(wp, U, np.pi / 4).round(4)})
+
+
+def fig_spectra(out):
+    w = np.linspace(0.2, 3.0, 600)
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for Hs in range(1, 7):
+        ax.plot(w, pm_spectrum(w, Hs), label=f"Hs = {Hs} m")
+    ax.set(xlabel="wave frequency ω [rad/s]", ylabel="S(ω) [m² s]", title="PM spectra (Table 1 heights)")
+    ax.legend()
+    save(fig, out / "fig04_spectra.png")
+
+
+def fig_single(out, tr, track_y):
+    t = tr["t"]
+    fig, ax = plt.subplots(figsize=(7, 3.5))
+    ax.plot(t, track_y, "k--", label="desired y_d")
+    ax.plot(t, tr["y"], label="ship y")
+    ax.set(xlabel="time [s]", ylabel="lateral position y [m]", title="Lateral position (cf. Fig. 5)")
+    ax.legend()
+    save(fig, out / "fig05_lateral_position.png")
+    fig, ax = plt.subplots(figsize=(7, 3.5))
+    xs = np.linspace(0, tr["x"].max(), 800)
+    ax.plot(xs, 300 * np.sin(0.0004 * np.pi * xs), "k--", label="desired track")
+    ax.plot(tr["x"], tr["y"], label="ship")
+    ax.set(xlabel="x (north) [m]", ylabel="y (east) [m]", title="Trajectory (cf. Fig. 6)")
+    ax.legend()
+    save(fig, out / "fig06_trajectory.png")
+    for name, key, ylabel, title in (
+            ("fig07_sliding_surface.png", "s", "s [rad]", "Sliding surface (cf. Fig. 7)"),
+            ("fig08_rudder.png", "delta", "rudder angle δ [deg]", "Rudder angle (cf. Fig. 8)"),
+            ("fig09_heading.png", "psi", "heading [deg]", "Heading (cf. Fig. 9)")):
+        fig, ax = plt.subplots(figsize=(7, 3.5))
+        v = tr[key] if key == "s" else deg(tr[key])
+        ax.plot(t, v, label={"s": "s", "delta": "δ", "psi": "ψ"}[key])
+        if key == "psi":
+            ax.plot(t, deg(tr["psi_d"]), "--", label="ψ_d")
+        if key == "delta":
+            ax.plot(t, deg(tr["delta_E"]).clip(-40, 40), ":", lw=0.8, label="command δ_E (clipped to ±40)")
+        ax.set(xlabel="time [s]", ylabel=ylabel, title=title)
+        ax.legend()
+        save(fig, out / name)
+
+
+def fig_comparison(out, trs):
+    for name, key, ylabel, title in (("fig10_rudder_comparison.png", "delta", "rudder angle δ [deg]",
+                                      "Rudder angle comparison (cf. Fig. 10)"),
+                                     ("fig11_heading_comparison.png", "psi", "heading ψ [deg]",
+                                      "Heading comparison (cf. Fig. 11)")):
+        fig, ax = plt.subplots(figsize=(7, 3.5))
+        for c, tr in trs.items():
+            ax.plot(tr["t"], deg(tr[key]), lw=0.9, label=LABELS[c])
+        ax.set(xlabel="time [s]", ylabel=ylabel, title=title)
+        ax.legend()
+        save(fig, out / name)
+
+
+def comparison(runs, duration):
+    rep = monte_carlo({(("controller", c),): [f"controller={c}", f"mc.runs={runs}",
+                                              f"sim.duration_s={duration}"] for c in CONTROLLERS})
+    summ = aggregation.cell_summary(rep, ["controller"])
+    s = summ[summ.metric.isin(METRICS)]
+    s = s.assign(cell=[aggregation._fmt(m, lo, hi) for m, lo, hi in zip(s["mean"], s.ci_lo, s.ci_hi)])
+    wide = s.pivot(index="metric", columns="controller", values="cell").loc[list(METRICS), list(CONTROLLERS)]
+    wide.columns = [LABELS[c] for c in wide.columns]
+    nd = rep.groupby("controller").status.apply(lambda x: int((x == "diverged").sum()))
+    wide.loc["diverged replicates"] = [f"{nd[c]} / {runs}" for c in CONTROLLERS]
+    return rep, wide
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description="reproduce the paper's figures and tables")
+    p.add_argument("--quick", action="store_true", help="short runs, few replicates (tests)")
+    p.add_argument("--out", default="results/paper")
+    args = p.parse_args(argv)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    duration, runs = (200, 4) if args.quick else (1400, 64)
+    table1().to_csv(out / "table1.csv", index=False)
+    fig_spectra(out)
+    trs = {c: trajectory(f"controller={c}", f"sim.duration_s={duration}") for c in CONTROLLERS}
+    tr = trs["eso_bftsm"]
+    fig_single(out, tr, 300 * np.sin(0.0004 * np.pi * tr["x"]))
+    fig_comparison(out, trs)
+    rep, wide = comparison(runs, duration)
+    wide.to_csv(out / "comparison.csv")
+    (out / "comparison.md").write_text(
+        f"**ESO-BFTSM vs ESO-BNTSM vs ESO-backstepping**: {runs} replicates of {duration} s each, "
+        "common random numbers, mean ± 95 % bootstrap CI half-width\n\n" + wide.to_markdown() + "\n")
+    # the numbers docs/paper.md quotes, for replicate 0 of the paper controller
+    t, d = tr["t"], deg(tr["delta"])
+    late = t >= 150
+    facts = pd.DataFrame([dict(rudder_min_deg=d.min(), rudder_max_deg=d.max(),
+                               rudder_min_after_150s_deg=d[late].min(), rudder_max_after_150s_deg=d[late].max(),
+                               s_conv_time_s_median=rep[rep.controller == "eso_bftsm"].s_conv_time_s.median())])
+    facts.round(3).to_csv(out / "facts.csv", index=False)
+    print(wide.to_string())
+    print(f"written {out}")
+
+
+if __name__ == "__main__":
+    main()
