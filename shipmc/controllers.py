@@ -58,11 +58,23 @@ class _DSC:
         return r - r_d, r_d_dot
 
 
-class EsoBftsm(_DSC):
-    """ESO-based backstepping fast terminal sliding mode (the paper's controller)."""
+class _SlidingDSC(_DSC):
+    """Shared by the terminal sliding modes: states r_d and E = int e2, E frozen while the command
+    exceeds the rudder limit when ``anti_windup`` is on."""
 
     n_states = 2
     state_names = ("r_d", "E")
+
+    def init(self, sig):
+        return np.stack((self._rbar(sig), np.zeros_like(sig.e1)))
+
+    def _output(self, delta_E, e2, r_d_dot, s):
+        dE = np.where(np.abs(delta_E) > self.delta_max, 0.0, e2) if self.anti_windup else e2
+        return delta_E, np.stack((r_d_dot, dE)), {"s": s, "e2": e2}
+
+
+class EsoBftsm(_SlidingDSC):
+    """ESO-based backstepping fast terminal sliding mode (the paper's controller)."""
 
     def __init__(self, c1=1.0, tau=3.0, gamma=7 / 5, lam=9 / 7, alpha=1.0, beta=125.0,
                  m_over_n=53 / 55, mu=1.0, eta=0.01, anti_windup=False, use_r_hat=False, w0=100.0):
@@ -70,9 +82,6 @@ class EsoBftsm(_DSC):
         self.c1, self.tau, self.gamma, self.lam = c1, tau, gamma, lam
         self.alpha, self.beta, self.m_over_n, self.mu, self.eta = alpha, beta, m_over_n, mu, eta
         self.anti_windup, self.use_r_hat = anti_windup, use_r_hat
-
-    def init(self, sig):
-        return np.stack((self._rbar(sig), np.zeros_like(sig.e1)))
 
     def __call__(self, sig, states):
         e2, r_d_dot = self._first_step(sig, states)
@@ -82,11 +91,10 @@ class EsoBftsm(_DSC):
         gain = (1 + self.alpha * self.gamma * absE ** (self.gamma - 1)) / (self.beta * self.lam)
         delta_E = -(sig.h_hat - r_d_dot + gain * spow(e2, 2 - self.lam)
                     + self.mu * spow(s, self.m_over_n) + self.eta * s) / self.b
-        dE = np.where(np.abs(delta_E) > self.delta_max, 0.0, e2) if self.anti_windup else e2
-        return delta_E, np.stack((r_d_dot, dE)), {"s": s, "e2": e2}
+        return self._output(delta_E, e2, r_d_dot, s)
 
 
-class EsoBntsm(_DSC):
+class EsoBntsm(_SlidingDSC):
     r"""ESO-based backstepping nonsingular terminal sliding mode (Feng, Yu, Man 2002).
 
     On the same DSC step and ESO::
@@ -98,17 +106,11 @@ class EsoBntsm(_DSC):
     k [rad/s^2].
     """
 
-    n_states = 2
-    state_names = ("r_d", "E")
-
     def __init__(self, c1=1.0, tau=3.0, beta=1 / 125, p_over_q=9 / 7, k=1e-3, phi=1e-3,
                  anti_windup=False, use_r_hat=False, w0=100.0):
         self.w0 = w0
         self.c1, self.tau, self.beta, self.pq, self.k, self.phi = c1, tau, beta, p_over_q, k, phi
         self.anti_windup, self.use_r_hat = anti_windup, use_r_hat
-
-    def init(self, sig):
-        return np.stack((self._rbar(sig), np.zeros_like(sig.e1)))
 
     def __call__(self, sig, states):
         e2, r_d_dot = self._first_step(sig, states)
@@ -116,8 +118,7 @@ class EsoBntsm(_DSC):
         s = E + spow(e2, self.pq) / self.beta
         delta_E = -(sig.h_hat - r_d_dot + self.beta / self.pq * spow(e2, 2 - self.pq)
                     + self.k * np.clip(s / self.phi, -1, 1)) / self.b
-        dE = np.where(np.abs(delta_E) > self.delta_max, 0.0, e2) if self.anti_windup else e2
-        return delta_E, np.stack((r_d_dot, dE)), {"s": s, "e2": e2}
+        return self._output(delta_E, e2, r_d_dot, s)
 
 
 class Backstepping(_DSC):

@@ -12,7 +12,7 @@ from shipmc.metrics import MetricSettings, Metrics
 from shipmc.observer import LESO
 from shipmc.tracks import Sinusoid
 from shipmc.vessel import Ship
-from shipmc.waves import SeaState, realise, yaw_forcing
+from shipmc.waves import PiersonMoskowitz, SeaState, realise, yaw_forcing
 
 
 class Constant:
@@ -52,8 +52,9 @@ class Recorder:
 
 
 def calm_loop(ship, controller, N=1, dpsi=0.0):
-    real = realise(SeaState(Hs=0.0, chi=0.0), ship.U, [np.random.default_rng(i) for i in range(N)])
-    forcing = yaw_forcing("none", real, SeaState(0.0, 0.0), ship, ship.b)
+    calm = SeaState(PiersonMoskowitz(0.0), chi=0.0)
+    real = realise(calm, ship.U, [np.random.default_rng(i) for i in range(N)])
+    forcing = yaw_forcing("none", real, calm, ship, ship.b)
     x0 = np.zeros((5, N))
     x0[2] = np.arctan(300 * 2 * np.pi / 5000) + dpsi
     one = np.ones(N)
