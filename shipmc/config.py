@@ -38,6 +38,7 @@ class ShipConf:
     delta_max_deg: float = 35.0
     rate_max_deg_s: float = 3.0
     A_L: Optional[float] = None  # m^2, lateral windage area (None: 0.1 L^2)
+    model: Optional[Any] = None  # a user's plant model (_target_, see vessel.PlantModel); None: Norrbin
     source: str = ""
 
 
@@ -163,7 +164,8 @@ class WavesConf:
     n_components: int = 64
     f_lo: float = 0.5  # x omega_p
     f_hi: float = 5.0  # x omega_p
-    yaw_model: str = "equivalent_rudder"  # equivalent_rudder | froude_krylov | mean_drift | none
+    # equivalent_rudder | froude_krylov | mean_drift | none, or a _target_ node (waves.yaw_forcing)
+    yaw_model: Any = "equivalent_rudder"
     rudder_deg_per_m: float = 6.0  # deg of equivalent rudder per m of elevation
     ramp_s: float = 60.0  # s, smooth build-up of the sea from rest
 

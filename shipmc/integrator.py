@@ -36,7 +36,7 @@ from typing import Callable
 import numpy as np
 
 from .observer import LESO, RK4_STABILITY
-from .vessel import Ship, ShipBatch, ideal_rudder, servo, yaw_accel
+from .vessel import Ship, ShipBatch, ideal_rudder, servo
 from .waves import YawForcing
 
 PLANT = ("x", "y", "psi", "r", "delta")
@@ -75,7 +75,7 @@ class Loop:
     """Everything one batch of replicates needs: the models and the per-replicate data."""
 
     ship: Ship  #: nominal ship (the controller's model, servo, speed)
-    plant: ShipBatch  #: true per-replicate coefficients
+    plant: ShipBatch  #: the truth: per-replicate coefficients, or a user's PlantModel
     track: object
     guidance: object
     controller: object
@@ -176,7 +176,7 @@ class ClosedLoop:
         out[0] = L.ship.U * np.cos(psi) + L.current[0]
         out[1] = L.ship.U * np.sin(psi) + L.current[1]
         out[2] = r
-        out[3] = yaw_accel(r, delta, w, P.a1, P.a2, P.b)
+        out[3] = P.yaw_accel(r, delta, w)
         return delta
 
     def rhs(self, X, w, out):
@@ -287,7 +287,7 @@ def simulate(loop: Loop, st: Settings, metrics, trace=None,
                 if loop.observer:
                     X[cl.iz] = LESO.correct(X[cl.iz], X[2], Lobs)
                 sig = cl.signals(X, w)
-                sig.r_dot = yaw_accel(X[3], sig.delta, w, loop.plant.a1, loop.plant.a2, loop.plant.b)
+                sig.r_dot = loop.plant.yaw_accel(X[3], sig.delta, w)
                 sig.delta_dot = None if cl.ideal_servo else servo(X[4], sig.delta_E, loop.ship)
             sig.t = n * h
             if trace is not None:

@@ -83,7 +83,11 @@ def build_loop(cfg: DictConfig, indices) -> Loop:
                            1 + p.alpha_pct / 100 * u[2])
     sea = make_sea(cfg.waves)
     real = realise(sea, ship.U, rngs(seed, indices, STREAM_WAVES))
-    forcing = yaw_forcing(cfg.waves.yaw_model, real, sea, ship, plant.b, cfg.waves.rudder_deg_per_m)
+    ym = cfg.waves.yaw_model
+    forcing = yaw_forcing(ym if isinstance(ym, str) else instantiate(ym), real, sea, ship, plant.b,
+                          cfg.waves.rudder_deg_per_m)
+    if cfg.ship.get("model"):
+        plant = instantiate(cfg.ship.model, _partial_=True)(batch=plant)  # batch is no config
     wc = cfg.wind
     if wc.speed_m_s > 0:
         wind = Wind(speed=wc.speed_m_s, gamma=np.deg2rad(wc.gamma_deg), gusts=wc.gusts,

@@ -137,8 +137,26 @@ class ShipBatch:
     def b(self):
         return self.K / self.T
 
-    def take(self, idx) -> "ShipBatch":
-        return ShipBatch(self.nominal, self.K[idx], self.T[idx], self.alpha[idx])
+    def yaw_accel(self, r, delta, w):
+        """The plant's yaw acceleration r' [rad/s^2] (Norrbin): the interface of a plant model."""
+        return yaw_accel(r, delta, w, self.a1, self.a2, self.b)
+
+
+class PlantModel:
+    """Interface of a user's plant (truth) model, ``ship.model._target_`` (docs/extending.md).
+
+    Built with ``batch``, the per-replicate :class:`ShipBatch` of the configured ship (its
+    Norrbin data, perturbed by ``mc.perturb``), plus the node's own parameters; it provides
+    ``yaw_accel(r [rad/s], delta [rad], w [rad/s^2]) -> r' [rad/s^2]`` on (N,) arrays.  The
+    controllers keep the configured Norrbin data as their design model, so a plant model is how
+    to study model mismatch.  Kinematics and the servo stay those of ``vessel``.
+    """
+
+    def __init__(self, batch: ShipBatch):
+        self.batch = batch
+
+    def yaw_accel(self, r, delta, w):
+        raise NotImplementedError
 
 
 def ship_from_table(name: str, U: float, table_U, table_K, table_T, table_n3, **kw) -> Ship:

@@ -239,9 +239,14 @@ class YawForcing:
     real: Realisation
 
 
-def yaw_forcing(model: str, real: Realisation, sea: SeaState, ship: Ship, b,
+def yaw_forcing(model, real: Realisation, sea: SeaState, ship: Ship, b,
                 rudder_deg_per_m: float = 0.0) -> YawForcing:
-    """The yaw disturbance of a realisation under one of the wave-to-yaw models (module doc)."""
+    """The yaw disturbance of a realisation under one of the wave-to-yaw models (module doc).
+
+    ``model`` is a name, or any callable ``model(real, sea, ship, b) -> YawForcing`` (a user's
+    wave-to-yaw model, built from ``waves.yaw_model._target_``; b [1/s^2] per replicate)."""
+    if callable(model):
+        return model(real, sea, ship, b)
     N = real.a.shape[0]
     zero = np.zeros(N)
     if model == "none":

@@ -8,6 +8,7 @@ import sys
 from pathlib import Path
 
 import pandas as pd
+import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -35,3 +36,44 @@ def test_the_walk_through(tmp_path):
     assert set(paired.A) | set(paired.B) == {"eso_bftsm_robust", "los_pd"}
     figs = work / "sweeps" / "mine" / "figures"
     assert (figs / "rudder_travel_deg.png").exists() and (figs / "tradeoff.pdf").exists()
+
+
+EXAMPLE = ROOT / "docs" / "extending_example"
+
+
+def _cfg(*over):
+    sys.path.insert(0, str(EXAMPLE))
+    from conftest import make_cfg
+    return make_cfg("sim.duration_s=200", "mc.runs=2", *over)
+
+
+def _steady_rudder(*over):
+    """Mean rudder [rad] over the last 50 s, straight leg, a steady yaw moment of 2e-4 rad/s^2."""
+    from shipmc import montecarlo
+    from test_dynamics import Recorder
+    from shipmc.integrator import simulate
+    from shipmc.metrics import Metrics
+    c = _cfg("waves.yaw_model={_target_:mylab.SteadyMoment,w:2e-4}", "sim.duration_s=300",
+             "track=straight", *over)
+    loop = montecarlo.build_loop(c, [0])
+    rec = Recorder(["delta"])
+    simulate(loop, montecarlo.settings(c),
+             Metrics(1, loop.ship, loop.track, montecarlo.metric_settings(c), 1e9, 1.0, True), trace=rec)
+    return rec["delta"][-500:, 0].mean(), loop.ship.b
+
+
+def test_a_user_yaw_disturbance_model():
+    # on a straight leg a constant moment is held by a constant rudder: delta = -w / b
+    delta, b = _steady_rudder()
+    assert delta == pytest.approx(-2e-4 / b, rel=0.01)
+
+
+def test_a_plant_model_replaces_the_truth_and_keeps_the_design_model():
+    from shipmc import montecarlo
+    base = montecarlo.run_batch(_cfg(), [0, 1])
+    same = montecarlo.run_batch(_cfg("+ship.model={_target_:mylab.WeakRudder,factor:1.0}"), [0, 1])
+    pd.testing.assert_frame_equal(base, same, check_exact=True)
+    # the controller designs with b, the truth has 0.7 b: the ESO absorbs the mismatch, and the
+    # rudder settles where the weaker rudder balances the moment, delta = -w / (0.7 b)
+    delta, b = _steady_rudder("+ship.model={_target_:mylab.WeakRudder,factor:0.7}")
+    assert delta == pytest.approx(-2e-4 / (0.7 * b), rel=0.01)

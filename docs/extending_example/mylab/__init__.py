@@ -2,6 +2,8 @@
 import numpy as np
 
 from shipmc.tracks import Track
+from shipmc.vessel import PlantModel
+from shipmc.waves import YawForcing
 
 
 class LosPd:
@@ -37,3 +39,26 @@ class Spiral(Track):
         dR = self.a
         return (R * c, R * s, dR * c - R * s, dR * s + R * c,
                 -2 * dR * s - R * c, 2 * dR * c - R * s)
+
+
+class WeakRudder(PlantModel):
+    """Truth model whose rudder is weaker than the design model thinks: r' as Norrbin but with
+    b_true = factor * b (model mismatch the ESO must absorb). factor [-]."""
+
+    def __init__(self, batch, factor: float = 0.7):
+        super().__init__(batch)
+        self.factor = factor
+
+    def yaw_accel(self, r, delta, w):
+        return self.batch.yaw_accel(r, self.factor * delta, w)
+
+
+class SteadyMoment:
+    """Wave-to-yaw model of a constant yaw disturbance w [rad/s^2] (e.g. an unbalanced thrust)."""
+
+    def __init__(self, w: float = 2e-4):
+        self.w = w
+
+    def __call__(self, real, sea, ship, b):
+        N = real.a.shape[0]
+        return YawForcing(np.full(N, self.w), np.zeros_like(real.a), real)
