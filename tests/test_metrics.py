@@ -1,0 +1,51 @@
+"""Metrics accumulated online against the same quantities recomputed from the full trace."""
+import numpy as np
+import pytest
+
+from shipmc import montecarlo
+from shipmc.trace import Trace
+
+from conftest import make_cfg
+
+
+def reversals(delta, db):
+    """Direction changes by more than the deadband db, plain loop (independent of metrics.py)."""
+    count, direction, ext = 0, 0, delta[0]
+    for d in delta[1:]:
+        if direction >= 0 and d < ext - db:
+            count += direction > 0
+            direction, ext = -1, d
+        elif direction <= 0 and d > ext + db:
+            count += direction < 0
+            direction, ext = 1, d
+        elif (direction > 0 and d > ext) or (direction < 0 and d < ext):
+            ext = d
+    return count
+
+
+@pytest.mark.parametrize("mode", ["continuous", "sampled"])
+def test_online_metrics_equal_the_trace(mode):
+    c = make_cfg(f"sim.mode={mode}", "sim.duration_s=400", "ship.rate_max_deg_s=3", "mc.runs=2",
+                 "controller=eso_bftsm_robust", "sim.init.dy_m=50", "metrics.steady_after_s=250")
+    tr = Trace([1])
+    df = montecarlo.run_batch(c, [0, 1], trace=tr)
+    a = {k: v[:, 0] if v.ndim == 2 else v for k, v in tr.arrays().items()}
+    m = df.iloc[1]
+    dy, delta, t = a["dy"], a["delta"], a["t"]
+    assert m.xte_rms_m == pytest.approx(np.sqrt(np.mean(dy ** 2)), rel=1e-12)
+    assert m.xte_max_m == pytest.approx(np.max(np.abs(dy)), rel=1e-12)
+    steady = t >= 250
+    assert m.xte_rms_steady_m == pytest.approx(np.sqrt(np.mean(dy[steady] ** 2)), rel=1e-12)
+    def last_out(out):  # last time outside the band; NaN if still outside at the end
+        return np.nan if out[-1] else (t[out][-1] if out.any() else 0.0)
+
+    assert m.settling_time_s == pytest.approx(last_out(np.abs(dy) > c.metrics.xte_band_m), nan_ok=True)
+    assert m.heading_err_rms_deg == pytest.approx(np.rad2deg(np.sqrt(np.mean(a["e1"] ** 2))), rel=1e-12)
+    assert m.rudder_max_deg == pytest.approx(np.rad2deg(np.max(np.abs(delta))), rel=1e-12)
+    assert m.rudder_travel_deg == pytest.approx(np.rad2deg(np.sum(np.abs(np.diff(delta)))), rel=1e-9)
+    assert m.rudder_reversals == reversals(delta, np.deg2rad(c.metrics.reversal_deadband_deg))
+    rate_max = np.deg2rad(c.ship.rate_max_deg_s)
+    assert m.frac_rate_limit == pytest.approx(np.mean(np.abs(a["delta_dot"]) >= 0.99 * rate_max))
+    assert 0 < m.frac_rate_limit < 1  # the 50 m start does push the 3 deg/s gear
+    assert m.eso_err_rms == pytest.approx(np.sqrt(np.mean((a["h_hat"] - a["h"]) ** 2)), rel=1e-9)
+    assert m.s_conv_time_s == pytest.approx(last_out(np.abs(a["s"]) > c.metrics.s_band), nan_ok=True)
