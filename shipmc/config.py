@@ -318,5 +318,6 @@ def register() -> None:
         OmegaConf.register_new_resolver("shipmc_conf", lambda: CONF_DIR)
     cs = ConfigStore.instance()
     cs.store(name="config_schema", node=Config)
+    # under schema/<group>, so they do not show up among a group's options
     for (group, name), node in SCHEMAS.items():
-        cs.store(group=group, name=name, node=node)
+        cs.store(group=f"schema/{group}", name=name, node=node)

@@ -2,7 +2,7 @@
 # delta_E = (1/b)(-c2 e2 - k1 e1 - z3 + r_d'),
 # poles of lambda^2 + (c1 + c2) lambda + c1 c2 + k1: -0.125 +- 0.066i rad/s here.
 defaults:
-  - backstepping_schema
+  - /schema/controller/backstepping_schema@_here_
   - _self_
 c1: 0.05
 c2: 0.2

@@ -1,6 +1,6 @@
 # Backstepping/DSC without the ESO: h_hat is the nominal model term -a1 r - a2 r^3.
 defaults:
-  - backstepping_schema
+  - /schema/controller/backstepping_schema@_here_
   - _self_
 c1: 0.05
 c2: 0.2

@@ -1,6 +1,6 @@
 # ESO-BFTSM with the paper's gains (§IV); corrected law, see shipmc/controllers.py.
 defaults:
-  - eso_bftsm_schema
+  - /schema/controller/eso_bftsm_schema@_here_
   - _self_
 c1: 1.0
 tau: 3.0

@@ -2,7 +2,7 @@
 # follow (c1 = 0.02 1/s), a gentle reaching law, E frozen while the rudder saturates, a low ESO
 # bandwidth (less rudder wear). Converges from 20 deg / 100 m with T_E = 2.5 s and 3 deg/s.
 defaults:
-  - eso_bftsm_schema
+  - /schema/controller/eso_bftsm_schema@_here_
   - _self_
 c1: 0.02
 tau: 3.0

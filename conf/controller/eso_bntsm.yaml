@@ -2,7 +2,7 @@
 # s = E + (1/beta) sig(e2)^(p/q) (Feng, Yu, Man, Automatica 38, 2002) on the same DSC step and
 # ESO, paper-like gains (its own gains are not given); switching term smoothed in a boundary layer.
 defaults:
-  - eso_bntsm_schema
+  - /schema/controller/eso_bntsm_schema@_here_
   - _self_
 c1: 1.0
 tau: 3.0

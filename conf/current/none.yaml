@@ -1,5 +1,5 @@
 # No current.
 defaults:
-  - current_schema
+  - /schema/current/current_schema@_here_
   - _self_
 speed_m_s: 0.0

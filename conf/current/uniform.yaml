@@ -1,6 +1,6 @@
 # A uniform 0.5 m/s (1 kn) current setting east, as kinematic drift of the ground track.
 defaults:
-  - current_schema
+  - /schema/current/current_schema@_here_
   - _self_
 speed_m_s: 0.5
 direction_deg: 90.0

@@ -1,5 +1,5 @@
 # Lookahead-based line-of-sight guidance (Fossen 2011, §10.3.2).
 defaults:
-  - los_schema
+  - /schema/guidance/los_schema@_here_
   - _self_
 lookahead: 500.0   # m

@@ -1,5 +1,5 @@
 # Record nothing.
 defaults:
-  - record_schema
+  - /schema/record/record_schema@_here_
   - _self_
 sink: none

@@ -1,5 +1,5 @@
 # Open a Rerun viewer and stream replicate 0 into it.
 defaults:
-  - record_schema
+  - /schema/record/record_schema@_here_
   - _self_
 sink: spawn

@@ -3,7 +3,7 @@
 # servo delta' = delta_c - delta (T_E = 1 s), 30 deg, 10 deg/s. Length 100 m; B, d and Cb are not
 # published with it and are typical frigate values, used only by the physical wave models.
 defaults:
-  - ship_schema
+  - /schema/ship/ship_schema@_here_
   - _self_
 name: frigate
 L: 100.0

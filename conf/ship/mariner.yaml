@@ -3,7 +3,7 @@
 # No Norrbin cubic term is published with it (alpha = 0). B, d, Cb: the Mariner hull
 # (Chislett and Strom-Tejsen 1965), used only by the physical wave models.
 defaults:
-  - ship_schema
+  - /schema/ship/ship_schema@_here_
   - _self_
 name: mariner
 L: 160.93

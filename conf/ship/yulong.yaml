@@ -1,7 +1,7 @@
 # YULONG, Dalian Maritime University training ship (paper §IV; Nomoto K, T at 7.2 m/s).
 # Servo (not given by the paper): K_E = 1, T_E = 2.5 s, 35 deg, 3 deg/s (model.md §1).
 defaults:
-  - ship_schema
+  - /schema/ship/ship_schema@_here_
   - _self_
 name: yulong
 L: 126.0

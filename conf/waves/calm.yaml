@@ -1,6 +1,6 @@
 # Calm sea.
 defaults:
-  - waves_schema
+  - /schema/waves/waves_schema@_here_
   - spectrum: pm
   - _self_
 Hs: 0.0

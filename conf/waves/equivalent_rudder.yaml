@@ -2,7 +2,7 @@
 # 6 deg per m of elevation: calibrated so that the paper's controller needs a rudder of about
 # +-15 deg, as the paper reports (docs/model.md).
 defaults:
-  - waves_schema
+  - /schema/waves/waves_schema@_here_
   - spectrum: pm
   - _self_
 Hs: 3.0

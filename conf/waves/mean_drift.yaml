@@ -1,6 +1,6 @@
 # PM sea, Hs = 3 m, acting on yaw through the mean_drift model (shipmc/waves.py).
 defaults:
-  - waves_schema
+  - /schema/waves/waves_schema@_here_
   - spectrum: pm
   - _self_
 Hs: 3.0

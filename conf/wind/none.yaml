@@ -1,5 +1,5 @@
 # No wind.
 defaults:
-  - wind_schema
+  - /schema/wind/wind_schema@_here_
   - _self_
 speed_m_s: 0.0

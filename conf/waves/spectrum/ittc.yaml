@@ -1,5 +1,5 @@
 # ITTC two-parameter spectrum, mean period T1 [s] (null: 0.772 x the PM peak period).
 defaults:
-  - ittc_schema
+  - /schema/waves/spectrum/ittc_schema@_here_
   - _self_
 T1: null

@@ -1,6 +1,6 @@
 # JONSWAP, peak period Tp [s] (null: the PM peak of Hs), peak enhancement gamma.
 defaults:
-  - jonswap_schema
+  - /schema/waves/spectrum/jonswap_schema@_here_
   - _self_
 Tp: null
 gamma: 3.3

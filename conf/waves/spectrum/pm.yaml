@@ -1,4 +1,4 @@
 # Pierson-Moskowitz (the paper's eq. 38).
 defaults:
-  - pm_schema
+  - /schema/waves/spectrum/pm_schema@_here_
   - _self_
