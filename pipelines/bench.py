@@ -22,14 +22,13 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
-from hydra import compose, initialize_config_dir
 from scipy.integrate import solve_ivp
 
-from shipmc import config, montecarlo
+from pipelines import common
+from shipmc import montecarlo
 from shipmc.integrator import ClosedLoop
 from shipmc.metrics import Metrics
 
-config.register()
 PRESETS = {
     "paper": [],
     "robust": ["controller=eso_bftsm_robust", "sim.mode=sampled", "sim.Ts_s=0.1", "sim.dt_s=0.1"],
@@ -39,8 +38,7 @@ OUT = Path("results/bench")
 
 
 def cfg_of(preset, *over):
-    with initialize_config_dir(config_dir=config.CONF_DIR, version_base="1.3"):
-        return compose("config", overrides=PRESETS[preset] + list(over))
+    return common.cfg_of(*PRESETS[preset], *over)
 
 
 def timed(cfg, n, workers=1):

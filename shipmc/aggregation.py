@@ -29,19 +29,11 @@ def metric_columns(df: pd.DataFrame):
 
 
 def summarise(df: pd.DataFrame) -> pd.DataFrame:
-    """One row per metric: mean, std, p5, p50, p95 over the non-diverged replicates that have a
-    value, n (replicates with a value), n_ok, n_diverged."""
-    ok = df["status"] != "diverged"
-    rows = []
-    for c in metric_columns(df):
-        v = df.loc[ok, c].to_numpy(float)
-        v = v[np.isfinite(v)]
-        q = np.percentile(v, [5, 50, 95]) if v.size else [np.nan] * 3
-        rows.append(dict(metric=c, mean=v.mean() if v.size else np.nan,
-                         std=v.std(ddof=1) if v.size > 1 else np.nan,
-                         p5=q[0], p50=q[1], p95=q[2], n=v.size,
-                         n_ok=int(ok.sum()), n_diverged=int((~ok).sum())))
-    return pd.DataFrame(rows)
+    """One row per metric of a job: the statistics of :func:`cell_summary` with nothing swept,
+    and n_ok (replicates that did not diverge)."""
+    out = cell_summary(df, [])
+    out.insert(out.columns.get_loc("n_diverged"), "n_ok", int((df["status"] != "diverged").sum()))
+    return out
 
 
 # -- sweeps -------------------------------------------------------------------------------------
@@ -64,8 +56,10 @@ def bootstrap_ci(v: np.ndarray, seed: int = 0):
     v = v[np.isfinite(v)]
     if v.size < 2:
         return np.nan, np.nan
-    idx = np.random.default_rng(seed).integers(0, v.size, (BOOTSTRAP, v.size))
-    means = v[idx].mean(axis=1)
+    rng = np.random.default_rng(seed)
+    block = max(1, 2_000_000 // v.size)  # resamples per draw: the index block stays ~16 MB
+    means = np.concatenate([v[rng.integers(0, v.size, (min(block, BOOTSTRAP - i), v.size))].mean(axis=1)
+                            for i in range(0, BOOTSTRAP, block)])
     lo, hi = np.percentile(means, [50 * (1 - CONFIDENCE), 50 * (1 + CONFIDENCE)])
     return lo, hi
 

@@ -225,7 +225,6 @@ class SimConf:
     Ts_s: float = 0.1  # autopilot sample time (sampled mode)
     diverge_xte_m: float = 1000.0
     diverge_r_deg_s: float = 30.0
-    stop_at_track_end: bool = True
     init: InitConf = field(default_factory=InitConf)
 
 

@@ -58,7 +58,6 @@ class Settings:
     Ts: float = 0.1
     diverge_xte: float = 1000.0  #: [m]
     diverge_r: float = np.deg2rad(30.0)  #: [rad/s]
-    stop_at_track_end: bool = True
     ramp: float = 0.0  #: build-up time of the disturbances [s]
 
     @property
@@ -129,9 +128,8 @@ class ClosedLoop:
         x, y, psi, r, delta = X[:5]
         fr = L.track.project(x, y, self.sigma)
         self.sigma = fr.sigma
-        tx, ty = np.cos(fr.psi_p), np.sin(fr.psi_p)
-        vx = L.ship.U * np.cos(psi) + L.current[0]
-        vy = L.ship.U * np.sin(psi) + L.current[1]
+        tx, ty = fr.tx, fr.ty
+        vx, vy = self.velocity(psi)
         sig = SimpleNamespace(frame=fr, dy=fr.dy, psi_p=fr.psi_p, x=x, y=y, psi=psi, r=r, w=w,
                               b0=L.ship.b,
                               dy_dot=-vx * ty + vy * tx, vx=vx, vy=vy)
@@ -163,8 +161,14 @@ class ClosedLoop:
         sig.delta_E, sig.dc, sig.extras = L.controller(sig, X[self.ic])
         sig.delta = ideal_rudder(sig.delta_E, L.ship) if self.ideal_servo else X[4]
 
-    def plant_rates(self, X, delta_E, w, out):
-        """Plant derivatives into out[:5]; returns the rudder angle acting."""
+    def velocity(self, psi):
+        """Ground velocity (north, east) [m/s]: surge U along psi plus the current."""
+        L = self.L
+        return L.ship.U * np.cos(psi) + L.current[0], L.ship.U * np.sin(psi) + L.current[1]
+
+    def plant_rates(self, X, delta_E, w, out, v=None):
+        """Plant derivatives into out[:5]; returns the rudder angle acting. ``v``: the ground
+        velocity if the caller has it already."""
         L, P = self.L, self.L.plant
         psi, r = X[2], X[3]
         if self.ideal_servo:
@@ -173,8 +177,7 @@ class ClosedLoop:
         else:
             delta = X[4]
             out[4] = servo(delta, delta_E, L.ship)
-        out[0] = L.ship.U * np.cos(psi) + L.current[0]
-        out[1] = L.ship.U * np.sin(psi) + L.current[1]
+        out[0], out[1] = v if v is not None else self.velocity(psi)
         out[2] = r
         out[3] = P.yaw_accel(r, delta, w)
         return delta
@@ -182,9 +185,10 @@ class ClosedLoop:
     def rhs(self, X, w, out):
         """Full continuous-mode derivative into ``out``; returns the signals."""
         sig = self.signals(X, w)
-        sig.delta = self.plant_rates(X, sig.delta_E, w, out)
-        sig.r_dot = out[3].copy()
-        sig.delta_dot = None if self.ideal_servo else out[4].copy()
+        sig.delta = self.plant_rates(X, sig.delta_E, w, out, (sig.vx, sig.vy))
+        # views of the stage's rows: read (metrics, trace) before the next step rewrites them
+        sig.r_dot = out[3]
+        sig.delta_dot = None if self.ideal_servo else out[4]
         out[self.ig] = sig.dg
         if self.L.observer:
             obs = self.L.observer

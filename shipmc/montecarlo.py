@@ -59,7 +59,7 @@ def settings(cfg) -> Settings:
     s = cfg.sim
     return Settings(duration=s.duration_s, dt=s.dt_s, mode=s.mode, scheme=s.scheme, Ts=s.Ts_s,
                     diverge_xte=s.diverge_xte_m, diverge_r=np.deg2rad(s.diverge_r_deg_s),
-                    stop_at_track_end=s.stop_at_track_end, ramp=cfg.waves.ramp_s)
+                    ramp=cfg.waves.ramp_s)
 
 
 def metric_settings(cfg) -> MetricSettings:

@@ -32,6 +32,8 @@ class Frame:
     kappa: np.ndarray  #: curvature [1/m]
     dy: np.ndarray  #: signed cross-track error [m]
     speed: np.ndarray  #: |c'(sigma)| [m per unit sigma]
+    tx: np.ndarray  #: unit tangent, north component [-]
+    ty: np.ndarray  #: unit tangent, east component [-]
 
 
 class Track:
@@ -90,8 +92,9 @@ class Track:
         speed = np.hypot(dx, dy)
         psi_p = np.arctan2(dy, dx)
         kappa = (dx * ddy - dy * ddx) / speed ** 3
-        e = (-(x - cx) * dy + (y - cy) * dx) / speed
-        return Frame(sigma, psi_p, kappa, e, speed)
+        tx, ty = dx / speed, dy / speed
+        e = -(x - cx) * ty + (y - cy) * tx
+        return Frame(sigma, psi_p, kappa, e, speed, tx, ty)
 
     def arclength(self, sigma):
         """Along-track distance [m] from the start to sigma: Gauss-Legendre quadrature (8 nodes)
