@@ -12,8 +12,12 @@ defaults:
   - wind: none
   - current: none
   - record: save
-  - override hydra/launcher: joblib   # multiruns in parallel, one job per core (n_jobs -1)
   - _self_
+  # after _self_, so that these presets can change what this file sets
+  - start: on_track
+  - experiment: null   # experiment=robust_10hz: a whole run preset (conf/experiment)
+  - debug: null        # debug=default: a tiny run
+  - override hydra/launcher: joblib   # multiruns in parallel, one job per core (n_jobs -1)
 
 # name of a multirun's folder under results/sweeps/ (the sweep presets set it)
 sweep_name: adhoc

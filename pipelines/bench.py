@@ -26,12 +26,11 @@ from scipy.integrate import solve_ivp
 
 from pipelines import common
 from shipmc import montecarlo
-from shipmc.integrator import ClosedLoop
-from shipmc.metrics import Metrics
+from shipmc.loop import ClosedLoop
 
 PRESETS = {
     "paper": [],
-    "robust": ["controller=eso_bftsm_robust", "sim.mode=sampled", "sim.Ts_s=0.1", "sim.dt_s=0.1"],
+    "robust": ["experiment=robust_10hz"],
 }
 HEADLINE = ("xte_rms_m", "rudder_travel_deg", "rudder_max_deg")
 OUT = Path("results/bench")
@@ -45,7 +44,7 @@ def timed(cfg, n, workers=1):
     t = time.perf_counter()
     df = montecarlo.run(cfg, workers=workers)
     wall = time.perf_counter() - t
-    return df, wall, n * cfg.sim.duration_s / wall
+    return df, wall, n * cfg.sim.duration / wall
 
 
 def solve_ivp_baseline(cfg, indices):
@@ -56,8 +55,8 @@ def solve_ivp_baseline(cfg, indices):
         loop = montecarlo.build_loop(cfg, [i])
         cl = ClosedLoop(loop)
         X0 = cl.initial_state()
-        f, T = loop.forcing, cfg.sim.duration_s
-        ramp = cfg.waves.ramp_s
+        f, T = loop.forcing, cfg.sim.duration
+        ramp = cfg.waves.ramp
         out = np.empty((cl.nx, 1))
 
         def rhs(t, x):
@@ -84,9 +83,9 @@ def peak_bytes_per_replicate(cfg):
 
 
 def accuracy(cfg, preset, n):
-    small = cfg.sim.dt_s / 10
-    ref_over = [f"sim.dt_s={small}"]
-    ref = montecarlo.run(cfg_of(preset, f"sim.duration_s={cfg.sim.duration_s}", f"mc.runs={n}",
+    small = cfg.sim.dt / 10
+    ref_over = [f"sim.dt={small}"]
+    ref = montecarlo.run(cfg_of(preset, f"sim.duration={cfg.sim.duration}", f"mc.runs={n}",
                                 *ref_over), workers=os.cpu_count() or 1)
     run = montecarlo.run(cfg, workers=os.cpu_count() or 1)
     return {m: float(np.max(np.abs(run[m] - ref[m]) / np.abs(ref[m]))) for m in HEADLINE}
@@ -109,19 +108,19 @@ def main(argv=None):
     for preset in PRESETS:
         for n in (1, 16, 256, 4096):
             d = dur if n >= 16 else dur / 4
-            cfg = cfg_of(preset, f"sim.duration_s={d}", f"mc.runs={n}", "mc.batch=4096")
+            cfg = cfg_of(preset, f"sim.duration={d}", f"mc.runs={n}", "mc.batch=4096")
             _, wall, thr = timed(cfg, n)
             add(preset, "vectorised, one process", n, 1, thr, wall)
         n = 4096 * cores
-        cfg = cfg_of(preset, f"sim.duration_s={dur}", f"mc.runs={n}", "mc.batch=4096")
+        cfg = cfg_of(preset, f"sim.duration={dur}", f"mc.runs={n}", "mc.batch=4096")
         _, wall, thr = timed(cfg, n, workers=cores)
         add(preset, "whole machine", 4096, cores, thr, wall)
         if preset == "paper":  # the baseline integrates the continuous-time closed loop
-            base = solve_ivp_baseline(cfg_of(preset, f"sim.duration_s={dur / 4}"), range(2))
+            base = solve_ivp_baseline(cfg_of(preset, f"sim.duration={dur / 4}"), range(2))
             add(preset, "solve_ivp RK45, one at a time", 1, 1, base, dur / 2 / base)
             rows[-1]["speedup_whole_machine"] = round(rows[-2]["ship_s_per_s"] / base, 1)
-        acc = accuracy(cfg_of(preset, f"sim.duration_s={dur}", "mc.runs=32"), preset, 32)
-        mem = peak_bytes_per_replicate(cfg_of(preset, "sim.duration_s=5"))
+        acc = accuracy(cfg_of(preset, f"sim.duration={dur}", "mc.runs=32"), preset, 32)
+        mem = peak_bytes_per_replicate(cfg_of(preset, "sim.duration=5"))
         rows.append(dict(preset=preset, what="accuracy vs dt/10, memory", batch=256,
                          **{f"acc_{k}": v for k, v in acc.items()}, bytes_per_replicate=round(mem)))
         print(f"{preset:7s} accuracy vs dt/10: " + ", ".join(f"{k} {v:.2e}" for k, v in acc.items())

@@ -10,7 +10,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
-from hydra import compose, initialize_config_dir  # noqa: E402
+from hydra import compose, initialize_config_module  # noqa: E402
 
 from shipmc import config, montecarlo  # noqa: E402
 from shipmc.trace import Trace  # noqa: E402
@@ -23,7 +23,7 @@ LABELS = {"eso_bftsm": "ESO-BFTSM", "eso_bntsm": "ESO-BNTSM", "backstepping": "E
 
 
 def cfg_of(*overrides):
-    with initialize_config_dir(config_dir=config.CONF_DIR, version_base="1.3"):
+    with initialize_config_module(config_module=config.CONF_MODULE, version_base="1.3"):
         return compose("config", overrides=["record=none", *overrides])
 
 

@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from pipelines.common import LABELS, cfg_of, deg, monte_carlo, plt, save, trajectory
+from pipelines.common import LABELS, deg, monte_carlo, plt, save, trajectory
 from shipmc import aggregation
 from shipmc.waves import encounter_frequency, pm_peak_frequency, pm_spectrum
 
@@ -87,7 +87,7 @@ def fig_comparison(out, trs):
 
 def comparison(runs, duration):
     rep = monte_carlo({(("controller", c),): [f"controller={c}", f"mc.runs={runs}",
-                                              f"sim.duration_s={duration}"] for c in CONTROLLERS})
+                                              f"sim.duration={duration}"] for c in CONTROLLERS})
     summ = aggregation.cell_summary(rep, ["controller"])
     s = summ[summ.metric.isin(METRICS)]
     s = s.assign(cell=[aggregation._fmt(m, lo, hi) for m, lo, hi in zip(s["mean"], s.ci_lo, s.ci_hi)])
@@ -108,7 +108,7 @@ def main(argv=None):
     duration, runs = (200, 4) if args.quick else (1400, 64)
     table1().to_csv(out / "table1.csv", index=False)
     fig_spectra(out)
-    trs = {c: trajectory(f"controller={c}", f"sim.duration_s={duration}") for c in CONTROLLERS}
+    trs = {c: trajectory(f"controller={c}", f"sim.duration={duration}") for c in CONTROLLERS}
     tr = trs["eso_bftsm"]
     fig_single(out, tr, 300 * np.sin(0.0004 * np.pi * tr["x"]))
     fig_comparison(out, trs)

@@ -22,15 +22,15 @@ from shipmc import montecarlo
 CONTROLLERS = ("eso_bftsm", "eso_bftsm_robust", "eso_bntsm", "backstepping", "pid")
 HS = (1.0, 3.0, 5.0)
 RATES = (2.3, 10.0)  # deg/s: the IMO minimum and a fast gear
-STARTS = {"on track": [], "20 deg / 100 m off": ["sim.init.dpsi_deg=20", "sim.init.dy_m=100"]}
+STARTS = {"on track": ["start=on_track"], "20 deg / 100 m off": ["start=offset"]}
 UNCERTAINTY = (0.0, 20.0)  # +- % on K, T, alpha
 
 
 def cell(args):
     ctrl, Hs, rate, start, unc, runs, duration = args
     over = [f"controller={ctrl}", f"waves.Hs={Hs}", f"ship.rate_max_deg_s={rate}",
-            f"mc.runs={runs}", f"sim.duration_s={duration}", "metrics.steady_after_s=400"
-            if duration > 400 else f"metrics.steady_after_s={duration / 2}",
+            f"mc.runs={runs}", f"sim.duration={duration}", "metrics.steady_after=400"
+            if duration > 400 else f"metrics.steady_after={duration / 2}",
             *STARTS[start]] + ([f"mc.perturb.K_pct={unc}", f"mc.perturb.T_pct={unc}",
                                 f"mc.perturb.alpha_pct={unc}"] if unc else [])
     df = montecarlo.run(cfg_of(*over), workers=1)

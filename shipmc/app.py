@@ -1,15 +1,20 @@
-"""The Hydra application: ``python -m shipmc`` runs one configuration as a Monte-Carlo batch.
+"""The Hydra application: ``shipmc`` (or ``python -m shipmc``) runs one configuration as a
+Monte-Carlo batch; ``+sweep=NAME`` runs a preset multirun.
 
 Writes into its run folder (``results/runs/<date>/<time>/`` by default): ``metrics.csv`` (one row
 per replicate), ``summary.csv`` (per metric statistics) and ``config.yaml`` (the resolved config).
+Input errors (:class:`~shipmc.errors.ConfigError`) are one line on stderr and exit code 2; any
+other exception is a bug and shows its traceback.
 """
+
 from __future__ import annotations
 
 import logging
-import math
 import os
 import sys
 import time
+import traceback
+from importlib import resources
 from pathlib import Path
 
 import hydra
@@ -19,55 +24,12 @@ from hydra.errors import InstantiationException
 from omegaconf import DictConfig, OmegaConf
 
 from . import aggregation, config, montecarlo
+from .errors import ConfigError
+from .loop import ClosedLoop
+from .validation import refuse_renamed, validate
 
 log = logging.getLogger("shipmc")
 config.register()
-
-
-class ConfigError(ValueError):
-    """A config value outside its allowed range; str() is the one-line message."""
-
-
-def _check(ok: bool, field: str, value, allowed: str):
-    if not ok:
-        raise ConfigError(f"{field}={value!r} is out of range: allowed {allowed}")
-
-
-def _finite(v) -> bool:
-    return isinstance(v, (int, float)) and math.isfinite(v)
-
-
-def validate(cfg: DictConfig) -> None:
-    """Range checks the schema's types cannot express (one line per problem, first one raised)."""
-    s, mc, w, sh = cfg.sim, cfg.mc, cfg.waves, cfg.ship
-    _check(_finite(w.Hs) and w.Hs >= 0, "waves.Hs", w.Hs, "a finite value >= 0 m (0 = calm sea)")
-    _check(w.n_components >= 0, "waves.n_components", w.n_components, ">= 0")
-    _check(0 < w.f_lo < w.f_hi, "waves.f_lo", w.f_lo, "0 < f_lo < f_hi")
-    speed = sh.U if sh.speed is None else sh.speed
-    _check(_finite(speed) and speed > 0, "ship.speed", speed, "> 0 m/s")
-    for f in ("K", "T", "L", "B", "d"):
-        _check(_finite(sh[f]) and sh[f] > 0, f"ship.{f}", sh[f], "> 0")
-    _check(sh.T_E >= 0, "ship.T_E", sh.T_E, ">= 0 s (0 = ideal servo)")
-    _check(0 < sh.delta_max_deg <= 90, "ship.delta_max_deg", sh.delta_max_deg, "(0, 90] deg")
-    _check(sh.rate_max_deg_s > 0, "ship.rate_max_deg_s", sh.rate_max_deg_s, "> 0 deg/s")
-    _check(_finite(s.duration_s) and s.duration_s > 0, "sim.duration_s", s.duration_s, "> 0 s")
-    _check(_finite(s.dt_s) and 0 < s.dt_s <= s.duration_s, "sim.dt_s", s.dt_s, "0 < dt <= sim.duration_s")
-    _check(s.mode in ("continuous", "sampled"), "sim.mode", s.mode, "continuous, sampled")
-    if s.mode == "sampled":
-        _check(_finite(s.Ts_s) and s.Ts_s >= s.dt_s, "sim.dt_s", s.dt_s, f"<= sim.Ts_s = {s.Ts_s} s")
-        ratio = s.Ts_s / s.dt_s
-        _check(abs(ratio - round(ratio)) < 1e-9, "sim.dt_s", s.dt_s,
-               f"a whole fraction of sim.Ts_s = {s.Ts_s} s")
-    _check(s.scheme in ("rk4", "etdrk4"), "sim.scheme", s.scheme, "rk4, etdrk4")
-    w0 = cfg.controller.get("w0")
-    if s.mode == "continuous" and s.scheme == "rk4" and w0 is not None:
-        from .observer import RK4_STABILITY
-        _check(w0 * s.dt_s <= RK4_STABILITY, "sim.dt_s", s.dt_s,
-               f"<= {RK4_STABILITY / w0:.4g} s for the ESO bandwidth controller.w0 = {w0} rad/s "
-               "(or sim.scheme=etdrk4)")
-    _check(mc.runs >= 1, "mc.runs", mc.runs, ">= 1")
-    _check(mc.batch >= 1, "mc.batch", mc.batch, ">= 1")
-    _check(mc.workers >= 0, "mc.workers", mc.workers, ">= 0 (0 = automatic)")
 
 
 def workers(cfg: DictConfig) -> int:
@@ -85,14 +47,21 @@ def _config_text(cfg: DictConfig) -> str:
     return OmegaConf.to_yaml(c)
 
 
+def preflight(cfg: DictConfig) -> None:
+    """Everything that can refuse an input, before anything runs or is written: the ranges, then
+    one replicate's construction and initial state (a bad route file, a plug-in that breaks its
+    contract)."""
+    validate(cfg)
+    ClosedLoop(montecarlo.build_loop(cfg, [0])).initial_state()
+
+
 def run_job(cfg: DictConfig, out: Path) -> pd.DataFrame:
     """Validate, simulate, write metrics.csv, summary.csv and config.yaml into ``out``.
 
     With ``resume=true`` a folder that already holds this job's results (same config) is kept
     as it is and the job is skipped: re-running a killed sweep into its folder runs only the
     jobs that had not finished."""
-    validate(cfg)
-    montecarlo.build_loop(cfg, [0])  # construction errors (a bad route file...) here, not in a worker
+    preflight(cfg)
     done = out / "metrics.csv"
     if cfg.get("resume") and done.exists():
         saved = (out / "config.yaml").read_text() if (out / "config.yaml").exists() else ""
@@ -122,7 +91,7 @@ def run_job(cfg: DictConfig, out: Path) -> pd.DataFrame:
     show = summary[summary.metric.isin(aggregation.HEADLINE)].set_index("metric")
     n_ok, n_div = int(show.n_ok.iloc[0]), int(show.n_diverged.iloc[0])
     print(f"\n{cfg.controller._target_.rsplit('.', 1)[-1]} on {cfg.ship.name}, Hs = {cfg.waves.Hs} m: "
-          f"{len(df)} replicates, {n_ok} ok, {n_div} diverged, {cfg.sim.duration_s:g} s simulated "
+          f"{len(df)} replicates, {n_ok} ok, {n_div} diverged, {cfg.sim.duration:g} s simulated "
           f"in {elapsed:.1f} s")
     print(show[["mean", "std", "p5", "p50", "p95", "n"]].to_string(float_format=lambda v: f"{v:.4g}"))
     rrds = sorted(out.glob("*.rrd"))
@@ -132,15 +101,78 @@ def run_job(cfg: DictConfig, out: Path) -> pd.DataFrame:
     return df
 
 
-# an absolute path: with ``python -m`` Hydra would resolve a relative one as a Python module
-@hydra.main(config_path=config.CONF_DIR, config_name="config", version_base="1.3")
+def input_error(e: BaseException) -> ConfigError | None:
+    """The ConfigError behind ``e`` (Hydra wraps errors raised while instantiating), or None."""
+    while e is not None:
+        if isinstance(e, ConfigError):
+            return e
+        if not isinstance(e, InstantiationException):
+            return None
+        e = e.__cause__
+    return None
+
+
+@hydra.main(config_path=f"pkg://{config.CONF_MODULE}", config_name="config", version_base="1.3")
 def main(cfg: DictConfig) -> None:
     try:
         run_job(cfg, Path(HydraConfig.get().runtime.output_dir))
-    except (ConfigError, InstantiationException, ValueError) as e:
-        # one line: the innermost message names the field (e.g. track.path=...: row 3 ...)
-        while e.__cause__ is not None:
-            e = e.__cause__
-        msg = str(e).strip().splitlines()[-1] if str(e).strip() else type(e).__name__
-        print(f"error: {msg}", file=sys.stderr)
+    except Exception as e:
+        err = input_error(e)
+        if err is None:
+            # a bug, in shipmc or in a plug-in: the whole traceback (a worker's included) is what
+            # helps, and Hydra would print only its last line
+            traceback.print_exc()
+            sys.exit(1)
+        print(f"error: {err}", file=sys.stderr)
         sys.exit(2)
+
+
+def help_text() -> str:
+    """``shipmc --help``: the groups and their options, the presets, the outputs."""
+    conf = resources.files(config.CONF_MODULE)
+    groups = []
+    for d in sorted(p for p in conf.iterdir() if p.is_dir() and p.name not in ("hydra", "__pycache__")):
+        opts = sorted(f.name[:-5] for f in d.iterdir() if f.name.endswith(".yaml"))
+        groups.append(f"  {d.name:15s} {', '.join(opts)}")
+        for sub in sorted(p for p in d.iterdir() if p.is_dir() and p.name != "__pycache__"):
+            opts = sorted(f.name[:-5] for f in sub.iterdir() if f.name.endswith(".yaml"))
+            groups.append(f"  {d.name + '/' + sub.name:15s} {', '.join(opts)}")
+    return "\n".join([
+        "shipmc: batch Monte-Carlo simulation of ship trajectory-tracking control",
+        "",
+        "usage: shipmc [GROUP=OPTION ...] [KEY=VALUE ...]       one configuration, mc.runs replicates",
+        "       shipmc +sweep=NAME [KEY=A,B ...]                a preset multirun (no -m needed)",
+        "       shipmc -m KEY=A,B ...                           any multirun",
+        "       shipmc --cfg job                                print the composed config",
+        "       shipmc --hydra-help | --shell-completion install=bash",
+        "",
+        "config groups and their options (python -m shipmc is the same command):",
+        *groups,
+        "",
+        "examples:",
+        "  shipmc mc.runs=1000 waves.Hs=5",
+        "  shipmc experiment=robust_10hz start=offset ship.rate_max_deg_s=3",
+        "  shipmc debug=default                                  a tiny run, for trying things",
+        "  shipmc +sweep=waves controller=pid",
+        "",
+        "units in keys: SI is implicit (m, s, m/s, rad/s); other units are named (_deg, _deg_s, _pct).",
+        "",
+        "outputs: results/runs/<date>/<time>/ (one job) or results/sweeps/<sweep>/<time>/<job>/ with",
+        "  metrics.csv (one row per replicate), summary.csv, config.yaml, replicate_000.rrd (rerun FILE);",
+        "  a sweep also writes replicates.csv, summary.csv, tables/ and paired.csv into its folder.",
+        "Python API: import shipmc; shipmc.simulate([...]), shipmc.trace([...]), shipmc.sweep({...}).",
+    ])
+
+
+def cli() -> None:
+    """The ``shipmc`` console script (and ``python -m shipmc``)."""
+    args = sys.argv[1:]
+    if "--help" in args or "-h" in args:
+        print(help_text())
+        return
+    try:
+        refuse_renamed(a for a in args if not a.startswith("-"))
+    except ConfigError as e:
+        print(f"error: {e}", file=sys.stderr)
+        sys.exit(2)
+    main()

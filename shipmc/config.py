@@ -1,229 +1,135 @@
-"""Structured configs: the typed schema of every config group (units in the field names).
+"""Structured configs: the typed schema of every config group, and where the YAML lives.
 
-YAML options in ``conf/<group>/`` extend these schemas (``defaults: [<name>_schema, _self_]``), so
-a misspelt key or a wrong type fails when the config is composed.  Groups whose options are
-built by ``_target_`` (track, guidance, controller) have one schema per option.
+One source of defaults: a plug-in's schema is generated from its constructor (:func:`builds`:
+parameters, annotations and defaults), the other groups' schemas are the dataclasses below, and
+the YAML options in ``conf/<group>/`` hold only what a preset changes.  A misspelt key or a wrong
+type fails when the config is composed.
+
+Units in key names, one rule: SI units are implicit (m, s, m/s, rad/s, kg); a key in any other
+unit names it as a suffix (``_deg``, ``_deg_s``, ``_pct``).  Keys renamed by that rule are refused
+with their new name (:data:`RENAMED`).
+
+The configs ship inside the package as ``shipmc.conf`` (``pyproject.toml`` maps the top-level
+``conf/`` folder there), so an installed wheel finds them as Hydra's ``pkg://shipmc.conf``.
 """
+
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-from pathlib import Path
-from typing import Any, List, Optional
+import inspect
+import typing
+from dataclasses import dataclass, field, make_dataclass
+from importlib import resources
+from typing import Any
 
 from hydra.core.config_store import ConfigStore
 from omegaconf import MISSING, OmegaConf
 
+from . import controllers, guidance, tracks, waves
+
+CONF_MODULE = "shipmc.conf"
+
+
+def conf_dir() -> str:
+    """The folder of the shipped configs (for data files beside them, ``${shipmc_conf:}``)."""
+    return str(resources.files(CONF_MODULE))
+
+
+def builds(cls, **defaults):
+    """A structured-config dataclass for ``cls``: ``_target_`` plus one typed field per
+    constructor parameter with the constructor's default (``defaults`` replace some, e.g. an
+    interpolation); a parameter without a default is required (MISSING)."""
+    hints = typing.get_type_hints(cls.__init__)
+    fields = [("_target_", str, field(default=f"{cls.__module__}.{cls.__qualname__}")),
+              ("_convert_", str, field(default="all"))]  # plain lists, not ListConfig
+    for name, p in inspect.signature(cls.__init__).parameters.items():
+        if name == "self":
+            continue
+        d = defaults.get(name, p.default)
+        if d is inspect.Parameter.empty:
+            f = field(default=MISSING)
+        elif isinstance(d, (list, tuple)):
+            f = field(default_factory=lambda d=d: list(d))
+        else:
+            f = field(default=d)
+        fields.append((name, hints.get(name, Any), f))
+    return make_dataclass(f"{cls.__name__}Conf", fields)
+
 
 @dataclass
 class ShipConf:
-    """Ship data at its reference speed ``U`` [m/s]; ``speed`` [m/s] overrides it (Nomoto scaling
-    or the speed table)."""
+    """Ship data at its reference speed ``U`` [m/s]; ``speed`` [m/s] overrides it (Nomoto
+    scaling, or the speed table where one is given)."""
 
     name: str = MISSING
-    L: float = MISSING  # m
-    B: float = MISSING  # m
-    d: float = MISSING  # m
-    Cb: float = MISSING
+    L: float = MISSING  # m, length between perpendiculars
+    B: float = MISSING  # m, beam
+    d: float = MISSING  # m, draught
+    Cb: float = MISSING  # -, block coefficient
     U: float = MISSING  # m/s, speed of the K, T data
-    K: float = MISSING  # 1/s
-    T: float = MISSING  # s
+    K: float = MISSING  # 1/s, Nomoto gain
+    T: float = MISSING  # s, Nomoto time constant
     alpha: float = 0.0  # s^3, Norrbin cubic coefficient
-    speed: Optional[float] = None  # m/s, None = U
-    table_U: Optional[List[float]] = None  # m/s
-    table_K: Optional[List[float]] = None  # 1/s
-    table_T: Optional[List[float]] = None  # s
-    table_n3: Optional[List[float]] = None  # s^2
-    K_E: float = 1.0
-    T_E: float = 2.5  # s, 0 = ideal servo
+    speed: float | None = None  # m/s, None = U
+    table_U: list[float] | None = None  # m/s
+    table_K: list[float] | None = None  # 1/s
+    table_T: list[float] | None = None  # s
+    table_n3: list[float] | None = None  # s^2
+    K_E: float = 1.0  # -, servo gain
+    T_E: float = 2.5  # s, servo time constant, 0 = ideal servo
     delta_max_deg: float = 35.0
     rate_max_deg_s: float = 3.0
-    A_L: Optional[float] = None  # m^2, lateral windage area (None: 0.1 L^2)
-    model: Optional[Any] = None  # a user's plant model (_target_, see vessel.PlantModel); None: Norrbin
+    A_L: float | None = None  # m^2, lateral windage area (None: 0.1 L^2)
+    model: Any | None = None  # a plant (truth) model node (_target_, contracts.PlantModel); None: Norrbin
     source: str = ""
-
-
-@dataclass
-class SinusoidConf:
-    _target_: str = "shipmc.tracks.Sinusoid"
-    amplitude: float = 300.0  # m
-    wavelength: float = 5000.0  # m
-    length_x: float = float("inf")  # m, extent along x
-
-
-@dataclass
-class MultisineConf:
-    _target_: str = "shipmc.tracks.Multisine"
-    _convert_: str = "all"
-    amplitudes: List[float] = field(default_factory=lambda: [300.0])  # m
-    wavelengths: List[float] = field(default_factory=lambda: [5000.0])  # m
-    phases: Optional[List[float]] = None  # rad
-    length_x: float = float("inf")  # m
-
-
-@dataclass
-class CircleConf:
-    _target_: str = "shipmc.tracks.Circle"
-    radius: float = 2000.0  # m
-    direction: int = 1  # +1 starboard (clockwise), -1 port
-    laps: float = 1.0
-
-
-@dataclass
-class FigureEightConf:
-    _target_: str = "shipmc.tracks.FigureEight"
-    size: float = 3000.0  # m, half-width a of the lemniscate
-    laps: float = 1.0
-
-
-@dataclass
-class WaypointRouteConf:
-    _target_: str = "shipmc.tracks.WaypointRoute"
-    _convert_: str = "all"
-    waypoints: List[Any] = MISSING  # [[x, y], ...] m (checked by the track)
-    turn_radius: float = 500.0  # m
-    window: float = 1000.0  # m
-
-
-@dataclass
-class CsvRouteConf:
-    _target_: str = "shipmc.tracks.CsvRoute"
-    path: str = MISSING  # CSV with columns x_m, y_m
-    turn_radius: float = 500.0  # m
-    window: float = 1000.0  # m
-
-
-@dataclass
-class TanhGuidanceConf:
-    _target_: str = "shipmc.guidance.TanhGuidance"
-    l0: float = 0.003  # 1/m
-    l1: float = 3.0  # m/s
-    l2: float = 0.008  # rad/s
-
-
-@dataclass
-class LOSGuidanceConf:
-    _target_: str = "shipmc.guidance.LOSGuidance"
-    lookahead: float = 500.0  # m
-
-
-@dataclass
-class EsoBftsmConf:
-    _target_: str = "shipmc.controllers.EsoBftsm"
-    c1: float = 1.0
-    tau: float = 3.0
-    gamma: float = 1.4
-    lam: float = 9 / 7
-    alpha: float = 1.0
-    beta: float = 125.0
-    m_over_n: float = 53 / 55
-    mu: float = 1.0
-    eta: float = 0.01
-    anti_windup: bool = False
-    use_r_hat: bool = False
-    w0: float = 100.0  # rad/s, ESO bandwidth
-
-
-@dataclass
-class EsoBntsmConf:
-    _target_: str = "shipmc.controllers.EsoBntsm"
-    c1: float = 1.0
-    tau: float = 3.0
-    beta: float = 1 / 125
-    p_over_q: float = 9 / 7
-    k: float = 1e-3  # rad/s^2
-    phi: float = 1e-3  # rad, boundary layer
-    anti_windup: bool = False
-    use_r_hat: bool = False
-    w0: float = 100.0
-
-
-@dataclass
-class BacksteppingConf:
-    _target_: str = "shipmc.controllers.Backstepping"
-    c1: float = 0.05  # 1/s
-    c2: float = 0.2  # 1/s
-    k1: float = 0.01  # 1/s^2, weight of e1 in V (textbook: 1)
-    tau: float = 3.0  # s
-    use_eso: bool = True
-    use_r_hat: bool = False
-    w0: float = 100.0
-
-
-@dataclass
-class PIDConf:
-    _target_: str = "shipmc.controllers.PID"
-    wn: float = 0.05  # rad/s, closed-loop natural frequency
-    zeta: float = 1.0
 
 
 @dataclass
 class WavesConf:
     Hs: float = 3.0  # m, significant wave height (0 = calm)
-    chi_deg: float = 45.0  # deg, encounter angle (0 following, 180 head seas)
-    spectrum: Any = MISSING  # group waves/spectrum: pm | jonswap | ittc (a _target_ node)
+    chi_deg: float = 45.0  # encounter angle (0 following, 180 head seas)
+    spectrum: Any = MISSING  # group waves/spectrum: pm | jonswap | ittc (a _target_ node), or a name
     n_components: int = 64
     f_lo: float = 0.5  # x omega_p
     f_hi: float = 5.0  # x omega_p
-    # equivalent_rudder | froude_krylov | mean_drift | none, or a _target_ node (waves.yaw_forcing)
+    # equivalent_rudder | froude_krylov | mean_drift | none, or a _target_ node (contracts.YawModel)
     yaw_model: Any = "equivalent_rudder"
     rudder_deg_per_m: float = 6.0  # deg of equivalent rudder per m of elevation
-    ramp_s: float = 60.0  # s, smooth build-up of the sea from rest
-
-
-@dataclass
-class PMConf:
-    _target_: str = "shipmc.waves.PiersonMoskowitz"
-    Hs: float = "${..Hs}"  # type: ignore[assignment]
-
-
-@dataclass
-class JonswapConf:
-    _target_: str = "shipmc.waves.Jonswap"
-    Hs: float = "${..Hs}"  # type: ignore[assignment]
-    Tp: Optional[float] = None  # s, None: the PM peak period of Hs
-    gamma: float = 3.3
-
-
-@dataclass
-class ITTCConf:
-    _target_: str = "shipmc.waves.ITTC"
-    Hs: float = "${..Hs}"  # type: ignore[assignment]
-    T1: Optional[float] = None  # s, mean period; None: 0.772 x the PM peak period
+    ramp: float = 60.0  # s, smooth build-up of the sea from rest
 
 
 @dataclass
 class WindConf:
-    speed_m_s: float = 0.0  # mean true wind speed (0 = no wind)
+    speed: float = 0.0  # m/s, mean true wind speed (0 = no wind)
     gamma_deg: float = 90.0  # direction the wind blows towards, relative to the course
     gusts: bool = True  # Harris-spectrum gusts
     n_components: int = 32
-    c_N: float = 0.1  # yaw-moment coefficient amplitude
+    c_N: float = 0.1  # -, yaw-moment coefficient amplitude
 
 
 @dataclass
 class CurrentConf:
-    speed_m_s: float = 0.0
+    speed: float = 0.0  # m/s
     direction_deg: float = 90.0  # direction the water flows towards, from north (NED)
 
 
 @dataclass
 class InitConf:
-    """Initial pose relative to the track start: lateral offset, heading error, yaw rate."""
+    """Initial pose relative to the track point sigma0: lateral offset, heading error, yaw rate."""
 
     sigma0: float = 0.0  # track parameter of the start point
-    dy_m: float = 0.0  # m, to starboard of the path
-    dpsi_deg: float = 0.0  # deg, relative to the path tangent
-    r_deg_s: float = 0.0  # deg/s
+    dy: float = 0.0  # m, to starboard of the path
+    dpsi_deg: float = 0.0  # relative to the path tangent
+    r_deg_s: float = 0.0
 
 
 @dataclass
 class SimConf:
-    duration_s: float = 600.0
-    dt_s: float = 0.1  # integration step; ETD-RK4 is within 0.1 % of RK4 at 0.01 s here
+    duration: float = 600.0  # s
+    dt: float = 0.1  # s, integration step
     mode: str = "continuous"  # continuous | sampled
     scheme: str = "etdrk4"  # continuous mode: etdrk4 (ESO linear part exact) | rk4
-    Ts_s: float = 0.1  # autopilot sample time (sampled mode)
-    diverge_xte_m: float = 1000.0
+    Ts: float = 0.1  # s, autopilot sample time (sampled mode)
+    diverge_xte: float = 1000.0  # m
     diverge_r_deg_s: float = 30.0
     init: InitConf = field(default_factory=InitConf)
 
@@ -244,15 +150,15 @@ class MCConf:
     batch: int = 1024  # replicates integrated together
     workers: int = 0  # processes inside a job; 0 = all cores in a single run, 1 in a multirun
     perturb: PerturbConf = field(default_factory=PerturbConf)
-    init_dy_std_m: float = 0.0  # Gaussian spread of the initial lateral offset
+    init_dy_std: float = 0.0  # m, Gaussian spread of the initial lateral offset
     init_dpsi_std_deg: float = 0.0  # Gaussian spread of the initial heading error
 
 
 @dataclass
 class MetricsConf:
-    xte_band_m: float = 10.0
-    s_band: float = 1e-3
-    steady_after_s: float = 300.0
+    xte_band: float = 10.0  # m, settling band
+    s_band: float = 1e-3  # rad, sliding-variable band
+    steady_after: float = 300.0  # s, start of the steady-state window
     reversal_deadband_deg: float = 0.1
 
 
@@ -261,7 +167,7 @@ class RecordConf:
     """Which replicates of each job stream to Rerun, and where."""
 
     sink: str = "save"  # save (an .rrd beside metrics.csv) | spawn (a viewer) | connect | none
-    replicates: List[int] = field(default_factory=lambda: [0])
+    replicates: list[int] = field(default_factory=lambda: [0])
     every: int = 1  # keep every n-th sample instant
     chunk: int = 1000  # sample instants per columnar send
     url: str = "rerun+http://127.0.0.1:9876/proxy"  # connect: a running viewer's gRPC address
@@ -284,39 +190,48 @@ class Config:
     resume: bool = False  # skip jobs whose folder already holds their results
 
 
+#: input keys renamed by the unit rule: old -> new
+RENAMED = {
+    "sim.duration_s": "sim.duration", "sim.dt_s": "sim.dt", "sim.Ts_s": "sim.Ts",
+    "sim.diverge_xte_m": "sim.diverge_xte", "sim.init.dy_m": "sim.init.dy",
+    "waves.ramp_s": "waves.ramp", "wind.speed_m_s": "wind.speed", "current.speed_m_s": "current.speed",
+    "mc.init_dy_std_m": "mc.init_dy_std", "metrics.xte_band_m": "metrics.xte_band",
+    "metrics.steady_after_s": "metrics.steady_after",
+}
+
+_HS = "${..Hs}"  # a spectrum's Hs follows waves.Hs
+
 SCHEMAS = {
     ("ship", "ship_schema"): ShipConf,
-    ("track", "sinusoid_schema"): SinusoidConf,
-    ("track", "multisine_schema"): MultisineConf,
-    ("track", "circle_schema"): CircleConf,
-    ("track", "figure_eight_schema"): FigureEightConf,
-    ("track", "route_schema"): WaypointRouteConf,
-    ("track", "route_csv_schema"): CsvRouteConf,
-    ("guidance", "tanh_schema"): TanhGuidanceConf,
-    ("guidance", "los_schema"): LOSGuidanceConf,
-    ("controller", "eso_bftsm_schema"): EsoBftsmConf,
-    ("controller", "eso_bntsm_schema"): EsoBntsmConf,
-    ("controller", "backstepping_schema"): BacksteppingConf,
-    ("controller", "pid_schema"): PIDConf,
+    ("track", "sinusoid_schema"): builds(tracks.Sinusoid),
+    ("track", "multisine_schema"): builds(tracks.Multisine),
+    ("track", "circle_schema"): builds(tracks.Circle),
+    ("track", "figure_eight_schema"): builds(tracks.FigureEight),
+    ("track", "route_schema"): builds(tracks.WaypointRoute),
+    ("track", "route_csv_schema"): builds(tracks.CsvRoute),
+    ("guidance", "tanh_schema"): builds(guidance.TanhGuidance),
+    ("guidance", "los_schema"): builds(guidance.LOSGuidance),
+    ("controller", "eso_bftsm_schema"): builds(controllers.EsoBftsm),
+    ("controller", "eso_bntsm_schema"): builds(controllers.EsoBntsm),
+    ("controller", "backstepping_schema"): builds(controllers.Backstepping),
+    ("controller", "pid_schema"): builds(controllers.PID),
     ("waves", "waves_schema"): WavesConf,
-    ("waves/spectrum", "pm_schema"): PMConf,
-    ("waves/spectrum", "jonswap_schema"): JonswapConf,
-    ("waves/spectrum", "ittc_schema"): ITTCConf,
+    ("waves/spectrum", "pm_schema"): builds(waves.PiersonMoskowitz, Hs=_HS),
+    ("waves/spectrum", "jonswap_schema"): builds(waves.Jonswap, Hs=_HS),
+    ("waves/spectrum", "ittc_schema"): builds(waves.ITTC, Hs=_HS),
     ("wind", "wind_schema"): WindConf,
     ("current", "current_schema"): CurrentConf,
     ("record", "record_schema"): RecordConf,
 }
 
 
-CONF_DIR = str(Path(__file__).resolve().parent.parent / "conf")
-
-
 def register() -> None:
     if not OmegaConf.has_resolver("shipmc_conf"):
-        # ${shipmc_conf:} is the conf/ folder, for data files shipped beside the configs
-        OmegaConf.register_new_resolver("shipmc_conf", lambda: CONF_DIR)
+        # ${shipmc_conf:} is the conf folder, for data files shipped beside the configs
+        OmegaConf.register_new_resolver("shipmc_conf", conf_dir)
     cs = ConfigStore.instance()
     cs.store(name="config_schema", node=Config)
     # under schema/<group>, so they do not show up among a group's options
     for (group, name), node in SCHEMAS.items():
         cs.store(group=f"schema/{group}", name=name, node=node)
+

@@ -1,18 +1,10 @@
 r"""Heading controllers: delta_E from the desired heading and the measured or estimated state.
 
-Interface (all batch arrays of shape (N,), angles in rad)::
+The contract every controller meets is ``shipmc.contracts.Controller``; the signals it reads are
+``shipmc.contracts.Signals`` (e1 = wrap(psi - psi_d) [rad], psi_d_dot, r, r_hat [rad/s], h_hat
+[rad/s^2], delta [rad]).
 
-    n_states, state_names        internal states integrated by the simulator
-    uses_eso, w0                 whether the simulator runs an ESO of bandwidth w0 [rad/s] and feeds
-                                 h_hat = z3 (else h_hat is the model term -a1 r - a2 r^3)
-    bind(ship)                   nominal model (a1, a2, b) of the design
-    init(sig) -> (n_states, N)
-    __call__(sig, states) -> (delta_E [rad], dstates, extras: dict of diagnostics, e.g. 's')
-
-``sig`` carries ``e1`` = wrap(psi - psi_d) [rad], ``psi_d_dot`` [rad/s], ``r`` [rad/s] (gyro),
-``r_hat`` = z2 [rad/s], ``h_hat`` [rad/s^2], ``delta`` [rad].
-
-ESO-BFTSM (paper eq. 23-35, corrected law, model.md §4)::
+ESO-BFTSM (paper eq. 23-35, corrected law, docs/model.md, Controller)::
 
     rbar = -c1 e1 + psi_d',   tau r_d' + r_d = rbar,  r_d(0) = rbar(0)      (DSC filter)
     e2 = r - r_d,             E' = e2                   (E frozen while |delta_E| > delta_max
@@ -25,8 +17,22 @@ sig(x)^a = sign(x) |x|^a. The printed eq. 35 has a spurious e2^(lambda-gamma) fa
 e2 = 0); the law above follows from the paper's own s and reaching law
 s' = -beta lambda |e2|^(lambda-1) (mu sig(s)^(m/n) + eta s).
 
-Units: c1 [1/s], tau [s], alpha [s^(1-gamma) rad^(1-gamma)], beta [s^lambda rad^(1-lambda)], mu, eta
-such that s is in rad.
+Parameters (paper values are the defaults, docs/model.md, Controller):
+
+=========  ===========================  =======================================================
+name       unit                         meaning
+=========  ===========================  =======================================================
+c1         1/s                          heading-error gain of the virtual yaw rate (paper 1)
+tau        s                            DSC filter time constant (paper 3)
+gamma      -                            exponent of E in s (paper 7/5)
+lam        -                            exponent lambda of e2 in s (paper 9/7)
+alpha      rad^(1-gamma)                weight of sig(E)^gamma (paper 1)
+beta       s^lam rad^(1-lam)            weight of sig(e2)^lambda (paper 125)
+m_over_n   -                            reaching-law exponent m/n (paper 53/55)
+mu         rad^(1-m/n) s^-2             reaching-law gain of sig(s)^(m/n) (paper 1); s is in rad
+eta        s^-2                         linear reaching-law gain (paper 0.01)
+w0         rad/s                        ESO bandwidth (paper 100)
+=========  ===========================  =======================================================
 """
 from __future__ import annotations
 
@@ -44,8 +50,7 @@ class _DSC:
     uses_eso = True
 
     def bind(self, ship):
-        self.b, self.a1, self.a2 = ship.b, ship.a1, ship.a2
-        self.delta_max = ship.delta_max
+        self.b, self.delta_max = ship.b, ship.delta_max
         return self
 
     def _rbar(self, sig):
@@ -62,8 +67,7 @@ class _SlidingDSC(_DSC):
     """Shared by the terminal sliding modes: states r_d and E = int e2, E frozen while the command
     exceeds the rudder limit when ``anti_windup`` is on."""
 
-    n_states = 2
-    state_names = ("r_d", "E")
+    n_states = 2  # r_d, E
 
     def init(self, sig):
         return np.stack((self._rbar(sig), np.zeros_like(sig.e1)))
@@ -76,8 +80,9 @@ class _SlidingDSC(_DSC):
 class EsoBftsm(_SlidingDSC):
     """ESO-based backstepping fast terminal sliding mode (the paper's controller)."""
 
-    def __init__(self, c1=1.0, tau=3.0, gamma=7 / 5, lam=9 / 7, alpha=1.0, beta=125.0,
-                 m_over_n=53 / 55, mu=1.0, eta=0.01, anti_windup=False, use_r_hat=False, w0=100.0):
+    def __init__(self, c1: float = 1.0, tau: float = 3.0, gamma: float = 7 / 5, lam: float = 9 / 7,
+                 alpha: float = 1.0, beta: float = 125.0, m_over_n: float = 53 / 55, mu: float = 1.0,
+                 eta: float = 0.01, anti_windup: bool = False, use_r_hat: bool = False, w0: float = 100.0):
         self.w0 = w0
         self.c1, self.tau, self.gamma, self.lam = c1, tau, gamma, lam
         self.alpha, self.beta, self.m_over_n, self.mu, self.eta = alpha, beta, m_over_n, mu, eta
@@ -106,8 +111,9 @@ class EsoBntsm(_SlidingDSC):
     k [rad/s^2].
     """
 
-    def __init__(self, c1=1.0, tau=3.0, beta=1 / 125, p_over_q=9 / 7, k=1e-3, phi=1e-3,
-                 anti_windup=False, use_r_hat=False, w0=100.0):
+    def __init__(self, c1: float = 1.0, tau: float = 3.0, beta: float = 1 / 125, p_over_q: float = 9 / 7,
+                 k: float = 1e-3, phi: float = 1e-3, anti_windup: bool = False, use_r_hat: bool = False,
+                 w0: float = 100.0):
         self.w0 = w0
         self.c1, self.tau, self.beta, self.pq, self.k, self.phi = c1, tau, beta, p_over_q, k, phi
         self.anti_windup, self.use_r_hat = anti_windup, use_r_hat
@@ -133,10 +139,10 @@ class Backstepping(_DSC):
     c1, c2 [1/s], k1 [1/s^2].
     """
 
-    n_states = 1
-    state_names = ("r_d",)
+    n_states = 1  # r_d
 
-    def __init__(self, c1=0.05, c2=0.2, k1=0.01, tau=3.0, use_eso=True, use_r_hat=False, w0=100.0):
+    def __init__(self, c1: float = 0.05, c2: float = 0.2, k1: float = 0.01, tau: float = 3.0,
+                 use_eso: bool = True, use_r_hat: bool = False, w0: float = 100.0):
         self.w0, self.k1 = w0, k1
         self.c1, self.c2, self.tau, self.uses_eso, self.use_r_hat = c1, c2, tau, use_eso, use_r_hat
 
@@ -159,11 +165,10 @@ class PID:
     The integral is frozen while the command exceeds the rudder limit.
     """
 
-    n_states = 1
-    state_names = ("int_e1",)
+    n_states = 1  # integral of e1
     uses_eso = False
 
-    def __init__(self, wn=0.05, zeta=1.0):
+    def __init__(self, wn: float = 0.05, zeta: float = 1.0):
         self.wn, self.zeta = wn, zeta
 
     def bind(self, ship):
@@ -172,7 +177,6 @@ class PID:
         self.Kd = (2 * self.zeta * self.wn * T - 1) / K
         self.Ki = self.wn * self.Kp / 10
         self.delta_max = ship.delta_max
-        self.b, self.a1, self.a2 = ship.b, ship.a1, ship.a2
         return self
 
     def init(self, sig):

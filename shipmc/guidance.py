@@ -1,6 +1,6 @@
 r"""Guidance: the desired heading psi_d and its rate psi_d' from the cross-track error.
 
-Paper eq. 8 (tanh law, model.md §2), with a state dpsi_d [rad]::
+Paper eq. 8 (tanh law, docs/model.md, Guidance), with a state dpsi_d [rad]::
 
     dpsi    = psi - psi_p
     dy'     = component of the ground velocity along the path normal   [m/s]
@@ -15,9 +15,7 @@ Lookahead LOS (Fossen 2011, §10.3.2), stateless::
 
     psi_d  = psi_p + atan(-dy / Delta),   psi_d' = psi_p' - Delta dy' / (Delta^2 + dy^2)
 
-Interface: ``n_states``, ``init(sig) -> states (n_states, N)`` and
-``__call__(sig, states) -> (psi_d, psi_d_dot, dstates)``; ``sig`` carries the batch arrays
-``dy`` [m], ``dy_dot`` [m/s], ``psi_p`` [rad], ``psi_p_dot`` [rad/s].
+Contract: ``shipmc.contracts.Guidance``.
 """
 from __future__ import annotations
 
@@ -27,8 +25,7 @@ import numpy as np
 class TanhGuidance:
     """The paper's integral tanh desired-heading law (eq. 8)."""
 
-    n_states = 1
-    state_names = ("dpsi_d",)
+    n_states = 1  # dpsi_d
 
     def __init__(self, l0: float = 0.003, l1: float = 3.0, l2: float = 0.008):
         self.l0, self.l1, self.l2 = l0, l1, l2
@@ -46,7 +43,6 @@ class LOSGuidance:
     """Lookahead-based line-of-sight guidance, lookahead distance Delta [m]."""
 
     n_states = 0
-    state_names = ()
 
     def __init__(self, lookahead: float = 500.0):
         self.lookahead = lookahead

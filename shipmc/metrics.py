@@ -8,8 +8,8 @@ column                      unit     definition
 ==========================  =======  ==========================================================
 xte_rms_m, xte_max_m        m        RMS and max |dy| over the run
 xte_iae_m_s                 m s      integral of |dy|
-xte_rms_steady_m, _max_     m        the same over t >= steady_after_s
-settling_time_s             s        last time |dy| > xte_band_m (NaN: still outside at the end)
+xte_rms_steady_m, _max_     m        the same over t >= metrics.steady_after
+settling_time_s             s        last time |dy| > metrics.xte_band (NaN: still outside at the end)
 heading_err_rms_deg         deg      RMS of e1 = psi - psi_d
 rudder_max_deg, _rms_       deg      max and RMS of the rudder angle delta
 rudder_cmd_max_deg          deg      max |delta_E| (commanded, before the limits)
@@ -35,7 +35,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-
 REASONS = ("", "nonfinite", "xte", "yaw_rate", "circling")
 
 
@@ -49,20 +48,22 @@ def _max_into(acc, v, a):
 
 @dataclass
 class MetricSettings:
-    """Thresholds of the metrics. Bands in m and rad, times in s, deadband in rad."""
+    """Thresholds of the metrics and of divergence (from ``metrics`` and ``sim``)."""
 
-    xte_band: float = 10.0  #: settling band on |dy| [m]
-    s_band: float = 1e-3  #: convergence band on |s| [rad]
-    steady_after: float = 300.0  #: start of the steady-state window [s]
-    reversal_deadband: float = np.deg2rad(0.1)  #: [rad]
+    xte_band: float  #: settling band on |dy| [m]
+    s_band: float  #: convergence band on |s| [rad]
+    steady_after: float  #: start of the steady-state window [s]
+    reversal_deadband: float  #: [rad]
+    diverge_xte: float  #: |dy| beyond which a replicate has diverged [m]
+    diverge_r: float  #: |r| beyond which a replicate has diverged [rad/s]
 
 
 class Metrics:
     """Running metrics of a batch of N replicates."""
 
-    def __init__(self, N, ship, track, ms: MetricSettings, diverge_xte, diverge_r, uses_eso):
+    def __init__(self, N, ship, track, ms: MetricSettings, uses_eso: bool):
         self.N, self.ship, self.track, self.ms = N, ship, track, ms
-        self.diverge_xte, self.diverge_r, self.uses_eso = diverge_xte, diverge_r, uses_eso
+        self.diverge_xte, self.diverge_r, self.uses_eso = ms.diverge_xte, ms.diverge_r, uses_eso
         z = lambda: np.zeros(N)  # noqa: E731
         self.alive = np.ones(N, bool)
         self.reason = np.zeros(N, int)
@@ -142,7 +143,7 @@ class Metrics:
         self.ext = np.where(a & ((newdir != self.dir) | extend), delta, self.ext)
         self.dir = newdir
         # -- sliding variable and observer ------------------------------------------------
-        s = getattr(sig, "extras", {}).get("s")
+        s = sig.extras.get("s")
         if s is not None:
             self.has_s = True
             sout = a & (np.abs(s) > self.ms.s_band)

@@ -13,13 +13,16 @@ import pandas as pd
 from hydra.utils import instantiate
 from omegaconf import DictConfig, OmegaConf
 
-from .integrator import Loop, Settings, simulate
-from .metrics import MetricSettings, Metrics
+from . import contracts
+from .errors import ConfigError
+from .integrator import Settings, simulate
+from .loop import Loop
+from .metrics import Metrics, MetricSettings
 from .vessel import Ship, ship_from_table
 from .waves import ITTC, Jonswap, PiersonMoskowitz, SeaState, realise, yaw_forcing
+from .wind import Wind, combine, wind_forcing
 
 SPECTRA = {"pm": PiersonMoskowitz, "jonswap": Jonswap, "ittc": ITTC}
-from .wind import Wind, combine, wind_forcing
 
 STREAM_WAVES, STREAM_PLANT, STREAM_INIT, STREAM_WIND = 0, 1, 2, 3
 
@@ -44,10 +47,10 @@ def make_spectrum(c):
     a _target_ (the waves/spectrum group, or a user's own class)."""
     if isinstance(c.spectrum, str):
         if c.spectrum not in SPECTRA:
-            raise ValueError(f"waves.spectrum={c.spectrum!r}: allowed {', '.join(SPECTRA)} "
-                             "or a node with a _target_")
+            raise ConfigError(f"waves.spectrum={c.spectrum!r}: allowed {', '.join(SPECTRA)} "
+                              "or a node with a _target_")
         return SPECTRA[c.spectrum](c.Hs)
-    return instantiate(c.spectrum)
+    return contracts.check(instantiate(c.spectrum), "waves.spectrum")
 
 
 def make_sea(c) -> SeaState:
@@ -57,15 +60,14 @@ def make_sea(c) -> SeaState:
 
 def settings(cfg) -> Settings:
     s = cfg.sim
-    return Settings(duration=s.duration_s, dt=s.dt_s, mode=s.mode, scheme=s.scheme, Ts=s.Ts_s,
-                    diverge_xte=s.diverge_xte_m, diverge_r=np.deg2rad(s.diverge_r_deg_s),
-                    ramp=cfg.waves.ramp_s)
+    return Settings(duration=s.duration, dt=s.dt, mode=s.mode, scheme=s.scheme, Ts=s.Ts, ramp=cfg.waves.ramp)
 
 
 def metric_settings(cfg) -> MetricSettings:
-    m = cfg.metrics
-    return MetricSettings(xte_band=m.xte_band_m, s_band=m.s_band, steady_after=m.steady_after_s,
-                          reversal_deadband=np.deg2rad(m.reversal_deadband_deg))
+    m, s = cfg.metrics, cfg.sim
+    return MetricSettings(xte_band=m.xte_band, s_band=m.s_band, steady_after=m.steady_after,
+                          reversal_deadband=np.deg2rad(m.reversal_deadband_deg),
+                          diverge_xte=s.diverge_xte, diverge_r=np.deg2rad(s.diverge_r_deg_s))
 
 
 def build_loop(cfg: DictConfig, indices) -> Loop:
@@ -84,23 +86,23 @@ def build_loop(cfg: DictConfig, indices) -> Loop:
     sea = make_sea(cfg.waves)
     real = realise(sea, ship.U, rngs(seed, indices, STREAM_WAVES))
     ym = cfg.waves.yaw_model
-    forcing = yaw_forcing(ym if isinstance(ym, str) else instantiate(ym), real, sea, ship, plant.b,
-                          cfg.waves.rudder_deg_per_m)
+    ym = ym if isinstance(ym, str) else contracts.check(instantiate(ym), "waves.yaw_model")
+    forcing = yaw_forcing(ym, real, sea, ship, plant.b, cfg.waves.rudder_deg_per_m)
     if cfg.ship.get("model"):
-        plant = instantiate(cfg.ship.model, _partial_=True)(batch=plant)  # batch is no config
+        plant = contracts.check(instantiate(cfg.ship.model), "ship.model").bind(plant)
     wc = cfg.wind
-    if wc.speed_m_s > 0:
-        wind = Wind(speed=wc.speed_m_s, gamma=np.deg2rad(wc.gamma_deg), gusts=wc.gusts,
+    if wc.speed > 0:
+        wind = Wind(speed=wc.speed, gamma=np.deg2rad(wc.gamma_deg), gusts=wc.gusts,
                     n_components=wc.n_components, c_N=wc.c_N)
         A_L = cfg.ship.A_L if cfg.ship.A_L is not None else 0.1 * ship.L ** 2
         forcing = combine(forcing, wind_forcing(wind, ship, A_L, rngs(seed, indices, STREAM_WIND)))
     cur = cfg.current
-    current = (cur.speed_m_s * np.cos(np.deg2rad(cur.direction_deg)),
-               cur.speed_m_s * np.sin(np.deg2rad(cur.direction_deg)))
+    current = (cur.speed * np.cos(np.deg2rad(cur.direction_deg)),
+               cur.speed * np.sin(np.deg2rad(cur.direction_deg)))
     # initial pose: offset from the track point sigma0 along its normal, heading off its tangent
     ini = cfg.sim.init
     z = np.stack([g.standard_normal(2) for g in rngs(seed, indices, STREAM_INIT)]).T
-    dy = ini.dy_m + cfg.mc.init_dy_std_m * z[0]
+    dy = ini.dy + cfg.mc.init_dy_std * z[0]
     dpsi = np.deg2rad(ini.dpsi_deg + cfg.mc.init_dpsi_std_deg * z[1])
     px, py, dxs, dys = (float(v[0]) for v in track.curve(np.array([float(ini.sigma0)]))[:4])
     psi_p = np.arctan2(dys, dxs)
@@ -110,7 +112,7 @@ def build_loop(cfg: DictConfig, indices) -> Loop:
     x0[2] = psi_p + dpsi
     x0[3] = np.deg2rad(ini.r_deg_s)
     return Loop(ship=ship, plant=plant, track=track, guidance=guidance, controller=controller,
-                forcing=forcing, x0=x0, w0=getattr(controller, "w0", 0.0), current=current)
+                forcing=forcing, x0=x0, current=current)
 
 
 def recorder(cfg: DictConfig, loop, indices, out):
@@ -127,7 +129,7 @@ def recorder(cfg: DictConfig, loop, indices, out):
 
     return Recorder([indices.index(r) for r in wanted], wanted, loop.ship, loop.track,
                     OmegaConf.to_yaml(cfg), sink=rc.sink, out=out, url=rc.url, every=rc.every,
-                    chunk=rc.chunk, extent=1.2 * loop.ship.U * cfg.sim.duration_s)
+                    chunk=rc.chunk, extent=1.2 * loop.ship.U * cfg.sim.duration)
 
 
 def run_batch(cfg: DictConfig, indices, trace=None, progress=None, out=None) -> pd.DataFrame:
@@ -135,8 +137,7 @@ def run_batch(cfg: DictConfig, indices, trace=None, progress=None, out=None) -> 
     folder ``out`` the replicates of ``record.replicates`` are streamed to Rerun."""
     loop = build_loop(cfg, indices)
     st = settings(cfg)
-    m = Metrics(loop.N, loop.ship, loop.track, metric_settings(cfg), st.diverge_xte,
-                st.diverge_r, loop.observer is not None)
+    m = Metrics(loop.N, loop.ship, loop.track, metric_settings(cfg), loop.observer is not None)
     rec = recorder(cfg, loop, indices, out) if trace is None else None
     simulate(loop, st, m, trace=rec.trace if rec else trace, progress=progress)
     df = pd.DataFrame(m.result())

@@ -1,4 +1,4 @@
-r"""Linear extended state observer (paper eq. 13-14, gains corrected; model.md §3).
+r"""Linear extended state observer (paper eq. 13-14, gains corrected; docs/model.md, Observer).
 
 Bandwidth parametrisation (Gao 2003), e = z1 - psi::
 

@@ -3,7 +3,7 @@ r"""Tracks: desired paths and the exact projection of the ship onto them.
 A track is a curve c(sigma) = (x_p(sigma), y_p(sigma)) [m] with a parameter sigma (its own
 unit, e.g. the x coordinate for the sinusoid).  From the projection sigma* of the ship's
 position p onto the curve (the nearest point, found by Newton iteration on
-g(sigma) = (c - p) . c' = 0, warm-started from the previous value) follow (model.md §2):
+g(sigma) = (c - p) . c' = 0, warm-started from the previous value) follow (docs/model.md, Guidance):
 
     psi_p = atan2(y_p', x_p')                       path tangent angle [rad]
     kappa = (x_p' y_p'' - y_p' x_p'') / |c'|^3      signed curvature [1/m], > 0 turning to starboard
@@ -21,6 +21,8 @@ from dataclasses import dataclass
 
 import numpy as np
 from scipy.interpolate import CubicHermiteSpline
+
+from .errors import ConfigError
 
 
 @dataclass
@@ -48,12 +50,6 @@ class Track:
     def curve(self, sigma):
         """(x, y, x', y', x'', y'') at sigma; derivatives with respect to sigma."""
         raise NotImplementedError
-
-    # -- derived ------------------------------------------------------------------------
-    def start_pose(self):
-        """(x, y, psi_p) at the start of the track."""
-        x, y, dx, dy, _, _ = self.curve(np.array([self.sigma_start]))
-        return float(x[0]), float(y[0]), float(np.arctan2(dy[0], dx[0]))
 
     def initial_sigma(self, x, y, window=None, n=2001):
         """Global nearest-point search on a grid (first call only), refined by Newton."""
@@ -124,13 +120,13 @@ class Multisine(Track):
     """y = sum_j A_j sin(2 pi x / lambda_j + phi_j), parametrised by x [m]: the paper's "complex
     curve" as a sum of sinusoids. amplitudes [m], wavelengths [m], phases [rad]."""
 
-    def __init__(self, amplitudes=(300.0,), wavelengths=(5000.0,), phases=None,
-                 length_x: float = np.inf):
+    def __init__(self, amplitudes: list[float] = (300.0,), wavelengths: list[float] = (5000.0,),
+                 phases: list[float] | None = None, length_x: float = np.inf):
         self.A = np.asarray(amplitudes, float)[:, None]
         self.k = 2 * np.pi / np.asarray(wavelengths, float)[:, None]
         self.phi = np.zeros_like(self.A) if phases is None else np.asarray(phases, float)[:, None]
         if not (self.A.shape == self.k.shape == self.phi.shape):
-            raise ValueError("track: amplitudes, wavelengths and phases must have the same length")
+            raise ConfigError("track: amplitudes, wavelengths and phases must have the same length")
         self.sigma_end = length_x
 
     def curve(self, sigma):
@@ -161,8 +157,10 @@ class Circle(Track):
     Parametrised by arc length sigma [m]: heading psi_p = direction sigma / R."""
 
     def __init__(self, radius: float = 2000.0, direction: int = 1, laps: float = 1.0):
-        if radius <= 0 or direction not in (1, -1):
-            raise ValueError("track: radius must be > 0 m and direction +1 or -1")
+        if not radius > 0:
+            raise ConfigError(f"track.radius={radius!r} is out of range: allowed > 0 m")
+        if direction not in (1, -1):
+            raise ConfigError(f"track.direction={direction!r} is out of range: allowed +1 (starboard), -1 (port)")
         self.R, self.dir = float(radius), int(direction)
         self.sigma_end = 2 * np.pi * self.R * laps
 
@@ -193,20 +191,19 @@ class WaypointRoute(Track):
     or arc); among the segments within ``window`` [m] of along-track distance of the previous
     projection the nearest wins, so a route that crosses itself keeps its branch."""
 
-
-    def __init__(self, waypoints, turn_radius: float = 500.0, window: float = 1000.0):
+    def __init__(self, waypoints: list, turn_radius: float = 500.0, window: float = 1000.0):
         P = np.asarray(waypoints, float)
         if P.ndim != 2 or P.shape[1] != 2 or not np.all(np.isfinite(P)):
-            raise ValueError("track.waypoints: need a list of [x, y] pairs in metres")
+            raise ConfigError("track.waypoints: need a list of [x, y] pairs in metres")
         if len(P) < 2:
-            raise ValueError(f"track.waypoints: {len(P)} waypoint(s); a route needs at least 2")
+            raise ConfigError(f"track.waypoints: {len(P)} waypoint(s); a route needs at least 2")
         legs = np.diff(P, axis=0)
         lengths = np.hypot(legs[:, 0], legs[:, 1])
         if np.any(lengths < 1e-6):
             j = int(np.argmax(lengths < 1e-6))
-            raise ValueError(f"track.waypoints: waypoints {j} and {j + 1} repeat the point {P[j].tolist()}")
+            raise ConfigError(f"track.waypoints: waypoints {j} and {j + 1} repeat the point {P[j].tolist()}")
         if turn_radius < 0:
-            raise ValueError(f"track.turn_radius={turn_radius}: must be >= 0 m")
+            raise ConfigError(f"track.turn_radius={turn_radius}: must be >= 0 m")
         head = np.arctan2(legs[:, 1], legs[:, 0])
         turn = (np.diff(head) + np.pi) % (2 * np.pi) - np.pi  # signed turn at inner waypoints
         cut = turn_radius * np.tan(np.abs(turn) / 2)  # tangent length of each fillet
@@ -216,7 +213,7 @@ class WaypointRoute(Track):
             room[j + 1] -= c
         if np.any(room < -1e-9):
             j = int(np.argmax(room < -1e-9))
-            raise ValueError(f"track.turn_radius={turn_radius}: fillets do not fit on leg {j} "
+            raise ConfigError(f"track.turn_radius={turn_radius}: fillets do not fit on leg {j} "
                              f"({lengths[j]:.1f} m long); use a smaller radius or fewer sharp turns")
         # segments: kind (0 line, 1 arc), start point, start heading, length, signed curvature
         segs = []
@@ -305,15 +302,15 @@ def load_route_csv(path: str):
     try:
         df = pd.read_csv(path)
     except FileNotFoundError:
-        raise ValueError(f"track.path={path!r}: no such file") from None
+        raise ConfigError(f"track.path={path!r}: no such file") from None
     except Exception as e:  # pandas' parser errors
-        raise ValueError(f"track.path={path!r}: not a readable CSV ({e})") from None
+        raise ConfigError(f"track.path={path!r}: not a readable CSV ({e})") from None
     if not {"x_m", "y_m"} <= set(df.columns):
-        raise ValueError(f"track.path={path!r}: needs columns x_m, y_m; has {list(df.columns)}")
+        raise ConfigError(f"track.path={path!r}: needs columns x_m, y_m; has {list(df.columns)}")
     P = df[["x_m", "y_m"]].apply(pd.to_numeric, errors="coerce").to_numpy()
     if not np.all(np.isfinite(P)):
         row = int(np.argmax(~np.all(np.isfinite(P), axis=1)))
-        raise ValueError(f"track.path={path!r}: row {row + 1} is not a pair of finite numbers")
+        raise ConfigError(f"track.path={path!r}: row {row + 1} is not a pair of finite numbers")
     return P
 
 

@@ -1,6 +1,6 @@
 r"""Vessel: Norrbin yaw dynamics, planar kinematics and the steering servo.
 
-Governing equations (paper eq. 4-7, with the sign typo of a1 corrected, model.md §1)::
+Governing equations (paper eq. 4-7, with the sign typo of a1 corrected, docs/model.md, Plant)::
 
     x'     = u cos(psi) - v sin(psi) + Vc_x
     y'     = u sin(psi) + v cos(psi) + Vc_y
@@ -63,10 +63,10 @@ class Ship:
     K: float  #: Nomoto gain [1/s]
     T: float  #: Nomoto time constant [s]
     alpha: float  #: Norrbin cubic coefficient [s^3]
-    K_E: float = 1.0  #: servo gain [-]
-    T_E: float = 2.5  #: servo time constant [s]; 0 = ideal servo
-    delta_max: float = np.deg2rad(35.0)  #: rudder angle limit [rad]
-    rate_max: float = np.deg2rad(3.0)  #: rudder rate limit [rad/s]
+    K_E: float  #: servo gain [-]
+    T_E: float  #: servo time constant [s]; 0 = ideal servo
+    delta_max: float  #: rudder angle limit [rad]
+    rate_max: float  #: rudder rate limit [rad/s]
 
     @property
     def a1(self) -> float:
@@ -94,7 +94,7 @@ class Ship:
 
         Rigid body: radius of gyration 0.25 L. Added inertia: Clarke's (1982) regression
         -N_rdot' = pi (d/L)^2 (1/12 + 0.017 Cb B/d - 0.33 B/L), scaled by rho/2 L^5.
-        For YULONG this gives 2.67e10 kg m^2 (model.md §6).
+        For YULONG this gives 2.67e10 kg m^2 (docs/model.md, Waves).
         """
         rigid = self.mass * (0.25 * self.L) ** 2
         added = (np.pi * (self.d / self.L) ** 2
@@ -102,7 +102,7 @@ class Ship:
                  * 0.5 * RHO_WATER * self.L ** 5)
         return rigid + added
 
-    def at_speed(self, U: float) -> "Ship":
+    def at_speed(self, U: float) -> Ship:
         """The same ship at speed U, by Nomoto scaling (K', T', n3' held fixed)."""
         ratio = U / self.U
         K = self.K * ratio
@@ -110,7 +110,7 @@ class Ship:
         n3 = self.alpha * self.K / ratio ** 2  # n3 = alpha K scales with (L/U)^2
         return replace(self, U=U, K=K, T=T, alpha=n3 / K)
 
-    def perturbed(self, fK, fT, falpha) -> "ShipBatch":
+    def perturbed(self, fK, fT, falpha) -> ShipBatch:
         """Per-replicate multiplicative perturbations of K, T, alpha (arrays)."""
         return ShipBatch(self, self.K * np.asarray(fK), self.T * np.asarray(fT),
                          self.alpha * np.asarray(falpha))
@@ -138,25 +138,8 @@ class ShipBatch:
         return self.K / self.T
 
     def yaw_accel(self, r, delta, w):
-        """The plant's yaw acceleration r' [rad/s^2] (Norrbin): the interface of a plant model."""
+        """The plant's yaw acceleration r' [rad/s^2] (Norrbin; ``contracts.PlantModel``)."""
         return yaw_accel(r, delta, w, self.a1, self.a2, self.b)
-
-
-class PlantModel:
-    """Interface of a user's plant (truth) model, ``ship.model._target_`` (docs/extending.md).
-
-    Built with ``batch``, the per-replicate :class:`ShipBatch` of the configured ship (its
-    Norrbin data, perturbed by ``mc.perturb``), plus the node's own parameters; it provides
-    ``yaw_accel(r [rad/s], delta [rad], w [rad/s^2]) -> r' [rad/s^2]`` on (N,) arrays.  The
-    controllers keep the configured Norrbin data as their design model, so a plant model is how
-    to study model mismatch.  Kinematics and the servo stay those of ``vessel``.
-    """
-
-    def __init__(self, batch: ShipBatch):
-        self.batch = batch
-
-    def yaw_accel(self, r, delta, w):
-        raise NotImplementedError
 
 
 def ship_from_table(name: str, U: float, table_U, table_K, table_T, table_n3, **kw) -> Ship:
@@ -194,7 +177,3 @@ def ideal_rudder(delta_E, ship: Ship):
     """Rudder angle of an ideal servo (T_E = 0): the clipped command [rad]."""
     return np.clip(ship.K_E * delta_E, -ship.delta_max, ship.delta_max)
 
-
-def kinematics(psi, U, current_x=0.0, current_y=0.0):
-    """Ground velocity (x', y') [m/s] for surge U, no sway, plus a current drift."""
-    return U * np.cos(psi) + current_x, U * np.sin(psi) + current_y

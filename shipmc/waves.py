@@ -1,6 +1,6 @@
 r"""Waves: sea spectra, encounter frequency, seeded realisations and the yaw disturbance w(t).
 
-Pierson-Moskowitz spectrum (paper eq. 38, 40; model.md §6)::
+Pierson-Moskowitz spectrum (paper eq. 38, 40; docs/model.md, Waves)::
 
     S(omega) = A omega^-5 exp(-B omega^-4),  A = 8.1e-3 g^2,  B = 3.11 / Hs^2     [m^2 s]
     omega_p  = (4 B / 5)^(1/4) = 1.2559 / sqrt(Hs)                                [rad/s]
@@ -10,7 +10,7 @@ Pierson-Moskowitz spectrum (paper eq. 38, 40; model.md §6)::
 Encounter frequency (Fossen, MSS ``encounter.m``): omega_e = omega - omega^2 U cos(chi) / g,
 chi = 0 following seas, 180 deg head seas.  The paper's eq. 39 uses the opposite angle origin.
 
-Other spectra behind the same interface (:class:`Spectrum`): JONSWAP and the ITTC
+Other spectra behind the same contract (``shipmc.contracts.Spectrum``): JONSWAP and the ITTC
 two-parameter spectrum; ``waves.spectrum=jonswap`` selects, ``waves.spectrum._target_=...`` a
 user's own.
 
@@ -22,7 +22,7 @@ mean course.  On the paper's sinusoid the heading swings +-20.7 deg about that c
 change of encounter frequency and of the yaw-moment transfer with heading is neglected so that
 the forcing is an exact sum of cosines that can be advanced by phasor rotation.
 
-Yaw disturbance w(t) [rad/s^2] (the paper says nothing; model.md §6):
+Yaw disturbance w(t) [rad/s^2] (the paper says nothing; docs/model.md, Waves):
 
 * ``equivalent_rudder`` (default, calibrated to the paper's rudder response): the wave acts like
   a rudder angle proportional to the elevation at the ship: w = b * k_eta * eta(t),
@@ -44,6 +44,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .errors import ConfigError
 from .vessel import RHO_WATER, Ship
 
 G = 9.81  # m/s^2
@@ -71,18 +72,7 @@ def encounter_frequency(omega, U, chi):
     return omega - omega ** 2 * U * np.cos(chi) / G
 
 
-class Spectrum:
-    """Interface of a sea spectrum (``waves.spectrum``, built by ``_target_``): ``Hs`` [m],
-    ``peak_frequency`` [rad/s] and ``__call__(omega)`` -> S(omega) [m^2 s] for omega [rad/s]."""
-
-    Hs: float
-    peak_frequency: float
-
-    def __call__(self, omega):
-        raise NotImplementedError
-
-
-class PiersonMoskowitz(Spectrum):
+class PiersonMoskowitz:
     """The paper's PM spectrum (eq. 38) for significant wave height Hs [m]."""
 
     def __init__(self, Hs: float):
@@ -93,7 +83,7 @@ class PiersonMoskowitz(Spectrum):
         return pm_spectrum(omega, self.Hs)
 
 
-class Jonswap(Spectrum):
+class Jonswap:
     r"""JONSWAP (DNV-RP-C205 §3.5.5), Hs [m], peak period Tp [s] (None: the PM peak of Hs), peak
     enhancement gamma [-]::
 
@@ -121,7 +111,7 @@ class Jonswap(Spectrum):
         return np.where(w > 0, S, 0.0)
 
 
-class ITTC(Spectrum):
+class ITTC:
     r"""ITTC two-parameter spectrum (15th ITTC, 1978), Hs [m], mean period T1 [s] (None: the
     PM value 1.086^-1 * 2 pi / wp ... i.e. T1 = 0.772 Tp of the PM peak)::
 
@@ -148,9 +138,9 @@ class ITTC(Spectrum):
 @dataclass(frozen=True)
 class SeaState:
     """Sea-state parameters. chi [rad] encounter angle (0 following, pi head seas); the spectrum
-    (any :class:`Spectrum`) carries Hs; components span [f_lo, f_hi] x its peak frequency."""
+    (any ``contracts.Spectrum``) carries Hs; components span [f_lo, f_hi] x its peak frequency."""
 
-    spectrum: Spectrum
+    spectrum: object
     chi: float
     n_components: int = 64
     f_lo: float = 0.5  #: lowest frequency as a multiple of omega_p
@@ -243,8 +233,8 @@ def yaw_forcing(model, real: Realisation, sea: SeaState, ship: Ship, b,
                 rudder_deg_per_m: float = 0.0) -> YawForcing:
     """The yaw disturbance of a realisation under one of the wave-to-yaw models (module doc).
 
-    ``model`` is a name, or any callable ``model(real, sea, ship, b) -> YawForcing`` (a user's
-    wave-to-yaw model, built from ``waves.yaw_model._target_``; b [1/s^2] per replicate)."""
+    ``model`` is a name, or a ``contracts.YawModel`` (a user's wave-to-yaw model, built from
+    ``waves.yaw_model._target_``; b [1/s^2] per replicate)."""
     if callable(model):
         return model(real, sea, ship, b)
     N = real.a.shape[0]
@@ -263,5 +253,5 @@ def yaw_forcing(model, real: Realisation, sea: SeaState, ship: Ship, b,
         N_mean = np.sum(0.5 * RHO_WATER * G * ship.L ** 2 * np.sin(sea.chi)
                         * daidola_cn(wavelength / ship.L) * real.a ** 2, axis=-1)
         return YawForcing(N_mean / ship.yaw_inertia, np.zeros_like(real.a), real)
-    raise ValueError(f"waves.yaw_model: unknown '{model}'; allowed: "
+    raise ConfigError(f"waves.yaw_model: unknown '{model}'; allowed: "
                      "equivalent_rudder, froude_krylov, mean_drift, none")

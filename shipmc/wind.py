@@ -35,11 +35,13 @@ def harris(f, V10, kappa=0.0026, Ls=1800.0):
 
 @dataclass(frozen=True)
 class Wind:
-    speed: float = 0.0  #: mean true wind speed [m/s]
-    gamma: float = np.pi / 2  #: direction the wind blows towards, relative to the course [rad]
-    gusts: bool = True
-    n_components: int = 32
-    c_N: float = 0.1
+    """Wind settings (from the ``wind`` config group)."""
+
+    speed: float  #: mean true wind speed [m/s]
+    gamma: float  #: direction the wind blows towards, relative to the course [rad]
+    gusts: bool  #: Harris-spectrum gusts on
+    n_components: int  #: gust components
+    c_N: float  #: yaw-moment coefficient amplitude [-]
 
 
 def yaw_moment(V, gamma, U, A_L, L, c_N):

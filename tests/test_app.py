@@ -19,7 +19,7 @@ def test_default_config_is_the_paper_scenario(cfg):
 
 
 def test_run_job_writes_metrics_summary_config(cfg, tmp_path):
-    c = cfg("mc.runs=3", "sim.duration_s=20")
+    c = cfg("mc.runs=3", "sim.duration=20")
     run_job(c, tmp_path)
     m = pd.read_csv(tmp_path / "metrics.csv")
     s = pd.read_csv(tmp_path / "summary.csv")
@@ -30,7 +30,7 @@ def test_run_job_writes_metrics_summary_config(cfg, tmp_path):
 
 @pytest.mark.parametrize("override, field", [("waves.Hs=-1", "waves.Hs"), ("waves.Hs=nan", "waves.Hs"),
                                              ("ship.speed=0", "ship.speed"), ("mc.runs=0", "mc.runs"),
-                                             ("sim.dt_s=0", "sim.dt_s"), ("sim.duration_s=-5", "sim.duration_s")])
+                                             ("sim.dt=0", "sim.dt"), ("sim.duration=-5", "sim.duration")])
 def test_bad_values_name_the_field(cfg, tmp_path, override, field):
     with pytest.raises(ConfigError, match=field):
         run_job(cfg(override), tmp_path / "out")
@@ -42,9 +42,10 @@ def test_typo_fails_at_composition(cfg):
         cfg("waves.wave_height=3")
 
 
+@pytest.mark.slow
 def test_cli_end_to_end(tmp_path):
     out = tmp_path / "run"
-    p = subprocess.run([sys.executable, "-m", "shipmc", "mc.runs=2", "sim.duration_s=10",
+    p = subprocess.run([sys.executable, "-m", "shipmc", "mc.runs=2", "sim.duration=10",
                         f"hydra.run.dir={out}"], cwd=ROOT, capture_output=True, text=True, timeout=120)
     assert p.returncode == 0, p.stderr
     assert "xte_rms_m" in p.stdout and (out / "metrics.csv").exists()

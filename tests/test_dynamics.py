@@ -3,12 +3,14 @@ import numpy as np
 import pandas as pd
 import pytest
 from scipy.integrate import solve_ivp
+from tests_support import SERVO, metric_settings, sim_settings, yulong
 
 from shipmc import montecarlo
 from shipmc.controllers import EsoBftsm
 from shipmc.guidance import TanhGuidance
-from shipmc.integrator import Loop, Settings, simulate
-from shipmc.metrics import MetricSettings, Metrics
+from shipmc.integrator import simulate
+from shipmc.loop import Loop
+from shipmc.metrics import Metrics
 from shipmc.observer import LESO
 from shipmc.tracks import Sinusoid
 from shipmc.vessel import Ship
@@ -18,7 +20,7 @@ from shipmc.waves import PiersonMoskowitz, SeaState, realise, yaw_forcing
 class Constant:
     """A controller that holds delta_E (tests only)."""
 
-    n_states, state_names, uses_eso = 0, (), False
+    n_states, uses_eso = 0, False
 
     def __init__(self, delta_E):
         self.delta_E = delta_E
@@ -59,12 +61,12 @@ def calm_loop(ship, controller, N=1, dpsi=0.0):
     x0[2] = np.arctan(300 * 2 * np.pi / 5000) + dpsi
     one = np.ones(N)
     return Loop(ship=ship, plant=ship.perturbed(one, one, one), track=Sinusoid(), guidance=TanhGuidance(),
-                controller=controller, forcing=forcing, x0=x0, w0=getattr(controller, "w0", 0.0))
+                controller=controller, forcing=forcing, x0=x0)
 
 
 def run(loop, st, rec):
-    m = Metrics(loop.N, loop.ship, loop.track, MetricSettings(), st.diverge_xte, st.diverge_r,
-                loop.observer is not None)
+    """Simulate with divergence detection off."""
+    m = Metrics(loop.N, loop.ship, loop.track, metric_settings(diverge_xte=1e9), loop.observer is not None)
     simulate(loop, st, m, trace=rec)
     return m
 
@@ -75,13 +77,13 @@ def nomoto_psi(t, K, T, T_E, dE):
 
 
 def test_nomoto_step_response_and_rk4_order():
-    ship = Ship("lin", 126, 20.8, 8, 0.68, 7.2, 0.478, 216, 0.0, T_E=2.5, rate_max=np.deg2rad(10))
+    ship = Ship("lin", 126, 20.8, 8, 0.68, 7.2, 0.478, 216, 0.0, **{**SERVO, "rate_max": np.deg2rad(10)})
     dE = np.deg2rad(5)
     errs = []
     for dt in (1.0, 0.5, 0.25):
         rec = Recorder(["t", "psi", "r", "delta"])
         loop = calm_loop(ship, Constant(dE))
-        run(loop, Settings(duration=100.0, dt=dt, diverge_xte=1e9), rec)
+        run(loop, sim_settings(100.0, dt), rec)
         t, psi = rec["t"], rec["psi"][:, 0] - loop.x0[2, 0]
         exact = nomoto_psi(t, ship.K, ship.T, ship.T_E, dE)
         errs.append(np.max(np.abs(psi - exact)))
@@ -93,9 +95,9 @@ def test_nomoto_step_response_and_rk4_order():
 
 
 def test_ideal_servo_step_response():
-    ship = Ship("lin", 126, 20.8, 8, 0.68, 7.2, 0.478, 216, 0.0, T_E=0.0)
+    ship = Ship("lin", 126, 20.8, 8, 0.68, 7.2, 0.478, 216, 0.0, **{**SERVO, "T_E": 0.0})
     rec = Recorder(["t", "r"])
-    run(calm_loop(ship, Constant(np.deg2rad(2))), Settings(duration=300.0, dt=0.5, diverge_xte=1e9), rec)
+    run(calm_loop(ship, Constant(np.deg2rad(2))), sim_settings(300.0, 0.5), rec)
     t = rec["t"]
     np.testing.assert_allclose(rec["r"][:, 0], ship.K * np.deg2rad(2) * (1 - np.exp(-t / ship.T)),
                                rtol=1e-8)
@@ -103,8 +105,8 @@ def test_ideal_servo_step_response():
 
 @pytest.mark.parametrize("mode", ["continuous", "sampled"])
 def test_batch_equals_single_runs(cfg, mode):
-    c = cfg(f"sim.mode={mode}", "sim.duration_s=40", "mc.perturb.K_pct=10", "mc.perturb.T_pct=10",
-            "mc.init_dy_std_m=1", "ship.rate_max_deg_s=3", "controller.w0=20")
+    c = cfg(f"sim.mode={mode}", "sim.duration=40", "mc.perturb.K_pct=10", "mc.perturb.T_pct=10",
+            "mc.init_dy_std=1", "ship.rate_max_deg_s=3", "controller.w0=20")
     batch = montecarlo.run_batch(c, np.arange(5))
     singles = pd.concat([montecarlo.run_batch(c, [i]) for i in range(5)], ignore_index=True)
     pd.testing.assert_frame_equal(batch, singles, check_exact=True)
@@ -160,16 +162,17 @@ def test_discrete_eso(Ts):
         assert z[2, 0] == pytest.approx(h(t_end), abs=tol)
 
 
+@pytest.mark.slow
 def test_sliding_variable_follows_the_reaching_law():
     """Ideal plant (no servo, no limits) with an exact model term: s' equals the reaching law."""
 
     class Exact(EsoBftsm):
         uses_eso = False  # h_hat = the exact model term: no estimation error
 
-    ship = Ship("yulong", 126, 20.8, 8, 0.681, 7.2, 0.478, 216, 30, T_E=0.0, delta_max=1e3)
+    ship = yulong(T_E=0.0, delta_max=1e3)
     c = Exact()
     rec = Recorder(["t", "s", "e2"])
-    run(calm_loop(ship, c, dpsi=np.deg2rad(2)), Settings(duration=20.0, dt=0.002, diverge_xte=1e9), rec)
+    run(calm_loop(ship, c, dpsi=np.deg2rad(2)), sim_settings(20.0, 0.002), rec)
     t, s, e2 = rec["t"], rec["s"][:, 0], rec["e2"][:, 0]
     rhs = -c.beta * c.lam * np.abs(e2) ** (c.lam - 1) * (
         c.mu * np.copysign(np.abs(s) ** c.m_over_n, s) + c.eta * s)
@@ -179,22 +182,23 @@ def test_sliding_variable_follows_the_reaching_law():
     np.testing.assert_allclose(s - s[0], integral, atol=2e-3 * np.max(np.abs(s)))
 
 
+@pytest.mark.slow
 def test_etdrk4_matches_rk4_on_the_paper_preset(cfg):
     """The paper's stiff ESO (w0 = 100): ETD-RK4 at the default dt = 0.1 s against classical RK4
     at dt = 0.01 s (within RK4's stability limit), over 120 s of waves."""
-    over = ("sim.duration_s=120", "mc.runs=2")
-    ref = montecarlo.run_batch(cfg(*over, "sim.scheme=rk4", "sim.dt_s=0.01"), [0, 1])
+    over = ("sim.duration=120", "mc.runs=2")
+    ref = montecarlo.run_batch(cfg(*over, "sim.scheme=rk4", "sim.dt=0.01"), [0, 1])
     etd = montecarlo.run_batch(cfg(*over), [0, 1])
     for m in ("xte_rms_m", "rudder_travel_deg", "rudder_max_deg", "eso_err_rms"):
         np.testing.assert_allclose(etd[m], ref[m], rtol=1e-2)
     # and the same ODE: at a small step the two schemes agree to many digits
-    a = montecarlo.run_batch(cfg("sim.duration_s=5", "sim.scheme=rk4", "sim.dt_s=0.002"), [0])
-    b = montecarlo.run_batch(cfg("sim.duration_s=5", "sim.dt_s=0.002"), [0])
+    a = montecarlo.run_batch(cfg("sim.duration=5", "sim.scheme=rk4", "sim.dt=0.002"), [0])
+    b = montecarlo.run_batch(cfg("sim.duration=5", "sim.dt=0.002"), [0])
     np.testing.assert_allclose(a.rudder_travel_deg, b.rudder_travel_deg, rtol=1e-7)
 
 
 def test_workers_and_chunking_do_not_change_the_numbers(cfg):
-    c = cfg("sim.duration_s=30", "mc.runs=7", "mc.batch=3")
+    c = cfg("sim.duration=30", "mc.runs=7", "mc.batch=3")
     one = montecarlo.run(c, workers=1)
     two = montecarlo.run(c, workers=2)
     whole = montecarlo.run_batch(c, np.arange(7))

@@ -10,6 +10,8 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
+pytestmark = pytest.mark.slow  # end-to-end: subprocesses and whole pipelines
+
 ROOT = Path(__file__).resolve().parents[1]
 
 
@@ -44,21 +46,23 @@ EXAMPLE = ROOT / "docs" / "extending_example"
 def _cfg(*over):
     sys.path.insert(0, str(EXAMPLE))
     from conftest import make_cfg
-    return make_cfg("sim.duration_s=200", "mc.runs=2", *over)
+    return make_cfg("sim.duration=200", "mc.runs=2", *over)
 
 
 def _steady_rudder(*over):
     """Mean rudder [rad] over the last 50 s, straight leg, a steady yaw moment of 2e-4 rad/s^2."""
-    from shipmc import montecarlo
     from test_dynamics import Recorder
+    from tests_support import metric_settings
+
+    from shipmc import montecarlo
     from shipmc.integrator import simulate
     from shipmc.metrics import Metrics
-    c = _cfg("waves.yaw_model={_target_:mylab.SteadyMoment,w:2e-4}", "sim.duration_s=300",
+    c = _cfg("waves.yaw_model={_target_:mylab.SteadyMoment,w:2e-4}", "sim.duration=300",
              "track=straight", *over)
     loop = montecarlo.build_loop(c, [0])
     rec = Recorder(["delta"])
     simulate(loop, montecarlo.settings(c),
-             Metrics(1, loop.ship, loop.track, montecarlo.metric_settings(c), 1e9, 1.0, True), trace=rec)
+             Metrics(1, loop.ship, loop.track, metric_settings(c, diverge_xte=1e9, diverge_r=1.0), True), trace=rec)
     return rec["delta"][-500:, 0].mean(), loop.ship.b
 
 

@@ -1,11 +1,10 @@
 """Metrics accumulated online against the same quantities recomputed from the full trace."""
 import numpy as np
 import pytest
+from conftest import make_cfg
 
 from shipmc import montecarlo
 from shipmc.trace import Trace
-
-from conftest import make_cfg
 
 
 def reversals(delta, db):
@@ -23,10 +22,11 @@ def reversals(delta, db):
     return count
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("mode", ["continuous", "sampled"])
 def test_online_metrics_equal_the_trace(mode):
-    c = make_cfg(f"sim.mode={mode}", "sim.duration_s=400", "ship.rate_max_deg_s=3", "mc.runs=2",
-                 "controller=eso_bftsm_robust", "sim.init.dy_m=50", "metrics.steady_after_s=250")
+    c = make_cfg(f"sim.mode={mode}", "sim.duration=400", "ship.rate_max_deg_s=3", "mc.runs=2",
+                 "controller=eso_bftsm_robust", "sim.init.dy=50", "metrics.steady_after=250")
     tr = Trace([1])
     df = montecarlo.run_batch(c, [0, 1], trace=tr)
     a = {k: v[:, 0] if v.ndim == 2 else v for k, v in tr.arrays().items()}
@@ -39,7 +39,7 @@ def test_online_metrics_equal_the_trace(mode):
     def last_out(out):  # last time outside the band; NaN if still outside at the end
         return np.nan if out[-1] else (t[out][-1] if out.any() else 0.0)
 
-    assert m.settling_time_s == pytest.approx(last_out(np.abs(dy) > c.metrics.xte_band_m), nan_ok=True)
+    assert m.settling_time_s == pytest.approx(last_out(np.abs(dy) > c.metrics.xte_band), nan_ok=True)
     assert m.heading_err_rms_deg == pytest.approx(np.rad2deg(np.sqrt(np.mean(a["e1"] ** 2))), rel=1e-12)
     assert m.rudder_max_deg == pytest.approx(np.rad2deg(np.max(np.abs(delta))), rel=1e-12)
     assert m.rudder_travel_deg == pytest.approx(np.rad2deg(np.sum(np.abs(np.diff(delta)))), rel=1e-9)

@@ -8,6 +8,8 @@ import pytest
 
 from shipmc.waves import pm_peak_frequency
 
+pytestmark = pytest.mark.slow  # end-to-end: subprocesses and whole pipelines
+
 ROOT = Path(__file__).resolve().parents[1]
 
 
@@ -44,7 +46,7 @@ def test_robustness_pipeline(tmp_path):
 def test_figures_from_a_sweep(tmp_path):
     d = tmp_path / "sweep"
     subprocess.run([sys.executable, "-m", "shipmc", "+sweep=paper", "controller=eso_bftsm,pid",
-                    "waves.Hs=1,3", "mc.runs=3", "sim.duration_s=20", "record=none",
+                    "waves.Hs=1,3", "mc.runs=3", "sim.duration=20", "record=none",
                     f"hydra.sweep.dir={d}"], cwd=ROOT, check=True, capture_output=True, timeout=300)
     run("pipelines.figures", str(d))
     for f in ("xte_rms_m.png", "xte_rms_m.pdf", "rudder_travel_deg.png", "tradeoff.png", "tradeoff.pdf"):

@@ -1,18 +1,17 @@
 """Rerun recordings read back with the SDK: entities, timeline, and values equal to the simulation."""
 import numpy as np
 import pytest
+from conftest import make_cfg
 
 from shipmc import montecarlo
 from shipmc.recording import SERIES, read_back
 from shipmc.trace import Trace
 
-from conftest import make_cfg
-
 
 @pytest.fixture(scope="module")
 def recorded(tmp_path_factory):
     out = tmp_path_factory.mktemp("rec")
-    c = make_cfg("sim.duration_s=30", "mc.runs=3", "record.replicates=[0,2]", "record.chunk=64")
+    c = make_cfg("sim.duration=30", "mc.runs=3", "record.replicates=[0,2]", "record.chunk=64")
     df = montecarlo.run_batch(c, [0, 1, 2], out=out)
     tr = Trace([2])
     montecarlo.run_batch(c, [0, 1, 2], trace=tr)  # the same replicates again, kept in memory
@@ -48,6 +47,6 @@ def test_entities_timeline_and_values(recorded):
 
 
 def test_no_recording_without_a_job_folder_or_with_sink_none(tmp_path):
-    c = make_cfg("sim.duration_s=5", "mc.runs=2", "record=none")
+    c = make_cfg("sim.duration=5", "mc.runs=2", "record=none")
     montecarlo.run_batch(c, [0, 1], out=tmp_path)
     assert not list(tmp_path.glob("*.rrd"))

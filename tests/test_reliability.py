@@ -9,10 +9,11 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
-
-from shipmc import montecarlo
-
 from conftest import make_cfg
+
+import shipmc
+from shipmc import montecarlo
+from shipmc.errors import ConfigError
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -24,16 +25,28 @@ def cli(*args, timeout=120):
 
 @pytest.mark.parametrize("override, field", [
     ("waves.Hs=-1", "waves.Hs"), ("waves.Hs=nan", "waves.Hs"), ("ship.speed=-3", "ship.speed"),
-    ("sim.duration_s=0", "sim.duration_s"), ("sim.dt_s=-0.1", "sim.dt_s"), ("mc.runs=0", "mc.runs"),
-    ("sim.mode=sampled sim.Ts_s=0.05", "sim.dt_s"),
-    ("sim.scheme=rk4 sim.dt_s=0.05", "sim.dt_s"),
+    ("sim.duration=0", "sim.duration"), ("sim.dt=-0.1", "sim.dt"), ("mc.runs=0", "mc.runs"),
+    ("sim.mode=sampled sim.Ts=0.05", "sim.Ts"),
+    ("sim.scheme=rk4 sim.dt=0.05", "sim.dt"),
     ("track=route track.turn_radius=5000", "track.turn_radius"),
     ("track=route track.waypoints=[[0,0]]", "track.waypoints"),
     ("track=route track.waypoints=[[0,0],[0,0],[5,5]]", "track.waypoints"),
     ("track=route_csv track.path=/nonexistent.csv", "track.path"),
     ("waves.yaw_model=foo", "waves.yaw_model"),
 ])
-def test_bad_input_is_one_line_naming_the_field(tmp_path, override, field):
+def test_bad_input_names_the_field(override, field):
+    """The check the CLI and the API share (in process; the CLI's one-line form is tested below)."""
+    with pytest.raises(ConfigError) as e:
+        shipmc.compose(override.split())
+    msg = str(e.value)
+    assert field in msg and "\n" not in msg
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("override, field", [("sim.mode=sampled sim.Ts=0.05", "sim.Ts"),
+                                             ("track=route_csv track.path=/nonexistent.csv", "track.path"),
+                                             ("sim.duration_s=5", "sim.duration_s was renamed sim.duration")])
+def test_bad_input_is_one_line_on_the_cli(tmp_path, override, field):
     p = cli(*override.split(), f"hydra.run.dir={tmp_path}/run")
     assert p.returncode == 2
     last = p.stderr.strip().splitlines()
@@ -42,6 +55,7 @@ def test_bad_input_is_one_line_naming_the_field(tmp_path, override, field):
     assert not (tmp_path / "run" / "metrics.csv").exists()
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("override, says", [("controller=foo", "Available options in 'controller'"),
                                             ("waves.wave_height=3", "wave_height"),
                                             ("mc.runs=many", "mc.runs")])
@@ -50,14 +64,16 @@ def test_composition_errors_are_short_and_list_options(override, says):
     assert p.returncode != 0 and says in p.stderr and "Traceback" not in p.stderr
 
 
+@pytest.mark.slow
 def test_a_calm_sea_works(tmp_path):
-    p = cli("waves.Hs=0", "mc.runs=2", "sim.duration_s=10", f"hydra.run.dir={tmp_path}")
+    p = cli("waves.Hs=0", "mc.runs=2", "sim.duration=10", f"hydra.run.dir={tmp_path}")
     assert p.returncode == 0 and (tmp_path / "metrics.csv").exists()
 
 
+@pytest.mark.slow
 def test_a_diverging_replicate_is_flagged_frozen_and_excluded():
     # paper gains from a 30 deg heading error diverge; a batch mixes them with healthy ones
-    loop_cfg = [make_cfg("sim.duration_s=400", f"sim.init.dpsi_deg={d}") for d in (0, 30)]
+    loop_cfg = [make_cfg("sim.duration=400", f"sim.init.dpsi_deg={d}") for d in (0, 30)]
     ok = montecarlo.run_batch(loop_cfg[0], [0, 1])
     bad = montecarlo.run_batch(loop_cfg[1], [0, 1])
     assert (ok.status == "ok").all() and (bad.status == "diverged").all()
@@ -72,7 +88,7 @@ def test_a_diverging_replicate_is_flagged_frozen_and_excluded():
 def test_nonfinite_state_cannot_poison_the_batch():
     """A replicate whose state turns NaN mid-run is flagged 'nonfinite'; the others are exactly
     what they are when run alone."""
-    c = make_cfg("sim.duration_s=60", "mc.runs=3", "controller.w0=20")
+    c = make_cfg("sim.duration=60", "mc.runs=3", "controller.w0=20")
     loop = montecarlo.build_loop(c, [0, 1, 2])
     orig = loop.controller.__class__.__call__
 
@@ -87,7 +103,7 @@ def test_nonfinite_state_cannot_poison_the_batch():
     from shipmc.metrics import Metrics
     loop.controller.__class__ = type("Poisoned", (loop.controller.__class__,), {"__call__": poisoned})
     st = montecarlo.settings(c)
-    m = Metrics(3, loop.ship, loop.track, montecarlo.metric_settings(c), st.diverge_xte, st.diverge_r, True)
+    m = Metrics(3, loop.ship, loop.track, montecarlo.metric_settings(c), True)
     simulate(loop, st, m)
     r = pd.DataFrame(m.result())
     assert list(r.status) == ["ok", "diverged", "ok"] and r.diverged_reason[1] == "nonfinite"
@@ -96,9 +112,10 @@ def test_nonfinite_state_cannot_poison_the_batch():
         np.testing.assert_array_equal(r[col].to_numpy()[[0, 2]], alone[col].to_numpy())
 
 
+@pytest.mark.slow
 def test_a_killed_sweep_keeps_finished_jobs_and_resumes(tmp_path):
     out = tmp_path / "sweep"
-    args = [sys.executable, "-m", "shipmc", "+sweep=waves", "mc.runs=4", "sim.duration_s=150",
+    args = [sys.executable, "-m", "shipmc", "+sweep=waves", "mc.runs=4", "sim.duration=150",
             "hydra/launcher=basic", "record=none", f"hydra.sweep.dir={out}"]
     p = subprocess.Popen(args, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                          start_new_session=True)
@@ -122,7 +139,8 @@ def test_a_killed_sweep_keeps_finished_jobs_and_resumes(tmp_path):
     assert sorted(rep["waves.Hs"].unique()) == [1, 2, 3, 4, 5, 6] and len(rep) == 24
 
 
+@pytest.mark.slow
 def test_resume_refuses_a_different_config(tmp_path):
-    assert cli("mc.runs=2", "sim.duration_s=5", f"hydra.run.dir={tmp_path}").returncode == 0
-    again = cli("mc.runs=3", "sim.duration_s=5", "resume=true", f"hydra.run.dir={tmp_path}")
+    assert cli("mc.runs=2", "sim.duration=5", f"hydra.run.dir={tmp_path}").returncode == 0
+    again = cli("mc.runs=3", "sim.duration=5", "resume=true", f"hydra.run.dir={tmp_path}")
     assert again.returncode == 2 and "different config" in again.stderr

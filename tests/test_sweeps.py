@@ -10,10 +10,10 @@ import pytest
 
 from shipmc import aggregation
 
-from conftest import make_cfg
+pytestmark = pytest.mark.slow  # end-to-end: subprocesses and whole pipelines
 
 ROOT = Path(__file__).resolve().parents[1]
-TINY = ["mc.runs=3", "sim.duration_s=10"]
+TINY = ["mc.runs=3", "sim.duration=10"]
 
 
 def sweep(tmp, name, *over, launcher="joblib"):
@@ -53,7 +53,8 @@ def test_waves_sweep_writes_jobs_and_aggregates(launcher_sweeps):
     assert len(rep) == 6 * 3 and "waves.Hs" in rep.columns
     assert sorted(rep["waves.Hs"].unique()) == [1, 2, 3, 4, 5, 6]
     summ = pd.read_csv(out / "summary.csv")
-    assert {"waves.Hs", "metric", "n", "n_diverged", "mean", "std", "ci_lo", "ci_hi", "p5", "p50", "p95"} <= set(summ.columns)
+    columns = {"waves.Hs", "metric", "n", "n_diverged", "mean", "std", "ci_lo", "ci_hi", "p5", "p50", "p95"}
+    assert columns <= set(summ.columns)
     assert len(summ[summ.metric == "xte_rms_m"]) == 6
     t = pd.read_csv(out / "tables" / "rudder_max_deg.csv", index_col=0)
     assert list(t.index) == [1, 2, 3, 4, 5, 6]

@@ -1,14 +1,13 @@
 """Every variant of issue 3: tracks, controllers, ships, disturbances."""
 import numpy as np
 import pytest
+from conftest import make_cfg
 from hydra.utils import instantiate
 from scipy.integrate import solve_ivp
 from scipy.optimize import minimize_scalar
 
 from shipmc import montecarlo
 from shipmc.tracks import Circle, FigureEight, Multisine, WaypointRoute
-
-from conftest import make_cfg
 
 TRACKS = ["sinusoid", "multisine", "straight", "circle", "figure_eight", "route", "route_csv"]
 
@@ -106,12 +105,12 @@ def test_route_csv_validation(tmp_path, text, msg):
 
 
 def test_track_completion_ends_the_run():
-    c = make_cfg("track=straight", "track.waypoints=[[0,0],[1000,0]]", "sim.duration_s=400",
+    c = make_cfg("track=straight", "track.waypoints=[[0,0],[1000,0]]", "sim.duration=400",
                  "waves.Hs=0", "mc.runs=2")
     df = montecarlo.run_batch(c, [0, 1])
     assert list(df.status) == ["done", "done"]
     # completion is detected at the first sample instant past the end: within one step
-    assert 0 <= df.duration_s.iloc[0] - 1000 / 7.2 <= c.sim.dt_s + 1e-9
+    assert 0 <= df.duration_s.iloc[0] - 1000 / 7.2 <= c.sim.dt + 1e-9
     assert df.progress_m.iloc[0] == pytest.approx(1000, abs=0.1)
 
 
@@ -137,12 +136,13 @@ def test_multisine_reduces_to_the_sinusoid():
 CALM = ("waves.Hs=0", "mc.runs=2")
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["eso_bftsm", "eso_bntsm", "backstepping", "backstepping_noeso"])
 def test_paper_style_controllers_converge_on_the_nominal_plant(name):
     """Continuous-time, 10 deg/s servo, calm sea, 2 m off the track: back onto it at least as fast
     as the guidance law's own linear rate, dy' = -l0 l1 dy (time constant 111 s), allows."""
-    c = make_cfg(f"controller={name}", *CALM, "sim.init.dy_m=2", "sim.duration_s=300",
-                 "metrics.steady_after_s=250", "metrics.xte_band_m=0.5")
+    c = make_cfg(f"controller={name}", *CALM, "sim.init.dy=2", "sim.duration=300",
+                 "metrics.steady_after=250", "metrics.xte_band=0.5")
     df = montecarlo.run_batch(c, [0, 1])
     bound = 1.5 * 2.0 * np.exp(-c.guidance.l0 * c.guidance.l1 * 250)
     assert (df.status == "ok").all()
@@ -150,22 +150,24 @@ def test_paper_style_controllers_converge_on_the_nominal_plant(name):
     assert (df.settling_time_s < 250).all()
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["eso_bftsm_robust", "pid"])
 def test_robust_controllers_converge_from_20deg_100m_with_a_slow_gear(name):
     """T_E = 2.5 s, 3 deg/s gear, Hs = 3 m, 10 Hz sampled autopilot, 20 deg and 100 m off."""
-    c = make_cfg(f"controller={name}", "ship.rate_max_deg_s=3", "sim.init.dy_m=100",
-                 "sim.init.dpsi_deg=20", "sim.duration_s=1500", "sim.mode=sampled", "sim.dt_s=0.1",
-                 "metrics.steady_after_s=1000")
+    c = make_cfg(f"controller={name}", "ship.rate_max_deg_s=3", "sim.init.dy=100",
+                 "sim.init.dpsi_deg=20", "sim.duration=1500", "sim.mode=sampled", "sim.dt=0.1",
+                 "metrics.steady_after=1000")
     df = montecarlo.run_batch(c, [0, 1, 2])
     assert (df.status == "ok").all()
     assert (df.xte_max_steady_m < 5).all()
     assert (df.rudder_max_deg <= 35).all()
 
 
+@pytest.mark.slow
 def test_paper_gains_do_not_survive_the_slow_gear():
     """The known fragility (model.md §5): the same start diverges with the paper's gains."""
-    c = make_cfg("ship.rate_max_deg_s=3", "sim.init.dy_m=100", "sim.init.dpsi_deg=20",
-                 "sim.duration_s=400", "mc.runs=2")
+    c = make_cfg("ship.rate_max_deg_s=3", "sim.init.dy=100", "sim.init.dpsi_deg=20",
+                 "sim.duration=400", "mc.runs=2")
     assert (montecarlo.run_batch(c, [0]).status == "diverged").all()
 
 
@@ -187,13 +189,14 @@ def test_ship_step_response(name, speed):
     assert (ship.K, ship.T, ship.alpha * ship.K) == pytest.approx((K, T, n3), rel=1e-12)
     assert ship.K * ship.L / ship.U == pytest.approx(K * sh.L / (speed or sh.U), rel=1e-12)
     # the simulator's plant, open loop, ideal servo
-    from test_dynamics import Constant, Recorder, calm_loop, run
-    from shipmc.integrator import Settings
     import dataclasses
+
+    from test_dynamics import Constant, Recorder, calm_loop, run
+    from tests_support import sim_settings
     ideal = dataclasses.replace(ship, T_E=0.0)
     d = np.deg2rad(2.0)
     rec = Recorder(["t", "r"])
-    run(calm_loop(ideal, Constant(d)), Settings(duration=3 * T, dt=0.25, diverge_xte=1e9), rec)
+    run(calm_loop(ideal, Constant(d)), sim_settings(3 * T, 0.25), rec)
     ref = solve_ivp(lambda t, r: (K * d - r - n3 * r ** 3) / T, (0, rec["t"][-1]), [0.0], t_eval=rec["t"],
                     rtol=1e-10, atol=1e-14).y[0]
     np.testing.assert_allclose(rec["r"][:, 0], ref, rtol=1e-6, atol=1e-12)
@@ -202,6 +205,7 @@ def test_ship_step_response(name, speed):
 # -- disturbances ---------------------------------------------------------------------------------
 def test_gust_variance_matches_the_harris_integral():
     from scipy.integrate import quad
+
     from shipmc.wind import gusts, harris
     f, amp, phi = gusts(12.0, 400, [np.random.default_rng([0, i]) for i in range(3)])
     ref = quad(harris, 0.001, 0.5, args=(12.0,))[0]
@@ -220,17 +224,20 @@ def test_wind_moment_vanishes_along_the_ship_and_is_odd_across():
     assert yaw_moment(10.0, 1.0, *args) == pytest.approx(-yaw_moment(10.0, -1.0, *args))
 
 
+@pytest.mark.slow
 def test_current_is_held_with_the_crab_angle():
     """Across-track current on a straight leg: the track is held with heading -asin(Vc/U)."""
     from test_dynamics import Recorder
+    from tests_support import metric_settings
+
     from shipmc.integrator import simulate
     from shipmc.metrics import Metrics
     c = make_cfg("track=straight", "current=uniform", "waves=calm", "controller=eso_bftsm_robust",
-                 "sim.mode=sampled", "sim.dt_s=0.1", "sim.duration_s=2000")
+                 "sim.mode=sampled", "sim.dt=0.1", "sim.duration=2000")
     loop = montecarlo.build_loop(c, [0])
     st = montecarlo.settings(c)
     rec = Recorder(["t", "psi", "dy"])
-    simulate(loop, st, Metrics(1, loop.ship, loop.track, montecarlo.metric_settings(c), 1e9, 1.0, True),
+    simulate(loop, st, Metrics(1, loop.ship, loop.track, metric_settings(c, diverge_xte=1e9, diverge_r=1.0), True),
              trace=rec)
     assert rec["psi"][-1, 0] == pytest.approx(-np.arcsin(0.5 / 7.2), abs=2e-3)
     assert abs(rec["dy"][-1, 0]) < 0.5
@@ -245,7 +252,7 @@ OPTIONS = ([f"track={t}" for t in TRACKS] + [f"controller={c}" for c in
 
 @pytest.mark.parametrize("option", OPTIONS)
 def test_every_option_gives_finite_metrics(option):
-    df = montecarlo.run_batch(make_cfg(option, "sim.duration_s=20", "controller.w0=20"
-                                       if "pid" not in option else "sim.dt_s=0.05"), [0, 1])
+    df = montecarlo.run_batch(make_cfg(option, "sim.duration=20", "controller.w0=20"
+                                       if "pid" not in option else "sim.dt=0.05"), [0, 1])
     assert (df.status == "ok").all()
     assert np.isfinite(df[["xte_rms_m", "rudder_max_deg", "rudder_travel_deg", "heading_err_rms_deg"]]).all().all()

@@ -3,12 +3,20 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 from scipy.optimize import minimize_scalar
+from tests_support import yulong
 
-from shipmc.vessel import Ship
-from shipmc.waves import (G, PiersonMoskowitz, SeaState, encounter_frequency, fk_box_yaw_moment_rao, pm_peak_frequency,
-                          pm_spectrum, realise)
+from shipmc.waves import (
+    G,
+    PiersonMoskowitz,
+    SeaState,
+    encounter_frequency,
+    fk_box_yaw_moment_rao,
+    pm_peak_frequency,
+    pm_spectrum,
+    realise,
+)
 
-YULONG = Ship("yulong", 126, 20.8, 8.0, 0.681, 7.2, 0.478, 216, 30)
+YULONG = yulong()
 
 
 @pytest.mark.parametrize("Hs", [1.0, 3.0, 6.0])
@@ -118,8 +126,9 @@ def test_ittc_moments_and_peak():
 
 @pytest.mark.parametrize("name", ["pm", "jonswap", "ittc"])
 def test_every_spectrum_realises_its_variance(name):
-    from shipmc import montecarlo
     from tests_support import cfg_waves
+
+    from shipmc import montecarlo
     c = cfg_waves(name)
     sea = montecarlo.make_sea(c.waves)
     real = realise(sea, 7.2, [np.random.default_rng([2, i]) for i in range(64)])

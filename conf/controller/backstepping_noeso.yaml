@@ -2,8 +2,4 @@
 defaults:
   - /schema/controller/backstepping_schema@_here_
   - _self_
-c1: 0.05
-c2: 0.2
-k1: 0.01   # weight of e1; the textbook 1 gives poles >= 1 rad/s the servo cannot follow
-tau: 3.0
 use_eso: false

@@ -2,5 +2,4 @@
 defaults:
   - /schema/current/current_schema@_here_
   - _self_
-speed_m_s: 0.5
-direction_deg: 90.0
+speed: 0.5

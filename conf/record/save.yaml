@@ -2,4 +2,3 @@
 defaults:
   - /schema/record/record_schema@_here_
   - _self_
-sink: save

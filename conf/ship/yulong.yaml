@@ -1,5 +1,5 @@
 # YULONG, Dalian Maritime University training ship (paper §IV; Nomoto K, T at 7.2 m/s).
-# Servo (not given by the paper): K_E = 1, T_E = 2.5 s, 35 deg, 3 deg/s (model.md §1).
+# Servo (not given by the paper): K_E = 1, T_E = 2.5 s, 35 deg, 3 deg/s (docs/model.md, Plant).
 defaults:
   - /schema/ship/ship_schema@_here_
   - _self_

@@ -1,7 +1,4 @@
-# A circle of 2 km radius entered heading north, turning to starboard.
+# A circle of 2 km radius entered heading north, turning to starboard, one lap (the defaults).
 defaults:
   - /schema/track/circle_schema@_here_
   - _self_
-radius: 2000.0
-direction: 1
-laps: 1.0

@@ -1,8 +1,6 @@
-# PM sea, Hs = 3 m, acting on yaw through the froude_krylov model (shipmc/waves.py).
+# PM sea, Hs = 3 m at 45 deg, acting on yaw through the froude_krylov model (shipmc/waves.py).
 defaults:
   - /schema/waves/waves_schema@_here_
   - spectrum: pm
   - _self_
-Hs: 3.0
-chi_deg: 45.0
 yaw_model: froude_krylov

@@ -2,6 +2,4 @@
 defaults:
   - /schema/wind/wind_schema@_here_
   - _self_
-speed_m_s: 10.0
-gamma_deg: 90.0
-gusts: true
+speed: 10.0

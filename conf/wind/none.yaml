@@ -2,4 +2,3 @@
 defaults:
   - /schema/wind/wind_schema@_here_
   - _self_
-speed_m_s: 0.0

@@ -2,4 +2,3 @@
 defaults:
   - /schema/waves/spectrum/ittc_schema@_here_
   - _self_
-T1: null

@@ -2,7 +2,6 @@
 import numpy as np
 
 from shipmc.tracks import Track
-from shipmc.vessel import PlantModel
 from shipmc.waves import YawForcing
 
 
@@ -11,7 +10,7 @@ class LosPd:
 
     Kp [-], Kd [s]; no internal state, no observer."""
 
-    n_states, state_names, uses_eso = 0, (), False
+    n_states, uses_eso = 0, False
 
     def __init__(self, Kp: float = 1.0, Kd: float = 60.0):
         self.Kp, self.Kd = Kp, Kd
@@ -41,13 +40,16 @@ class Spiral(Track):
                 -2 * dR * s - R * c, 2 * dR * c - R * s)
 
 
-class WeakRudder(PlantModel):
+class WeakRudder:
     """Truth model whose rudder is weaker than the design model thinks: r' as Norrbin but with
     b_true = factor * b (model mismatch the ESO must absorb). factor [-]."""
 
-    def __init__(self, batch, factor: float = 0.7):
-        super().__init__(batch)
+    def __init__(self, factor: float = 0.7):
         self.factor = factor
+
+    def bind(self, batch):  # the configured ship's per-replicate Norrbin data
+        self.batch = batch
+        return self
 
     def yaw_accel(self, r, delta, w):
         return self.batch.yaw_accel(r, self.factor * delta, w)

@@ -1,0 +1,163 @@
+r"""Closed loop: the wiring of plant, track, guidance, observer and controller over a batch.
+
+State of a replicate, rows of X (nx, N): plant (x, y, psi, r, delta), then the guidance states,
+the ESO (z1, z2, z3, or in error coordinates eps = z - (psi, r, 0)), then the controller states.
+One evaluation at a state (:meth:`ClosedLoop.signals`) projects the ship on the track, runs
+guidance, observer readout and controller, and returns the :class:`~shipmc.contracts.Signals`;
+:meth:`ClosedLoop.rhs` adds the derivatives of every row (continuous-time control).
+
+Kinematics: ground velocity = U (cos psi, sin psi) + current (no sway; docs/model.md, Plant).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import contracts
+from .contracts import Signals
+from .observer import LESO
+from .vessel import Ship, ideal_rudder, servo
+from .waves import YawForcing
+
+
+def wrap(a):
+    """Angle wrapped to [-pi, pi)."""
+    return (a + np.pi) % (2 * np.pi) - np.pi
+
+
+@dataclass
+class Loop:
+    """Everything one batch of replicates needs: the models and the per-replicate data.
+
+    The plug-ins are checked against their contracts (``shipmc.contracts``) here; a controller
+    with ``uses_eso`` gets an ESO of its bandwidth ``w0`` on the nominal ship's b."""
+
+    ship: Ship  #: nominal ship (the controller's model, servo, speed)
+    plant: object  #: the truth: ``vessel.ShipBatch`` or a bound ``contracts.PlantModel``
+    track: object
+    guidance: object
+    controller: object
+    forcing: YawForcing
+    x0: np.ndarray  #: initial state (5, N): x, y, psi, r, delta
+    current: tuple = (0.0, 0.0)  #: current velocity (north, east) [m/s]
+    observer: LESO | None = field(default=None, init=False)
+
+    def __post_init__(self):
+        contracts.check(self.track, "track")
+        contracts.check(self.guidance, "guidance")
+        contracts.check(self.controller, "controller")
+        self.controller.bind(self.ship)
+        if self.controller.uses_eso:
+            self.observer = LESO(self.controller.w0, self.ship.b)
+
+    @property
+    def N(self) -> int:
+        return self.x0.shape[1]
+
+
+class ClosedLoop:
+    """Signals and derivatives of a :class:`Loop`; owns the state layout.
+
+    ``error_coordinates``: the observer rows hold eps = z - (psi, r, 0) and :meth:`rhs` gives only
+    their input (for the exponential integrator, ``integrator.ETDRK4``)."""
+
+    def __init__(self, loop: Loop, error_coordinates: bool = False):
+        self.L = loop
+        g, c = loop.guidance.n_states, loop.controller.n_states
+        self.ig = slice(5, 5 + g)
+        self.iz = slice(5 + g, 5 + g + (3 if loop.observer else 0))
+        self.ic = slice(self.iz.stop, self.iz.stop + c)
+        self.nx = self.ic.stop
+        self.ideal_servo = loop.ship.T_E <= 0
+        self.error_coordinates = error_coordinates
+        self.sigma = None
+
+    def initial_state(self):
+        """X at t = 0 (z coordinates in the observer rows, whatever ``error_coordinates``)."""
+        L = self.L
+        X = np.zeros((self.nx, L.N))
+        X[:5] = L.x0
+        self.sigma = L.track.initial_sigma(X[0], X[1])
+        sig = self.signals(X, 0.0, init=True)
+        X[self.ig] = contracts.check_states(L.guidance, "guidance", L.guidance.init(sig), L.N)
+        if L.observer:
+            X[self.iz] = L.observer.init(X[2], X[3])
+        sig = self.signals(X, 0.0, init=True)
+        X[self.ic] = contracts.check_states(L.controller, "controller", L.controller.init(sig), L.N)
+        return X
+
+    def signals(self, X, w, init=False) -> Signals:
+        """Everything the autopilot computes from the state, without the derivatives.
+        ``init``: before the guidance and controller states exist (psi_d = psi_p)."""
+        L = self.L
+        x, y, psi, r = X[0], X[1], X[2], X[3]
+        fr = L.track.project(x, y, self.sigma)
+        self.sigma = fr.sigma
+        tx, ty = fr.tx, fr.ty
+        vx, vy = self.velocity(psi)
+        s_dot = (vx * tx + vy * ty) / (1 - fr.kappa * fr.dy)
+        sig = Signals(frame=fr, x=x, y=y, psi=psi, r=r, w=w, b0=L.ship.b, vx=vx, vy=vy, dy=fr.dy,
+                      psi_p=fr.psi_p, dy_dot=-vx * ty + vy * tx, s_dot=s_dot, psi_p_dot=fr.kappa * s_dot)
+        if init:
+            sig.psi_d, sig.psi_d_dot = fr.psi_p, sig.psi_p_dot
+            sig.e1 = wrap(psi - sig.psi_d)
+            sig.r_hat, sig.h_hat, sig.delta = r, 0.0 * r, X[4]
+            if X.shape[0] > 5:
+                self._autopilot(sig, X, with_controller=False)
+            return sig
+        self._autopilot(sig, X)
+        return sig
+
+    def _autopilot(self, sig, X, with_controller=True):
+        L = self.L
+        sig.psi_d, sig.psi_d_dot, sig.dg = L.guidance(sig, X[self.ig])
+        sig.e1 = wrap(sig.psi - sig.psi_d)
+        if L.observer:
+            z = X[self.iz]
+            sig.r_hat = z[1] + sig.r if self.error_coordinates else z[1]
+            sig.h_hat = z[2]
+        else:
+            sig.r_hat = sig.r
+            sig.h_hat = -L.ship.a1 * sig.r - L.ship.a2 * sig.r**3
+        if not with_controller:
+            return
+        sig.delta_E, sig.dc, sig.extras = L.controller(sig, X[self.ic])
+        sig.delta = ideal_rudder(sig.delta_E, L.ship) if self.ideal_servo else X[4]
+
+    def velocity(self, psi):
+        """Ground velocity (north, east) [m/s]: surge U along psi plus the current."""
+        L = self.L
+        return L.ship.U * np.cos(psi) + L.current[0], L.ship.U * np.sin(psi) + L.current[1]
+
+    def plant_rates(self, X, delta_E, w, out, v=None):
+        """Plant derivatives into out[:5]; returns the rudder angle acting. ``v``: the ground
+        velocity if the caller has it already."""
+        L, P = self.L, self.L.plant
+        psi, r = X[2], X[3]
+        if self.ideal_servo:
+            delta = ideal_rudder(delta_E, L.ship)
+            out[4] = 0.0
+        else:
+            delta = X[4]
+            out[4] = servo(delta, delta_E, L.ship)
+        out[0], out[1] = v if v is not None else self.velocity(psi)
+        out[2] = r
+        out[3] = P.yaw_accel(r, delta, w)
+        return delta
+
+    def rhs(self, X, w, out) -> Signals:
+        """Full continuous-mode derivative into ``out``; returns the signals."""
+        sig = self.signals(X, w)
+        sig.delta = self.plant_rates(X, sig.delta_E, w, out, (sig.vx, sig.vy))
+        # views of the stage's rows: read (metrics, trace) before the next step rewrites them
+        sig.r_dot = out[3]
+        sig.delta_dot = None if self.ideal_servo else out[4]
+        out[self.ig] = sig.dg
+        if self.L.observer:
+            obs = self.L.observer
+            out[self.iz] = (obs.error_inputs(sig.delta, sig.r_dot) if self.error_coordinates
+                            else obs.derivative(X[self.iz], X[2], sig.delta))
+        out[self.ic] = sig.dc
+        return sig

@@ -1,0 +1,66 @@
+"""Validation: range checks the schema's types cannot express, run once before anything runs.
+
+Every check names the key as the user writes it, the value and the allowed range, e.g.
+``waves.Hs=-2.0 is out of range: allowed a finite value >= 0 m (0 = calm sea)``; the CLI prints it
+as one line with exit code 2, the Python API raises it as :class:`~shipmc.errors.ConfigError`.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+
+from omegaconf import DictConfig
+
+from .config import RENAMED
+from .errors import ConfigError
+from .observer import RK4_STABILITY
+
+
+def _check(ok: bool, key: str, value, allowed: str):
+    if not ok:
+        raise ConfigError(f"{key}={value!r} is out of range: allowed {allowed}")
+
+
+def _finite(v) -> bool:
+    return isinstance(v, (int, float)) and math.isfinite(v)
+
+
+def refuse_renamed(overrides) -> None:
+    """Refuse an override of a key renamed by the unit rule, naming the new key."""
+    for o in overrides:
+        key = re.split(r"[=]", str(o), maxsplit=1)[0].lstrip("+~")
+        if key in RENAMED:
+            raise ConfigError(f"{key} was renamed {RENAMED[key]} (SI units are implicit in key names; "
+                              "only other units such as _deg, _deg_s, _pct are named)")
+
+
+def validate(cfg: DictConfig) -> None:
+    """Raise ConfigError for the first value out of its range."""
+    s, mc, w, sh = cfg.sim, cfg.mc, cfg.waves, cfg.ship
+    _check(_finite(w.Hs) and w.Hs >= 0, "waves.Hs", w.Hs, "a finite value >= 0 m (0 = calm sea)")
+    _check(w.n_components >= 0, "waves.n_components", w.n_components, ">= 0")
+    _check(0 < w.f_lo < w.f_hi, "waves.f_lo", w.f_lo, "0 < f_lo < f_hi")
+    speed = sh.U if sh.speed is None else sh.speed
+    _check(_finite(speed) and speed > 0, "ship.speed", speed, "> 0 m/s")
+    for f in ("K", "T", "L", "B", "d"):
+        _check(_finite(sh[f]) and sh[f] > 0, f"ship.{f}", sh[f], "> 0")
+    _check(sh.T_E >= 0, "ship.T_E", sh.T_E, ">= 0 s (0 = ideal servo)")
+    _check(0 < sh.delta_max_deg <= 90, "ship.delta_max_deg", sh.delta_max_deg, "(0, 90] deg")
+    _check(sh.rate_max_deg_s > 0, "ship.rate_max_deg_s", sh.rate_max_deg_s, "> 0 deg/s")
+    _check(_finite(s.duration) and s.duration > 0, "sim.duration", s.duration, "> 0 s")
+    _check(_finite(s.dt) and 0 < s.dt <= s.duration, "sim.dt", s.dt, "0 < dt <= sim.duration")
+    _check(s.mode in ("continuous", "sampled"), "sim.mode", s.mode, "continuous, sampled")
+    if s.mode == "sampled":
+        _check(_finite(s.Ts) and s.Ts >= s.dt, "sim.Ts", s.Ts, f">= sim.dt = {s.dt} s")
+        ratio = s.Ts / s.dt
+        _check(abs(ratio - round(ratio)) < 1e-9, "sim.Ts", s.Ts, f"a whole multiple of sim.dt = {s.dt} s")
+    _check(s.scheme in ("rk4", "etdrk4"), "sim.scheme", s.scheme, "rk4, etdrk4")
+    w0 = cfg.controller.get("w0")
+    if s.mode == "continuous" and s.scheme == "rk4" and w0 is not None:
+        _check(w0 * s.dt <= RK4_STABILITY, "sim.dt", s.dt,
+               f"<= {RK4_STABILITY / w0:.4g} s for the ESO bandwidth controller.w0 = {w0} rad/s "
+               "(or sim.scheme=etdrk4)")
+    _check(mc.runs >= 1, "mc.runs", mc.runs, ">= 1")
+    _check(mc.batch >= 1, "mc.batch", mc.batch, ">= 1")
+    _check(mc.workers >= 0, "mc.workers", mc.workers, ">= 0 (0 = automatic)")
