@@ -2,6 +2,7 @@
 
 Writes replicates.csv, summary.csv, tables/<metric>.{csv,tex,md} and paired.csv into DIR.
 """
+
 import argparse
 import sys
 

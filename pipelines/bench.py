@@ -12,6 +12,7 @@ dt = 0.1 s) and ``robust`` (the robust preset as a 10 Hz sampled autopilot).  Ro
 - memory: peak traced allocation per replicate (numpy reports its buffers to tracemalloc);
 - the 10,000-replicate study of the robust preset over the full duration in one job.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -85,8 +86,9 @@ def peak_bytes_per_replicate(cfg):
 def accuracy(cfg, preset, n):
     small = cfg.sim.dt / 10
     ref_over = [f"sim.dt={small}"]
-    ref = montecarlo.run(cfg_of(preset, f"sim.duration={cfg.sim.duration}", f"mc.runs={n}",
-                                *ref_over), workers=os.cpu_count() or 1)
+    ref = montecarlo.run(
+        cfg_of(preset, f"sim.duration={cfg.sim.duration}", f"mc.runs={n}", *ref_over), workers=os.cpu_count() or 1
+    )
     run = montecarlo.run(cfg, workers=os.cpu_count() or 1)
     return {m: float(np.max(np.abs(run[m] - ref[m]) / np.abs(ref[m]))) for m in HEADLINE}
 
@@ -100,10 +102,21 @@ def main(argv=None):
     rows = []
 
     def add(preset, what, batch, workers, thr, wall, **extra):
-        rows.append(dict(preset=preset, what=what, batch=batch, workers=workers,
-                         ship_s_per_s=round(thr), wall_s=round(wall, 2), **extra))
-        print(f"{preset:7s} {what:28s} batch={batch:5d} workers={workers} {thr:12,.0f} ship-s/s "
-              f"({wall:.1f} s)", flush=True)
+        rows.append(
+            dict(
+                preset=preset,
+                what=what,
+                batch=batch,
+                workers=workers,
+                ship_s_per_s=round(thr),
+                wall_s=round(wall, 2),
+                **extra,
+            )
+        )
+        print(
+            f"{preset:7s} {what:28s} batch={batch:5d} workers={workers} {thr:12,.0f} ship-s/s ({wall:.1f} s)",
+            flush=True,
+        )
 
     for preset in PRESETS:
         for n in (1, 16, 256, 4096):
@@ -121,10 +134,21 @@ def main(argv=None):
             rows[-1]["speedup_whole_machine"] = round(rows[-2]["ship_s_per_s"] / base, 1)
         acc = accuracy(cfg_of(preset, f"sim.duration={dur}", "mc.runs=32"), preset, 32)
         mem = peak_bytes_per_replicate(cfg_of(preset, "sim.duration=5"))
-        rows.append(dict(preset=preset, what="accuracy vs dt/10, memory", batch=256,
-                         **{f"acc_{k}": v for k, v in acc.items()}, bytes_per_replicate=round(mem)))
-        print(f"{preset:7s} accuracy vs dt/10: " + ", ".join(f"{k} {v:.2e}" for k, v in acc.items())
-              + f"; peak memory {mem / 1024:.1f} kB per replicate", flush=True)
+        rows.append(
+            dict(
+                preset=preset,
+                what="accuracy vs dt/10, memory",
+                batch=256,
+                **{f"acc_{k}": v for k, v in acc.items()},
+                bytes_per_replicate=round(mem),
+            )
+        )
+        print(
+            f"{preset:7s} accuracy vs dt/10: "
+            + ", ".join(f"{k} {v:.2e}" for k, v in acc.items())
+            + f"; peak memory {mem / 1024:.1f} kB per replicate",
+            flush=True,
+        )
     if not args.quick:
         cfg = cfg_of("robust", "mc.runs=10000", "mc.batch=2048")
         _, wall, thr = timed(cfg, 10000, workers=cores)

@@ -1,5 +1,6 @@
 """Helpers shared by the pipelines: composing configs, running controllers on common random
 numbers, and the figure style."""
+
 from __future__ import annotations
 
 import os
@@ -17,9 +18,14 @@ from shipmc.trace import Trace  # noqa: E402
 
 config.register()
 CORES = os.cpu_count() or 1
-LABELS = {"eso_bftsm": "ESO-BFTSM", "eso_bntsm": "ESO-BNTSM", "backstepping": "ESO-backstepping",
-          "eso_bftsm_robust": "ESO-BFTSM (robust)", "backstepping_noeso": "backstepping",
-          "pid": "PID"}
+LABELS = {
+    "eso_bftsm": "ESO-BFTSM",
+    "eso_bntsm": "ESO-BNTSM",
+    "backstepping": "ESO-backstepping",
+    "eso_bftsm_robust": "ESO-BFTSM (robust)",
+    "backstepping_noeso": "backstepping",
+    "pid": "PID",
+}
 
 
 def cfg_of(*overrides):

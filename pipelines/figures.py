@@ -4,6 +4,7 @@ For each headline metric, the metric against the swept parameter, one line per c
 its 95 % bootstrap confidence band; and a rudder-wear vs tracking-error trade-off scatter (one point
 per replicate).  PNG and PDF into DIR/figures/.  Aggregates the folder first if needed.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -30,8 +31,11 @@ def figures(sweep_dir) -> list[Path]:
         aggregation.aggregate(d)
     rep = pd.read_csv(d / "replicates.csv")
     summary = pd.read_csv(d / "summary.csv")
-    swept = [c for c in summary.columns if c not in ("metric", "n", "n_diverged", "mean", "std",
-                                                     "ci_lo", "ci_hi", "p5", "p50", "p95")]
+    swept = [
+        c
+        for c in summary.columns
+        if c not in ("metric", "n", "n_diverged", "mean", "std", "ci_lo", "ci_hi", "p5", "p50", "p95")
+    ]
     x = _x_axis(swept, summary)
     hue = "controller" if "controller" in swept else None
     out = d / "figures"
@@ -62,10 +66,14 @@ def figures(sweep_dir) -> list[Path]:
         written += [out / f"{metric}.png", out / f"{metric}.pdf"]
     ok = rep[rep.status != "diverged"]
     fig, ax = plt.subplots(figsize=(6, 4))
-    for name, g in (ok.groupby(hue) if hue else [(None, ok)]):
+    for name, g in ok.groupby(hue) if hue else [(None, ok)]:
         ax.scatter(g.xte_rms_m, g.rudder_travel_deg, s=10, alpha=0.6, label=LABELS.get(name, name) if name else None)
-    ax.set(xscale="log", xlabel="cross-track RMS [m]", ylabel="rudder travel [deg]",
-           title="Rudder wear vs tracking error (one point per replicate)")
+    ax.set(
+        xscale="log",
+        xlabel="cross-track RMS [m]",
+        ylabel="rudder travel [deg]",
+        title="Rudder wear vs tracking error (one point per replicate)",
+    )
     if hue:
         ax.legend(fontsize=8)
     fig.savefig(out / "tradeoff.png", dpi=130)

@@ -6,6 +6,7 @@ and ``comparison.csv``/``comparison.md``: ESO-BFTSM vs ESO-BNTSM vs ESO-backstep
 Monte-Carlo replicates on common random numbers (mean ± 95 % bootstrap CI).
 Scenario: the default config (the paper's YULONG, 7.2 m/s, Hs = 3 m, its track and gains).
 """
+
 from __future__ import annotations
 
 import argparse
@@ -19,16 +20,21 @@ from shipmc import aggregation
 from shipmc.waves import encounter_frequency, pm_peak_frequency, pm_spectrum
 
 CONTROLLERS = ("eso_bftsm", "eso_bntsm", "backstepping")
-METRICS = ("xte_rms_m", "settling_time_s", "s_conv_time_s", "rudder_max_deg", "rudder_travel_deg",
-           "rudder_reversals")
+METRICS = ("xte_rms_m", "settling_time_s", "s_conv_time_s", "rudder_max_deg", "rudder_travel_deg", "rudder_reversals")
 
 
 def table1(U=7.2):
     Hs = np.arange(1, 7, dtype=float)
     wp = pm_peak_frequency(Hs)
-    return pd.DataFrame({"Hs_m": Hs, "omega_p_rad_s": wp.round(4), "T_p_s": (2 * np.pi / wp).round(2),
-                         "omega_e_peak_head_seas_rad_s": encounter_frequency(wp, U, np.pi).round(4),
-                         "omega_e_peak_chi45_rad_s": encounter_frequency(wp, U, np.pi / 4).round(4)})
+    return pd.DataFrame(
+        {
+            "Hs_m": Hs,
+            "omega_p_rad_s": wp.round(4),
+            "T_p_s": (2 * np.pi / wp).round(2),
+            "omega_e_peak_head_seas_rad_s": encounter_frequency(wp, U, np.pi).round(4),
+            "omega_e_peak_chi45_rad_s": encounter_frequency(wp, U, np.pi / 4).round(4),
+        }
+    )
 
 
 def fig_spectra(out):
@@ -57,9 +63,10 @@ def fig_single(out, tr, track_y):
     ax.legend()
     save(fig, out / "fig06_trajectory.png")
     for name, key, ylabel, title in (
-            ("fig07_sliding_surface.png", "s", "s [rad]", "Sliding surface (cf. Fig. 7)"),
-            ("fig08_rudder.png", "delta", "rudder angle δ [deg]", "Rudder angle (cf. Fig. 8)"),
-            ("fig09_heading.png", "psi", "heading [deg]", "Heading (cf. Fig. 9)")):
+        ("fig07_sliding_surface.png", "s", "s [rad]", "Sliding surface (cf. Fig. 7)"),
+        ("fig08_rudder.png", "delta", "rudder angle δ [deg]", "Rudder angle (cf. Fig. 8)"),
+        ("fig09_heading.png", "psi", "heading [deg]", "Heading (cf. Fig. 9)"),
+    ):
         fig, ax = plt.subplots(figsize=(7, 3.5))
         v = tr[key] if key == "s" else deg(tr[key])
         ax.plot(t, v, label={"s": "s", "delta": "δ", "psi": "ψ"}[key])
@@ -73,10 +80,10 @@ def fig_single(out, tr, track_y):
 
 
 def fig_comparison(out, trs):
-    for name, key, ylabel, title in (("fig10_rudder_comparison.png", "delta", "rudder angle δ [deg]",
-                                      "Rudder angle comparison (cf. Fig. 10)"),
-                                     ("fig11_heading_comparison.png", "psi", "heading ψ [deg]",
-                                      "Heading comparison (cf. Fig. 11)")):
+    for name, key, ylabel, title in (
+        ("fig10_rudder_comparison.png", "delta", "rudder angle δ [deg]", "Rudder angle comparison (cf. Fig. 10)"),
+        ("fig11_heading_comparison.png", "psi", "heading ψ [deg]", "Heading comparison (cf. Fig. 11)"),
+    ):
         fig, ax = plt.subplots(figsize=(7, 3.5))
         for c, tr in trs.items():
             ax.plot(tr["t"], deg(tr[key]), lw=0.9, label=LABELS[c])
@@ -86,8 +93,9 @@ def fig_comparison(out, trs):
 
 
 def comparison(runs, duration):
-    rep = monte_carlo({(("controller", c),): [f"controller={c}", f"mc.runs={runs}",
-                                              f"sim.duration={duration}"] for c in CONTROLLERS})
+    rep = monte_carlo(
+        {(("controller", c),): [f"controller={c}", f"mc.runs={runs}", f"sim.duration={duration}"] for c in CONTROLLERS}
+    )
     summ = aggregation.cell_summary(rep, ["controller"])
     s = summ[summ.metric.isin(METRICS)]
     s = s.assign(cell=[aggregation._fmt(m, lo, hi) for m, lo, hi in zip(s["mean"], s.ci_lo, s.ci_hi)])
@@ -116,13 +124,22 @@ def main(argv=None):
     wide.to_csv(out / "comparison.csv")
     (out / "comparison.md").write_text(
         f"**ESO-BFTSM vs ESO-BNTSM vs ESO-backstepping**: {runs} replicates of {duration} s each, "
-        "common random numbers, mean ± 95 % bootstrap CI half-width\n\n" + wide.to_markdown() + "\n")
+        "common random numbers, mean ± 95 % bootstrap CI half-width\n\n" + wide.to_markdown() + "\n"
+    )
     # the numbers docs/paper.md quotes, for replicate 0 of the paper controller
     t, d = tr["t"], deg(tr["delta"])
     late = t >= 150
-    facts = pd.DataFrame([dict(rudder_min_deg=d.min(), rudder_max_deg=d.max(),
-                               rudder_min_after_150s_deg=d[late].min(), rudder_max_after_150s_deg=d[late].max(),
-                               s_conv_time_s_median=rep[rep.controller == "eso_bftsm"].s_conv_time_s.median())])
+    facts = pd.DataFrame(
+        [
+            dict(
+                rudder_min_deg=d.min(),
+                rudder_max_deg=d.max(),
+                rudder_min_after_150s_deg=d[late].min(),
+                rudder_max_after_150s_deg=d[late].max(),
+                s_conv_time_s_median=rep[rep.controller == "eso_bftsm"].s_conv_time_s.median(),
+            )
+        ]
+    )
     facts.round(3).to_csv(out / "facts.csv", index=False)
     print(wide.to_string())
     print(f"written {out}")

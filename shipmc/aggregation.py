@@ -5,6 +5,7 @@ Diverged replicates have NaN performance metrics (see ``metrics``); they are cou
 the mean (2000 resamples, fixed seed, so the tables are reproducible); paired comparisons use
 common random numbers: replicate i of controller A against replicate i of controller B.
 """
+
 from __future__ import annotations
 
 import logging
@@ -20,8 +21,17 @@ log = logging.getLogger("shipmc")
 
 STATUS_COLUMNS = ("replicate", "status", "diverged_reason", "t_diverged_s", "duration_s")
 
-HEADLINE = ("xte_rms_m", "xte_max_m", "xte_rms_steady_m", "settling_time_s", "heading_err_rms_deg",
-            "rudder_max_deg", "rudder_travel_deg", "rudder_reversals", "s_conv_time_s")
+HEADLINE = (
+    "xte_rms_m",
+    "xte_max_m",
+    "xte_rms_steady_m",
+    "settling_time_s",
+    "heading_err_rms_deg",
+    "rudder_max_deg",
+    "rudder_travel_deg",
+    "rudder_reversals",
+    "s_conv_time_s",
+)
 
 
 def metric_columns(df: pd.DataFrame):
@@ -58,8 +68,12 @@ def bootstrap_ci(v: np.ndarray, seed: int = 0):
         return np.nan, np.nan
     rng = np.random.default_rng(seed)
     block = max(1, 2_000_000 // v.size)  # resamples per draw: the index block stays ~16 MB
-    means = np.concatenate([v[rng.integers(0, v.size, (min(block, BOOTSTRAP - i), v.size))].mean(axis=1)
-                            for i in range(0, BOOTSTRAP, block)])
+    means = np.concatenate(
+        [
+            v[rng.integers(0, v.size, (min(block, BOOTSTRAP - i), v.size))].mean(axis=1)
+            for i in range(0, BOOTSTRAP, block)
+        ]
+    )
     lo, hi = np.percentile(means, [50 * (1 - CONFIDENCE), 50 * (1 + CONFIDENCE)])
     return lo, hi
 
@@ -117,10 +131,21 @@ def cell_summary(rep: pd.DataFrame, swept) -> pd.DataFrame:
             v = v[np.isfinite(v)]
             lo, hi = bootstrap_ci(v)
             q = np.percentile(v, [5, 50, 95]) if v.size else [np.nan] * 3
-            rows.append({**dict(zip(swept, key)), "metric": c, "n": v.size,
-                         "n_diverged": int((~ok).sum()), "mean": v.mean() if v.size else np.nan,
-                         "std": v.std(ddof=1) if v.size > 1 else np.nan, "ci_lo": lo, "ci_hi": hi,
-                         "p5": q[0], "p50": q[1], "p95": q[2]})
+            rows.append(
+                {
+                    **dict(zip(swept, key)),
+                    "metric": c,
+                    "n": v.size,
+                    "n_diverged": int((~ok).sum()),
+                    "mean": v.mean() if v.size else np.nan,
+                    "std": v.std(ddof=1) if v.size > 1 else np.nan,
+                    "ci_lo": lo,
+                    "ci_hi": hi,
+                    "p5": q[0],
+                    "p50": q[1],
+                    "p95": q[2],
+                }
+            )
     return pd.DataFrame(rows)
 
 
@@ -170,7 +195,7 @@ def paired_comparisons(rep: pd.DataFrame, swept, label: str = "controller") -> p
         key = key if isinstance(key, tuple) else (key,)
         names = sorted(g[label].unique())
         for i, a in enumerate(names):
-            for b in names[i + 1:]:
+            for b in names[i + 1 :]:
                 A = g[g[label] == a].set_index("replicate")
                 B = g[g[label] == b].set_index("replicate")
                 both = A.index.intersection(B.index)
@@ -180,10 +205,20 @@ def paired_comparisons(rep: pd.DataFrame, swept, label: str = "controller") -> p
                     d = (A.loc[both, metric] - B.loc[both, metric]).to_numpy(float)
                     d = d[np.isfinite(d)]
                     lo, hi = bootstrap_ci(d)
-                    p = (wilcoxon(d).pvalue if d.size >= 6 and np.any(d != 0) else np.nan)
-                    rows.append({**dict(zip(others, key)), "A": a, "B": b, "metric": metric,
-                                 "n_pairs": d.size, "mean_diff": d.mean() if d.size else np.nan,
-                                 "ci_lo": lo, "ci_hi": hi, "wilcoxon_p": p})
+                    p = wilcoxon(d).pvalue if d.size >= 6 and np.any(d != 0) else np.nan
+                    rows.append(
+                        {
+                            **dict(zip(others, key)),
+                            "A": a,
+                            "B": b,
+                            "metric": metric,
+                            "n_pairs": d.size,
+                            "mean_diff": d.mean() if d.size else np.nan,
+                            "ci_lo": lo,
+                            "ci_hi": hi,
+                            "wilcoxon_p": p,
+                        }
+                    )
     return pd.DataFrame(rows)
 
 

@@ -68,8 +68,10 @@ def trace(overrides: Sequence[str] = (), replicates: Sequence[int] = (0,), every
     montecarlo.run_batch(cfg, list(replicates), trace=tr)
     a = tr.arrays()
     t = a.pop("t")
-    frames = [pd.DataFrame({"replicate": rep, "t": t, **{k: v[:, j] for k, v in a.items()}})
-              for j, rep in enumerate(replicates)]
+    frames = [
+        pd.DataFrame({"replicate": rep, "t": t, **{k: v[:, j] for k, v in a.items()}})
+        for j, rep in enumerate(replicates)
+    ]
     return pd.concat(frames, ignore_index=True)
 
 
@@ -89,4 +91,3 @@ def sweep(params: Mapping[str, Sequence], overrides: Sequence[str] = (), workers
     out = pd.concat(frames, ignore_index=True)
     out.attrs["swept"] = keys
     return out
-

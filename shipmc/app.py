@@ -66,8 +66,9 @@ def run_job(cfg: DictConfig, out: Path) -> pd.DataFrame:
     if cfg.get("resume") and done.exists():
         saved = (out / "config.yaml").read_text() if (out / "config.yaml").exists() else ""
         if saved != _config_text(cfg):
-            raise ConfigError(f"resume=true: {out} holds results of a different config; "
-                              "allowed: the same config, or a new folder")
+            raise ConfigError(
+                f"resume=true: {out} holds results of a different config; allowed: the same config, or a new folder"
+            )
         log.info("resume: %s is complete, skipped", out)
         return pd.read_csv(done)
     out.mkdir(parents=True, exist_ok=True)
@@ -90,9 +91,11 @@ def run_job(cfg: DictConfig, out: Path) -> pd.DataFrame:
     elapsed = time.perf_counter() - t0
     show = summary[summary.metric.isin(aggregation.HEADLINE)].set_index("metric")
     n_ok, n_div = int(show.n_ok.iloc[0]), int(show.n_diverged.iloc[0])
-    print(f"\n{cfg.controller._target_.rsplit('.', 1)[-1]} on {cfg.ship.name}, Hs = {cfg.waves.Hs} m: "
-          f"{len(df)} replicates, {n_ok} ok, {n_div} diverged, {cfg.sim.duration:g} s simulated "
-          f"in {elapsed:.1f} s")
+    print(
+        f"\n{cfg.controller._target_.rsplit('.', 1)[-1]} on {cfg.ship.name}, Hs = {cfg.waves.Hs} m: "
+        f"{len(df)} replicates, {n_ok} ok, {n_div} diverged, {cfg.sim.duration:g} s simulated "
+        f"in {elapsed:.1f} s"
+    )
     print(show[["mean", "std", "p5", "p50", "p95", "n"]].to_string(float_format=lambda v: f"{v:.4g}"))
     rrds = sorted(out.glob("*.rrd"))
     if rrds:
@@ -137,31 +140,33 @@ def help_text() -> str:
         for sub in sorted(p for p in d.iterdir() if p.is_dir() and p.name != "__pycache__"):
             opts = sorted(f.name[:-5] for f in sub.iterdir() if f.name.endswith(".yaml"))
             groups.append(f"  {d.name + '/' + sub.name:15s} {', '.join(opts)}")
-    return "\n".join([
-        "shipmc: batch Monte-Carlo simulation of ship trajectory-tracking control",
-        "",
-        "usage: shipmc [GROUP=OPTION ...] [KEY=VALUE ...]       one configuration, mc.runs replicates",
-        "       shipmc +sweep=NAME [KEY=A,B ...]                a preset multirun (no -m needed)",
-        "       shipmc -m KEY=A,B ...                           any multirun",
-        "       shipmc --cfg job                                print the composed config",
-        "       shipmc --hydra-help | --shell-completion install=bash",
-        "",
-        "config groups and their options (python -m shipmc is the same command):",
-        *groups,
-        "",
-        "examples:",
-        "  shipmc mc.runs=1000 waves.Hs=5",
-        "  shipmc experiment=robust_10hz start=offset ship.rate_max_deg_s=3",
-        "  shipmc debug=default                                  a tiny run, for trying things",
-        "  shipmc +sweep=waves controller=pid",
-        "",
-        "units in keys: SI is implicit (m, s, m/s, rad/s); other units are named (_deg, _deg_s, _pct).",
-        "",
-        "outputs: results/runs/<date>/<time>/ (one job) or results/sweeps/<sweep>/<time>/<job>/ with",
-        "  metrics.csv (one row per replicate), summary.csv, config.yaml, replicate_000.rrd (rerun FILE);",
-        "  a sweep also writes replicates.csv, summary.csv, tables/ and paired.csv into its folder.",
-        "Python API: import shipmc; shipmc.simulate([...]), shipmc.trace([...]), shipmc.sweep({...}).",
-    ])
+    return "\n".join(
+        [
+            "shipmc: batch Monte-Carlo simulation of ship trajectory-tracking control",
+            "",
+            "usage: shipmc [GROUP=OPTION ...] [KEY=VALUE ...]       one configuration, mc.runs replicates",
+            "       shipmc +sweep=NAME [KEY=A,B ...]                a preset multirun (no -m needed)",
+            "       shipmc -m KEY=A,B ...                           any multirun",
+            "       shipmc --cfg job                                print the composed config",
+            "       shipmc --hydra-help | --shell-completion install=bash",
+            "",
+            "config groups and their options (python -m shipmc is the same command):",
+            *groups,
+            "",
+            "examples:",
+            "  shipmc mc.runs=1000 waves.Hs=5",
+            "  shipmc experiment=robust_10hz start=offset ship.rate_max_deg_s=3",
+            "  shipmc debug=default                                  a tiny run, for trying things",
+            "  shipmc +sweep=waves controller=pid",
+            "",
+            "units in keys: SI is implicit (m, s, m/s, rad/s); other units are named (_deg, _deg_s, _pct).",
+            "",
+            "outputs: results/runs/<date>/<time>/ (one job) or results/sweeps/<sweep>/<time>/<job>/ with",
+            "  metrics.csv (one row per replicate), summary.csv, config.yaml, replicate_000.rrd (rerun FILE);",
+            "  a sweep also writes replicates.csv, summary.csv, tables/ and paired.csv into its folder.",
+            "Python API: import shipmc; shipmc.simulate([...]), shipmc.trace([...]), shipmc.sweep({...}).",
+        ]
+    )
 
 
 def cli() -> None:

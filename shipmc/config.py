@@ -39,8 +39,10 @@ def builds(cls, **defaults):
     constructor parameter with the constructor's default (``defaults`` replace some, e.g. an
     interpolation); a parameter without a default is required (MISSING)."""
     hints = typing.get_type_hints(cls.__init__)
-    fields = [("_target_", str, field(default=f"{cls.__module__}.{cls.__qualname__}")),
-              ("_convert_", str, field(default="all"))]  # plain lists, not ListConfig
+    fields = [
+        ("_target_", str, field(default=f"{cls.__module__}.{cls.__qualname__}")),
+        ("_convert_", str, field(default="all")),
+    ]  # plain lists, not ListConfig
     for name, p in inspect.signature(cls.__init__).parameters.items():
         if name == "self":
             continue
@@ -192,10 +194,16 @@ class Config:
 
 #: input keys renamed by the unit rule: old -> new
 RENAMED = {
-    "sim.duration_s": "sim.duration", "sim.dt_s": "sim.dt", "sim.Ts_s": "sim.Ts",
-    "sim.diverge_xte_m": "sim.diverge_xte", "sim.init.dy_m": "sim.init.dy",
-    "waves.ramp_s": "waves.ramp", "wind.speed_m_s": "wind.speed", "current.speed_m_s": "current.speed",
-    "mc.init_dy_std_m": "mc.init_dy_std", "metrics.xte_band_m": "metrics.xte_band",
+    "sim.duration_s": "sim.duration",
+    "sim.dt_s": "sim.dt",
+    "sim.Ts_s": "sim.Ts",
+    "sim.diverge_xte_m": "sim.diverge_xte",
+    "sim.init.dy_m": "sim.init.dy",
+    "waves.ramp_s": "waves.ramp",
+    "wind.speed_m_s": "wind.speed",
+    "current.speed_m_s": "current.speed",
+    "mc.init_dy_std_m": "mc.init_dy_std",
+    "metrics.xte_band_m": "metrics.xte_band",
     "metrics.steady_after_s": "metrics.steady_after",
 }
 
@@ -234,4 +242,3 @@ def register() -> None:
     # under schema/<group>, so they do not show up among a group's options
     for (group, name), node in SCHEMAS.items():
         cs.store(group=f"schema/{group}", name=name, node=node)
-

@@ -158,8 +158,14 @@ class YawModel(Protocol):
         """The yaw forcing of the realisation ``real``."""
 
 
-KINDS = {"controller": Controller, "guidance": Guidance, "track": Track, "waves.spectrum": Spectrum,
-         "ship.model": PlantModel, "waves.yaw_model": YawModel}
+KINDS = {
+    "controller": Controller,
+    "guidance": Guidance,
+    "track": Track,
+    "waves.spectrum": Spectrum,
+    "ship.model": PlantModel,
+    "waves.yaw_model": YawModel,
+}
 
 
 def _name(obj) -> str:
@@ -179,11 +185,13 @@ def check(obj, kind: str):
     proto = KINDS[kind]
     missing = sorted(m for m in _members(proto) if not hasattr(obj, m))
     if missing:
-        raise ConfigError(f"{kind} {_name(obj)}: missing {', '.join(missing)} "
-                          f"(the {proto.__name__} contract in shipmc.contracts)")
+        raise ConfigError(
+            f"{kind} {_name(obj)}: missing {', '.join(missing)} (the {proto.__name__} contract in shipmc.contracts)"
+        )
     if kind == "controller" and obj.uses_eso and not isinstance(getattr(obj, "w0", None), (int, float)):
-        raise ConfigError(f"controller {_name(obj)}: uses_eso is set but there is no numeric w0, "
-                          "the ESO bandwidth [rad/s]")
+        raise ConfigError(
+            f"controller {_name(obj)}: uses_eso is set but there is no numeric w0, the ESO bandwidth [rad/s]"
+        )
     return obj
 
 
@@ -191,6 +199,8 @@ def check_states(obj, kind: str, states, N: int):
     """The initial states of a controller or guidance must be (n_states, N)."""
     shape = np.shape(states)
     if shape != (obj.n_states, N):
-        raise ConfigError(f"{kind} {_name(obj)}: init() returned states of shape {shape}, "
-                          f"expected (n_states, N) = ({obj.n_states}, {N})")
+        raise ConfigError(
+            f"{kind} {_name(obj)}: init() returned states of shape {shape}, "
+            f"expected (n_states, N) = ({obj.n_states}, {N})"
+        )
     return states

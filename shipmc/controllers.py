@@ -34,6 +34,7 @@ eta        s^-2                         linear reaching-law gain (paper 0.01)
 w0         rad/s                        ESO bandwidth (paper 100)
 =========  ===========================  =======================================================
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -80,9 +81,21 @@ class _SlidingDSC(_DSC):
 class EsoBftsm(_SlidingDSC):
     """ESO-based backstepping fast terminal sliding mode (the paper's controller)."""
 
-    def __init__(self, c1: float = 1.0, tau: float = 3.0, gamma: float = 7 / 5, lam: float = 9 / 7,
-                 alpha: float = 1.0, beta: float = 125.0, m_over_n: float = 53 / 55, mu: float = 1.0,
-                 eta: float = 0.01, anti_windup: bool = False, use_r_hat: bool = False, w0: float = 100.0):
+    def __init__(
+        self,
+        c1: float = 1.0,
+        tau: float = 3.0,
+        gamma: float = 7 / 5,
+        lam: float = 9 / 7,
+        alpha: float = 1.0,
+        beta: float = 125.0,
+        m_over_n: float = 53 / 55,
+        mu: float = 1.0,
+        eta: float = 0.01,
+        anti_windup: bool = False,
+        use_r_hat: bool = False,
+        w0: float = 100.0,
+    ):
         self.w0 = w0
         self.c1, self.tau, self.gamma, self.lam = c1, tau, gamma, lam
         self.alpha, self.beta, self.m_over_n, self.mu, self.eta = alpha, beta, m_over_n, mu, eta
@@ -94,8 +107,10 @@ class EsoBftsm(_SlidingDSC):
         absE = np.abs(E)
         s = E + self.alpha * spow(E, self.gamma) + self.beta * spow(e2, self.lam)
         gain = (1 + self.alpha * self.gamma * absE ** (self.gamma - 1)) / (self.beta * self.lam)
-        delta_E = -(sig.h_hat - r_d_dot + gain * spow(e2, 2 - self.lam)
-                    + self.mu * spow(s, self.m_over_n) + self.eta * s) / self.b
+        delta_E = (
+            -(sig.h_hat - r_d_dot + gain * spow(e2, 2 - self.lam) + self.mu * spow(s, self.m_over_n) + self.eta * s)
+            / self.b
+        )
         return self._output(delta_E, e2, r_d_dot, s)
 
 
@@ -111,9 +126,18 @@ class EsoBntsm(_SlidingDSC):
     k [rad/s^2].
     """
 
-    def __init__(self, c1: float = 1.0, tau: float = 3.0, beta: float = 1 / 125, p_over_q: float = 9 / 7,
-                 k: float = 1e-3, phi: float = 1e-3, anti_windup: bool = False, use_r_hat: bool = False,
-                 w0: float = 100.0):
+    def __init__(
+        self,
+        c1: float = 1.0,
+        tau: float = 3.0,
+        beta: float = 1 / 125,
+        p_over_q: float = 9 / 7,
+        k: float = 1e-3,
+        phi: float = 1e-3,
+        anti_windup: bool = False,
+        use_r_hat: bool = False,
+        w0: float = 100.0,
+    ):
         self.w0 = w0
         self.c1, self.tau, self.beta, self.pq, self.k, self.phi = c1, tau, beta, p_over_q, k, phi
         self.anti_windup, self.use_r_hat = anti_windup, use_r_hat
@@ -122,8 +146,10 @@ class EsoBntsm(_SlidingDSC):
         e2, r_d_dot = self._first_step(sig, states)
         E = states[1]
         s = E + spow(e2, self.pq) / self.beta
-        delta_E = -(sig.h_hat - r_d_dot + self.beta / self.pq * spow(e2, 2 - self.pq)
-                    + self.k * np.clip(s / self.phi, -1, 1)) / self.b
+        delta_E = (
+            -(sig.h_hat - r_d_dot + self.beta / self.pq * spow(e2, 2 - self.pq) + self.k * np.clip(s / self.phi, -1, 1))
+            / self.b
+        )
         return self._output(delta_E, e2, r_d_dot, s)
 
 
@@ -141,8 +167,16 @@ class Backstepping(_DSC):
 
     n_states = 1  # r_d
 
-    def __init__(self, c1: float = 0.05, c2: float = 0.2, k1: float = 0.01, tau: float = 3.0,
-                 use_eso: bool = True, use_r_hat: bool = False, w0: float = 100.0):
+    def __init__(
+        self,
+        c1: float = 0.05,
+        c2: float = 0.2,
+        k1: float = 0.01,
+        tau: float = 3.0,
+        use_eso: bool = True,
+        use_r_hat: bool = False,
+        w0: float = 100.0,
+    ):
         self.w0, self.k1 = w0, k1
         self.c1, self.c2, self.tau, self.uses_eso, self.use_r_hat = c1, c2, tau, use_eso, use_r_hat
 
@@ -173,7 +207,7 @@ class PID:
 
     def bind(self, ship):
         K, T = ship.K, ship.T
-        self.Kp = T * self.wn ** 2 / K
+        self.Kp = T * self.wn**2 / K
         self.Kd = (2 * self.zeta * self.wn * T - 1) / K
         self.Ki = self.wn * self.Kp / 10
         self.delta_max = ship.delta_max

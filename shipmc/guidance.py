@@ -17,6 +17,7 @@ Lookahead LOS (Fossen 2011, §10.3.2), stateless::
 
 Contract: ``shipmc.contracts.Guidance``.
 """
+
 from __future__ import annotations
 
 import numpy as np

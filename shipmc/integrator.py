@@ -141,8 +141,7 @@ class ETDRK4(Scheme):
         Xc = X + h * k[2]
         Xc[iz] = mat3(C["E2"], za) + mat3(C["P2"], 2 * k[2][iz] - k[0][iz])
         cl.rhs(Xc, F.value(), k[3])
-        znew = (mat3(C["E"], z) + mat3(C["F1"], k[0][iz]) + mat3(C["F2"], k[1][iz] + k[2][iz])
-                + mat3(C["F3"], k[3][iz]))
+        znew = mat3(C["E"], z) + mat3(C["F1"], k[0][iz]) + mat3(C["F2"], k[1][iz] + k[2][iz]) + mat3(C["F3"], k[3][iz])
         X += (k[0] + 2 * k[1] + 2 * k[2] + k[3]) * ((h / 6) * live)
         X[iz] = np.where(live > 0, znew, z)
 
@@ -205,8 +204,7 @@ def scheme(loop: Loop, st: Settings) -> Scheme:
     return ETDRK4(loop, st) if st.scheme == "etdrk4" and loop.observer is not None else RK4(loop, st)
 
 
-def simulate(loop: Loop, st: Settings, metrics, trace=None,
-             progress: Callable[[float, float], None] | None = None):
+def simulate(loop: Loop, st: Settings, metrics, trace=None, progress: Callable[[float, float], None] | None = None):
     """Integrate a batch. ``metrics.update(sig, dt)`` sees the signals at every sample instant
     (every step in continuous mode) and returns the replicates to freeze (diverged or done);
     ``trace.update(sig)``, if given, records selected replicates."""

@@ -98,8 +98,22 @@ class ClosedLoop:
         tx, ty = fr.tx, fr.ty
         vx, vy = self.velocity(psi)
         s_dot = (vx * tx + vy * ty) / (1 - fr.kappa * fr.dy)
-        sig = Signals(frame=fr, x=x, y=y, psi=psi, r=r, w=w, b0=L.ship.b, vx=vx, vy=vy, dy=fr.dy,
-                      psi_p=fr.psi_p, dy_dot=-vx * ty + vy * tx, s_dot=s_dot, psi_p_dot=fr.kappa * s_dot)
+        sig = Signals(
+            frame=fr,
+            x=x,
+            y=y,
+            psi=psi,
+            r=r,
+            w=w,
+            b0=L.ship.b,
+            vx=vx,
+            vy=vy,
+            dy=fr.dy,
+            psi_p=fr.psi_p,
+            dy_dot=-vx * ty + vy * tx,
+            s_dot=s_dot,
+            psi_p_dot=fr.kappa * s_dot,
+        )
         if init:
             sig.psi_d, sig.psi_d_dot = fr.psi_p, sig.psi_p_dot
             sig.e1 = wrap(psi - sig.psi_d)
@@ -157,7 +171,10 @@ class ClosedLoop:
         out[self.ig] = sig.dg
         if self.L.observer:
             obs = self.L.observer
-            out[self.iz] = (obs.error_inputs(sig.delta, sig.r_dot) if self.error_coordinates
-                            else obs.derivative(X[self.iz], X[2], sig.delta))
+            out[self.iz] = (
+                obs.error_inputs(sig.delta, sig.r_dot)
+                if self.error_coordinates
+                else obs.derivative(X[self.iz], X[2], sig.delta)
+            )
         out[self.ic] = sig.dc
         return sig

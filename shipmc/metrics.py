@@ -29,6 +29,7 @@ t_diverged_s                s        time the divergence was detected
 A diverged replicate keeps only its status columns; its performance columns are NaN so that it
 can never be averaged in.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -98,8 +99,11 @@ class Metrics:
         bad |= (ady > self.diverge_xte) | (ar > self.diverge_r) | (np.abs(self.turns) > 2 * np.pi)
         new = a & bad
         if new.any():
-            reason = np.select([~np.isfinite(sig.psi + sig.r + dy + delta + sig.delta_E),
-                                ady > self.diverge_xte, ar > self.diverge_r], [1, 2, 3], 4)
+            reason = np.select(
+                [~np.isfinite(sig.psi + sig.r + dy + delta + sig.delta_E), ady > self.diverge_xte, ar > self.diverge_r],
+                [1, 2, 3],
+                4,
+            )
             self.reason[new] = reason[new]
             self.t_div[new] = t
             self.alive = a & ~new

@@ -6,6 +6,7 @@ offsets).  Replicate i therefore sees the same sea, the same perturbed ship and 
 whatever the controller, the number of runs, the chunking or the number of workers, and adding a
 new random feature (a new stream) changes none of the existing draws.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -32,13 +33,11 @@ def rngs(seed: int, indices, stream: int):
 
 
 def make_ship(c) -> Ship:
-    servo = dict(K_E=c.K_E, T_E=c.T_E, delta_max=np.deg2rad(c.delta_max_deg),
-                 rate_max=np.deg2rad(c.rate_max_deg_s))
+    servo = dict(K_E=c.K_E, T_E=c.T_E, delta_max=np.deg2rad(c.delta_max_deg), rate_max=np.deg2rad(c.rate_max_deg_s))
     hull = dict(L=c.L, B=c.B, d=c.d, Cb=c.Cb)
     speed = c.U if c.speed is None else c.speed
     if c.table_U:
-        return ship_from_table(c.name, speed, c.table_U, c.table_K, c.table_T, c.table_n3,
-                               **hull, **servo)
+        return ship_from_table(c.name, speed, c.table_U, c.table_K, c.table_T, c.table_n3, **hull, **servo)
     return Ship(name=c.name, U=c.U, K=c.K, T=c.T, alpha=c.alpha, **hull, **servo).at_speed(speed)
 
 
@@ -47,15 +46,15 @@ def make_spectrum(c):
     a _target_ (the waves/spectrum group, or a user's own class)."""
     if isinstance(c.spectrum, str):
         if c.spectrum not in SPECTRA:
-            raise ConfigError(f"waves.spectrum={c.spectrum!r}: allowed {', '.join(SPECTRA)} "
-                              "or a node with a _target_")
+            raise ConfigError(f"waves.spectrum={c.spectrum!r}: allowed {', '.join(SPECTRA)} or a node with a _target_")
         return SPECTRA[c.spectrum](c.Hs)
     return contracts.check(instantiate(c.spectrum), "waves.spectrum")
 
 
 def make_sea(c) -> SeaState:
-    return SeaState(spectrum=make_spectrum(c), chi=np.deg2rad(c.chi_deg),
-                    n_components=c.n_components, f_lo=c.f_lo, f_hi=c.f_hi)
+    return SeaState(
+        spectrum=make_spectrum(c), chi=np.deg2rad(c.chi_deg), n_components=c.n_components, f_lo=c.f_lo, f_hi=c.f_hi
+    )
 
 
 def settings(cfg) -> Settings:
@@ -65,9 +64,14 @@ def settings(cfg) -> Settings:
 
 def metric_settings(cfg) -> MetricSettings:
     m, s = cfg.metrics, cfg.sim
-    return MetricSettings(xte_band=m.xte_band, s_band=m.s_band, steady_after=m.steady_after,
-                          reversal_deadband=np.deg2rad(m.reversal_deadband_deg),
-                          diverge_xte=s.diverge_xte, diverge_r=np.deg2rad(s.diverge_r_deg_s))
+    return MetricSettings(
+        xte_band=m.xte_band,
+        s_band=m.s_band,
+        steady_after=m.steady_after,
+        reversal_deadband=np.deg2rad(m.reversal_deadband_deg),
+        diverge_xte=s.diverge_xte,
+        diverge_r=np.deg2rad(s.diverge_r_deg_s),
+    )
 
 
 def build_loop(cfg: DictConfig, indices) -> Loop:
@@ -81,8 +85,7 @@ def build_loop(cfg: DictConfig, indices) -> Loop:
     # model uncertainty: uniform factors, fixed draw order within the stream
     p = cfg.mc.perturb
     u = np.stack([g.uniform(-1, 1, 3) for g in rngs(seed, indices, STREAM_PLANT)]).T
-    plant = ship.perturbed(1 + p.K_pct / 100 * u[0], 1 + p.T_pct / 100 * u[1],
-                           1 + p.alpha_pct / 100 * u[2])
+    plant = ship.perturbed(1 + p.K_pct / 100 * u[0], 1 + p.T_pct / 100 * u[1], 1 + p.alpha_pct / 100 * u[2])
     sea = make_sea(cfg.waves)
     real = realise(sea, ship.U, rngs(seed, indices, STREAM_WAVES))
     ym = cfg.waves.yaw_model
@@ -92,13 +95,13 @@ def build_loop(cfg: DictConfig, indices) -> Loop:
         plant = contracts.check(instantiate(cfg.ship.model), "ship.model").bind(plant)
     wc = cfg.wind
     if wc.speed > 0:
-        wind = Wind(speed=wc.speed, gamma=np.deg2rad(wc.gamma_deg), gusts=wc.gusts,
-                    n_components=wc.n_components, c_N=wc.c_N)
-        A_L = cfg.ship.A_L if cfg.ship.A_L is not None else 0.1 * ship.L ** 2
+        wind = Wind(
+            speed=wc.speed, gamma=np.deg2rad(wc.gamma_deg), gusts=wc.gusts, n_components=wc.n_components, c_N=wc.c_N
+        )
+        A_L = cfg.ship.A_L if cfg.ship.A_L is not None else 0.1 * ship.L**2
         forcing = combine(forcing, wind_forcing(wind, ship, A_L, rngs(seed, indices, STREAM_WIND)))
     cur = cfg.current
-    current = (cur.speed * np.cos(np.deg2rad(cur.direction_deg)),
-               cur.speed * np.sin(np.deg2rad(cur.direction_deg)))
+    current = (cur.speed * np.cos(np.deg2rad(cur.direction_deg)), cur.speed * np.sin(np.deg2rad(cur.direction_deg)))
     # initial pose: offset from the track point sigma0 along its normal, heading off its tangent
     ini = cfg.sim.init
     z = np.stack([g.standard_normal(2) for g in rngs(seed, indices, STREAM_INIT)]).T
@@ -111,8 +114,16 @@ def build_loop(cfg: DictConfig, indices) -> Loop:
     x0[1] = py + dy * np.cos(psi_p)
     x0[2] = psi_p + dpsi
     x0[3] = np.deg2rad(ini.r_deg_s)
-    return Loop(ship=ship, plant=plant, track=track, guidance=guidance, controller=controller,
-                forcing=forcing, x0=x0, current=current)
+    return Loop(
+        ship=ship,
+        plant=plant,
+        track=track,
+        guidance=guidance,
+        controller=controller,
+        forcing=forcing,
+        x0=x0,
+        current=current,
+    )
 
 
 def recorder(cfg: DictConfig, loop, indices, out):
@@ -127,9 +138,19 @@ def recorder(cfg: DictConfig, loop, indices, out):
         return None
     from .recording import Recorder
 
-    return Recorder([indices.index(r) for r in wanted], wanted, loop.ship, loop.track,
-                    OmegaConf.to_yaml(cfg), sink=rc.sink, out=out, url=rc.url, every=rc.every,
-                    chunk=rc.chunk, extent=1.2 * loop.ship.U * cfg.sim.duration)
+    return Recorder(
+        [indices.index(r) for r in wanted],
+        wanted,
+        loop.ship,
+        loop.track,
+        OmegaConf.to_yaml(cfg),
+        sink=rc.sink,
+        out=out,
+        url=rc.url,
+        every=rc.every,
+        chunk=rc.chunk,
+        extent=1.2 * loop.ship.U * cfg.sim.duration,
+    )
 
 
 def run_batch(cfg: DictConfig, indices, trace=None, progress=None, out=None) -> pd.DataFrame:
@@ -162,9 +183,11 @@ def run(cfg: DictConfig, workers: int = 1, progress=None, out=None) -> pd.DataFr
     if workers <= 1 or len(parts) == 1:
         frames = []
         for j, idx in enumerate(parts):
+
             def prog(frac, elapsed, j=j):
                 if progress:
                     progress((j + frac) / len(parts), elapsed)
+
             frames.append(run_batch(cfg, idx, progress=prog, out=out))
         return pd.concat(frames, ignore_index=True)
     from concurrent.futures import ProcessPoolExecutor, as_completed

@@ -31,6 +31,7 @@ L puts the eigenvalues of (I - L C) Phi at beta = exp(-w0 Ts) (triple), the imag
 continuous poles, so it is stable at any Ts and exact for a constant h.  (Discretising the
 observer itself with psi held would treat psi as a staircase, which biases z3 by O(Ts^2 r).)
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -44,7 +45,7 @@ class LESO:
 
     def __init__(self, w0: float, b0: float):
         self.w0, self.b0 = float(w0), float(b0)
-        self.l1, self.l2, self.l3 = 3 * w0, 3 * w0 ** 2, w0 ** 3
+        self.l1, self.l2, self.l3 = 3 * w0, 3 * w0**2, w0**3
 
     def init(self, psi, r, h=None):
         z = np.zeros((3, np.shape(psi)[0]))
@@ -76,15 +77,16 @@ class LESO:
             W = np.zeros((12, 12))
             W[:3, :3] = M
             for k in range(3):
-                W[3 * k:3 * k + 3, 3 * k + 3:3 * k + 6] = np.eye(3)
+                W[3 * k : 3 * k + 3, 3 * k + 3 : 3 * k + 6] = np.eye(3)
             X = expm(W)
-            return [X[:3, 3 * k:3 * k + 3] for k in range(4)]  # e^M, phi1, phi2, phi3
+            return [X[:3, 3 * k : 3 * k + 3] for k in range(4)]  # e^M, phi1, phi2, phi3
 
         A = self.matrix
         E, p1, p2, p3 = phis(A * h)
         E2, q1, _, _ = phis(A * h / 2)
-        return dict(E=E, E2=E2, P2=0.5 * h * q1, F1=h * (p1 - 3 * p2 + 4 * p3),
-                    F2=2 * h * (p2 - 2 * p3), F3=h * (4 * p3 - p2))
+        return dict(
+            E=E, E2=E2, P2=0.5 * h * q1, F1=h * (p1 - 3 * p2 + 4 * p3), F2=2 * h * (p2 - 2 * p3), F3=h * (4 * p3 - p2)
+        )
 
     def discretise(self, Ts: float):
         """(Phi, Gamma, L) of the current-estimator discrete ESO at sample time Ts."""
@@ -92,7 +94,7 @@ class LESO:
         Phi = np.array([[1.0, T, T * T / 2], [0.0, 1.0, T], [0.0, 0.0, 1.0]])
         Gamma = self.b0 * np.array([T * T / 2, T, 0.0])
         beta = np.exp(-self.w0 * T)
-        L = np.array([1 - beta ** 3, 1.5 * (1 - beta) ** 2 * (1 + beta) / T, (1 - beta) ** 3 / T ** 2])
+        L = np.array([1 - beta**3, 1.5 * (1 - beta) ** 2 * (1 + beta) / T, (1 - beta) ** 3 / T**2])
         return Phi, Gamma, L
 
     @staticmethod
@@ -104,6 +106,10 @@ class LESO:
     @staticmethod
     def predict(z, delta, Phi, Gamma):
         """zbar_{k+1} = Phi z_k + Gamma delta_k (Phi is upper triangular: written out row by row)."""
-        return np.stack([Phi[0, 0] * z[0] + Phi[0, 1] * z[1] + Phi[0, 2] * z[2] + Gamma[0] * delta,
-                         z[1] + Phi[1, 2] * z[2] + Gamma[1] * delta,
-                         z[2]])
+        return np.stack(
+            [
+                Phi[0, 0] * z[0] + Phi[0, 1] * z[1] + Phi[0, 2] * z[2] + Gamma[0] * delta,
+                z[1] + Phi[1, 2] * z[2] + Gamma[1] * delta,
+                z[2],
+            ]
+        )

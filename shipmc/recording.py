@@ -24,6 +24,7 @@ Entities (units in the names):
 ``meta/config``, ``meta/metrics``      the run's config (YAML) and final metrics (Markdown)
 =====================================  ==================================================
 """
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -55,24 +56,49 @@ def to_map(x, y):
 
 
 def blueprint():
-    plots = [rrb.TimeSeriesView(origin=f"/plots/{g}", name=name) for g, name in (
-        ("cross_track", "cross-track error [m]"), ("heading", "heading psi, psi_d [deg]"),
-        ("rudder", "rudder delta, command [deg]"), ("rudder_rate", "rudder rate [deg/s]"),
-        ("sliding", "sliding variable s"), ("eso", "ESO z3 vs true h [rad/s^2]"),
-        ("waves", "wave elevation [m]"))]
-    return rrb.Blueprint(rrb.Horizontal(
-        rrb.Vertical(rrb.Spatial2DView(origin="/map", name="map (east right, north up) [m]"),
-                     rrb.TextDocumentView(origin="/meta", name="config and metrics"),
-                     row_shares=[3, 1]),
-        rrb.Grid(*plots), column_shares=[2, 3]), collapse_panels=True)
+    plots = [
+        rrb.TimeSeriesView(origin=f"/plots/{g}", name=name)
+        for g, name in (
+            ("cross_track", "cross-track error [m]"),
+            ("heading", "heading psi, psi_d [deg]"),
+            ("rudder", "rudder delta, command [deg]"),
+            ("rudder_rate", "rudder rate [deg/s]"),
+            ("sliding", "sliding variable s"),
+            ("eso", "ESO z3 vs true h [rad/s^2]"),
+            ("waves", "wave elevation [m]"),
+        )
+    ]
+    return rrb.Blueprint(
+        rrb.Horizontal(
+            rrb.Vertical(
+                rrb.Spatial2DView(origin="/map", name="map (east right, north up) [m]"),
+                rrb.TextDocumentView(origin="/meta", name="config and metrics"),
+                row_shares=[3, 1],
+            ),
+            rrb.Grid(*plots),
+            column_shares=[2, 3],
+        ),
+        collapse_panels=True,
+    )
 
 
 class Recorder:
     """Streams the replicates at batch positions ``positions`` (global numbers ``replicates``)."""
 
-    def __init__(self, positions, replicates, ship, track, config_yaml: str, sink: str = "save",
-                 out: Path | None = None, url: str = "", every: int = 1, chunk: int = 1000,
-                 extent: float = 10000.0):
+    def __init__(
+        self,
+        positions,
+        replicates,
+        ship,
+        track,
+        config_yaml: str,
+        sink: str = "save",
+        out: Path | None = None,
+        url: str = "",
+        every: int = 1,
+        chunk: int = 1000,
+        extent: float = 10000.0,
+    ):
         self.ship, self.streams, self.paths = ship, [], []
         for rep in replicates:
             rec = rr.RecordingStream("shipmc", recording_id=f"replicate_{rep:03d}")
@@ -97,13 +123,11 @@ class Recorder:
         hi = track.sigma_end if np.isfinite(track.sigma_end) else None
         s = np.linspace(track.sigma_start, hi if hi is not None else track.sigma_start + extent, 4000)
         x, y = track.curve(s)[:2]
-        rec.log("map/track", rr.LineStrips2D([to_map(x, y)], colors=[(120, 120, 120)], radii=[2.0]),
-                static=True)
+        rec.log("map/track", rr.LineStrips2D([to_map(x, y)], colors=[(120, 120, 120)], radii=[2.0]), static=True)
 
     def _hull(self, x, y, psi):
         L, B = self.ship.L, self.ship.B
-        shape = np.array([[L / 2, 0], [L / 4, B / 2], [-L / 2, B / 2], [-L / 2, -B / 2],
-                          [L / 4, -B / 2], [L / 2, 0]])
+        shape = np.array([[L / 2, 0], [L / 4, B / 2], [-L / 2, B / 2], [-L / 2, -B / 2], [L / 4, -B / 2], [L / 2, 0]])
         c, s = np.cos(psi)[:, None], np.sin(psi)[:, None]
         hx = x[:, None] + c * shape[:, 0] - s * shape[:, 1]
         hy = y[:, None] + s * shape[:, 0] + c * shape[:, 1]
@@ -116,34 +140,37 @@ class Recorder:
             x, y, psi = a["x"][:, j], a["y"][:, j], a["psi"][:, j]
             pos = to_map(x, y)
             self.xy[j].append(pos)
-            rec.send_columns("map/ship/position", indexes=times,
-                             columns=rr.Points2D.columns(positions=pos))
-            rec.send_columns("map/ship/hull", indexes=times,
-                             columns=rr.LineStrips2D.columns(strips=list(self._hull(x, y, psi)))
-                             .partition([1] * T))
+            rec.send_columns("map/ship/position", indexes=times, columns=rr.Points2D.columns(positions=pos))
+            rec.send_columns(
+                "map/ship/hull",
+                indexes=times,
+                columns=rr.LineStrips2D.columns(strips=list(self._hull(x, y, psi))).partition([1] * T),
+            )
             psi_d = a["psi_d"][:, j]
             arrow = to_map(self.ship.L * np.cos(psi_d), self.ship.L * np.sin(psi_d))
-            rec.send_columns("map/ship/desired_heading", indexes=times,
-                             columns=rr.Arrows2D.columns(origins=pos, vectors=arrow))
+            rec.send_columns(
+                "map/ship/desired_heading", indexes=times, columns=rr.Arrows2D.columns(origins=pos, vectors=arrow)
+            )
             # the nearest track point: back along the normal by dy
             psi_p, dy = a["psi_p"][:, j], a["dy"][:, j]
             foot = to_map(x + dy * np.sin(psi_p), y - dy * np.cos(psi_p))
-            rec.send_columns("map/ship/cross_track", indexes=times,
-                             columns=rr.LineStrips2D.columns(strips=list(np.stack([pos, foot], 1)))
-                             .partition([1] * T))
+            rec.send_columns(
+                "map/ship/cross_track",
+                indexes=times,
+                columns=rr.LineStrips2D.columns(strips=list(np.stack([pos, foot], 1))).partition([1] * T),
+            )
             for entity, (name, scale) in SERIES.items():
-                rec.send_columns(entity, indexes=times,
-                                 columns=rr.Scalars.columns(scalars=a[name][:, j] * scale))
+                rec.send_columns(entity, indexes=times, columns=rr.Scalars.columns(scalars=a[name][:, j] * scale))
 
     def finish(self, metrics_rows):
         """Flush, then log each replicate's path and final metrics (dicts) as static data."""
         self.trace.flush()
         for j, rec in enumerate(self.streams):
             if self.xy[j]:
-                rec.log("map/path", rr.LineStrips2D([np.concatenate(self.xy[j])], colors=[(30, 110, 220)]),
-                        static=True)
-            table = "\n".join(["| metric | value |", "|---|---|"]
-                              + [f"| {k} | {v} |" for k, v in metrics_rows[j].items()])
+                rec.log("map/path", rr.LineStrips2D([np.concatenate(self.xy[j])], colors=[(30, 110, 220)]), static=True)
+            table = "\n".join(
+                ["| metric | value |", "|---|---|"] + [f"| {k} | {v} |" for k, v in metrics_rows[j].items()]
+            )
             rec.log("meta/metrics", rr.TextDocument(table, media_type="text/markdown"), static=True)
             rec.flush()
             rec.disconnect()

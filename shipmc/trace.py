@@ -4,14 +4,32 @@
 ``indices``; ``on_chunk(arrays)`` (optional) receives them in chunks of ``chunk`` instants while the
 integration runs, so a long recording need not be held in memory.
 """
+
 from __future__ import annotations
 
 import numpy as np
 
 #: signals kept: t [s]; x, y, dy, sigma [m]; psi, delta, delta_E, psi_d, psi_p, e1, s [rad];
 #: r, delta_dot [rad/s]; h_hat (z3), h (true r' - b0 delta) [rad/s^2]; eta (wave elevation) [m]
-SIGNALS = ("t", "x", "y", "psi", "r", "delta", "delta_E", "delta_dot", "psi_d", "psi_p", "dy", "e1",
-           "s", "h_hat", "h", "eta", "sigma")
+SIGNALS = (
+    "t",
+    "x",
+    "y",
+    "psi",
+    "r",
+    "delta",
+    "delta_E",
+    "delta_dot",
+    "psi_d",
+    "psi_p",
+    "dy",
+    "e1",
+    "s",
+    "h_hat",
+    "h",
+    "eta",
+    "sigma",
+)
 
 
 def _read(sig, name):

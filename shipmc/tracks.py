@@ -15,6 +15,7 @@ derivative, vectorised) and the parameter range; or override ``project`` for pie
 
 Paper track: y_d = 300 sin(0.0004 pi x): amplitude 300 m, wavelength 5000 m.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -60,8 +61,8 @@ class Track:
         x, y = np.asarray(x, float), np.asarray(y, float)
         sigma = np.empty_like(x)
         for i in range(0, x.size, 256):  # in chunks: the distance table stays a few MB
-            d2 = (gx[None, :] - x[i:i + 256, None]) ** 2 + (gy[None, :] - y[i:i + 256, None]) ** 2
-            sigma[i:i + 256] = grid[np.argmin(d2, axis=1)]
+            d2 = (gx[None, :] - x[i : i + 256, None]) ** 2 + (gy[None, :] - y[i : i + 256, None]) ** 2
+            sigma[i : i + 256] = grid[np.argmin(d2, axis=1)]
         for _ in range(20):
             sigma = self._newton(x, y, sigma)
         return sigma
@@ -87,7 +88,7 @@ class Track:
         cx, cy, dx, dy, ddx, ddy = self.curve(sigma)
         speed = np.hypot(dx, dy)
         psi_p = np.arctan2(dy, dx)
-        kappa = (dx * ddy - dy * ddx) / speed ** 3
+        kappa = (dx * ddy - dy * ddx) / speed**3
         tx, ty = dx / speed, dy / speed
         e = -(x - cx) * ty + (y - cy) * tx
         return Frame(sigma, psi_p, kappa, e, speed, tx, ty)
@@ -106,8 +107,7 @@ class Track:
             dx, dy = self.curve(nodes.ravel())[2:4]
             seg = 0.5 * (knots[1:] - knots[:-1]) * (np.hypot(dx, dy).reshape(nodes.shape) @ wg)
             kx, ky = self.curve(knots)[2:4]
-            self._s_table = CubicHermiteSpline(knots, np.concatenate([[0.0], np.cumsum(seg)]),
-                                               np.hypot(kx, ky))
+            self._s_table = CubicHermiteSpline(knots, np.concatenate([[0.0], np.cumsum(seg)]), np.hypot(kx, ky))
         return self._s_table(sigma)
 
     @property
@@ -120,8 +120,13 @@ class Multisine(Track):
     """y = sum_j A_j sin(2 pi x / lambda_j + phi_j), parametrised by x [m]: the paper's "complex
     curve" as a sum of sinusoids. amplitudes [m], wavelengths [m], phases [rad]."""
 
-    def __init__(self, amplitudes: list[float] = (300.0,), wavelengths: list[float] = (5000.0,),
-                 phases: list[float] | None = None, length_x: float = np.inf):
+    def __init__(
+        self,
+        amplitudes: list[float] = (300.0,),
+        wavelengths: list[float] = (5000.0,),
+        phases: list[float] | None = None,
+        length_x: float = np.inf,
+    ):
         self.A = np.asarray(amplitudes, float)[:, None]
         self.k = 2 * np.pi / np.asarray(wavelengths, float)[:, None]
         self.phi = np.zeros_like(self.A) if phases is None else np.asarray(phases, float)[:, None]
@@ -139,15 +144,20 @@ class Multisine(Track):
         arg = self.k * sigma[None] + self.phi
         s, c = np.sin(arg), np.cos(arg)
         one = np.ones_like(sigma)
-        return (sigma, (self.A * s).sum(0), one, (self.A * self.k * c).sum(0),
-                0.0 * one, -(self.A * self.k ** 2 * s).sum(0))
+        return (
+            sigma,
+            (self.A * s).sum(0),
+            one,
+            (self.A * self.k * c).sum(0),
+            0.0 * one,
+            -(self.A * self.k**2 * s).sum(0),
+        )
 
 
 class Sinusoid(Multisine):
     """y = A sin(2 pi x / wavelength), parametrised by x [m]; the paper's track by default."""
 
-    def __init__(self, amplitude: float = 300.0, wavelength: float = 5000.0,
-                 length_x: float = np.inf):
+    def __init__(self, amplitude: float = 300.0, wavelength: float = 5000.0, length_x: float = np.inf):
         super().__init__((amplitude,), (wavelength,), None, length_x)
 
 
@@ -213,8 +223,10 @@ class WaypointRoute(Track):
             room[j + 1] -= c
         if np.any(room < -1e-9):
             j = int(np.argmax(room < -1e-9))
-            raise ConfigError(f"track.turn_radius={turn_radius}: fillets do not fit on leg {j} "
-                             f"({lengths[j]:.1f} m long); use a smaller radius or fewer sharp turns")
+            raise ConfigError(
+                f"track.turn_radius={turn_radius}: fillets do not fit on leg {j} "
+                f"({lengths[j]:.1f} m long); use a smaller radius or fewer sharp turns"
+            )
         # segments: kind (0 line, 1 arc), start point, start heading, length, signed curvature
         segs = []
         start = P[0]
@@ -244,8 +256,7 @@ class WaypointRoute(Track):
             c, s = np.cos(h), np.sin(h)
             return px + u * c, py + u * s, c + 0 * u, s + 0 * u
         psi = h + k * u
-        return (px + (np.sin(psi) - np.sin(h)) / k, py - (np.cos(psi) - np.cos(h)) / k,
-                np.cos(psi), np.sin(psi))
+        return (px + (np.sin(psi) - np.sin(h)) / k, py - (np.cos(psi) - np.cos(h)) / k, np.cos(psi), np.sin(psi))
 
     def curve(self, sigma):
         sigma = np.asarray(sigma, float)

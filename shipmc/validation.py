@@ -31,8 +31,10 @@ def refuse_renamed(overrides) -> None:
     for o in overrides:
         key = re.split(r"[=]", str(o), maxsplit=1)[0].lstrip("+~")
         if key in RENAMED:
-            raise ConfigError(f"{key} was renamed {RENAMED[key]} (SI units are implicit in key names; "
-                              "only other units such as _deg, _deg_s, _pct are named)")
+            raise ConfigError(
+                f"{key} was renamed {RENAMED[key]} (SI units are implicit in key names; "
+                "only other units such as _deg, _deg_s, _pct are named)"
+            )
 
 
 def validate(cfg: DictConfig) -> None:
@@ -58,9 +60,12 @@ def validate(cfg: DictConfig) -> None:
     _check(s.scheme in ("rk4", "etdrk4"), "sim.scheme", s.scheme, "rk4, etdrk4")
     w0 = cfg.controller.get("w0")
     if s.mode == "continuous" and s.scheme == "rk4" and w0 is not None:
-        _check(w0 * s.dt <= RK4_STABILITY, "sim.dt", s.dt,
-               f"<= {RK4_STABILITY / w0:.4g} s for the ESO bandwidth controller.w0 = {w0} rad/s "
-               "(or sim.scheme=etdrk4)")
+        _check(
+            w0 * s.dt <= RK4_STABILITY,
+            "sim.dt",
+            s.dt,
+            f"<= {RK4_STABILITY / w0:.4g} s for the ESO bandwidth controller.w0 = {w0} rad/s (or sim.scheme=etdrk4)",
+        )
     _check(mc.runs >= 1, "mc.runs", mc.runs, ">= 1")
     _check(mc.batch >= 1, "mc.batch", mc.batch, ">= 1")
     _check(mc.workers >= 0, "mc.workers", mc.workers, ">= 0 (0 = automatic)")

@@ -41,6 +41,7 @@ delta_max      rad     rudder angle limit
 rate_max       rad/s   rudder rate limit
 =============  ======  ===================================================
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
@@ -97,9 +98,14 @@ class Ship:
         For YULONG this gives 2.67e10 kg m^2 (docs/model.md, Waves).
         """
         rigid = self.mass * (0.25 * self.L) ** 2
-        added = (np.pi * (self.d / self.L) ** 2
-                 * (1 / 12 + 0.017 * self.Cb * self.B / self.d - 0.33 * self.B / self.L)
-                 * 0.5 * RHO_WATER * self.L ** 5)
+        added = (
+            np.pi
+            * (self.d / self.L) ** 2
+            * (1 / 12 + 0.017 * self.Cb * self.B / self.d - 0.33 * self.B / self.L)
+            * 0.5
+            * RHO_WATER
+            * self.L**5
+        )
         return rigid + added
 
     def at_speed(self, U: float) -> Ship:
@@ -107,13 +113,12 @@ class Ship:
         ratio = U / self.U
         K = self.K * ratio
         T = self.T / ratio
-        n3 = self.alpha * self.K / ratio ** 2  # n3 = alpha K scales with (L/U)^2
+        n3 = self.alpha * self.K / ratio**2  # n3 = alpha K scales with (L/U)^2
         return replace(self, U=U, K=K, T=T, alpha=n3 / K)
 
     def perturbed(self, fK, fT, falpha) -> ShipBatch:
         """Per-replicate multiplicative perturbations of K, T, alpha (arrays)."""
-        return ShipBatch(self, self.K * np.asarray(fK), self.T * np.asarray(fT),
-                         self.alpha * np.asarray(falpha))
+        return ShipBatch(self, self.K * np.asarray(fK), self.T * np.asarray(fT), self.alpha * np.asarray(falpha))
 
 
 @dataclass(frozen=True)
@@ -153,7 +158,7 @@ def ship_from_table(name: str, U: float, table_U, table_K, table_T, table_n3, **
     else:
         j = 0 if U < tU[0] else -1
         ratio = U / tU[j]
-        K, T, n3 = tK[j] * ratio, tT[j] / ratio, tn3[j] / ratio ** 2
+        K, T, n3 = tK[j] * ratio, tT[j] / ratio, tn3[j] / ratio**2
     return Ship(name=name, U=U, K=K, T=T, alpha=n3 / K, **kw)
 
 
@@ -176,4 +181,3 @@ def servo(delta, delta_E, ship: Ship):
 def ideal_rudder(delta_E, ship: Ship):
     """Rudder angle of an ideal servo (T_E = 0): the clipped command [rad]."""
     return np.clip(ship.K_E * delta_E, -ship.delta_max, ship.delta_max)
-

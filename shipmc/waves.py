@@ -38,6 +38,7 @@ Yaw disturbance w(t) [rad/s^2] (the paper says nothing; docs/model.md, Waves):
   N = sum_i 0.5 rho g L^2 sin(chi) C_N(x_i) a_i^2, a constant per replicate.
 * ``none``: the sea is realised (elevation recorded) but does not act on yaw.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -55,10 +56,10 @@ def pm_spectrum(omega, Hs):
     omega = np.asarray(omega, float)
     if Hs <= 0:
         return np.zeros_like(omega)
-    A = 8.1e-3 * G ** 2
-    B = 3.11 / Hs ** 2
+    A = 8.1e-3 * G**2
+    B = 3.11 / Hs**2
     with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
-        S = A * omega ** -5.0 * np.exp(-B * omega ** -4.0)
+        S = A * omega**-5.0 * np.exp(-B * omega**-4.0)
     return np.where(omega > 0, S, 0.0)
 
 
@@ -69,7 +70,7 @@ def pm_peak_frequency(Hs):
 
 def encounter_frequency(omega, U, chi):
     """Encounter frequency omega_e = omega - omega^2 U cos(chi) / g [rad/s]; chi [rad], 0 = following."""
-    return omega - omega ** 2 * U * np.cos(chi) / G
+    return omega - omega**2 * U * np.cos(chi) / G
 
 
 class PiersonMoskowitz:
@@ -104,9 +105,9 @@ class Jonswap:
             return np.zeros_like(w)
         wp = self.peak_frequency
         with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
-            pm = 5 / 16 * self.Hs ** 2 * wp ** 4 * w ** -5.0 * np.exp(-1.25 * (wp / w) ** 4)
+            pm = 5 / 16 * self.Hs**2 * wp**4 * w**-5.0 * np.exp(-1.25 * (wp / w) ** 4)
             sigma = np.where(w <= wp, 0.07, 0.09)
-            peak = self.gamma ** np.exp(-((w - wp) ** 2) / (2 * sigma ** 2 * wp ** 2))
+            peak = self.gamma ** np.exp(-((w - wp) ** 2) / (2 * sigma**2 * wp**2))
             S = (1 - 0.287 * np.log(self.gamma)) * pm * peak
         return np.where(w > 0, S, 0.0)
 
@@ -131,7 +132,7 @@ class ITTC:
         if self.Hs <= 0:
             return np.zeros_like(w)
         with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
-            S = 173 * self.Hs ** 2 / self.T1 ** 4 * w ** -5.0 * np.exp(-691 / self.T1 ** 4 * w ** -4.0)
+            S = 173 * self.Hs**2 / self.T1**4 * w**-5.0 * np.exp(-691 / self.T1**4 * w**-4.0)
         return np.where(w > 0, S, 0.0)
 
 
@@ -199,7 +200,7 @@ def fk_box_yaw_moment_rao(omega, chi, ship: Ship):
     Deep water, k = omega^2 / g. Sign: positive moment turns the bow to starboard when the
     crest is at the ship's centre.
     """
-    k = omega ** 2 / G
+    k = omega**2 / G
     kx, ky = k * np.cos(chi), k * np.sin(chi)
     depth = -np.expm1(-k * ship.d) / k
 
@@ -208,16 +209,21 @@ def fk_box_yaw_moment_rao(omega, chi, ship: Ship):
         ql = q * l
         small = np.abs(ql) < 1e-3
         qs = np.where(small, 1.0, q)
-        exact = np.sin(ql) / qs ** 2 - l * np.cos(ql) / qs
-        return np.where(small, q * l ** 3 / 3 * (1 - ql ** 2 / 10), exact)
+        exact = np.sin(ql) / qs**2 - l * np.cos(ql) / qs
+        return np.where(small, q * l**3 / 3 * (1 - ql**2 / 10), exact)
 
-    return 4 * RHO_WATER * G * depth * (np.sin(ky * ship.B / 2) * gfun(kx, ship.L / 2)
-                                        - np.sin(kx * ship.L / 2) * gfun(ky, ship.B / 2))
+    return (
+        4
+        * RHO_WATER
+        * G
+        * depth
+        * (np.sin(ky * ship.B / 2) * gfun(kx, ship.L / 2) - np.sin(kx * ship.L / 2) * gfun(ky, ship.B / 2))
+    )
 
 
 def daidola_cn(x):
     """Daidola's mean-drift yaw-moment coefficient C_N(wavelength / L)."""
-    return -0.11 + 0.68 * x - 0.79 * x ** 2 + 0.21 * x ** 3
+    return -0.11 + 0.68 * x - 0.79 * x**2 + 0.21 * x**3
 
 
 @dataclass
@@ -229,8 +235,7 @@ class YawForcing:
     real: Realisation
 
 
-def yaw_forcing(model, real: Realisation, sea: SeaState, ship: Ship, b,
-                rudder_deg_per_m: float = 0.0) -> YawForcing:
+def yaw_forcing(model, real: Realisation, sea: SeaState, ship: Ship, b, rudder_deg_per_m: float = 0.0) -> YawForcing:
     """The yaw disturbance of a realisation under one of the wave-to-yaw models (module doc).
 
     ``model`` is a name, or a ``contracts.YawModel`` (a user's wave-to-yaw model, built from
@@ -243,15 +248,15 @@ def yaw_forcing(model, real: Realisation, sea: SeaState, ship: Ship, b,
         return YawForcing(zero, np.zeros_like(real.a), real)
     if model == "equivalent_rudder":
         k_eta = np.deg2rad(rudder_deg_per_m)
-        return YawForcing(zero, np.asarray(b)[:, None] * k_eta * real.a
-                          if np.ndim(b) else b * k_eta * real.a, real)
+        return YawForcing(zero, np.asarray(b)[:, None] * k_eta * real.a if np.ndim(b) else b * k_eta * real.a, real)
     if model == "froude_krylov":
-        return YawForcing(zero, fk_box_yaw_moment_rao(real.omega, sea.chi, ship) * real.a
-                          / ship.yaw_inertia, real)
+        return YawForcing(zero, fk_box_yaw_moment_rao(real.omega, sea.chi, ship) * real.a / ship.yaw_inertia, real)
     if model == "mean_drift":
         wavelength = 2 * np.pi * G / np.where(real.omega > 0, real.omega, np.inf) ** 2
-        N_mean = np.sum(0.5 * RHO_WATER * G * ship.L ** 2 * np.sin(sea.chi)
-                        * daidola_cn(wavelength / ship.L) * real.a ** 2, axis=-1)
+        N_mean = np.sum(
+            0.5 * RHO_WATER * G * ship.L**2 * np.sin(sea.chi) * daidola_cn(wavelength / ship.L) * real.a**2, axis=-1
+        )
         return YawForcing(N_mean / ship.yaw_inertia, np.zeros_like(real.a), real)
-    raise ConfigError(f"waves.yaw_model: unknown '{model}'; allowed: "
-                     "equivalent_rudder, froude_krylov, mean_drift, none")
+    raise ConfigError(
+        f"waves.yaw_model: unknown '{model}'; allowed: equivalent_rudder, froude_krylov, mean_drift, none"
+    )

@@ -17,6 +17,7 @@ realised as a sum of cosines (random phases per replicate, like the waves), f in
 sum-of-cosines form of the wave forcing.  The apparent-wind angle is taken on the nominal course,
 like the waves' encounter angle.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -81,5 +82,8 @@ def wind_forcing(wind: Wind, ship, A_L: float, rngs) -> YawForcing:
 def combine(*forcings: YawForcing) -> YawForcing:
     """One forcing from several: means add, components are concatenated."""
     cat = lambda name: np.concatenate([getattr(f.real, name) for f in forcings], axis=1)  # noqa: E731
-    return YawForcing(sum(f.mean for f in forcings), np.concatenate([f.c for f in forcings], axis=1),
-                      Realisation(cat("omega"), cat("omega_e"), cat("a"), cat("phi")))
+    return YawForcing(
+        sum(f.mean for f in forcings),
+        np.concatenate([f.c for f in forcings], axis=1),
+        Realisation(cat("omega"), cat("omega_e"), cat("a"), cat("phi")),
+    )

@@ -36,10 +36,15 @@ def test_trace_is_the_simulated_path():
     assert np.sqrt(np.mean(dy * dy)) == pytest.approx(m.xte_rms_m[2], rel=1e-12)
 
 
-@pytest.mark.parametrize("override, says", [
-    ("waves.Hs=-2", "waves.Hs=-2.0 is out of range"), ("sim.dt_s=0.2", "renamed sim.dt"),
-    ("sim.mode=sampled sim.Ts=0.05", "sim.Ts=0.05"), ("track=circle track.radius=-1", "radius"),
-])
+@pytest.mark.parametrize(
+    "override, says",
+    [
+        ("waves.Hs=-2", "waves.Hs=-2.0 is out of range"),
+        ("sim.dt_s=0.2", "renamed sim.dt"),
+        ("sim.mode=sampled sim.Ts=0.05", "sim.Ts=0.05"),
+        ("track=circle track.radius=-1", "radius"),
+    ],
+)
 def test_the_api_refuses_what_the_cli_refuses(override, says):
     with pytest.raises(ConfigError, match=says):
         shipmc.simulate(override.split())
@@ -71,11 +76,14 @@ class WrongShape(NoInit):
         return np.zeros(sig.e1.size)
 
 
-@pytest.mark.parametrize("cls, says", [
-    ("NoInit", r"controller test_api.NoInit: missing init \(the Controller contract"),
-    ("NoBandwidth", "uses_eso is set but there is no numeric w0"),
-    ("WrongShape", r"init\(\) returned states of shape \(1,\), expected \(n_states, N\) = \(1, 1\)"),
-])
+@pytest.mark.parametrize(
+    "cls, says",
+    [
+        ("NoInit", r"controller test_api.NoInit: missing init \(the Controller contract"),
+        ("NoBandwidth", "uses_eso is set but there is no numeric w0"),
+        ("WrongShape", r"init\(\) returned states of shape \(1,\), expected \(n_states, N\) = \(1, 1\)"),
+    ],
+)
 def test_a_plugin_that_breaks_its_contract_is_named(cls, says):
     sys.path.insert(0, str(Path(__file__).parent))
     with pytest.raises(ConfigError, match=says):
@@ -83,8 +91,9 @@ def test_a_plugin_that_breaks_its_contract_is_named(cls, says):
 
 
 def cli(*args, cwd=ROOT, env=None):
-    return subprocess.run([sys.executable, "-m", "shipmc", *args], cwd=cwd, capture_output=True, text=True,
-                          timeout=120, env=env)
+    return subprocess.run(
+        [sys.executable, "-m", "shipmc", *args], cwd=cwd, capture_output=True, text=True, timeout=120, env=env
+    )
 
 
 @pytest.mark.slow
@@ -96,7 +105,8 @@ def test_a_bug_in_a_user_plugin_shows_its_traceback(tmp_path):
         "    def bind(self, ship): return self\n"
         "    def init(self, sig): return np.zeros((0, sig.e1.size))\n"
         "    def __call__(self, sig, states):\n"
-        "        return np.dot(np.ones(5), sig.e1), states, {}  # a shape bug: ValueError\n")
+        "        return np.dot(np.ones(5), sig.e1), states, {}  # a shape bug: ValueError\n"
+    )
     env = {**os.environ, "PYTHONPATH": str(tmp_path)}
     p = cli("~controller", "+controller={_target_:buggy.Buggy}", "mc.runs=2", f"hydra.run.dir={tmp_path}/run", env=env)
     assert p.returncode == 1
@@ -117,13 +127,20 @@ def test_help_names_groups_presets_and_outputs():
 def test_the_wheel_carries_its_configs_and_runs_outside_the_repository(tmp_path):
     """Build the wheel, then use only its contents from another folder: configs found as
     pkg://shipmc.conf, the console script's entry point declared, the API and the CLI run."""
-    subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "-q",
-                    "-w", str(tmp_path), str(ROOT)], check=True, capture_output=True, timeout=300)
+    subprocess.run(
+        [sys.executable, "-m", "pip", "wheel", "--no-deps", "-q", "-w", str(tmp_path), str(ROOT)],
+        check=True,
+        capture_output=True,
+        timeout=300,
+    )
     wheel = next(tmp_path.glob("shipmc-*.whl"))
     z = zipfile.ZipFile(wheel)
     names = set(z.namelist())
-    assert {"shipmc/conf/config.yaml", "shipmc/conf/controller/eso_bftsm.yaml",
-            "shipmc/conf/track/example_route.csv"} <= names
+    assert {
+        "shipmc/conf/config.yaml",
+        "shipmc/conf/controller/eso_bftsm.yaml",
+        "shipmc/conf/track/example_route.csv",
+    } <= names
     ep = next(n for n in names if n.endswith("entry_points.txt"))
     assert "shipmc = shipmc.app:cli" in z.read(ep).decode()
     site = tmp_path / "site"
@@ -131,11 +148,12 @@ def test_the_wheel_carries_its_configs_and_runs_outside_the_repository(tmp_path)
     work = tmp_path / "elsewhere"
     work.mkdir()
     env = {**os.environ, "PYTHONPATH": str(site)}
-    script = (f"import shipmc; assert shipmc.__file__.startswith({str(site)!r}); "
-              "df = shipmc.simulate(['mc.runs=2', 'sim.duration=20', 'track=route_csv']); "
-              "print(len(df), df.status.tolist())")
-    p = subprocess.run([sys.executable, "-c", script], cwd=work, env=env, capture_output=True, text=True,
-                       timeout=120)
+    script = (
+        f"import shipmc; assert shipmc.__file__.startswith({str(site)!r}); "
+        "df = shipmc.simulate(['mc.runs=2', 'sim.duration=20', 'track=route_csv']); "
+        "print(len(df), df.status.tolist())"
+    )
+    p = subprocess.run([sys.executable, "-c", script], cwd=work, env=env, capture_output=True, text=True, timeout=120)
     assert p.returncode == 0 and "2 ['ok', 'ok']" in p.stdout, p.stderr[-2000:]
     p = cli("debug=default", "hydra.run.dir=run", cwd=work, env=env)
     assert p.returncode == 0 and (work / "run" / "metrics.csv").exists(), p.stderr[-2000:]

@@ -1,4 +1,5 @@
 """The Hydra app end to end: composition, outputs, errors."""
+
 import subprocess
 import sys
 from pathlib import Path
@@ -28,9 +29,17 @@ def test_run_job_writes_metrics_summary_config(cfg, tmp_path):
     assert (tmp_path / "config.yaml").read_text().startswith("ship:")
 
 
-@pytest.mark.parametrize("override, field", [("waves.Hs=-1", "waves.Hs"), ("waves.Hs=nan", "waves.Hs"),
-                                             ("ship.speed=0", "ship.speed"), ("mc.runs=0", "mc.runs"),
-                                             ("sim.dt=0", "sim.dt"), ("sim.duration=-5", "sim.duration")])
+@pytest.mark.parametrize(
+    "override, field",
+    [
+        ("waves.Hs=-1", "waves.Hs"),
+        ("waves.Hs=nan", "waves.Hs"),
+        ("ship.speed=0", "ship.speed"),
+        ("mc.runs=0", "mc.runs"),
+        ("sim.dt=0", "sim.dt"),
+        ("sim.duration=-5", "sim.duration"),
+    ],
+)
 def test_bad_values_name_the_field(cfg, tmp_path, override, field):
     with pytest.raises(ConfigError, match=field):
         run_job(cfg(override), tmp_path / "out")
@@ -45,12 +54,22 @@ def test_typo_fails_at_composition(cfg):
 @pytest.mark.slow
 def test_cli_end_to_end(tmp_path):
     out = tmp_path / "run"
-    p = subprocess.run([sys.executable, "-m", "shipmc", "mc.runs=2", "sim.duration=10",
-                        f"hydra.run.dir={out}"], cwd=ROOT, capture_output=True, text=True, timeout=120)
+    p = subprocess.run(
+        [sys.executable, "-m", "shipmc", "mc.runs=2", "sim.duration=10", f"hydra.run.dir={out}"],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert p.returncode == 0, p.stderr
     assert "xte_rms_m" in p.stdout and (out / "metrics.csv").exists()
-    bad = subprocess.run([sys.executable, "-m", "shipmc", "waves.Hs=-2", f"hydra.run.dir={out}_bad"],
-                         cwd=ROOT, capture_output=True, text=True, timeout=120)
+    bad = subprocess.run(
+        [sys.executable, "-m", "shipmc", "waves.Hs=-2", f"hydra.run.dir={out}_bad"],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert bad.returncode != 0
     assert bad.stderr.strip().splitlines()[-1].startswith("error: waves.Hs=-2.0 is out of range")
     assert not (Path(f"{out}_bad") / "metrics.csv").exists()

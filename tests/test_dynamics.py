@@ -1,4 +1,5 @@
 """Closed-loop dynamics against closed forms and independent integrations."""
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -60,8 +61,15 @@ def calm_loop(ship, controller, N=1, dpsi=0.0):
     x0 = np.zeros((5, N))
     x0[2] = np.arctan(300 * 2 * np.pi / 5000) + dpsi
     one = np.ones(N)
-    return Loop(ship=ship, plant=ship.perturbed(one, one, one), track=Sinusoid(), guidance=TanhGuidance(),
-                controller=controller, forcing=forcing, x0=x0)
+    return Loop(
+        ship=ship,
+        plant=ship.perturbed(one, one, one),
+        track=Sinusoid(),
+        guidance=TanhGuidance(),
+        controller=controller,
+        forcing=forcing,
+        x0=x0,
+    )
 
 
 def run(loop, st, rec):
@@ -73,7 +81,7 @@ def run(loop, st, rec):
 
 def nomoto_psi(t, K, T, T_E, dE):
     """Heading of the linear Nomoto ship behind a first-order servo, step command dE."""
-    return K * dE * (t - (T ** 2 * (1 - np.exp(-t / T)) - T_E ** 2 * (1 - np.exp(-t / T_E))) / (T - T_E))
+    return K * dE * (t - (T**2 * (1 - np.exp(-t / T)) - T_E**2 * (1 - np.exp(-t / T_E))) / (T - T_E))
 
 
 def test_nomoto_step_response_and_rk4_order():
@@ -99,20 +107,29 @@ def test_ideal_servo_step_response():
     rec = Recorder(["t", "r"])
     run(calm_loop(ship, Constant(np.deg2rad(2))), sim_settings(300.0, 0.5), rec)
     t = rec["t"]
-    np.testing.assert_allclose(rec["r"][:, 0], ship.K * np.deg2rad(2) * (1 - np.exp(-t / ship.T)),
-                               rtol=1e-8)
+    np.testing.assert_allclose(rec["r"][:, 0], ship.K * np.deg2rad(2) * (1 - np.exp(-t / ship.T)), rtol=1e-8)
 
 
 @pytest.mark.parametrize("mode", ["continuous", "sampled"])
 def test_batch_equals_single_runs(cfg, mode):
-    c = cfg(f"sim.mode={mode}", "sim.duration=40", "mc.perturb.K_pct=10", "mc.perturb.T_pct=10",
-            "mc.init_dy_std=1", "ship.rate_max_deg_s=3", "controller.w0=20")
+    c = cfg(
+        f"sim.mode={mode}",
+        "sim.duration=40",
+        "mc.perturb.K_pct=10",
+        "mc.perturb.T_pct=10",
+        "mc.init_dy_std=1",
+        "ship.rate_max_deg_s=3",
+        "controller.w0=20",
+    )
     batch = montecarlo.run_batch(c, np.arange(5))
     singles = pd.concat([montecarlo.run_batch(c, [i]) for i in range(5)], ignore_index=True)
     pd.testing.assert_frame_equal(batch, singles, check_exact=True)
     # and a replicate's numbers do not depend on which others share its batch
-    pd.testing.assert_frame_equal(montecarlo.run_batch(c, [3, 1]).iloc[[1]].reset_index(drop=True),
-                                  singles.iloc[[1]].reset_index(drop=True), check_exact=True)
+    pd.testing.assert_frame_equal(
+        montecarlo.run_batch(c, [3, 1]).iloc[[1]].reset_index(drop=True),
+        singles.iloc[[1]].reset_index(drop=True),
+        check_exact=True,
+    )
 
 
 def test_eso_estimates_an_injected_disturbance():
@@ -156,8 +173,7 @@ def test_discrete_eso(Ts):
             z = obs.correct(zbar, x[0], L)
             uk = np.sin(0.1 * t)
             zbar = obs.predict(z, uk, Phi, Gamma)
-            x = solve_ivp(lambda s, y: [y[1], h(s) + b0 * uk], (t, t + Ts), x, rtol=1e-12,
-                          atol=1e-15).y[:, -1]
+            x = solve_ivp(lambda s, y: [y[1], h(s) + b0 * uk], (t, t + Ts), x, rtol=1e-12, atol=1e-15).y[:, -1]
         z = obs.correct(zbar, x[0], L)
         assert z[2, 0] == pytest.approx(h(t_end), abs=tol)
 
@@ -174,8 +190,7 @@ def test_sliding_variable_follows_the_reaching_law():
     rec = Recorder(["t", "s", "e2"])
     run(calm_loop(ship, c, dpsi=np.deg2rad(2)), sim_settings(20.0, 0.002), rec)
     t, s, e2 = rec["t"], rec["s"][:, 0], rec["e2"][:, 0]
-    rhs = -c.beta * c.lam * np.abs(e2) ** (c.lam - 1) * (
-        c.mu * np.copysign(np.abs(s) ** c.m_over_n, s) + c.eta * s)
+    rhs = -c.beta * c.lam * np.abs(e2) ** (c.lam - 1) * (c.mu * np.copysign(np.abs(s) ** c.m_over_n, s) + c.eta * s)
     assert np.max(np.abs(s)) > 1e-3  # the test starts off the sliding surface
     # s(t) - s(0) against the integral of the reaching law (trapezoid), on 1-s windows
     integral = np.concatenate([[0], np.cumsum(0.5 * (rhs[1:] + rhs[:-1]) * np.diff(t))])

@@ -1,5 +1,6 @@
 """docs/extending.md as a new user would follow it: its shell blocks, run in a fresh directory
 outside the repository on a copy of the example."""
+
 import os
 import re
 import shutil
@@ -23,11 +24,15 @@ def test_the_walk_through(tmp_path):
     blocks = re.findall(r"```sh\n(.*?)```", (ROOT / "docs" / "extending.md").read_text(), re.S)
     assert len(blocks) == 2
     # "python" in the blocks is the interpreter running the tests (with shipmc installed)
-    env = {**os.environ, "EXAMPLE": str(example),
-           "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ.get('PATH', '')}"}
+    env = {
+        **os.environ,
+        "EXAMPLE": str(example),
+        "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ.get('PATH', '')}",
+    }
     # one shell session, as a user types them one after the other
-    p = subprocess.run(["bash", "-euc", "\n".join(blocks)], cwd=work, env=env, capture_output=True,
-                       text=True, timeout=600)
+    p = subprocess.run(
+        ["bash", "-euc", "\n".join(blocks)], cwd=work, env=env, capture_output=True, text=True, timeout=600
+    )
     assert p.returncode == 0, p.stderr[-3000:]
     m = pd.read_csv(work / "runs" / "spiral" / "metrics.csv")
     assert len(m) == 16 and (m.status == "ok").all()
@@ -46,6 +51,7 @@ EXAMPLE = ROOT / "docs" / "extending_example"
 def _cfg(*over):
     sys.path.insert(0, str(EXAMPLE))
     from conftest import make_cfg
+
     return make_cfg("sim.duration=200", "mc.runs=2", *over)
 
 
@@ -57,12 +63,16 @@ def _steady_rudder(*over):
     from shipmc import montecarlo
     from shipmc.integrator import simulate
     from shipmc.metrics import Metrics
-    c = _cfg("waves.yaw_model={_target_:mylab.SteadyMoment,w:2e-4}", "sim.duration=300",
-             "track=straight", *over)
+
+    c = _cfg("waves.yaw_model={_target_:mylab.SteadyMoment,w:2e-4}", "sim.duration=300", "track=straight", *over)
     loop = montecarlo.build_loop(c, [0])
     rec = Recorder(["delta"])
-    simulate(loop, montecarlo.settings(c),
-             Metrics(1, loop.ship, loop.track, metric_settings(c, diverge_xte=1e9, diverge_r=1.0), True), trace=rec)
+    simulate(
+        loop,
+        montecarlo.settings(c),
+        Metrics(1, loop.ship, loop.track, metric_settings(c, diverge_xte=1e9, diverge_r=1.0), True),
+        trace=rec,
+    )
     return rec["delta"][-500:, 0].mean(), loop.ship.b
 
 
@@ -74,6 +84,7 @@ def test_a_user_yaw_disturbance_model():
 
 def test_a_plant_model_replaces_the_truth_and_keeps_the_design_model():
     from shipmc import montecarlo
+
     base = montecarlo.run_batch(_cfg(), [0, 1])
     same = montecarlo.run_batch(_cfg("+ship.model={_target_:mylab.WeakRudder,factor:1.0}"), [0, 1])
     pd.testing.assert_frame_equal(base, same, check_exact=True)

@@ -1,4 +1,5 @@
 """Metrics accumulated online against the same quantities recomputed from the full trace."""
+
 import numpy as np
 import pytest
 from conftest import make_cfg
@@ -25,17 +26,25 @@ def reversals(delta, db):
 @pytest.mark.slow
 @pytest.mark.parametrize("mode", ["continuous", "sampled"])
 def test_online_metrics_equal_the_trace(mode):
-    c = make_cfg(f"sim.mode={mode}", "sim.duration=400", "ship.rate_max_deg_s=3", "mc.runs=2",
-                 "controller=eso_bftsm_robust", "sim.init.dy=50", "metrics.steady_after=250")
+    c = make_cfg(
+        f"sim.mode={mode}",
+        "sim.duration=400",
+        "ship.rate_max_deg_s=3",
+        "mc.runs=2",
+        "controller=eso_bftsm_robust",
+        "sim.init.dy=50",
+        "metrics.steady_after=250",
+    )
     tr = Trace([1])
     df = montecarlo.run_batch(c, [0, 1], trace=tr)
     a = {k: v[:, 0] if v.ndim == 2 else v for k, v in tr.arrays().items()}
     m = df.iloc[1]
     dy, delta, t = a["dy"], a["delta"], a["t"]
-    assert m.xte_rms_m == pytest.approx(np.sqrt(np.mean(dy ** 2)), rel=1e-12)
+    assert m.xte_rms_m == pytest.approx(np.sqrt(np.mean(dy**2)), rel=1e-12)
     assert m.xte_max_m == pytest.approx(np.max(np.abs(dy)), rel=1e-12)
     steady = t >= 250
     assert m.xte_rms_steady_m == pytest.approx(np.sqrt(np.mean(dy[steady] ** 2)), rel=1e-12)
+
     def last_out(out):  # last time outside the band; NaN if still outside at the end
         return np.nan if out[-1] else (t[out][-1] if out.any() else 0.0)
 

@@ -1,4 +1,5 @@
 """Each pipeline in quick mode, as a new user would run it."""
+
 import subprocess
 import sys
 from pathlib import Path
@@ -14,8 +15,7 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def run(*args, timeout=600):
-    p = subprocess.run([sys.executable, "-m", *args], cwd=ROOT, capture_output=True, text=True,
-                       timeout=timeout)
+    p = subprocess.run([sys.executable, "-m", *args], cwd=ROOT, capture_output=True, text=True, timeout=timeout)
     assert p.returncode == 0, p.stderr[-3000:]
     return p
 
@@ -25,8 +25,16 @@ def test_paper_pipeline(tmp_path):
     t1 = pd.read_csv(tmp_path / "table1.csv")
     assert list(t1.Hs_m) == [1, 2, 3, 4, 5, 6]
     assert t1.omega_p_rad_s.tolist() == pytest.approx(pm_peak_frequency(t1.Hs_m.to_numpy()), abs=1e-4)
-    for n in ("04_spectra", "05_lateral_position", "06_trajectory", "07_sliding_surface", "08_rudder",
-              "09_heading", "10_rudder_comparison", "11_heading_comparison"):
+    for n in (
+        "04_spectra",
+        "05_lateral_position",
+        "06_trajectory",
+        "07_sliding_surface",
+        "08_rudder",
+        "09_heading",
+        "10_rudder_comparison",
+        "11_heading_comparison",
+    ):
         assert (tmp_path / f"fig{n}.png").stat().st_size > 10_000
     comp = pd.read_csv(tmp_path / "comparison.csv", index_col=0)
     assert list(comp.columns) == ["ESO-BFTSM", "ESO-BNTSM", "ESO-backstepping"]
@@ -38,16 +46,30 @@ def test_robustness_pipeline(tmp_path):
     cells = pd.read_csv(tmp_path / "cells.csv")
     assert set(cells.controller) == {"eso_bftsm", "eso_bftsm_robust", "eso_bntsm", "backstepping", "pid"}
     assert (cells.n == 2).all() and cells.failure_rate.between(0, 1).all()
-    for f in ("failure_rate.md", "rudder_travel.csv", "fig_failure_rate.png", "fig_rudder_wear.png",
-              "finding.md"):
+    for f in ("failure_rate.md", "rudder_travel.csv", "fig_failure_rate.png", "fig_rudder_wear.png", "finding.md"):
         assert (tmp_path / f).exists()
 
 
 def test_figures_from_a_sweep(tmp_path):
     d = tmp_path / "sweep"
-    subprocess.run([sys.executable, "-m", "shipmc", "+sweep=paper", "controller=eso_bftsm,pid",
-                    "waves.Hs=1,3", "mc.runs=3", "sim.duration=20", "record=none",
-                    f"hydra.sweep.dir={d}"], cwd=ROOT, check=True, capture_output=True, timeout=300)
+    subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "shipmc",
+            "+sweep=paper",
+            "controller=eso_bftsm,pid",
+            "waves.Hs=1,3",
+            "mc.runs=3",
+            "sim.duration=20",
+            "record=none",
+            f"hydra.sweep.dir={d}",
+        ],
+        cwd=ROOT,
+        check=True,
+        capture_output=True,
+        timeout=300,
+    )
     run("pipelines.figures", str(d))
     for f in ("xte_rms_m.png", "xte_rms_m.pdf", "rudder_travel_deg.png", "tradeoff.png", "tradeoff.pdf"):
         assert (d / "figures" / f).stat().st_size > 5_000

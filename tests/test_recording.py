@@ -1,4 +1,5 @@
 """Rerun recordings read back with the SDK: entities, timeline, and values equal to the simulation."""
+
 import numpy as np
 import pytest
 from conftest import make_cfg
@@ -26,8 +27,12 @@ def test_one_recording_per_selected_replicate(recorded):
 def test_entities_timeline_and_values(recorded):
     out, df, a = recorded
     data = read_back(out / "replicate_002.rrd")
-    for entity in list(SERIES) + ["map/ship/position", "map/ship/hull", "map/ship/desired_heading",
-                                  "map/ship/cross_track"]:
+    for entity in list(SERIES) + [
+        "map/ship/position",
+        "map/ship/hull",
+        "map/ship/desired_heading",
+        "map/ship/cross_track",
+    ]:
         assert "/" + entity in data, entity
     t, xte = data["/plots/cross_track/xte_m"]["Scalars:scalars"]
     # the timeline is the simulated time in seconds, one row per sample instant
@@ -37,7 +42,7 @@ def test_entities_timeline_and_values(recorded):
     np.testing.assert_allclose(np.ravel(rud), np.rad2deg(a["delta"][:, 0]), rtol=1e-12)
     _, pos = data["/map/ship/position"]["Points2D:positions"]
     pos = np.array(pos).reshape(-1, 2)
-    np.testing.assert_allclose(pos[:, 0], a["y"][:, 0], rtol=1e-6)   # east to the right
+    np.testing.assert_allclose(pos[:, 0], a["y"][:, 0], rtol=1e-6)  # east to the right
     np.testing.assert_allclose(pos[:, 1], -a["x"][:, 0], rtol=1e-6)  # north up
     # the recording's own metrics are the job's
     text = data["/meta/metrics"]["TextDocument:text"][1][0][0]

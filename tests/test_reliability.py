@@ -1,4 +1,5 @@
 """Bad input, diverging replicates, and a sweep killed midway then resumed."""
+
 import os
 import signal
 import subprocess
@@ -19,21 +20,29 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def cli(*args, timeout=120):
-    return subprocess.run([sys.executable, "-m", "shipmc", *args], cwd=ROOT, capture_output=True,
-                          text=True, timeout=timeout)
+    return subprocess.run(
+        [sys.executable, "-m", "shipmc", *args], cwd=ROOT, capture_output=True, text=True, timeout=timeout
+    )
 
 
-@pytest.mark.parametrize("override, field", [
-    ("waves.Hs=-1", "waves.Hs"), ("waves.Hs=nan", "waves.Hs"), ("ship.speed=-3", "ship.speed"),
-    ("sim.duration=0", "sim.duration"), ("sim.dt=-0.1", "sim.dt"), ("mc.runs=0", "mc.runs"),
-    ("sim.mode=sampled sim.Ts=0.05", "sim.Ts"),
-    ("sim.scheme=rk4 sim.dt=0.05", "sim.dt"),
-    ("track=route track.turn_radius=5000", "track.turn_radius"),
-    ("track=route track.waypoints=[[0,0]]", "track.waypoints"),
-    ("track=route track.waypoints=[[0,0],[0,0],[5,5]]", "track.waypoints"),
-    ("track=route_csv track.path=/nonexistent.csv", "track.path"),
-    ("waves.yaw_model=foo", "waves.yaw_model"),
-])
+@pytest.mark.parametrize(
+    "override, field",
+    [
+        ("waves.Hs=-1", "waves.Hs"),
+        ("waves.Hs=nan", "waves.Hs"),
+        ("ship.speed=-3", "ship.speed"),
+        ("sim.duration=0", "sim.duration"),
+        ("sim.dt=-0.1", "sim.dt"),
+        ("mc.runs=0", "mc.runs"),
+        ("sim.mode=sampled sim.Ts=0.05", "sim.Ts"),
+        ("sim.scheme=rk4 sim.dt=0.05", "sim.dt"),
+        ("track=route track.turn_radius=5000", "track.turn_radius"),
+        ("track=route track.waypoints=[[0,0]]", "track.waypoints"),
+        ("track=route track.waypoints=[[0,0],[0,0],[5,5]]", "track.waypoints"),
+        ("track=route_csv track.path=/nonexistent.csv", "track.path"),
+        ("waves.yaw_model=foo", "waves.yaw_model"),
+    ],
+)
 def test_bad_input_names_the_field(override, field):
     """The check the CLI and the API share (in process; the CLI's one-line form is tested below)."""
     with pytest.raises(ConfigError) as e:
@@ -43,9 +52,14 @@ def test_bad_input_names_the_field(override, field):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("override, field", [("sim.mode=sampled sim.Ts=0.05", "sim.Ts"),
-                                             ("track=route_csv track.path=/nonexistent.csv", "track.path"),
-                                             ("sim.duration_s=5", "sim.duration_s was renamed sim.duration")])
+@pytest.mark.parametrize(
+    "override, field",
+    [
+        ("sim.mode=sampled sim.Ts=0.05", "sim.Ts"),
+        ("track=route_csv track.path=/nonexistent.csv", "track.path"),
+        ("sim.duration_s=5", "sim.duration_s was renamed sim.duration"),
+    ],
+)
 def test_bad_input_is_one_line_on_the_cli(tmp_path, override, field):
     p = cli(*override.split(), f"hydra.run.dir={tmp_path}/run")
     assert p.returncode == 2
@@ -56,9 +70,14 @@ def test_bad_input_is_one_line_on_the_cli(tmp_path, override, field):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("override, says", [("controller=foo", "Available options in 'controller'"),
-                                            ("waves.wave_height=3", "wave_height"),
-                                            ("mc.runs=many", "mc.runs")])
+@pytest.mark.parametrize(
+    "override, says",
+    [
+        ("controller=foo", "Available options in 'controller'"),
+        ("waves.wave_height=3", "wave_height"),
+        ("mc.runs=many", "mc.runs"),
+    ],
+)
 def test_composition_errors_are_short_and_list_options(override, says):
     p = cli(override)
     assert p.returncode != 0 and says in p.stderr and "Traceback" not in p.stderr
@@ -80,6 +99,7 @@ def test_a_diverging_replicate_is_flagged_frozen_and_excluded():
     assert bad.t_diverged_s.notna().all() and bad.xte_rms_m.isna().all()
     assert set(bad.diverged_reason) <= {"circling", "xte", "yaw_rate", "nonfinite"}
     from shipmc.aggregation import summarise
+
     s = summarise(pd.concat([ok, bad])).set_index("metric")
     assert s.loc["xte_rms_m", "n_diverged"] == 2 and s.loc["xte_rms_m", "n"] == 2
     assert s.loc["xte_rms_m", "mean"] == pytest.approx(ok.xte_rms_m.mean())
@@ -101,6 +121,7 @@ def test_nonfinite_state_cannot_poison_the_batch():
 
     from shipmc.integrator import simulate
     from shipmc.metrics import Metrics
+
     loop.controller.__class__ = type("Poisoned", (loop.controller.__class__,), {"__call__": poisoned})
     st = montecarlo.settings(c)
     m = Metrics(3, loop.ship, loop.track, montecarlo.metric_settings(c), True)
@@ -115,10 +136,18 @@ def test_nonfinite_state_cannot_poison_the_batch():
 @pytest.mark.slow
 def test_a_killed_sweep_keeps_finished_jobs_and_resumes(tmp_path):
     out = tmp_path / "sweep"
-    args = [sys.executable, "-m", "shipmc", "+sweep=waves", "mc.runs=4", "sim.duration=150",
-            "hydra/launcher=basic", "record=none", f"hydra.sweep.dir={out}"]
-    p = subprocess.Popen(args, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                         start_new_session=True)
+    args = [
+        sys.executable,
+        "-m",
+        "shipmc",
+        "+sweep=waves",
+        "mc.runs=4",
+        "sim.duration=150",
+        "hydra/launcher=basic",
+        "record=none",
+        f"hydra.sweep.dir={out}",
+    ]
+    p = subprocess.Popen(args, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
     t0 = time.time()
     while len(list(out.glob("*/metrics.csv"))) < 2 and time.time() - t0 < 120:
         time.sleep(0.05)

@@ -1,4 +1,5 @@
 """Sweeps end to end on each launcher, and the statistics of the aggregation."""
+
 import re
 import subprocess
 import sys
@@ -18,18 +19,33 @@ TINY = ["mc.runs=3", "sim.duration=10"]
 
 def sweep(tmp, name, *over, launcher="joblib"):
     out = tmp / f"{name}_{launcher}"
-    p = subprocess.run([sys.executable, "-m", "shipmc", f"+sweep={name}", *TINY, *over,
-                        f"hydra/launcher={launcher}", f"hydra.sweep.dir={out}"],
-                       cwd=ROOT, capture_output=True, text=True, timeout=300)
+    p = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "shipmc",
+            f"+sweep={name}",
+            *TINY,
+            *over,
+            f"hydra/launcher={launcher}",
+            f"hydra.sweep.dir={out}",
+        ],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert p.returncode == 0, p.stderr[-3000:]
     return out
 
 
-@pytest.mark.parametrize("name, n", [("waves", 6), ("speeds", 5), ("tracks", 6), ("controllers", 6),
-                                     ("paper", 18), ("grid", 1080)])
+@pytest.mark.parametrize(
+    "name, n", [("waves", 6), ("speeds", 5), ("tracks", 6), ("controllers", 6), ("paper", 18), ("grid", 1080)]
+)
 def test_sweep_presets_compose_as_multiruns(name, n):
     from hydra import compose, initialize_config_dir
     from hydra.core.override_parser.overrides_parser import OverridesParser
+
     with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
         c = compose("config", overrides=[f"+sweep={name}"], return_hydra_config=True)
     assert c.sweep_name == name
@@ -89,11 +105,13 @@ def test_paired_controller_comparison(tmp_path):
 
 def test_partial_sweep_aggregates(tmp_path, launcher_sweeps):
     import shutil
+
     d = tmp_path / "partial"
     shutil.copytree(launcher_sweeps["basic"], d)
     (d / "4" / "metrics.csv").unlink()  # as if job 4 had been killed
-    p = subprocess.run([sys.executable, "-m", "pipelines.aggregate", str(d)], cwd=ROOT,
-                       capture_output=True, text=True, timeout=120)
+    p = subprocess.run(
+        [sys.executable, "-m", "pipelines.aggregate", str(d)], cwd=ROOT, capture_output=True, text=True, timeout=120
+    )
     assert p.returncode == 0, p.stderr
     assert "5 jobs" in p.stdout
     assert sorted(pd.read_csv(d / "replicates.csv")["waves.Hs"].unique()) == [1, 2, 3, 4, 6]
@@ -112,9 +130,16 @@ def test_bootstrap_ci_covers_the_mean():
 def test_paired_statistics_on_synthetic_replicates():
     rng = np.random.default_rng(0)
     base = rng.normal(10, 3, 30)
-    rows = [dict(controller=c, replicate=i, status="ok", **{m: base[i] + shift + 0.01 * rng.normal()
-                                                              for m in aggregation.TABLE_METRICS})
-            for c, shift in (("a", 1.0), ("b", 0.0)) for i in range(30)]
+    rows = [
+        dict(
+            controller=c,
+            replicate=i,
+            status="ok",
+            **{m: base[i] + shift + 0.01 * rng.normal() for m in aggregation.TABLE_METRICS},
+        )
+        for c, shift in (("a", 1.0), ("b", 0.0))
+        for i in range(30)
+    ]
     p = aggregation.paired_comparisons(pd.DataFrame(rows), ["controller"])
     r = p[p.metric == "xte_rms_m"].iloc[0]
     # the common base cancels in the pairs: the difference is known to within the small noise

@@ -1,4 +1,5 @@
 """Projection onto tracks against brute force; frame quantities against closed forms."""
+
 import numpy as np
 import pytest
 from scipy.optimize import minimize_scalar
@@ -10,10 +11,12 @@ def brute_force(track, x, y, lo, hi):
     grid = np.linspace(lo, hi, 200001)
     cx, cy = track.curve(grid)[:2]
     j = np.argmin((cx - x) ** 2 + (cy - y) ** 2)
-    res = minimize_scalar(lambda s: float(np.sum((np.array(track.curve(np.array([s]))[:2]).ravel()
-                                                   - (x, y)) ** 2)),
-                          bounds=(grid[max(j - 1, 0)], grid[min(j + 1, len(grid) - 1)]),
-                          method="bounded", options={"xatol": 1e-10})
+    res = minimize_scalar(
+        lambda s: float(np.sum((np.array(track.curve(np.array([s]))[:2]).ravel() - (x, y)) ** 2)),
+        bounds=(grid[max(j - 1, 0)], grid[min(j + 1, len(grid) - 1)]),
+        method="bounded",
+        options={"xatol": 1e-10},
+    )
     return res.x
 
 
@@ -28,7 +31,7 @@ def test_sinusoid_projection_matches_brute_force():
         assert sigma[i] == pytest.approx(ref, abs=1e-4)
         cx, cy = tr.curve(np.array([ref]))[:2]
         dist = np.hypot(x[i] - cx[0], y[i] - cy[0])
-        fr = tr.frame(x[i:i + 1], y[i:i + 1], sigma[i:i + 1])
+        fr = tr.frame(x[i : i + 1], y[i : i + 1], sigma[i : i + 1])
         assert abs(fr.dy[0]) == pytest.approx(dist, abs=1e-6)
 
 
@@ -51,12 +54,12 @@ def test_sinusoid_frame_closed_forms():
     cx, cy = tr.curve(s)[:2]
     fr = tr.frame(cx, cy, s)
     np.testing.assert_allclose(fr.psi_p, np.arctan(A * k * np.cos(k * s)), atol=1e-12)
-    kappa = -A * k ** 2 * np.sin(k * s) / (1 + (A * k * np.cos(k * s)) ** 2) ** 1.5
+    kappa = -A * k**2 * np.sin(k * s) / (1 + (A * k * np.cos(k * s)) ** 2) ** 1.5
     np.testing.assert_allclose(fr.kappa, kappa, atol=1e-15)
     np.testing.assert_allclose(fr.dy, 0, atol=1e-9)
     # max tangent angle 20.7 deg and min radius ~2110 m (model.md §2)
     assert np.rad2deg(np.max(fr.psi_p)) == pytest.approx(20.65, abs=0.05)
-    assert 1 / (A * k ** 2) == pytest.approx(2111, abs=1)
+    assert 1 / (A * k**2) == pytest.approx(2111, abs=1)
 
 
 def test_cross_track_sign_is_starboard_positive():
@@ -70,6 +73,7 @@ def test_arclength_of_one_period():
     A, lam = 300.0, 5000.0
     tr = Sinusoid(A, lam, length_x=lam)
     from scipy.integrate import quad
+
     k = 2 * np.pi / lam
     ref = quad(lambda x: np.sqrt(1 + (A * k * np.cos(k * x)) ** 2), 0, lam)[0]
     assert tr.length == pytest.approx(ref, rel=1e-9)

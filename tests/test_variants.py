@@ -1,4 +1,5 @@
 """Every variant of issue 3: tracks, controllers, ships, disturbances."""
+
 import numpy as np
 import pytest
 from conftest import make_cfg
@@ -85,18 +86,28 @@ def test_route_geometry():
     assert (x[0], y[0]) == pytest.approx((2000, 2000))
 
 
-@pytest.mark.parametrize("wps, radius, msg", [
-    ([[0, 0]], 100, "at least 2"),
-    ([[0, 0], [0, 0], [10, 0]], 100, "repeat"),
-    ([[0, 0], [100, 0], [100, 100]], 500, "do not fit"),
-])
+@pytest.mark.parametrize(
+    "wps, radius, msg",
+    [
+        ([[0, 0]], 100, "at least 2"),
+        ([[0, 0], [0, 0], [10, 0]], 100, "repeat"),
+        ([[0, 0], [100, 0], [100, 100]], 500, "do not fit"),
+    ],
+)
 def test_route_validation(wps, radius, msg):
     with pytest.raises(ValueError, match=msg):
         WaypointRoute(wps, turn_radius=radius)
 
 
-@pytest.mark.parametrize("text, msg", [("x_m,y_m\n0,0\n", "at least 2"), ("x,y\n0,0\n1,1\n", "columns"),
-                                       ("x_m,y_m\n0,0\nfoo,1\n", "row 2"), ("x_m,y_m\n0,0\n0,0\n", "repeat")])
+@pytest.mark.parametrize(
+    "text, msg",
+    [
+        ("x_m,y_m\n0,0\n", "at least 2"),
+        ("x,y\n0,0\n1,1\n", "columns"),
+        ("x_m,y_m\n0,0\nfoo,1\n", "row 2"),
+        ("x_m,y_m\n0,0\n0,0\n", "repeat"),
+    ],
+)
 def test_route_csv_validation(tmp_path, text, msg):
     p = tmp_path / "r.csv"
     p.write_text(text)
@@ -105,8 +116,7 @@ def test_route_csv_validation(tmp_path, text, msg):
 
 
 def test_track_completion_ends_the_run():
-    c = make_cfg("track=straight", "track.waypoints=[[0,0],[1000,0]]", "sim.duration=400",
-                 "waves.Hs=0", "mc.runs=2")
+    c = make_cfg("track=straight", "track.waypoints=[[0,0],[1000,0]]", "sim.duration=400", "waves.Hs=0", "mc.runs=2")
     df = montecarlo.run_batch(c, [0, 1])
     assert list(df.status) == ["done", "done"]
     # completion is detected at the first sample instant past the end: within one step
@@ -120,7 +130,7 @@ def test_figure_eight_keeps_its_branch_through_the_crossing():
     cx, cy = tr.curve(s)[:2]
     sigma = np.array([s[0]])
     for k in range(1, len(s)):
-        sigma = tr.project(cx[k:k + 1], cy[k:k + 1], sigma).sigma
+        sigma = tr.project(cx[k : k + 1], cy[k : k + 1], sigma).sigma
     assert sigma[0] == pytest.approx(s[-1], abs=1e-9)
 
 
@@ -141,8 +151,14 @@ CALM = ("waves.Hs=0", "mc.runs=2")
 def test_paper_style_controllers_converge_on_the_nominal_plant(name):
     """Continuous-time, 10 deg/s servo, calm sea, 2 m off the track: back onto it at least as fast
     as the guidance law's own linear rate, dy' = -l0 l1 dy (time constant 111 s), allows."""
-    c = make_cfg(f"controller={name}", *CALM, "sim.init.dy=2", "sim.duration=300",
-                 "metrics.steady_after=250", "metrics.xte_band=0.5")
+    c = make_cfg(
+        f"controller={name}",
+        *CALM,
+        "sim.init.dy=2",
+        "sim.duration=300",
+        "metrics.steady_after=250",
+        "metrics.xte_band=0.5",
+    )
     df = montecarlo.run_batch(c, [0, 1])
     bound = 1.5 * 2.0 * np.exp(-c.guidance.l0 * c.guidance.l1 * 250)
     assert (df.status == "ok").all()
@@ -154,9 +170,16 @@ def test_paper_style_controllers_converge_on_the_nominal_plant(name):
 @pytest.mark.parametrize("name", ["eso_bftsm_robust", "pid"])
 def test_robust_controllers_converge_from_20deg_100m_with_a_slow_gear(name):
     """T_E = 2.5 s, 3 deg/s gear, Hs = 3 m, 10 Hz sampled autopilot, 20 deg and 100 m off."""
-    c = make_cfg(f"controller={name}", "ship.rate_max_deg_s=3", "sim.init.dy=100",
-                 "sim.init.dpsi_deg=20", "sim.duration=1500", "sim.mode=sampled", "sim.dt=0.1",
-                 "metrics.steady_after=1000")
+    c = make_cfg(
+        f"controller={name}",
+        "ship.rate_max_deg_s=3",
+        "sim.init.dy=100",
+        "sim.init.dpsi_deg=20",
+        "sim.duration=1500",
+        "sim.mode=sampled",
+        "sim.dt=0.1",
+        "metrics.steady_after=1000",
+    )
     df = montecarlo.run_batch(c, [0, 1, 2])
     assert (df.status == "ok").all()
     assert (df.xte_max_steady_m < 5).all()
@@ -166,14 +189,14 @@ def test_robust_controllers_converge_from_20deg_100m_with_a_slow_gear(name):
 @pytest.mark.slow
 def test_paper_gains_do_not_survive_the_slow_gear():
     """The known fragility (model.md §5): the same start diverges with the paper's gains."""
-    c = make_cfg("ship.rate_max_deg_s=3", "sim.init.dy=100", "sim.init.dpsi_deg=20",
-                 "sim.duration=400", "mc.runs=2")
+    c = make_cfg("ship.rate_max_deg_s=3", "sim.init.dy=100", "sim.init.dpsi_deg=20", "sim.duration=400", "mc.runs=2")
     assert (montecarlo.run_batch(c, [0]).status == "diverged").all()
 
 
 # -- ships ---------------------------------------------------------------------------------------
-@pytest.mark.parametrize("name, speed", [("yulong", None), ("yulong", 5.0), ("mariner", None),
-                                         ("frigate", 7.5), ("frigate", 12.0)])
+@pytest.mark.parametrize(
+    "name, speed", [("yulong", None), ("yulong", 5.0), ("mariner", None), ("frigate", 7.5), ("frigate", 12.0)]
+)
 def test_ship_step_response(name, speed):
     """Open-loop 2 deg step through the simulator vs an independent solve of the Norrbin ODE
     T r' + r + n3 r^3 = K delta with the ship's published (or interpolated) K, T, n3."""
@@ -185,7 +208,7 @@ def test_ship_step_response(name, speed):
         K, T, n3 = (np.interp(speed or sh.U, sh.table_U, sh[f"table_{k}"]) for k in ("K", "T", "n3"))
     else:
         ratio = (speed or sh.U) / sh.U
-        K, T, n3 = sh.K * ratio, sh.T / ratio, sh.alpha * sh.K / ratio ** 2
+        K, T, n3 = sh.K * ratio, sh.T / ratio, sh.alpha * sh.K / ratio**2
     assert (ship.K, ship.T, ship.alpha * ship.K) == pytest.approx((K, T, n3), rel=1e-12)
     assert ship.K * ship.L / ship.U == pytest.approx(K * sh.L / (speed or sh.U), rel=1e-12)
     # the simulator's plant, open loop, ideal servo
@@ -193,12 +216,14 @@ def test_ship_step_response(name, speed):
 
     from test_dynamics import Constant, Recorder, calm_loop, run
     from tests_support import sim_settings
+
     ideal = dataclasses.replace(ship, T_E=0.0)
     d = np.deg2rad(2.0)
     rec = Recorder(["t", "r"])
     run(calm_loop(ideal, Constant(d)), sim_settings(3 * T, 0.25), rec)
-    ref = solve_ivp(lambda t, r: (K * d - r - n3 * r ** 3) / T, (0, rec["t"][-1]), [0.0], t_eval=rec["t"],
-                    rtol=1e-10, atol=1e-14).y[0]
+    ref = solve_ivp(
+        lambda t, r: (K * d - r - n3 * r**3) / T, (0, rec["t"][-1]), [0.0], t_eval=rec["t"], rtol=1e-10, atol=1e-14
+    ).y[0]
     np.testing.assert_allclose(rec["r"][:, 0], ref, rtol=1e-6, atol=1e-12)
 
 
@@ -207,9 +232,10 @@ def test_gust_variance_matches_the_harris_integral():
     from scipy.integrate import quad
 
     from shipmc.wind import gusts, harris
+
     f, amp, phi = gusts(12.0, 400, [np.random.default_rng([0, i]) for i in range(3)])
     ref = quad(harris, 0.001, 0.5, args=(12.0,))[0]
-    np.testing.assert_allclose(np.sum(amp ** 2, axis=1) / 2, ref, rtol=0.01)
+    np.testing.assert_allclose(np.sum(amp**2, axis=1) / 2, ref, rtol=0.01)
     # and the time-domain variance of one long realisation
     t = np.arange(0, 20000, 0.5)
     v = np.sum(amp[0] * np.cos(2 * np.pi * f[0] * t[:, None] + phi[0]), axis=1)
@@ -218,6 +244,7 @@ def test_gust_variance_matches_the_harris_integral():
 
 def test_wind_moment_vanishes_along_the_ship_and_is_odd_across():
     from shipmc.wind import yaw_moment
+
     args = (7.2, 1600.0, 126.0, 0.1)
     assert yaw_moment(10.0, 0.0, *args) == pytest.approx(0.0, abs=1e-6)
     assert yaw_moment(10.0, np.pi, *args) == pytest.approx(0.0, abs=1e-6)
@@ -232,27 +259,43 @@ def test_current_is_held_with_the_crab_angle():
 
     from shipmc.integrator import simulate
     from shipmc.metrics import Metrics
-    c = make_cfg("track=straight", "current=uniform", "waves=calm", "controller=eso_bftsm_robust",
-                 "sim.mode=sampled", "sim.dt=0.1", "sim.duration=2000")
+
+    c = make_cfg(
+        "track=straight",
+        "current=uniform",
+        "waves=calm",
+        "controller=eso_bftsm_robust",
+        "sim.mode=sampled",
+        "sim.dt=0.1",
+        "sim.duration=2000",
+    )
     loop = montecarlo.build_loop(c, [0])
     st = montecarlo.settings(c)
     rec = Recorder(["t", "psi", "dy"])
-    simulate(loop, st, Metrics(1, loop.ship, loop.track, metric_settings(c, diverge_xte=1e9, diverge_r=1.0), True),
-             trace=rec)
+    simulate(
+        loop, st, Metrics(1, loop.ship, loop.track, metric_settings(c, diverge_xte=1e9, diverge_r=1.0), True), trace=rec
+    )
     assert rec["psi"][-1, 0] == pytest.approx(-np.arcsin(0.5 / 7.2), abs=2e-3)
     assert abs(rec["dy"][-1, 0]) < 0.5
 
 
-OPTIONS = ([f"track={t}" for t in TRACKS] + [f"controller={c}" for c in
-           ("eso_bftsm", "eso_bftsm_robust", "eso_bntsm", "backstepping", "backstepping_noeso", "pid")]
-           + [f"ship={s}" for s in ("yulong", "mariner", "frigate")] + ["guidance=los", "guidance=tanh"]
-           + [f"waves={w}" for w in ("equivalent_rudder", "froude_krylov", "mean_drift", "calm")]
-           + ["wind=gusty", "current=uniform"])
+OPTIONS = (
+    [f"track={t}" for t in TRACKS]
+    + [
+        f"controller={c}"
+        for c in ("eso_bftsm", "eso_bftsm_robust", "eso_bntsm", "backstepping", "backstepping_noeso", "pid")
+    ]
+    + [f"ship={s}" for s in ("yulong", "mariner", "frigate")]
+    + ["guidance=los", "guidance=tanh"]
+    + [f"waves={w}" for w in ("equivalent_rudder", "froude_krylov", "mean_drift", "calm")]
+    + ["wind=gusty", "current=uniform"]
+)
 
 
 @pytest.mark.parametrize("option", OPTIONS)
 def test_every_option_gives_finite_metrics(option):
-    df = montecarlo.run_batch(make_cfg(option, "sim.duration=20", "controller.w0=20"
-                                       if "pid" not in option else "sim.dt=0.05"), [0, 1])
+    df = montecarlo.run_batch(
+        make_cfg(option, "sim.duration=20", "controller.w0=20" if "pid" not in option else "sim.dt=0.05"), [0, 1]
+    )
     assert (df.status == "ok").all()
     assert np.isfinite(df[["xte_rms_m", "rudder_max_deg", "rudder_travel_deg", "heading_err_rms_deg"]]).all().all()

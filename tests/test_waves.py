@@ -1,4 +1,5 @@
 """PM spectrum and its realisations, against closed forms and numerical integrals."""
+
 import numpy as np
 import pytest
 from scipy.integrate import quad
@@ -22,12 +23,11 @@ YULONG = yulong()
 @pytest.mark.parametrize("Hs", [1.0, 3.0, 6.0])
 def test_pm_moment_and_peak(Hs):
     m0, _ = quad(pm_spectrum, 1e-3, np.inf, args=(Hs,), limit=200)
-    A, B = 8.1e-3 * G ** 2, 3.11 / Hs ** 2
+    A, B = 8.1e-3 * G**2, 3.11 / Hs**2
     assert m0 == pytest.approx(A / (4 * B), rel=1e-8)
     # the paper's B = 3.11/Hs^2 rounds 4 A / g^2 = 3.118: 4 sqrt(m0) = 1.0013 Hs
     assert 4 * np.sqrt(m0) == pytest.approx(Hs, rel=2e-3)
-    peak = minimize_scalar(lambda w: -pm_spectrum(w, Hs), bounds=(0.1, 3), method="bounded",
-                           options={"xatol": 1e-8}).x
+    peak = minimize_scalar(lambda w: -pm_spectrum(w, Hs), bounds=(0.1, 3), method="bounded", options={"xatol": 1e-8}).x
     assert pm_peak_frequency(Hs) == pytest.approx(peak, rel=1e-5)
     assert pm_peak_frequency(Hs) == pytest.approx(1.2559 / np.sqrt(Hs), rel=1e-4)
 
@@ -77,7 +77,7 @@ def test_encounter_frequency():
 def test_froude_krylov_against_numerical_pressure_integral(omega, chi):
     """Closed-form box yaw moment vs a direct quadrature of the pressure over the hull sides."""
     s = YULONG
-    k = omega ** 2 / G
+    k = omega**2 / G
     kx, ky = k * np.cos(chi), k * np.sin(chi)
     depth = quad(lambda z: np.exp(k * z), -s.d, 0)[0]
     p = lambda x, y: 1025 * G * depth * np.cos(kx * x + ky * y)  # noqa: E731, unit amplitude
@@ -88,8 +88,8 @@ def test_froude_krylov_against_numerical_pressure_integral(omega, chi):
 
 def test_froude_krylov_long_wave_limit():
     s, chi, omega = YULONG, 0.6, 0.02
-    k = omega ** 2 / G
-    limit = 1025 * G * s.d * s.B * s.L * (s.L ** 2 - s.B ** 2) * k ** 2 * np.sin(2 * chi) / 24
+    k = omega**2 / G
+    limit = 1025 * G * s.d * s.B * s.L * (s.L**2 - s.B**2) * k**2 * np.sin(2 * chi) / 24
     assert fk_box_yaw_moment_rao(omega, chi, s) == pytest.approx(limit, rel=1e-3)
 
 
@@ -101,6 +101,7 @@ def test_yulong_yaw_inertia():
 @pytest.mark.parametrize("gamma", [1.0, 3.3, 7.0])
 def test_jonswap_moments_and_peak(gamma):
     from shipmc.waves import Jonswap
+
     S = Jonswap(Hs=4.0, Tp=10.0, gamma=gamma)
     m0 = quad(S, 1e-3, 2.0, limit=400, points=[2 * np.pi / 10])[0] + quad(S, 2.0, np.inf)[0]
     assert 4 * np.sqrt(m0) == pytest.approx(4.0, rel=0.015)
@@ -110,12 +111,14 @@ def test_jonswap_moments_and_peak(gamma):
 
 def test_jonswap_with_gamma_one_is_pm():
     from shipmc.waves import Jonswap
+
     w = np.linspace(0.2, 3, 50)
     np.testing.assert_allclose(Jonswap(3.0, gamma=1.0)(w), pm_spectrum(w, 3.0), rtol=3e-3)
 
 
 def test_ittc_moments_and_peak():
     from shipmc.waves import ITTC
+
     S = ITTC(Hs=5.0, T1=8.0)
     m0 = quad(S, 1e-3, np.inf, limit=400)[0]
     assert m0 == pytest.approx(173 * 25 / (4 * 691), rel=1e-8)
@@ -129,10 +132,11 @@ def test_every_spectrum_realises_its_variance(name):
     from tests_support import cfg_waves
 
     from shipmc import montecarlo
+
     c = cfg_waves(name)
     sea = montecarlo.make_sea(c.waves)
     real = realise(sea, 7.2, [np.random.default_rng([2, i]) for i in range(64)])
-    m0 = np.sum(real.a ** 2, axis=1) / 2  # exact variance of each random-phase realisation
+    m0 = np.sum(real.a**2, axis=1) / 2  # exact variance of each random-phase realisation
     wp = sea.omega_p
     ref = quad(sea.density, 0.5 * wp, 5 * wp, limit=400, points=[wp])[0]
     # jittered bins make the realised variance unbiased (per replicate it scatters: docs/model.md)

@@ -1,5 +1,6 @@
 """Small helpers shared by test modules: test ships and settings stated here, independently of the
 configs."""
+
 import dataclasses
 
 import numpy as np

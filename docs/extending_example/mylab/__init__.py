@@ -1,4 +1,5 @@
 """A lab's own parts for shipmc, outside the package (docs/extending.md)."""
+
 import numpy as np
 
 from shipmc.tracks import Track
@@ -36,8 +37,7 @@ class Spiral(Track):
     def curve(self, t):
         R, c, s = self.r0 + self.a * t, np.cos(t), np.sin(t)
         dR = self.a
-        return (R * c, R * s, dR * c - R * s, dR * s + R * c,
-                -2 * dR * s - R * c, 2 * dR * c - R * s)
+        return (R * c, R * s, dR * c - R * s, dR * s + R * c, -2 * dR * s - R * c, 2 * dR * c - R * s)
 
 
 class WeakRudder:
