@@ -124,6 +124,19 @@ def test_help_names_groups_presets_and_outputs():
 
 
 @pytest.mark.slow
+def test_shell_completion_completes_groups():
+    p = subprocess.run(
+        [sys.executable, "-m", "shipmc", "-sc", "query=bash"],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=120,
+        env={**os.environ, "COMP_LINE": "shipmc contr"},
+    )
+    assert p.returncode == 0 and "controller=" in p.stdout
+
+
+@pytest.mark.slow
 def test_the_wheel_carries_its_configs_and_runs_outside_the_repository(tmp_path):
     """Build the wheel, then use only its contents from another folder: configs found as
     pkg://shipmc.conf, the console script's entry point declared, the API and the CLI run."""
