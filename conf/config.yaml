@@ -11,19 +11,19 @@ defaults:
   - waves: equivalent_rudder
   - wind: none
   - current: none
+  - sensors: ideal
+  - wave_filter: none
   - record: save
   - _self_
   # after _self_, so that these presets can change what this file sets
   - start: on_track
+  - scenario: paper    # scenario=physical: the sea acting through the hull, sensors, wave filter
   - experiment: null   # experiment=robust_10hz: a whole run preset (conf/experiment)
   - debug: null        # debug=default: a tiny run
   - override hydra/launcher: joblib   # multiruns in parallel, one job per core (n_jobs -1)
 
 # name of a multirun's folder under results/sweeps/ (the sweep presets set it)
 sweep_name: adhoc
-
-ship:
-  rate_max_deg_s: 10.0
 
 hydra:
   run:

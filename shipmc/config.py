@@ -93,10 +93,28 @@ class WavesConf:
     n_components: int = 64
     f_lo: float = 0.5  # x omega_p
     f_hi: float = 5.0  # x omega_p
-    # equivalent_rudder | froude_krylov | mean_drift | none, or a _target_ node (contracts.YawModel)
+    # physical (the sea acting through the hull, shipmc/sea.py) | equivalent_rudder | froude_krylov |
+    # mean_drift | none, or a _target_ node (contracts.YawModel)
     yaw_model: Any = "equivalent_rudder"
     rudder_deg_per_m: float = 6.0  # deg of equivalent rudder per m of elevation
     ramp: float = 60.0  # s, smooth build-up of the sea from rest
+    transfer_update: float = 1.0  # s, physical sea: period of re-evaluating the heading-dependent transfer
+
+
+@dataclass
+class SensorsConf:
+    """White noise (1 sigma) of the autopilot's sensors; all 0: the true total motion."""
+
+    heading_std_deg: float = 0.0  # gyrocompass
+    rate_std_deg_s: float = 0.0  # rate gyro
+    position_std: float = 0.0  # m, GNSS, per axis
+    heading_bias_std_deg: float = 0.0  # spread of a constant compass bias per replicate
+    position_period: float = 0.0  # s, GNSS update period (0: every autopilot sample)
+
+
+@dataclass
+class WaveFilterConf:
+    kind: str = "none"  # none | kalman | notch (shipmc/wavefilter.py)
 
 
 @dataclass
@@ -184,6 +202,8 @@ class Config:
     waves: WavesConf = MISSING
     wind: WindConf = MISSING
     current: CurrentConf = MISSING
+    sensors: SensorsConf = MISSING
+    wave_filter: WaveFilterConf = MISSING
     sim: SimConf = field(default_factory=SimConf)
     mc: MCConf = field(default_factory=MCConf)
     metrics: MetricsConf = field(default_factory=MetricsConf)
@@ -229,6 +249,8 @@ SCHEMAS = {
     ("waves/spectrum", "ittc_schema"): builds(waves.ITTC, Hs=_HS),
     ("wind", "wind_schema"): WindConf,
     ("current", "current_schema"): CurrentConf,
+    ("sensors", "sensors_schema"): SensorsConf,
+    ("wave_filter", "wave_filter_schema"): WaveFilterConf,
     ("record", "record_schema"): RecordConf,
 }
 

@@ -34,8 +34,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .batchmath import matvec
 from .forcing import Forcing
-from .loop import ClosedLoop, Loop
+from .loop import ClosedLoop, Loop, wrap
 from .observer import LESO
 from .vessel import servo
 
@@ -59,12 +60,6 @@ class Settings:
     @property
     def substeps(self) -> int:
         return int(round(self.Ts / self.dt)) if self.mode == "sampled" else 1
-
-
-def mat3(M, v):
-    """M @ v for a 3x3 matrix and (3, N) rows, written out: einsum or BLAS change the rounding
-    with the batch size (caught by the batch = single-runs test)."""
-    return np.stack([M[i, 0] * v[0] + M[i, 1] * v[1] + M[i, 2] * v[2] for i in range(3)])
 
 
 class Scheme:
@@ -128,26 +123,35 @@ class ETDRK4(Scheme):
     def step(self, X, F, live):
         cl, k, h, C, iz = self.cl, self.k, self.h, self.C, self.cl.iz
         z = X[iz]
-        Ez = mat3(C["E2"], z)
+        Ez = matvec(C["E2"], z)
         F.half_step()
         wm = F.value()
         Xa = X + (0.5 * h) * k[0]
-        za = Xa[iz] = Ez + mat3(C["P2"], k[0][iz])
+        za = Xa[iz] = Ez + matvec(C["P2"], k[0][iz])
         cl.rhs(Xa, wm, k[1])
         Xb = X + (0.5 * h) * k[1]
-        Xb[iz] = Ez + mat3(C["P2"], k[1][iz])
+        Xb[iz] = Ez + matvec(C["P2"], k[1][iz])
         cl.rhs(Xb, wm, k[2])
         F.half_step()
         Xc = X + h * k[2]
-        Xc[iz] = mat3(C["E2"], za) + mat3(C["P2"], 2 * k[2][iz] - k[0][iz])
+        Xc[iz] = matvec(C["E2"], za) + matvec(C["P2"], 2 * k[2][iz] - k[0][iz])
         cl.rhs(Xc, F.value(), k[3])
-        znew = mat3(C["E"], z) + mat3(C["F1"], k[0][iz]) + mat3(C["F2"], k[1][iz] + k[2][iz]) + mat3(C["F3"], k[3][iz])
+        znew = (
+            matvec(C["E"], z)
+            + matvec(C["F1"], k[0][iz])
+            + matvec(C["F2"], k[1][iz] + k[2][iz])
+            + matvec(C["F3"], k[3][iz])
+        )
         X += (k[0] + 2 * k[1] + 2 * k[2] + k[3]) * ((h / 6) * live)
         X[iz] = np.where(live > 0, znew, z)
 
 
 class Sampled(Scheme):
-    """Digital autopilot at Ts = m dt, zero-order hold; RK4 on the plant rows between samples."""
+    """Digital autopilot at Ts = m dt, zero-order hold; RK4 on the plant rows between samples.
+
+    With sensors or a physical sea the autopilot sees the measured (and wave-filtered) pose; the
+    signals returned for the metrics are then the truth: the true position's track frame and the
+    total heading psi + psi_w, with the autopilot's desired heading, command and estimates."""
 
     def __init__(self, loop, st):
         super().__init__(loop, st)
@@ -157,14 +161,46 @@ class Sampled(Scheme):
         self.Phi, self.Gamma, self.Lobs = obs.discretise(st.Ts) if obs else (None,) * 3
         self.Xa = np.empty((5, loop.N))
         self.delta_E = None
+        self.measured = loop.sensors is not None or loop.sea is not None or loop.wave_filter is not None
+        self.sigma_true = None
+
+    def start(self):
+        X = super().start()
+        self.sigma_true = self.cl.sigma.copy()
+        return X
+
+    def _autopilot_view(self, X):
+        """X with the pose rows replaced by what the autopilot estimates; the true total heading
+        and yaw rate."""
+        loop, sea = self.loop, self.loop.sea
+        psi, r = (X[2] + sea.psi_w, X[3] + sea.r_w) if sea is not None else (X[2], X[3])
+        x, y, psi_m, r_m = loop.sensors.measure(X[0], X[1], psi, r) if loop.sensors else (X[0], X[1], psi, r)
+        if loop.wave_filter is not None:
+            psi_m, r_m = loop.wave_filter.update(psi_m, r_m)
+        Xa = X.copy()
+        Xa[0], Xa[1], Xa[2], Xa[3] = x, y, psi_m, r_m
+        return Xa, psi, r
+
+    def _truth(self, sig, X, psi, r):
+        cl = self.cl
+        ap_sigma, cl.sigma = cl.sigma, self.sigma_true
+        true = cl.geometry(X[0], X[1], psi, r, sig.w)
+        self.sigma_true, cl.sigma = cl.sigma, ap_sigma
+        for f in ("psi_d", "psi_d_dot", "dg", "r_hat", "h_hat", "delta_E", "dc", "extras", "delta"):
+            setattr(true, f, getattr(sig, f))
+        true.e1 = wrap(psi - sig.psi_d)
+        return true
 
     def sample(self, X, w, n):
         if n % self.m:
             return None
         cl, loop = self.cl, self.loop
+        Xa, psi, r = self._autopilot_view(X) if self.measured else (X, None, None)
         if loop.observer:
-            X[cl.iz] = LESO.correct(X[cl.iz], X[2], self.Lobs)
-        sig = cl.signals(X, w)
+            X[cl.iz] = Xa[cl.iz] = LESO.correct(X[cl.iz], Xa[2], self.Lobs)
+        sig = cl.signals(Xa, w)
+        if self.measured:
+            sig = self._truth(sig, X, psi, r)
         sig.r_dot = loop.plant.yaw_accel(X[3], sig.delta, w)
         sig.delta_dot = None if cl.ideal_servo else servo(X[4], sig.delta_E, loop.ship)
         return sig
@@ -176,6 +212,8 @@ class Sampled(Scheme):
         X[cl.ic] += self.Ts * sig.dc * live
         if self.loop.observer:
             X[cl.iz] = LESO.predict(X[cl.iz], sig.delta, self.Phi, self.Gamma)
+        if self.loop.wave_filter is not None:
+            self.loop.wave_filter.predict(sig.delta)
         self.delta_E = sig.delta_E
 
     def step(self, X, F, live):
@@ -216,12 +254,17 @@ def simulate(loop: Loop, st: Settings, metrics, trace=None, progress: Callable[[
     n_steps = st.n_steps
     report = max(1, n_steps // 10)
     t0 = time.perf_counter()
+    sea = loop.sea
     for n in range(n_steps + 1):
+        if sea is not None:
+            # the sea at the ship now; its drift loads are held over the step
+            sea.update(X, n * st.dt, F.gain())
+            F.extra, sch.cl.v_drift = sea.w, sea.v_drift
         sig = sch.sample(X, F.value(), n)
         if sig is not None:
             sig.t = n * st.dt
             if trace is not None:
-                sig.eta = F.elevation()
+                sig.eta = sea.eta if sea is not None else F.elevation()
                 trace.update(sig)
             stop = metrics.update(sig, sch.sample_dt)
             if stop is not None and stop.any():

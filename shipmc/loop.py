@@ -42,6 +42,9 @@ class Loop:
     forcing: YawForcing
     x0: np.ndarray  #: initial state (5, N): x, y, psi, r, delta
     current: tuple = (0.0, 0.0)  #: current velocity (north, east) [m/s]
+    sea: object = None  #: ``sea.PhysicalSea``: WF motion and drift loads (None: a calibrated sea)
+    sensors: object = None  #: ``sensors.Sensors`` (None: the autopilot reads the true state)
+    wave_filter: object = None  #: a ``wavefilter`` filter between sensors and autopilot
     observer: LESO | None = field(default=None, init=False)
 
     def __post_init__(self):
@@ -73,6 +76,7 @@ class ClosedLoop:
         self.ideal_servo = loop.ship.T_E <= 0
         self.error_coordinates = error_coordinates
         self.sigma = None
+        self.v_drift = None  #: sway drift velocity [m/s] across the heading (physical sea), held per step
 
     def initial_state(self):
         """X at t = 0 (z coordinates in the observer rows, whatever ``error_coordinates``)."""
@@ -88,17 +92,15 @@ class ClosedLoop:
         X[self.ic] = contracts.check_states(L.controller, "controller", L.controller.init(sig), L.N)
         return X
 
-    def signals(self, X, w, init=False) -> Signals:
-        """Everything the autopilot computes from the state, without the derivatives.
-        ``init``: before the guidance and controller states exist (psi_d = psi_p)."""
+    def geometry(self, x, y, psi, r, w) -> Signals:
+        """The track frame and kinematics at a pose (warm-started projection)."""
         L = self.L
-        x, y, psi, r = X[0], X[1], X[2], X[3]
         fr = L.track.project(x, y, self.sigma)
         self.sigma = fr.sigma
         tx, ty = fr.tx, fr.ty
         vx, vy = self.velocity(psi)
         s_dot = (vx * tx + vy * ty) / (1 - fr.kappa * fr.dy)
-        sig = Signals(
+        return Signals(
             frame=fr,
             x=x,
             y=y,
@@ -114,8 +116,14 @@ class ClosedLoop:
             s_dot=s_dot,
             psi_p_dot=fr.kappa * s_dot,
         )
+
+    def signals(self, X, w, init=False) -> Signals:
+        """Everything the autopilot computes from the state, without the derivatives.
+        ``init``: before the guidance and controller states exist (psi_d = psi_p)."""
+        psi, r = X[2], X[3]
+        sig = self.geometry(X[0], X[1], psi, r, w)
         if init:
-            sig.psi_d, sig.psi_d_dot = fr.psi_p, sig.psi_p_dot
+            sig.psi_d, sig.psi_d_dot = sig.psi_p, sig.psi_p_dot
             sig.e1 = wrap(psi - sig.psi_d)
             sig.r_hat, sig.h_hat, sig.delta = r, 0.0 * r, X[4]
             if X.shape[0] > 5:
@@ -141,9 +149,14 @@ class ClosedLoop:
         sig.delta = ideal_rudder(sig.delta_E, L.ship) if self.ideal_servo else X[4]
 
     def velocity(self, psi):
-        """Ground velocity (north, east) [m/s]: surge U along psi plus the current."""
+        """Ground velocity (north, east) [m/s]: surge U along psi plus the current, plus the wave
+        drift velocity across the heading where the sea is physical."""
         L = self.L
-        return L.ship.U * np.cos(psi) + L.current[0], L.ship.U * np.sin(psi) + L.current[1]
+        c, s = np.cos(psi), np.sin(psi)
+        if self.v_drift is None:
+            return L.ship.U * c + L.current[0], L.ship.U * s + L.current[1]
+        v = self.v_drift
+        return L.ship.U * c - v * s + L.current[0], L.ship.U * s + v * c + L.current[1]
 
     def plant_rates(self, X, delta_E, w, out, v=None):
         """Plant derivatives into out[:5]; returns the rudder angle acting. ``v``: the ground

@@ -19,13 +19,16 @@ from .errors import ConfigError
 from .integrator import Settings, simulate
 from .loop import Loop
 from .metrics import Metrics, MetricSettings
+from .sea import PhysicalSea
+from .sensors import Sensors, SensorSpec
 from .vessel import Ship, ship_from_table
-from .waves import ITTC, Jonswap, PiersonMoskowitz, SeaState, realise, yaw_forcing
+from .wavefilter import KalmanWaveFilter, NotchWaveFilter
+from .waves import ITTC, Jonswap, PiersonMoskowitz, SeaState, encounter_frequency, realise, yaw_forcing
 from .wind import Wind, combine, wind_forcing
 
 SPECTRA = {"pm": PiersonMoskowitz, "jonswap": Jonswap, "ittc": ITTC}
 
-STREAM_WAVES, STREAM_PLANT, STREAM_INIT, STREAM_WIND = 0, 1, 2, 3
+STREAM_WAVES, STREAM_PLANT, STREAM_INIT, STREAM_WIND, STREAM_SENSORS = 0, 1, 2, 3, 4
 
 
 def rngs(seed: int, indices, stream: int):
@@ -90,7 +93,8 @@ def build_loop(cfg: DictConfig, indices) -> Loop:
     real = realise(sea, ship.U, rngs(seed, indices, STREAM_WAVES))
     ym = cfg.waves.yaw_model
     ym = ym if isinstance(ym, str) else contracts.check(instantiate(ym), "waves.yaw_model")
-    forcing = yaw_forcing(ym, real, sea, ship, plant.b, cfg.waves.rudder_deg_per_m)
+    physical = ym == "physical"
+    forcing = yaw_forcing("none" if physical else ym, real, sea, ship, plant.b, cfg.waves.rudder_deg_per_m)
     if cfg.ship.get("model"):
         plant = contracts.check(instantiate(cfg.ship.model), "ship.model").bind(plant)
     wc = cfg.wind
@@ -114,6 +118,11 @@ def build_loop(cfg: DictConfig, indices) -> Loop:
     x0[1] = py + dy * np.cos(psi_p)
     x0[2] = psi_p + dpsi
     x0[3] = np.deg2rad(ini.r_deg_s)
+    ocean = None
+    if physical:
+        every = max(1, round(cfg.waves.transfer_update / cfg.sim.dt))
+        ocean = PhysicalSea(real, ship, np.deg2rad(cfg.waves.chi_deg), every)
+    sensors, wave_filter = autopilot_inputs(cfg, ship, ocean, psi_p, rngs(seed, indices, STREAM_SENSORS))
     return Loop(
         ship=ship,
         plant=plant,
@@ -123,7 +132,44 @@ def build_loop(cfg: DictConfig, indices) -> Loop:
         forcing=forcing,
         x0=x0,
         current=current,
+        sea=ocean,
+        sensors=sensors,
+        wave_filter=wave_filter,
     )
+
+
+def sensor_spec(c) -> SensorSpec:
+    s = c.sensors
+    every = max(1, round(s.position_period / c.sim.Ts)) if s.position_period > 0 else 1
+    return SensorSpec(
+        heading_std=np.deg2rad(s.heading_std_deg),
+        rate_std=np.deg2rad(s.rate_std_deg_s),
+        position_std=s.position_std,
+        heading_bias_std=np.deg2rad(s.heading_bias_std_deg),
+        position_every=every,
+    )
+
+
+def autopilot_inputs(cfg, ship, ocean, psi_course, gens):
+    """(Sensors or None, wave filter or None) of the ``sensors`` and ``wave_filter`` groups.  The
+    wave filter is tuned to the sea on the course psi_course [rad] (the track's start tangent):
+    its peak encounter frequency and WF yaw variance."""
+    spec = sensor_spec(cfg)
+    sensors = Sensors(spec, gens) if spec.noisy else None
+    kind = cfg.wave_filter.kind
+    if kind == "none":
+        return sensors, None
+    sea = make_sea(cfg.waves)
+    beta = (np.deg2rad(cfg.waves.chi_deg) - psi_course + np.pi) % (2 * np.pi) - np.pi
+    wp = sea.omega_p if sea.omega_p > 0 else 1.0
+    w0 = max(abs(float(encounter_frequency(wp, ship.U, beta))), 0.1)
+    if kind == "notch":
+        return sensors, NotchWaveFilter(w0, cfg.sim.Ts)
+    psi_w_std = 0.0
+    if ocean is not None and ocean.active:
+        Hpsi, _ = ocean.transfer(np.full(ocean.a.shape[0], beta))
+        psi_w_std = float(np.sqrt(np.mean(np.sum(np.abs(Hpsi) ** 2, axis=1) / 2)))
+    return sensors, KalmanWaveFilter(ship.K, ship.T, w0, psi_w_std, cfg.sim.Ts, spec.heading_std, spec.rate_std)
 
 
 def recorder(cfg: DictConfig, loop, indices, out):

@@ -66,6 +66,29 @@ def validate(cfg: DictConfig) -> None:
             s.dt,
             f"<= {RK4_STABILITY / w0:.4g} s for the ESO bandwidth controller.w0 = {w0} rad/s (or sim.scheme=etdrk4)",
         )
+    measured = (
+        cfg.waves.yaw_model == "physical"
+        or cfg.wave_filter.kind != "none"
+        or any(
+            cfg.sensors[k] > 0 for k in ("heading_std_deg", "rate_std_deg_s", "position_std", "heading_bias_std_deg")
+        )
+    )
+    _check(
+        not measured or s.mode == "sampled",
+        "sim.mode",
+        s.mode,
+        "sampled with a physical sea, noisy sensors or a wave filter (the autopilot samples them)",
+    )
+    _check(
+        cfg.wave_filter.kind in ("none", "kalman", "notch"),
+        "wave_filter.kind",
+        cfg.wave_filter.kind,
+        "none, kalman, notch",
+    )
+    for k in ("heading_std_deg", "rate_std_deg_s", "position_std", "heading_bias_std_deg", "position_period"):
+        v = cfg.sensors[k]
+        _check(_finite(v) and v >= 0, f"sensors.{k}", v, "a finite value >= 0")
+    _check(_finite(w.transfer_update) and w.transfer_update > 0, "waves.transfer_update", w.transfer_update, "> 0 s")
     _check(mc.runs >= 1, "mc.runs", mc.runs, ">= 1")
     _check(mc.batch >= 1, "mc.batch", mc.batch, ">= 1")
     _check(mc.workers >= 0, "mc.workers", mc.workers, ">= 0 (0 = automatic)")

@@ -1,0 +1,156 @@
+r"""The physical sea: wave loads from the hull, superposed as in marine-control practice.
+
+Superposition (Fossen 2011, Handbook of Marine Craft Hydrodynamics and Motion Control, ch. 10-11):
+the low-frequency (LF) manoeuvring model (Nomoto/Norrbin plus servo) is driven by the rudder and
+by slowly varying loads, here the second-order wave drift (mean plus slowly varying part) in yaw
+and sway; the wave-frequency (WF) yaw motion is the linear response of the hull to the
+first-order wave moment and is added to the LF motion.  The total is what the ship does and what
+the sensors see (``shipmc.sensors``).  Loads and motions (SI units)::
+
+    phase of component i at the ship   Theta_i = omega_i t - k_i (x cos theta_w + y sin theta_w) + phi_i
+    relative wave direction            beta = wrap(theta_w - psi)    (0: following, pi: head seas)
+    encounter frequency                omega_e,i = omega_i - k_i U cos(beta),  k_i = omega_i^2 / g
+
+    WF yaw      psi_w = Re sum_i a_i N_i(beta) H(omega_e,i) e^{i Theta_i}              [rad]
+                r_w   = Re sum_i i omega_e,i a_i N_i(beta) H(omega_e,i) e^{i Theta_i}  [rad/s]
+                N_i: first-order Froude-Krylov yaw moment per unit amplitude on the box L x B x d
+                (``waves.fk_box_yaw_moment_rao``) [N m / m];  H = 1 / (I_z (-omega_e^2 + i omega_e / T))
+                the yaw response of the hull (rigid plus added inertia I_z, ``vessel.Ship.yaw_inertia``,
+                with the Nomoto damping I_z / T), |omega_e| >= omega_e,min.
+    drift       F_2(t) = 1/2 rho g G(beta) |sum_i a_i R(k_i d) e^{i Theta_i}|^2      (Newman)
+                sway force with G = G_y [m], yaw moment with G = G_N [m^2]; its time mean is the
+                mean drift sum_i 1/2 rho g G R_i^2 a_i^2, its difference-frequency terms the slowly
+                varying drift (Newman's approximation in the geometric-mean form
+                T_ij = sqrt(T_ii T_jj), which turns the double sum into one sum of phasors).
+                G(beta): Faltinsen's (1990, Sea Loads, §5.6) short-wave asymptote of the mean drift,
+                integral of sin^2(angle between the waterline and the wave) n dl over the lit side of
+                the waterline y = +-B/2 (1 - |2x/L|^p), p = C_wp / (1 - C_wp), C_wp = (1 + 2 Cb) / 3;
+                R(kd): Ursell's (1947) reflection coefficient of a vertical barrier of draught d in
+                deep water, pi I1(kd) / sqrt(pi^2 I1(kd)^2 + K1(kd)^2): 1 for short waves, (pi/2)(kd)^2
+                for long ones, so the drift vanishes smoothly with kd (no fitted polynomial).
+    into the LF model   yaw:  w = N_2 / I_z [rad/s^2];   sway: a drift velocity v_d = F_2y / |Y_v| [m/s]
+                (quasi-static: Clarke's (1983) linear sway damping Y_v = -1/2 rho L^2 U pi (d/L)^2
+                (1 + 0.4 Cb B/d)), added to the kinematics across the heading.
+
+Modelling choices: unidirectional sea, deep water; diffraction of the first-order moment, the
+WF sway motion, the surge drift (added resistance) and the Munk moment are neglected; the
+sea builds up with the same ramp as the calibrated sea (second-order loads with its square).
+The phases are exact at every step (the encounter follows the ship's position and heading);
+the heading-dependent transfer N_i(beta) H(omega_e,i) is re-evaluated every ``transfer_every``
+steps (``waves.transfer_update`` [s]), since beta moves by a fraction of a degree per second.
+The drift loads are held over an integration step.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.special import i1, k1
+
+from .vessel import RHO_WATER, Ship
+from .waves import G, Realisation, fk_box_yaw_moment_rao
+
+OMEGA_E_MIN = 0.05  #: rad/s, floor of |omega_e| in the WF response (components almost riding with the ship)
+
+
+def ursell_reflection(kd):
+    """Reflection coefficient [-] of a vertical barrier of draught d in deep water (Ursell 1947)."""
+    kd = np.asarray(kd, float)
+    a = np.pi * i1(kd)
+    return a / np.sqrt(a * a + k1(kd) ** 2)
+
+
+def waterline(ship: Ship, n: int = 2000):
+    """Closed waterline polygon (x forward, y starboard) [m]: y = +-B/2 (1 - |2x/L|^p)."""
+    cwp = (1 + 2 * ship.Cb) / 3
+    p = cwp / (1 - cwp)
+    x = np.linspace(-ship.L / 2, ship.L / 2, n + 1)
+    y = ship.B / 2 * (1 - np.abs(2 * x / ship.L) ** p)
+    # counter-clockwise seen with y to the right: starboard from stern to bow, port back
+    return np.concatenate([x, x[::-1][1:]]), np.concatenate([y, -y[::-1][1:]])
+
+
+def drift_geometry(xs, ys, beta):
+    """Faltinsen's short-wave drift integrals of a closed waterline polygon (xs, ys) [m] for wave
+    directions beta [rad] (relative to the bow): (G_x, G_y [m], G_N [m^2]) with
+    F = 1/2 rho g a^2 G.  Segment midpoints are lit when the wave runs into their outside face."""
+    x0, y0 = xs[:-1], ys[:-1]
+    dx, dy = np.diff(xs), np.diff(ys)
+    dl = np.hypot(dx, dy)
+    tx, ty = dx / dl, dy / dl
+    xm, ym = x0 + dx / 2, y0 + dy / 2
+    area = 0.5 * np.sum(xs[:-1] * ys[1:] - xs[1:] * ys[:-1])
+    # outward normal: the tangent turned away from the enclosed area
+    sgn = -1.0 if area > 0 else 1.0
+    nx, ny = -sgn * ty, sgn * tx
+    out = []
+    for b in np.atleast_1d(beta):
+        kx, ky = np.cos(b), np.sin(b)
+        lit = kx * nx + ky * ny < 0
+        s2 = (tx * ky - ty * kx) ** 2 * lit * dl  # sin^2 of the angle between waterline and wave
+        fx, fy = -(s2 * nx).sum(), -(s2 * ny).sum()  # pushes inwards
+        out.append((fx, fy, (s2 * (xm * -ny - ym * -nx)).sum()))
+    return np.array(out).T
+
+
+def clarke_sway_damping(ship: Ship) -> float:
+    """|Y_v| [N s/m]: Clarke (1983) linear sway damping, dimensional at the ship's speed."""
+    yv = np.pi * (ship.d / ship.L) ** 2 * (1 + 0.4 * ship.Cb * ship.B / ship.d)
+    return 0.5 * RHO_WATER * ship.L**2 * ship.U * yv
+
+
+class PhysicalSea:
+    """The sea of one batch: phasors at the ship, WF yaw motion and second-order drift loads.
+
+    ``theta_w`` [rad]: the direction the waves travel towards (NED, from north); ``update(X, t,
+    gain)`` evaluates everything at the state X (rows x, y, psi) and time t [s]; afterwards
+    ``psi_w``, ``r_w`` [rad, rad/s], ``w`` [rad/s^2], ``v_drift`` [m/s] and the elevation at the
+    ship ``eta`` [m] hold the values (N,)."""
+
+    def __init__(self, real: Realisation, ship: Ship, theta_w: float, transfer_every: int = 1):
+        self.omega, self.a, self.phi = real.omega, real.a, real.phi
+        self.k = self.omega**2 / G
+        self.aR = self.a * ursell_reflection(self.k * ship.d)
+        self.ship, self.theta_w = ship, float(theta_w)
+        self.c, self.s = np.cos(self.theta_w), np.sin(self.theta_w)
+        self.I = ship.yaw_inertia
+        self.Yv = clarke_sway_damping(ship)
+        grid = np.linspace(-np.pi, np.pi, 721)
+        _, gy, gn = drift_geometry(*waterline(ship), grid)
+        self.grid, self.Gy, self.GN = grid, gy, gn
+        self.every, self.count = max(1, int(transfer_every)), 0
+        self.Hpsi = self.Hr = None
+        N = self.a.shape[0]
+        self.psi_w, self.r_w, self.w, self.v_drift, self.eta = (np.zeros(N) for _ in range(5))
+        self.active = self.a.size > 0 and bool(np.any(self.a > 0))
+
+    def beta(self, psi):
+        """Relative wave direction wrap(theta_w - psi) [rad], 0 following, +-pi head seas."""
+        return (self.theta_w - psi + np.pi) % (2 * np.pi) - np.pi
+
+    def transfer(self, beta):
+        """(a_i N_i H_i, i omega_e,i a_i N_i H_i) of every component at the relative direction
+        beta (N,): WF yaw [rad] and yaw rate [rad/s] per unit phasor."""
+        b = beta[:, None]
+        we = self.omega - self.k * self.ship.U * np.cos(b)
+        we = np.where(np.abs(we) < OMEGA_E_MIN, np.copysign(OMEGA_E_MIN, we), we)
+        moment = self.a * fk_box_yaw_moment_rao(self.omega, b, self.ship)
+        H = moment / (self.I * (-we * we + 1j * we / self.ship.T))
+        return H, 1j * we * H
+
+    def update(self, X, t, gain):
+        if not self.active:
+            return
+        x, y, psi = X[0], X[1], X[2]
+        beta = self.beta(psi)
+        if self.count % self.every == 0:
+            self.Hpsi, self.Hr = self.transfer(beta)
+        self.count += 1
+        arg = self.omega * t - self.k * (x * self.c + y * self.s)[:, None] + self.phi
+        Z = np.cos(arg) + 1j * np.sin(arg)
+        self.eta = gain * np.einsum("ij,ij->i", self.a, Z.real)
+        self.psi_w = gain * np.einsum("ij,ij->i", self.Hpsi, Z).real
+        self.r_w = gain * np.einsum("ij,ij->i", self.Hr, Z).real
+        env = np.abs(np.einsum("ij,ij->i", self.aR, Z)) ** 2
+        q = 0.5 * RHO_WATER * G * gain * gain * env
+        self.w = q * np.interp(beta, self.grid, self.GN) / self.I
+        self.v_drift = q * np.interp(beta, self.grid, self.Gy) / self.Yv

@@ -1,0 +1,220 @@
+"""The physical sea, the sensors and the wave filters, against independent computations."""
+
+import numpy as np
+import pytest
+from scipy.integrate import quad, solve_ivp
+from scipy.stats import chi2
+from tests_support import yulong
+
+import shipmc
+from shipmc import montecarlo
+from shipmc.sea import PhysicalSea, drift_geometry, ursell_reflection, waterline
+from shipmc.sensors import Sensors, SensorSpec
+from shipmc.vessel import RHO_WATER
+from shipmc.wavefilter import KalmanWaveFilter
+from shipmc.waves import G, Realisation, fk_box_yaw_moment_rao, pm_peak_frequency, pm_spectrum
+
+SHIP = yulong()
+
+
+def one_sea(omega, a, phi, theta_w):
+    """A sea of given components (arrays (N, n)) travelling towards theta_w [rad]."""
+    real = Realisation(omega, omega, a, phi)
+    return PhysicalSea(real, SHIP, theta_w)
+
+
+def straight(t, psi=0.0):
+    X = np.zeros((5, 1))
+    X[0], X[1], X[2] = SHIP.U * t * np.cos(psi), SHIP.U * t * np.sin(psi), psi
+    return X
+
+
+def test_wf_yaw_of_a_regular_wave_solves_the_equation_of_motion():
+    """psi_w, r_w of one component on a straight course, as the initial state of
+    I psi'' + (I/T) psi' = a N_FK cos(Theta(t)) integrated independently, stay on its solution."""
+    omega, a, phi, theta_w = 0.8, 1.0, 0.3, 3 * np.pi / 4
+    sea = one_sea(np.array([[omega]]), np.array([[a]]), np.array([[phi]]), theta_w)
+    k = omega**2 / G
+    M = a * fk_box_yaw_moment_rao(omega, theta_w, SHIP)  # beta = theta_w on a northward course
+    I, T = SHIP.yaw_inertia, SHIP.T
+
+    def theta(t):
+        return omega * t - k * (SHIP.U * t * np.cos(theta_w)) + phi
+
+    def rhs(t, s):
+        return [s[1], (M * np.cos(theta(t)) - I / T * s[1]) / I]
+
+    ts = np.linspace(0, 300, 301)
+    code = []
+    for t in ts:
+        sea.update(straight(t), t, 1.0)
+        code.append((sea.psi_w[0], sea.r_w[0]))
+    code = np.array(code)
+    ref = solve_ivp(rhs, (0, 300), code[0], t_eval=ts, rtol=1e-10, atol=1e-14).y.T
+    amp = np.abs(code[:, 0]).max()
+    assert amp > np.deg2rad(0.05)  # a real response, a fraction of a degree
+    np.testing.assert_allclose(code[:, 0], ref[:, 0], atol=1e-3 * amp)
+    np.testing.assert_allclose(code[:, 1], ref[:, 1], atol=1e-3 * np.abs(code[:, 1]).max())
+
+
+def test_encounter_frequency_on_a_circle_follows_the_heading():
+    """Sailing a circle through a regular wave, the phase rate at the ship equals
+    omega - k U cos(beta) at every heading."""
+    omega, theta_w, R = 0.9, 0.4, 2000.0
+    sea = one_sea(np.array([[omega]]), np.array([[1.0]]), np.array([[0.0]]), theta_w)
+    k, U, dt = omega**2 / G, SHIP.U, 0.05
+    ts = np.arange(0, 2 * np.pi * R / U, dt)
+    psi = U * ts / R
+    phase = []
+    for t, p in zip(ts, psi, strict=True):
+        X = np.zeros((5, 1))
+        X[0], X[1], X[2] = R * np.sin(p), R * (1 - np.cos(p)), p
+        sea.update(X, t, 1.0)
+        phase.append(omega * t - k * (X[0, 0] * np.cos(theta_w) + X[1, 0] * np.sin(theta_w)))
+        # the code's elevation at the ship is cos of that phase
+        assert sea.eta[0] == pytest.approx(np.cos(phase[-1]), abs=1e-9)
+    rate = np.gradient(np.unwrap(phase), dt)
+    expected = omega - k * U * np.cos(sea.beta(psi))
+    np.testing.assert_allclose(rate[2:-2], expected[2:-2], atol=1e-4)
+    assert expected.max() - expected.min() > 1.0  # the modulation is large: following to head seas
+
+
+def test_drift_geometry_of_a_box_is_the_wall_formula():
+    L, B = 126.0, 20.8
+    xs = np.array([-L / 2, L / 2, L / 2, -L / 2, -L / 2])
+    ys = np.array([B / 2, B / 2, -B / 2, -B / 2, B / 2])
+    beta = np.linspace(-3, 3, 25)
+    gx, gy, gn = drift_geometry(xs, ys, beta)
+    np.testing.assert_allclose(gy, L * np.sin(beta) ** 2 * np.sign(np.sin(beta)), atol=1e-9)
+    np.testing.assert_allclose(gx, B * np.cos(beta) ** 2 * np.sign(np.cos(beta)), atol=1e-9)
+    np.testing.assert_allclose(gn, 0.0, atol=1e-6)
+
+
+def test_ship_waterline_drift_pushes_away_from_the_waves_and_turns_the_bow_away():
+    xs, ys = waterline(SHIP)
+    _, gy, gn = drift_geometry(xs, ys, np.deg2rad([90.0, 135.0, 45.0]))
+    assert 0.9 * SHIP.L < gy[0] <= SHIP.L  # beam seas: nearly the whole side is lit
+    assert gn[1] > 0 > gn[2]  # waves from the port bow turn the bow to starboard, from the port quarter to port
+
+
+def test_ursell_reflection_limits():
+    assert ursell_reflection(20.0) == pytest.approx(1.0, abs=1e-9)
+    kd = np.array([1e-3, 1e-2])
+    np.testing.assert_allclose(ursell_reflection(kd), np.pi / 2 * kd**2, rtol=1e-2)
+    r = ursell_reflection(np.linspace(0.01, 5, 200))
+    assert np.all(np.diff(r) > 0)
+
+
+def test_mean_drift_is_the_coefficient_curve_and_grows_with_hs():
+    """The time mean of the second-order yaw moment over a long record equals
+    sum_i 1/2 rho g G_N(beta) R(k_i d)^2 a_i^2; and the PM mean drift grows with Hs."""
+    rng = np.random.default_rng(1)
+    n = 12
+    omega = np.linspace(0.5, 1.6, n)[None] + 0.01 * rng.random((1, n))
+    a = 0.3 + 0.2 * rng.random((1, n))
+    sea = one_sea(omega, a, 2 * np.pi * rng.random((1, n)), 3 * np.pi / 4)
+    ts = np.arange(0, 20000, 1.0)
+    w = []
+    for t in ts:
+        sea.update(straight(t), t, 1.0)
+        w.append(sea.w[0])
+    gn = np.interp(3 * np.pi / 4, sea.grid, sea.GN)
+    expected = (
+        np.sum(0.5 * RHO_WATER * G * gn * ursell_reflection(omega**2 / G * SHIP.d) ** 2 * a**2) / SHIP.yaw_inertia
+    )
+    assert np.mean(w) == pytest.approx(expected, rel=0.02)
+    means = [
+        quad(
+            lambda x, h=Hs: pm_spectrum(x, h) * ursell_reflection(x * x / G * SHIP.d) ** 2,
+            0.5 * pm_peak_frequency(Hs),
+            5 * pm_peak_frequency(Hs),
+        )[0]
+        for Hs in range(1, 7)
+    ]
+    assert np.all(np.diff(means) > 0)
+
+
+def test_slowly_varying_drift_equals_the_double_sum_over_pairs():
+    rng = np.random.default_rng(2)
+    n = 5
+    omega, a, phi = 0.5 + rng.random((1, n)), rng.random((1, n)), 2 * np.pi * rng.random((1, n))
+    sea = one_sea(omega, a, phi, 2.0)
+    k = omega[0] ** 2 / G
+    R = ursell_reflection(k * SHIP.d)
+    gy = np.interp(sea.beta(np.zeros(1)), sea.grid, sea.Gy)[0]
+    for t in (0.0, 37.0, 512.0):
+        X = straight(t)
+        sea.update(X, t, 1.0)
+        th = omega[0] * t - k * X[0, 0] * np.cos(2.0) - k * X[1, 0] * np.sin(2.0) + phi[0]
+        pairs = sum(a[0, i] * a[0, j] * R[i] * R[j] * np.cos(th[i] - th[j]) for i in range(n) for j in range(n))
+        assert sea.v_drift[0] * sea.Yv == pytest.approx(0.5 * RHO_WATER * G * gy * pairs, rel=1e-10)
+
+
+def test_sensor_noise_statistics_and_common_random_numbers():
+    spec = SensorSpec(np.deg2rad(0.1), np.deg2rad(0.02), 1.5, np.deg2rad(0.5), 1)
+    gens = lambda idx: [np.random.default_rng([7, i, 4]) for i in idx]  # noqa: E731
+    s = Sensors(spec, gens(range(400)))
+    z = np.zeros(400)
+    m = np.array([s.measure(z, z, z, z) for _ in range(600)])  # (samples, 4, N)
+    assert m[:, 3].std() == pytest.approx(np.deg2rad(0.02), rel=0.02)
+    assert m[:, 0].std() == pytest.approx(1.5, rel=0.02)
+    assert (m[:, 2] - s.bias).std() == pytest.approx(np.deg2rad(0.1), rel=0.02)
+    assert s.bias.std() == pytest.approx(np.deg2rad(0.5), rel=0.15)
+    assert abs(np.corrcoef(m[:, 0, 0], m[:, 0, 1])[0, 1]) < 0.15
+    alone = Sensors(spec, gens([5]))
+    np.testing.assert_array_equal(
+        np.array([alone.measure(z[:1], z[:1], z[:1], z[:1]) for _ in range(600)])[:, :, 0], m[:, :, 5]
+    )
+
+
+def _sqrtm(P):
+    w, V = np.linalg.eigh(P)
+    return V * np.sqrt(np.clip(w, 0, None))
+
+
+def test_kalman_wave_filter_is_consistent_on_its_own_model():
+    """Data from the filter's own discrete model, 4000 independent replicates: at several steps
+    the replicate-averaged normalised estimation error (NEES, 5 dof) and innovation (NIS, 2 dof)
+    lie in their 99 % chi-square intervals."""
+    kf = KalmanWaveFilter(SHIP.K, SHIP.T, 0.8, np.deg2rad(0.3), 0.1, np.deg2rad(0.1), np.deg2rad(0.02))
+    M = 4000
+    rng = np.random.default_rng(3)
+    Lq, Lr = _sqrtm(kf.Qd), _sqrtm(kf.R)
+    x = _sqrtm(kf.P_prior) @ rng.standard_normal((5, M))  # the steady prior: stationary from the start
+    kf.x = np.zeros((5, M))
+    # inverses through the correlation matrices: the states' scales span six decades
+    d, ds = np.sqrt(np.diag(kf.P_post)), np.sqrt(np.diag(kf.S))
+    Pi = np.linalg.inv(kf.P_post / np.outer(d, d)) / np.outer(d, d)
+    Si = np.linalg.inv(kf.S / np.outer(ds, ds)) / np.outer(ds, ds)
+    for step in range(1, 61):
+        y = kf.C @ x + Lr @ rng.standard_normal((2, M))
+        kf.update(y[0], y[1])
+        if step % 20 == 0:
+            e, v = x - kf.x, kf.innovation
+            for value, dof in ((np.einsum("im,ij,jm->m", e, Pi, e), 5), (np.einsum("im,ij,jm->m", v, Si, v), 2)):
+                lo, hi = chi2.ppf([0.005, 0.995], dof * M) / M
+                assert lo < value.mean() < hi, (step, dof, value.mean())
+        delta = 0.01 * rng.standard_normal(M)
+        kf.predict(delta)
+        x = kf.Phi @ x + kf.Gamma[:, None] * delta + Lq @ rng.standard_normal((5, M))
+
+
+def test_wave_filter_removes_the_wave_motion_from_the_feedback():
+    """Physical sea, ideal sensors: with the Kalman filter the rudder moves several times less
+    than without it, at a comparable tracking error (the controller no longer fights the waves)."""
+    over = ["scenario=physical", "sensors=ideal", "mc.runs=4", "sim.duration=300"]
+    kf, raw = shipmc.simulate(over), shipmc.simulate([*over, "wave_filter=none"])
+    assert (kf.status == "ok").all() and (raw.status == "ok").all()
+    assert kf.rudder_travel_deg.mean() < 0.6 * raw.rudder_travel_deg.mean()
+    assert kf.xte_rms_m.mean() < 1.5 * raw.xte_rms_m.mean()
+
+
+def test_the_physical_sea_moves_the_heading_by_a_fraction_of_a_degree_at_wave_frequency():
+    c = shipmc.compose(["scenario=physical", "mc.runs=8"])
+    loop = montecarlo.build_loop(c, list(range(8)))
+    ps = []
+    for t in np.arange(0, 2000, 0.5):
+        loop.sea.update(straight(t).repeat(8, axis=1), t, 1.0)
+        ps.append(loop.sea.psi_w.copy())
+    std = np.rad2deg(np.std(ps, axis=0))
+    assert np.all((0.02 < std) & (std < 1.0))
