@@ -98,7 +98,7 @@ class WavesConf:
     yaw_model: Any = "equivalent_rudder"
     rudder_deg_per_m: float = 6.0  # deg of equivalent rudder per m of elevation
     ramp: float = 60.0  # s, smooth build-up of the sea from rest
-    transfer_update: float = 1.0  # s, physical sea: period of re-evaluating the heading-dependent transfer
+    transfer_update: float = 2.0  # s, physical sea: period of re-evaluating the heading-dependent transfer
 
 
 @dataclass

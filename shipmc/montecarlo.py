@@ -23,7 +23,17 @@ from .sea import PhysicalSea
 from .sensors import Sensors, SensorSpec
 from .vessel import Ship, ship_from_table
 from .wavefilter import KalmanWaveFilter, NotchWaveFilter
-from .waves import ITTC, Jonswap, PiersonMoskowitz, SeaState, encounter_frequency, realise, yaw_forcing
+from .waves import (
+    ITTC,
+    Jonswap,
+    PiersonMoskowitz,
+    Realisation,
+    SeaState,
+    YawForcing,
+    encounter_frequency,
+    realise,
+    yaw_forcing,
+)
 from .wind import Wind, combine, wind_forcing
 
 SPECTRA = {"pm": PiersonMoskowitz, "jonswap": Jonswap, "ittc": ITTC}
@@ -94,7 +104,11 @@ def build_loop(cfg: DictConfig, indices) -> Loop:
     ym = cfg.waves.yaw_model
     ym = ym if isinstance(ym, str) else contracts.check(instantiate(ym), "waves.yaw_model")
     physical = ym == "physical"
-    forcing = yaw_forcing("none" if physical else ym, real, sea, ship, plant.b, cfg.waves.rudder_deg_per_m)
+    if physical:  # the sea acts through the hull (PhysicalSea, below), not as a calibrated yaw forcing
+        empty = np.zeros((N, 0))
+        forcing = YawForcing(np.zeros(N), empty, Realisation(empty, empty, empty, empty))
+    else:
+        forcing = yaw_forcing(ym, real, sea, ship, plant.b, cfg.waves.rudder_deg_per_m)
     if cfg.ship.get("model"):
         plant = contracts.check(instantiate(cfg.ship.model), "ship.model").bind(plant)
     wc = cfg.wind
@@ -150,6 +164,21 @@ def sensor_spec(c) -> SensorSpec:
     )
 
 
+def wf_yaw_std(sea: SeaState, ship: Ship, chi_deg: float, beta: float, n: int = 2000) -> float:
+    """Expected std [rad] of the WF yaw at relative wave direction beta [rad]: the spectrum's
+    integral of |N H|^2 on a fine grid of the realised band (not a realisation, so that it is the
+    same for every batch)."""
+    if sea.Hs <= 0:
+        return 0.0
+    lo, hi = sea.f_lo * sea.omega_p, sea.f_hi * sea.omega_p
+    dw = (hi - lo) / n
+    omega = (lo + dw * (np.arange(n) + 0.5))[None]
+    z = np.zeros_like(omega)
+    grid = PhysicalSea(Realisation(omega, omega, np.sqrt(2 * sea.density(omega) * dw), z), ship, np.deg2rad(chi_deg))
+    Hpsi, _ = grid.transfer(np.array([beta]))
+    return float(np.sqrt(np.sum(np.abs(Hpsi) ** 2) / 2))
+
+
 def autopilot_inputs(cfg, ship, ocean, psi_course, gens):
     """(Sensors or None, wave filter or None) of the ``sensors`` and ``wave_filter`` groups.  The
     wave filter is tuned to the sea on the course psi_course [rad] (the track's start tangent):
@@ -165,10 +194,7 @@ def autopilot_inputs(cfg, ship, ocean, psi_course, gens):
     w0 = max(abs(float(encounter_frequency(wp, ship.U, beta))), 0.1)
     if kind == "notch":
         return sensors, NotchWaveFilter(w0, cfg.sim.Ts)
-    psi_w_std = 0.0
-    if ocean is not None and ocean.active:
-        Hpsi, _ = ocean.transfer(np.full(ocean.a.shape[0], beta))
-        psi_w_std = float(np.sqrt(np.mean(np.sum(np.abs(Hpsi) ** 2, axis=1) / 2)))
+    psi_w_std = wf_yaw_std(sea, ship, cfg.waves.chi_deg, beta) if ocean is not None else 0.0
     return sensors, KalmanWaveFilter(ship.K, ship.T, w0, psi_w_std, cfg.sim.Ts, spec.heading_std, spec.rate_std)
 
 

@@ -3,6 +3,7 @@
 import numpy as np
 import pandas as pd
 import pytest
+from conftest import make_cfg
 from scipy.integrate import solve_ivp
 from tests_support import SERVO, metric_settings, sim_settings, yulong
 
@@ -110,10 +111,11 @@ def test_ideal_servo_step_response():
     np.testing.assert_allclose(rec["r"][:, 0], ship.K * np.deg2rad(2) * (1 - np.exp(-t / ship.T)), rtol=1e-8)
 
 
-@pytest.mark.parametrize("mode", ["continuous", "sampled"])
+@pytest.mark.parametrize("mode", ["continuous", "sampled", "physical"])
 def test_batch_equals_single_runs(cfg, mode):
+    """Bit for bit; "physical": the physical sea with noisy sensors and the Kalman wave filter."""
     c = cfg(
-        f"sim.mode={mode}",
+        "scenario=physical" if mode == "physical" else f"sim.mode={mode}",
         "sim.duration=40",
         "mc.perturb.K_pct=10",
         "mc.perturb.T_pct=10",
@@ -221,3 +223,43 @@ def test_workers_and_chunking_do_not_change_the_numbers(cfg):
     pd.testing.assert_frame_equal(one, whole, check_exact=True)
     assert [len(p) for p in montecarlo.chunks(7, 3, 2)] == [3, 3, 1]
     assert [len(p) for p in montecarlo.chunks(64, 1024, 2)] == [32, 32]
+
+
+def _final_state(dt, scheme):
+    """Heading, yaw rate, cross-track error and rudder at t = 60 s of a smooth case: straight
+    track, calm sea, ESO-backstepping with the ESO's r_hat in the loop, 1 deg initial error."""
+    from shipmc.trace import Trace
+
+    c = make_cfg(
+        "track=straight",
+        "waves=calm",
+        "controller=backstepping",
+        "controller.w0=2",
+        "controller.use_r_hat=true",
+        "sim.init.dpsi_deg=1",
+        "sim.duration=60",
+        f"sim.dt={dt}",
+        f"sim.scheme={scheme}",
+        "record=none",
+    )
+    loop = montecarlo.build_loop(c, [0])
+    tr = Trace([0])
+    simulate(
+        loop,
+        montecarlo.settings(c),
+        Metrics(1, loop.ship, loop.track, metric_settings(c, diverge_xte=1e9), True),
+        trace=tr,
+    )
+    a = tr.arrays()
+    return np.array([a[k][-1, 0] for k in ("psi", "r", "dy", "delta")])
+
+
+@pytest.mark.slow
+def test_etdrk4_converges_at_its_order():
+    """ETD-RK4 against an RK4 reference at dt = 0.0025 s: the observed order between dt = 0.3 and
+    0.15 s is about 3 (Cox-Matthews' stiff order at w0 dt = 0.3-0.6); a wrong stage combination
+    (e.g. stage c with P2 N_b instead of P2 (2 N_b - N_u)) drops it below 2."""
+    ref = _final_state(0.0025, "rk4")
+    e1, e2 = (np.abs(_final_state(h, "etdrk4") - ref) for h in (0.3, 0.15))
+    order = np.log2(e1 / e2)
+    assert np.all(order > 2.5), order

@@ -71,8 +71,8 @@ def test_encounter_frequency_on_a_circle_follows_the_heading():
         X[0], X[1], X[2] = R * np.sin(p), R * (1 - np.cos(p)), p
         sea.update(X, t, 1.0)
         phase.append(omega * t - k * (X[0, 0] * np.cos(theta_w) + X[1, 0] * np.sin(theta_w)))
-        # the code's elevation at the ship is cos of that phase
-        assert sea.eta[0] == pytest.approx(np.cos(phase[-1]), abs=1e-9)
+        # the code's elevation at the ship is cos of that phase (single-precision cosine)
+        assert sea.eta[0] == pytest.approx(np.cos(phase[-1]), abs=1e-6)
     rate = np.gradient(np.unwrap(phase), dt)
     expected = omega - k * U * np.cos(sea.beta(psi))
     np.testing.assert_allclose(rate[2:-2], expected[2:-2], atol=1e-4)
@@ -147,7 +147,8 @@ def test_slowly_varying_drift_equals_the_double_sum_over_pairs():
         sea.update(X, t, 1.0)
         th = omega[0] * t - k * X[0, 0] * np.cos(2.0) - k * X[1, 0] * np.sin(2.0) + phi[0]
         pairs = sum(a[0, i] * a[0, j] * R[i] * R[j] * np.cos(th[i] - th[j]) for i in range(n) for j in range(n))
-        assert sea.v_drift[0] * sea.Yv == pytest.approx(0.5 * RHO_WATER * G * gy * pairs, rel=1e-10)
+        # single-precision cos and sin in the sea (about 1e-7 relative); a wrong formula is O(1) off
+        assert sea.v_drift[0] * sea.Yv == pytest.approx(0.5 * RHO_WATER * G * gy * pairs, rel=1e-5)
 
 
 def test_sensor_noise_statistics_and_common_random_numbers():
