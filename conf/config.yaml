@@ -17,7 +17,7 @@ defaults:
   - _self_
   # after _self_, so that these presets can change what this file sets
   - start: on_track
-  - scenario: paper    # scenario=physical: the sea acting through the hull, sensors, wave filter
+  - scenario: physical   # the sea acting through the hull, sensors, wave filter; scenario=paper: the paper
   - experiment: null   # experiment=robust_10hz: a whole run preset (conf/experiment)
   - debug: null        # debug=default: a tiny run
   - override hydra/launcher: joblib   # multiruns in parallel, one job per core (n_jobs -1)

@@ -1,8 +1,10 @@
 """Benchmark: python -m pipelines.bench [--quick] writes results/bench/bench.csv and prints it.
 
-Throughput in simulated ship-seconds per wall-clock second on the paper scenario, for two presets:
-``paper`` (ESO-BFTSM, paper gains, continuous-time control, w0 = 100 rad/s, ETD-RK4 at
-dt = 0.1 s) and ``robust`` (the robust preset as a 10 Hz sampled autopilot).  Rows:
+Throughput in simulated ship-seconds per wall-clock second, for three presets: ``paper``
+(``scenario=paper``: ESO-BFTSM, paper gains, continuous-time control, w0 = 100 rad/s, ETD-RK4 at
+dt = 0.1 s), ``robust`` (the robust preset as a 10 Hz sampled autopilot on the paper's calibrated
+sea) and ``physical`` (``scenario=physical``, the default: the physical sea, marine sensors, the
+Kalman wave filter and the robust ESO-BFTSM at 10 Hz).  Rows:
 
 - batch sizes 1, 16, 256, 4096 in one process, and the whole machine (all cores, mc.workers);
 - the baseline a user would otherwise write: the same closed loop, one replicate at a time,
@@ -30,8 +32,9 @@ from shipmc import montecarlo
 from shipmc.loop import ClosedLoop
 
 PRESETS = {
-    "paper": [],
-    "robust": ["experiment=robust_10hz"],
+    "paper": ["scenario=paper"],
+    "robust": ["scenario=paper", "experiment=robust_10hz"],
+    "physical": ["scenario=physical"],
 }
 HEADLINE = ("xte_rms_m", "rudder_travel_deg", "rudder_max_deg")
 OUT = Path("results/bench")

@@ -4,7 +4,8 @@ Writes ``table1.csv`` (Hs, PM peak frequency and period, encounter peak frequenc
 ``fig04_spectra.png`` ... ``fig11_heading_comparison.png`` in the spirit of the paper's Figs 4-11,
 and ``comparison.csv``/``comparison.md``: ESO-BFTSM vs ESO-BNTSM vs ESO-backstepping over
 Monte-Carlo replicates on common random numbers (mean ± 95 % bootstrap CI).
-Scenario: the default config (the paper's YULONG, 7.2 m/s, Hs = 3 m, its track and gains).
+Scenario: ``scenario=paper`` (the paper's YULONG, 7.2 m/s, Hs = 3 m, its track and gains, the
+calibrated sea and true-state feedback).
 """
 
 from __future__ import annotations
@@ -94,7 +95,10 @@ def fig_comparison(out, trs):
 
 def comparison(runs, duration):
     rep = monte_carlo(
-        {(("controller", c),): [f"controller={c}", f"mc.runs={runs}", f"sim.duration={duration}"] for c in CONTROLLERS}
+        {
+            (("controller", c),): ["scenario=paper", f"controller={c}", f"mc.runs={runs}", f"sim.duration={duration}"]
+            for c in CONTROLLERS
+        }
     )
     summ = aggregation.cell_summary(rep, ["controller"])
     s = summ[summ.metric.isin(METRICS)]
@@ -116,7 +120,7 @@ def main(argv=None):
     duration, runs = (200, 4) if args.quick else (1400, 64)
     table1().to_csv(out / "table1.csv", index=False)
     fig_spectra(out)
-    trs = {c: trajectory(f"controller={c}", f"sim.duration={duration}") for c in CONTROLLERS}
+    trs = {c: trajectory("scenario=paper", f"controller={c}", f"sim.duration={duration}") for c in CONTROLLERS}
     tr = trs["eso_bftsm"]
     fig_single(out, tr, 300 * np.sin(0.0004 * np.pi * tr["x"]))
     fig_comparison(out, trs)

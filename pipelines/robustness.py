@@ -30,6 +30,7 @@ UNCERTAINTY = (0.0, 20.0)  # +- % on K, T, alpha
 def cell(args):
     ctrl, Hs, rate, start, unc, runs, duration = args
     over = [
+        "scenario=paper",  # the study of the paper's setting (results/robustness/)
         f"controller={ctrl}",
         f"waves.Hs={Hs}",
         f"ship.rate_max_deg_s={rate}",

@@ -145,6 +145,11 @@ class PhysicalSea:
     def update(self, X, t, gain):
         if not self.active:
             return
+        # a replicate whose state went non-finite gets non-finite loads: the metrics flag it
+        with np.errstate(invalid="ignore"):
+            self._update(X, t, gain)
+
+    def _update(self, X, t, gain):
         x, y, psi = X[0], X[1], X[2]
         beta = self.beta(psi)
         p = x * self.c + y * self.s  # position along the direction of travel [m]

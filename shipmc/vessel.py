@@ -95,7 +95,7 @@ class Ship:
 
         Rigid body: radius of gyration 0.25 L. Added inertia: Clarke's (1982) regression
         -N_rdot' = pi (d/L)^2 (1/12 + 0.017 Cb B/d - 0.33 B/L), scaled by rho/2 L^5.
-        For YULONG this gives 2.67e10 kg m^2 (docs/model.md, Waves).
+        For YULONG this gives 2.67e10 kg m^2 (docs/model.md, Two seas).
         """
         rigid = self.mass * (0.25 * self.L) ** 2
         added = (

@@ -1,6 +1,6 @@
 r"""Waves: sea spectra, encounter frequency, seeded realisations and the yaw disturbance w(t).
 
-Pierson-Moskowitz spectrum (paper eq. 38, 40; docs/model.md, Waves)::
+Pierson-Moskowitz spectrum (paper eq. 38, 40; docs/model.md, Two seas)::
 
     S(omega) = A omega^-5 exp(-B omega^-4),  A = 8.1e-3 g^2,  B = 3.11 / Hs^2     [m^2 s]
     omega_p  = (4 B / 5)^(1/4) = 1.2559 / sqrt(Hs)                                [rad/s]
@@ -17,14 +17,16 @@ user's own.
 Realisation per replicate: eta(t) = sum_i a_i cos(omega_e,i t + phi_i), a_i = sqrt(2 S(omega_i) dw),
 omega_i jittered uniformly inside equal bins of [f_lo, f_hi] * omega_p, phi_i uniform.
 
-Encounter angle [choice]: chi is fixed for a run: the wave direction relative to the track's
-mean course.  On the paper's sinusoid the heading swings +-20.7 deg about that course; the
-change of encounter frequency and of the yaw-moment transfer with heading is neglected so that
-the forcing is an exact sum of cosines that can be advanced by phasor rotation.
+The calibrated wave-to-yaw models below act as a yaw disturbance w(t) at a fixed encounter angle
+[choice]: chi is the wave direction relative to the track's mean course; on the paper's
+sinusoid the heading swings +-20.7 deg about it, and the change of encounter frequency and of
+the yaw-moment transfer with heading is neglected, so that the forcing is an exact sum of
+cosines advanced by phasor rotation.  ``physical`` (the default, ``shipmc.sea``) is the sea
+acting through the hull with an encounter that follows the ship.
 
-Yaw disturbance w(t) [rad/s^2] (the paper says nothing; docs/model.md, Waves):
+Yaw disturbance w(t) [rad/s^2] (the paper says nothing; docs/model.md, Two seas):
 
-* ``equivalent_rudder`` (default, calibrated to the paper's rudder response): the wave acts like
+* ``equivalent_rudder`` (``scenario=paper``, calibrated to the paper's rudder response): the wave acts like
   a rudder angle proportional to the elevation at the ship: w = b * k_eta * eta(t),
   k_eta [rad/m] from ``rudder_deg_per_m``.
 * ``froude_krylov``: first-order Froude-Krylov yaw moment on a box L x B x d, closed form
@@ -35,7 +37,8 @@ Yaw disturbance w(t) [rad/s^2] (the paper says nothing; docs/model.md, Waves):
   w = N / I_zz (rigid plus added yaw inertia, see ``vessel.Ship.yaw_inertia``).
 * ``mean_drift``: second-order mean yaw moment, Daidola coefficients
   C_N(x) = -0.11 + 0.68 x - 0.79 x^2 + 0.21 x^3, x = wavelength / L,
-  N = sum_i 0.5 rho g L^2 sin(chi) C_N(x_i) a_i^2, a constant per replicate.
+  N = sum_i 0.5 rho g L^2 sin(chi) C_N(x_i) a_i^2, a constant per replicate (x clipped at the
+  cubic's minimum 1.956, ``daidola_cn``).
 * ``none``: the sea is realised (elevation recorded) but does not act on yaw.
 """
 
@@ -84,9 +87,19 @@ class PiersonMoskowitz:
         return pm_spectrum(omega, self.Hs)
 
 
+def dnv_gamma(Hs, Tp):
+    """DNV-RP-C205's peak enhancement for Hs [m], Tp [s]."""
+    if Hs <= 0:
+        return 1.0
+    r = Tp / np.sqrt(Hs)
+    return 5.0 if r <= 3.6 else (float(np.exp(5.75 - 1.15 * r)) if r < 5 else 1.0)
+
+
 class Jonswap:
     r"""JONSWAP (DNV-RP-C205 §3.5.5), Hs [m], peak period Tp [s] (None: the PM peak of Hs), peak
-    enhancement gamma [-]::
+    enhancement gamma [-] (None: DNV's rule, gamma = 5 for Tp/sqrt(Hs) <= 3.6,
+    exp(5.75 - 1.15 Tp/sqrt(Hs)) up to 5, 1 beyond; at the PM peak Tp/sqrt(Hs) = 5.0, so the
+    default is PM; a younger sea, e.g. Tp = 3.6 sqrt(Hs), gets gamma = 5)::
 
         S(w) = A_gamma S_PM(w) gamma^exp(-(w - wp)^2 / (2 sigma^2 wp^2)),
         S_PM(w) = 5/16 Hs^2 wp^4 w^-5 exp(-5/4 (wp/w)^4),  A_gamma = 1 - 0.287 ln(gamma),
@@ -95,9 +108,12 @@ class Jonswap:
     A_gamma keeps 4 sqrt(m0) = Hs to about 1 % for 1 <= gamma <= 7; gamma = 1 is PM.
     """
 
-    def __init__(self, Hs: float, Tp: float | None = None, gamma: float = 3.3):
-        self.Hs, self.gamma = float(Hs), float(gamma)
+    def __init__(self, Hs: float, Tp: float | None = None, gamma: float | None = None):
+        self.Hs = float(Hs)
         self.peak_frequency = (2 * np.pi / Tp if Tp else float(pm_peak_frequency(Hs))) if Hs > 0 else 0.0
+        self.gamma = (
+            float(gamma) if gamma is not None else dnv_gamma(Hs, 2 * np.pi / self.peak_frequency if Hs > 0 else 0)
+        )
 
     def __call__(self, omega):
         w = np.asarray(omega, float)
@@ -221,8 +237,16 @@ def fk_box_yaw_moment_rao(omega, chi, ship: Ship):
     )
 
 
+DAIDOLA_X_MAX = 1.956  #: the cubic's minimum; beyond it C_N grows without bound (C_N(5) = 9.8)
+
+
 def daidola_cn(x):
-    """Daidola's mean-drift yaw-moment coefficient C_N(wavelength / L)."""
+    """Daidola's mean-drift yaw-moment coefficient C_N(wavelength / L), x clipped to
+    [0, DAIDOLA_X_MAX].  The sources available here give the cubic without its fitted range; past
+    its minimum it is meaningless (C_N(3) = 0.49, C_N(5) = 9.8, so the drift would not even be
+    monotonic in Hs), so longer waves keep C_N(1.956) = -0.23 instead of a vanishing drift: one
+    reason the physical sea (``shipmc.sea``) uses Ursell's reflection factor instead."""
+    x = np.clip(x, 0.0, DAIDOLA_X_MAX)
     return -0.11 + 0.68 * x - 0.79 * x**2 + 0.21 * x**3
 
 

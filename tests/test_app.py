@@ -12,11 +12,16 @@ from shipmc.app import ConfigError, run_job
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def test_default_config_is_the_paper_scenario(cfg):
+def test_the_default_is_the_physical_sea_and_scenario_paper_the_paper(cfg):
     c = cfg()
     assert (c.ship.name, c.ship.U, c.ship.K, c.ship.T) == ("yulong", 7.2, 0.478, 216.0)
     assert c.waves.Hs == 3.0 and c.mc.runs == 64
-    assert c.controller._target_.endswith("EsoBftsm") and c.controller.c1 == 1.0
+    assert c.waves.yaw_model == "physical" and c.wave_filter.kind == "kalman" and c.sensors.heading_std_deg > 0
+    assert c.sim.mode == "sampled" and c.controller.c1 == 0.02 and c.ship.rate_max_deg_s == 3.0
+    p = cfg("scenario=paper")
+    assert p.waves.yaw_model == "equivalent_rudder" and p.wave_filter.kind == "none" and p.sensors.heading_std_deg == 0
+    assert p.sim.mode == "continuous" and p.ship.rate_max_deg_s == 10.0
+    assert p.controller._target_.endswith("EsoBftsm") and p.controller.c1 == 1.0 and p.controller.w0 == 100.0
 
 
 def test_run_job_writes_metrics_summary_config(cfg, tmp_path):

@@ -203,14 +203,14 @@ def test_sliding_variable_follows_the_reaching_law():
 def test_etdrk4_matches_rk4_on_the_paper_preset(cfg):
     """The paper's stiff ESO (w0 = 100): ETD-RK4 at the default dt = 0.1 s against classical RK4
     at dt = 0.01 s (within RK4's stability limit), over 120 s of waves."""
-    over = ("sim.duration=120", "mc.runs=2")
+    over = ("scenario=paper", "sim.duration=120", "mc.runs=2")
     ref = montecarlo.run_batch(cfg(*over, "sim.scheme=rk4", "sim.dt=0.01"), [0, 1])
     etd = montecarlo.run_batch(cfg(*over), [0, 1])
     for m in ("xte_rms_m", "rudder_travel_deg", "rudder_max_deg", "eso_err_rms"):
         np.testing.assert_allclose(etd[m], ref[m], rtol=1e-2)
     # and the same ODE: at a small step the two schemes agree to many digits
-    a = montecarlo.run_batch(cfg("sim.duration=5", "sim.scheme=rk4", "sim.dt=0.002"), [0])
-    b = montecarlo.run_batch(cfg("sim.duration=5", "sim.dt=0.002"), [0])
+    a = montecarlo.run_batch(cfg("scenario=paper", "sim.duration=5", "sim.scheme=rk4", "sim.dt=0.002"), [0])
+    b = montecarlo.run_batch(cfg("scenario=paper", "sim.duration=5", "sim.dt=0.002"), [0])
     np.testing.assert_allclose(a.rudder_travel_deg, b.rudder_travel_deg, rtol=1e-7)
 
 
@@ -231,6 +231,7 @@ def _final_state(dt, scheme):
     from shipmc.trace import Trace
 
     c = make_cfg(
+        "scenario=paper",
         "track=straight",
         "waves=calm",
         "controller=backstepping",

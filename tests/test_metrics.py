@@ -24,10 +24,11 @@ def reversals(delta, db):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("mode", ["continuous", "sampled"])
+@pytest.mark.parametrize("mode", ["continuous", "sampled", "physical"])
 def test_online_metrics_equal_the_trace(mode):
+    """ "physical": the truth behind sensors and wave filter (scenario=physical)."""
     c = make_cfg(
-        f"sim.mode={mode}",
+        *(("scenario=physical",) if mode == "physical" else ("scenario=paper", f"sim.mode={mode}")),
         "sim.duration=400",
         "ship.rate_max_deg_s=3",
         "mc.runs=2",

@@ -73,3 +73,14 @@ def test_figures_from_a_sweep(tmp_path):
     run("pipelines.figures", str(d))
     for f in ("xte_rms_m.png", "xte_rms_m.pdf", "rudder_travel_deg.png", "tradeoff.png", "tradeoff.pdf"):
         assert (d / "figures" / f).stat().st_size > 5_000
+
+
+def test_sea_study_pipeline(tmp_path):
+    run("pipelines.seastudy", "--quick", "--out", str(tmp_path))
+    cells = pd.read_csv(tmp_path / "cells.csv")
+    assert set(cells.wave_filter) == {"kalman", "none"} and (cells.n == 2).all()
+    assert cells.failure_ci_lo.between(0, 1).all() and (cells.failure_ci_lo <= cells.failure_rate).all()
+    loads = pd.read_csv(tmp_path / "loads.csv")
+    assert (loads.psi_w_std_deg.diff().dropna() > 0).all() and (loads.mean_drift_rad_s2.diff().dropna() > 0).all()
+    for f in ("filter_effect.csv", "fig_wear_vs_hs.png", "fig_wear_vs_direction.png", "finding.md", "table_hs.md"):
+        assert (tmp_path / f).exists()

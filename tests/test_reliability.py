@@ -35,7 +35,7 @@ def cli(*args, timeout=120):
         ("sim.dt=-0.1", "sim.dt"),
         ("mc.runs=0", "mc.runs"),
         ("sim.mode=sampled sim.Ts=0.05", "sim.Ts"),
-        ("sim.scheme=rk4 sim.dt=0.05", "sim.dt"),
+        ("scenario=paper sim.scheme=rk4 sim.dt=0.05", "sim.dt"),
         ("track=route track.turn_radius=5000", "track.turn_radius"),
         ("track=route track.waypoints=[[0,0]]", "track.waypoints"),
         ("track=route track.waypoints=[[0,0],[0,0],[5,5]]", "track.waypoints"),
@@ -92,7 +92,7 @@ def test_a_calm_sea_works(tmp_path):
 @pytest.mark.slow
 def test_a_diverging_replicate_is_flagged_frozen_and_excluded():
     # paper gains from a 30 deg heading error diverge; a batch mixes them with healthy ones
-    loop_cfg = [make_cfg("sim.duration=400", f"sim.init.dpsi_deg={d}") for d in (0, 30)]
+    loop_cfg = [make_cfg("scenario=paper", "sim.duration=400", f"sim.init.dpsi_deg={d}") for d in (0, 30)]
     ok = montecarlo.run_batch(loop_cfg[0], [0, 1])
     bad = montecarlo.run_batch(loop_cfg[1], [0, 1])
     assert (ok.status == "ok").all() and (bad.status == "diverged").all()

@@ -62,7 +62,7 @@ def test_encounter_frequency_on_a_circle_follows_the_heading():
     omega - k U cos(beta) at every heading."""
     omega, theta_w, R = 0.9, 0.4, 2000.0
     sea = one_sea(np.array([[omega]]), np.array([[1.0]]), np.array([[0.0]]), theta_w)
-    k, U, dt = omega**2 / G, SHIP.U, 0.05
+    k, U, dt = omega**2 / G, SHIP.U, 0.2
     ts = np.arange(0, 2 * np.pi * R / U, dt)
     psi = U * ts / R
     phase = []
@@ -200,6 +200,7 @@ def test_kalman_wave_filter_is_consistent_on_its_own_model():
         x = kf.Phi @ x + kf.Gamma[:, None] * delta + Lq @ rng.standard_normal((5, M))
 
 
+@pytest.mark.slow
 def test_wave_filter_removes_the_wave_motion_from_the_feedback():
     """Physical sea, ideal sensors: with the Kalman filter the rudder moves several times less
     than without it, at a comparable tracking error (the controller no longer fights the waves)."""

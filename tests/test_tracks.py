@@ -57,7 +57,7 @@ def test_sinusoid_frame_closed_forms():
     kappa = -A * k**2 * np.sin(k * s) / (1 + (A * k * np.cos(k * s)) ** 2) ** 1.5
     np.testing.assert_allclose(fr.kappa, kappa, atol=1e-15)
     np.testing.assert_allclose(fr.dy, 0, atol=1e-9)
-    # max tangent angle 20.7 deg and min radius ~2110 m (model.md §2)
+    # max tangent angle 20.7 deg and min radius ~2110 m (docs/model.md, Guidance)
     assert np.rad2deg(np.max(fr.psi_p)) == pytest.approx(20.65, abs=0.05)
     assert 1 / (A * k**2) == pytest.approx(2111, abs=1)
 

@@ -25,6 +25,7 @@ def brute_nearest(track, x, y):
     return s, np.sqrt(f(s))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", TRACKS)
 def test_projection_matches_brute_force(name):
     tr = instantiate(make_cfg(f"track={name}").track)
@@ -152,6 +153,7 @@ def test_paper_style_controllers_converge_on_the_nominal_plant(name):
     """Continuous-time, 10 deg/s servo, calm sea, 2 m off the track: back onto it at least as fast
     as the guidance law's own linear rate, dy' = -l0 l1 dy (time constant 111 s), allows."""
     c = make_cfg(
+        "scenario=paper",
         f"controller={name}",
         *CALM,
         "sim.init.dy=2",
@@ -169,8 +171,10 @@ def test_paper_style_controllers_converge_on_the_nominal_plant(name):
 @pytest.mark.slow
 @pytest.mark.parametrize("name", ["eso_bftsm_robust", "pid"])
 def test_robust_controllers_converge_from_20deg_100m_with_a_slow_gear(name):
-    """T_E = 2.5 s, 3 deg/s gear, Hs = 3 m, 10 Hz sampled autopilot, 20 deg and 100 m off."""
+    """T_E = 2.5 s, 3 deg/s gear, Hs = 3 m (the paper's calibrated sea), 10 Hz sampled autopilot,
+    20 deg and 100 m off."""
     c = make_cfg(
+        "scenario=paper",
         f"controller={name}",
         "ship.rate_max_deg_s=3",
         "sim.init.dy=100",
@@ -188,11 +192,20 @@ def test_robust_controllers_converge_from_20deg_100m_with_a_slow_gear(name):
 
 @pytest.mark.slow
 def test_paper_gains_do_not_survive_the_slow_gear():
-    """The known fragility (model.md §5): the same start diverges with the paper's gains."""
-    c = make_cfg("ship.rate_max_deg_s=3", "sim.init.dy=100", "sim.init.dpsi_deg=20", "sim.duration=400", "mc.runs=2")
+    """The known fragility (docs/model.md, The paper's gains and their limits): the same start
+    diverges with the paper's gains."""
+    c = make_cfg(
+        "scenario=paper",
+        "ship.rate_max_deg_s=3",
+        "sim.init.dy=100",
+        "sim.init.dpsi_deg=20",
+        "sim.duration=400",
+        "mc.runs=2",
+    )
     assert (montecarlo.run_batch(c, [0]).status == "diverged").all()
 
 
+@pytest.mark.slow
 # -- ships ---------------------------------------------------------------------------------------
 @pytest.mark.parametrize(
     "name, speed", [("yulong", None), ("yulong", 5.0), ("mariner", None), ("frigate", 7.5), ("frigate", 12.0)]

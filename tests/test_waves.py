@@ -94,7 +94,7 @@ def test_froude_krylov_long_wave_limit():
 
 
 def test_yulong_yaw_inertia():
-    # model.md §6: rigid plus added (Clarke) yaw inertia of about 2.67e10 kg m^2
+    # docs/model.md, Two seas: rigid plus added (Clarke) yaw inertia of about 2.67e10 kg m^2
     assert YULONG.yaw_inertia == pytest.approx(2.67e10, rel=0.01)
 
 
@@ -141,3 +141,21 @@ def test_every_spectrum_realises_its_variance(name):
     ref = quad(sea.density, 0.5 * wp, 5 * wp, limit=400, points=[wp])[0]
     # jittered bins make the realised variance unbiased (per replicate it scatters: docs/model.md)
     assert m0.mean() == pytest.approx(ref, rel=0.01)
+
+
+def test_jonswap_gamma_follows_the_dnv_rule():
+    from shipmc.waves import Jonswap, dnv_gamma
+
+    assert dnv_gamma(4.0, 3.6 * 2) == 5.0 and dnv_gamma(4.0, 5.0 * 2) == 1.0
+    assert dnv_gamma(4.0, 4.3 * 2) == pytest.approx(np.exp(5.75 - 1.15 * 4.3))
+    assert Jonswap(4.0).gamma == 1.0  # the PM peak period: Tp / sqrt(Hs) = 5.0
+    assert Jonswap(4.0, Tp=7.2).gamma == 5.0 and Jonswap(4.0, gamma=2.0).gamma == 2.0
+
+
+def test_daidola_is_clipped_at_the_minimum_of_its_cubic():
+    from shipmc.waves import DAIDOLA_X_MAX, daidola_cn
+
+    x = np.linspace(0, 6, 601)
+    c = daidola_cn(x)
+    assert np.all(np.diff(c[x >= DAIDOLA_X_MAX]) == 0)
+    assert c.max() < 0.06 and c.min() == pytest.approx(daidola_cn(DAIDOLA_X_MAX))

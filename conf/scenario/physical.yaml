@@ -1,5 +1,5 @@
 # @package _global_
-# The physical sea (docs/model.md, Waves and Sensors): wave loads from the hull, encounter that
+# The physical sea (docs/model.md, Two seas; Sensors; Wave filters): wave loads from the hull, encounter that
 # follows the ship, sensors that see the wave motion and noise, a Kalman wave filter, and the
 # robust ESO-BFTSM as a 10 Hz autopilot on the ship's own 3 deg/s steering gear.
 defaults:

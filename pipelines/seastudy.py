@@ -1,0 +1,270 @@
+"""Rudder wear in a physical sea: python -m pipelines.seastudy [--quick] [--out DIR].
+
+Every controller as a 10 Hz autopilot on the physical sea (``scenario=physical``: hull wave loads,
+marine sensors), with and without the Kalman wave filter, over the paper's Table 1 wave heights
+(waves at 135 deg, bow-quartering on the track's mean course) and over the wave direction at
+Hs = 3 m; common random numbers (replicate i sees the same sea and the same sensor noise in every
+cell).  Per cell: failure rate with its Wilson 95 % interval, and over the replicates that did
+not diverge the mean and 95 % bootstrap CI of rudder travel, reversals, time at the rate limit
+and cross-track RMS; per controller and sea the paired effect of the wave filter.
+
+Writes ``cells.csv``, ``filter_effect.csv``, ``loads.csv`` (the expected wave loads per Hs),
+``table_hs.md``, ``fig_wear_vs_hs.png``,
+``fig_wear_vs_direction.png`` and ``finding.md`` (generated: rewritten by every run) into
+results/sea/.
+"""
+
+from __future__ import annotations
+
+import argparse
+import itertools
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+from scipy.stats import norm
+
+from pipelines.common import CORES, LABELS, cfg_of, plt
+from shipmc import aggregation, montecarlo
+
+CONTROLLERS = ("eso_bftsm_robust", "pid", "backstepping", "eso_bntsm", "eso_bftsm")
+FILTERS = ("kalman", "none")
+HS = (1.0, 2.0, 3.0, 4.0, 5.0, 6.0)
+DIRECTIONS = (45.0, 90.0, 135.0, 180.0)  # deg, the direction the waves travel towards (0 following)
+METRICS = ("rudder_travel_deg", "rudder_reversals", "frac_rate_limit", "xte_rms_m", "heading_err_rms_deg")
+
+
+def wilson(k: int, n: int, z: float = norm.ppf(0.975)):
+    """Wilson score interval of a binomial proportion k / n."""
+    if n == 0:
+        return np.nan, np.nan
+    p = k / n
+    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
+    half = z * np.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
+    return centre - half, centre + half
+
+
+def loads_table() -> pd.DataFrame:
+    """Expected wave loads on YULONG at 7.2 m/s, waves at 135 deg on a northward course, per Hs:
+    WF yaw std, mean yaw drift (as a fraction of the rudder's authority b 35 deg) and mean sway
+    drift velocity, from the spectrum (no simulation)."""
+    from shipmc.sea import PhysicalSea, ursell_reflection
+    from shipmc.vessel import RHO_WATER
+    from shipmc.waves import G, Realisation
+
+    rows = []
+    for Hs in HS:
+        cfg = cfg_of("scenario=physical", f"waves.Hs={Hs}")
+        ship, sea = montecarlo.make_ship(cfg.ship), montecarlo.make_sea(cfg.waves)
+        beta = np.deg2rad(cfg.waves.chi_deg)
+        lo, hi = sea.f_lo * sea.omega_p, sea.f_hi * sea.omega_p
+        dw = (hi - lo) / 4000
+        omega = lo + dw * (np.arange(4000) + 0.5)
+        a2 = 2 * sea.density(omega) * dw
+        grid = PhysicalSea(Realisation(omega[None], omega[None], np.sqrt(a2)[None], 0 * omega[None]), ship, beta)
+        env = np.sum(a2 * ursell_reflection(omega**2 / G * ship.d) ** 2)
+        q = 0.5 * RHO_WATER * G * env
+        w = q * np.interp(beta, grid.grid, grid.GN) / ship.yaw_inertia
+        rows.append(
+            dict(
+                Hs_m=Hs,
+                psi_w_std_deg=np.rad2deg(montecarlo.wf_yaw_std(sea, ship, cfg.waves.chi_deg, beta)),
+                mean_drift_rad_s2=w,
+                mean_drift_over_rudder_authority=w / (ship.b * ship.delta_max),
+                sway_drift_m_s=q * np.interp(beta, grid.grid, grid.Gy) / grid.Yv,
+            )
+        )
+    return pd.DataFrame(rows)
+
+
+def run_cell(args):
+    ctrl, filt, Hs, chi, runs, duration = args
+    cfg = cfg_of(
+        "scenario=physical",
+        f"controller={ctrl}",
+        f"wave_filter={filt}",
+        f"waves.Hs={Hs}",
+        f"waves.chi_deg={chi}",
+        f"mc.runs={runs}",
+        f"sim.duration={duration}",
+        f"metrics.steady_after={duration / 2}",
+    )
+    df = montecarlo.run(cfg, workers=1)
+    for k, v in (("chi_deg", chi), ("Hs_m", Hs), ("wave_filter", filt), ("controller", ctrl)):
+        df.insert(0, k, v)
+    return df
+
+
+def cells(rep: pd.DataFrame) -> pd.DataFrame:
+    rows = []
+    for key, g in rep.groupby(["controller", "wave_filter", "Hs_m", "chi_deg"], sort=False):
+        n, k = len(g), int((g.status == "diverged").sum())
+        lo, hi = wilson(k, n)
+        row = dict(zip(("controller", "wave_filter", "Hs_m", "chi_deg"), key, strict=True))
+        row.update(n=n, n_diverged=k, failure_rate=k / n, failure_ci_lo=lo, failure_ci_hi=hi)
+        ok = g[g.status != "diverged"]
+        for m in METRICS:
+            v = ok[m].to_numpy(float)
+            v = v[np.isfinite(v)]
+            clo, chi_ = aggregation.bootstrap_ci(v)
+            row.update({m: v.mean() if v.size else np.nan, f"{m}_ci_lo": clo, f"{m}_ci_hi": chi_})
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def filter_effect(rep: pd.DataFrame) -> pd.DataFrame:
+    """Paired (common random numbers) difference kalman - none of the rudder travel, per
+    controller and sea, over the replicates that survived both."""
+    rows = []
+    for (ctrl, Hs, chi), g in rep.groupby(["controller", "Hs_m", "chi_deg"], sort=False):
+        a = g[g.wave_filter == "kalman"].set_index("replicate")
+        b = g[g.wave_filter == "none"].set_index("replicate")
+        both = a.index.intersection(b.index)
+        ok = (a.loc[both, "status"] != "diverged").to_numpy() & (b.loc[both, "status"] != "diverged").to_numpy()
+        d = (a.loc[both, "rudder_travel_deg"] - b.loc[both, "rudder_travel_deg"]).to_numpy(float)[ok]
+        lo, hi = aggregation.bootstrap_ci(d)
+        rows.append(
+            dict(
+                controller=ctrl,
+                Hs_m=Hs,
+                chi_deg=chi,
+                n_pairs=d.size,
+                travel_diff_deg=d.mean() if d.size else np.nan,
+                ci_lo=lo,
+                ci_hi=hi,
+            )
+        )
+    return pd.DataFrame(rows)
+
+
+def fmt(m, lo, hi, digits=0):
+    return "n/a" if not np.isfinite(m) else f"{m:.{digits}f} [{lo:.{digits}f}, {hi:.{digits}f}]"
+
+
+def figure(c: pd.DataFrame, x: str, xlabel: str, path: Path):
+    fig, axes = plt.subplots(1, 3, figsize=(7.16, 2.6))
+    colours = dict(zip(CONTROLLERS, plt.rcParams["axes.prop_cycle"].by_key()["color"], strict=False))
+    for ax, (m, label) in zip(
+        axes,
+        (
+            ("rudder_travel_deg", "rudder travel [deg]"),
+            ("xte_rms_m", "cross-track RMS [m]"),
+            ("failure_rate", "failure rate [-]"),
+        ),
+        strict=True,
+    ):
+        for ctrl, filt in itertools.product(CONTROLLERS, FILTERS):
+            g = c[(c.controller == ctrl) & (c.wave_filter == filt)].sort_values(x)
+            if g.empty:
+                continue
+            lo, hi = (g.failure_ci_lo, g.failure_ci_hi) if m == "failure_rate" else (g[f"{m}_ci_lo"], g[f"{m}_ci_hi"])
+            ls = "-" if filt == "kalman" else "--"
+            ax.plot(
+                g[x],
+                g[m],
+                ls,
+                marker="o",
+                ms=3,
+                color=colours[ctrl],
+                label=f"{LABELS[ctrl]}" if filt == "kalman" else None,
+            )
+            ax.fill_between(g[x], lo, hi, color=colours[ctrl], alpha=0.15, lw=0)
+        ax.set(xlabel=xlabel, ylabel=label)
+        if m == "xte_rms_m":
+            ax.set_yscale("log")
+    handles, labels = axes[0].get_legend_handles_labels()
+    fig.legend(
+        handles,
+        labels,
+        loc="upper center",
+        ncol=5,
+        fontsize=6,
+        frameon=False,
+        title="solid: Kalman wave filter, dashed: none; bands: 95 % CI",
+        title_fontsize=6,
+    )
+    fig.tight_layout(rect=(0, 0, 1, 0.84))
+    fig.savefig(path, dpi=150)
+    plt.close(fig)
+
+
+def finding(c: pd.DataFrame, eff: pd.DataFrame, runs: int, duration: float) -> str:
+    hs = c[c.chi_deg == 135.0]
+    lines = [
+        "# Rudder wear in a physical sea (generated by `python -m pipelines.seastudy`)",
+        "",
+        f"{runs} replicates of {duration:g} s per cell, common random numbers; YULONG at 7.2 m/s, "
+        "3 deg/s gear, marine sensors, 10 Hz autopilot; waves at 135 deg for the Hs sweep. "
+        "Mean [95 % CI] over the replicates that did not diverge; failure rate with its Wilson interval.",
+        "",
+        "| controller | filter | Hs [m] | failed | rudder travel [deg] | reversals | cross-track RMS [m] |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for _, r in hs.iterrows():
+        if r.Hs_m not in (1.0, 3.0, 6.0):
+            continue
+        lines.append(
+            f"| {LABELS[r.controller]} | {r.wave_filter} | {r.Hs_m:g} | {r.n_diverged}/{r.n} | "
+            f"{fmt(r.rudder_travel_deg, r.rudder_travel_deg_ci_lo, r.rudder_travel_deg_ci_hi)} | "
+            f"{fmt(r.rudder_reversals, r.rudder_reversals_ci_lo, r.rudder_reversals_ci_hi)} | "
+            f"{fmt(r.xte_rms_m, r.xte_rms_m_ci_lo, r.xte_rms_m_ci_hi, 2)} |"
+        )
+    e = eff[(eff.chi_deg == 135.0) & eff.travel_diff_deg.notna()]
+    lines += ["", "Effect of the Kalman wave filter on rudder travel (paired, kalman - none, Hs sweep):", ""]
+    for ctrl in CONTROLLERS:
+        g = e[e.controller == ctrl]
+        if g.empty:
+            lines.append(f"- {LABELS[ctrl]}: no pair where both survived.")
+            continue
+        parts = ", ".join(
+            f"Hs {r.Hs_m:g} m: {r.travel_diff_deg:+.0f} [{r.ci_lo:+.0f}, {r.ci_hi:+.0f}] deg" for _, r in g.iterrows()
+        )
+        lines.append(f"- {LABELS[ctrl]}: {parts}")
+    broke = c[c.failure_rate > 0].groupby("controller").size()
+    lines += [
+        "",
+        "Cells with any failure, per controller: "
+        + ", ".join(f"{LABELS[k]} {broke.get(k, 0)}/{int((c.controller == k).sum())}" for k in CONTROLLERS)
+        + ".",
+    ]
+    return "\n".join(lines) + "\n"
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description="rudder wear in a physical sea")
+    p.add_argument("--quick", action="store_true", help="few replicates, short runs (tests)")
+    p.add_argument("--out", default="results/sea")
+    args = p.parse_args(argv)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    runs, duration = (2, 40.0) if args.quick else (32, 600.0)
+    hs, dirs = (HS[::5], DIRECTIONS[::2]) if args.quick else (HS, DIRECTIONS)
+    jobs = [(c, f, h, 135.0, runs, duration) for c, f, h in itertools.product(CONTROLLERS, FILTERS, hs)]
+    jobs += [(c, f, 3.0, d, runs, duration) for c, f, d in itertools.product(CONTROLLERS, FILTERS, dirs) if d != 135.0]
+    print(f"{len(jobs)} cells x {runs} replicates x {duration:g} s on {CORES} processes", flush=True)
+    with ProcessPoolExecutor(max_workers=CORES) as pool:
+        frames = []
+        for i, df in enumerate(pool.map(run_cell, jobs), 1):
+            frames.append(df)
+            print(f"  cell {i}/{len(jobs)} done", flush=True)
+    rep = pd.concat(frames, ignore_index=True)
+    c, eff = cells(rep), filter_effect(rep)
+    loads_table().round(6).to_csv(out / "loads.csv", index=False)
+    c.to_csv(out / "cells.csv", index=False)
+    eff.to_csv(out / "filter_effect.csv", index=False)
+    t = c[c.chi_deg == 135.0].pivot_table(
+        index="Hs_m", columns=["controller", "wave_filter"], values="rudder_travel_deg"
+    )
+    (out / "table_hs.md").write_text(
+        "**Rudder travel [deg] in " + f"{duration:g} s, waves at 135 deg**\n\n" + t.round(0).to_markdown() + "\n"
+    )
+    figure(c[c.chi_deg == 135.0], "Hs_m", "Hs [m]", out / "fig_wear_vs_hs.png")
+    figure(c[c.Hs_m == 3.0], "chi_deg", "wave direction [deg], 180: head", out / "fig_wear_vs_direction.png")
+    text = finding(c, eff, runs, duration)
+    (out / "finding.md").write_text(text)
+    print(text)
+
+
+if __name__ == "__main__":
+    main()
