@@ -12,6 +12,7 @@ Kalman wave filter and the robust ESO-BFTSM at 10 Hz).  Rows:
 - accuracy: relative difference of cross-track RMS, rudder travel and max rudder against a run
   with a 10x smaller step;
 - memory: peak traced allocation per replicate (numpy reports its buffers to tracemalloc);
+- the cost of each part of the physical sea (sea, sensors, wave filter), batch 4096, one core;
 - the 10,000-replicate study of the robust preset over the full duration in one job.
 """
 
@@ -152,6 +153,18 @@ def main(argv=None):
             + f"; peak memory {mem / 1024:.1f} kB per replicate",
             flush=True,
         )
+    # what each part of the physical sea costs, batch 4096 on one core: the robust preset on the
+    # calm calibrated sea, then the physical sea, then sensors, then the wave filter
+    steps = (
+        ("robust", ["waves.Hs=0"], "calm, sampled 10 Hz"),
+        ("physical", ["sensors=ideal", "wave_filter=none"], "+ physical sea"),
+        ("physical", ["wave_filter=none"], "+ marine sensors"),
+        ("physical", [], "+ Kalman wave filter"),
+    )
+    for preset, over, what in steps:
+        cfg = cfg_of(preset, *over, f"sim.duration={dur}", "mc.runs=4096", "mc.batch=4096")
+        _, wall, thr = timed(cfg, 4096)
+        add(preset, what, 4096, 1, thr, wall)
     if not args.quick:
         cfg = cfg_of("robust", "mc.runs=10000", "mc.batch=2048")
         _, wall, thr = timed(cfg, 10000, workers=cores)

@@ -1,6 +1,7 @@
 """Reproduce the paper: python -m pipelines.paper [--quick] [--out DIR] regenerates results/paper/.
 
-Writes ``table1.csv`` (Hs, PM peak frequency and period, encounter peak frequencies), the figures
+Writes ``sensitivity_a1.{csv,md}`` (the a1 = 1/T choice against the printed a1 = K/T),
+``table1.csv`` (Hs, PM peak frequency and period, encounter peak frequencies), the figures
 ``fig04_spectra.png`` ... ``fig11_heading_comparison.png`` in the spirit of the paper's Figs 4-11,
 and ``comparison.csv``/``comparison.md``: ESO-BFTSM vs ESO-BNTSM vs ESO-backstepping over
 Monte-Carlo replicates on common random numbers (mean ± 95 % bootstrap CI).
@@ -110,6 +111,20 @@ def comparison(runs, duration):
     return rep, wide
 
 
+def sensitivity_a1(runs, duration):
+    """ESO-BFTSM on the paper scenario with a1 = 1/T (Norrbin's beta = 1/K, our reading) and with
+    the printed a1 = K beta / T at beta = 1 (a1 = K/T), in design model and plant alike."""
+    base = ["scenario=paper", f"mc.runs={runs}", f"sim.duration={duration}"]
+    rep = monte_carlo({(("a1", "1/T"),): base, (("a1", "K/T"),): [*base, "ship.norrbin_beta=1"]})
+    s = aggregation.cell_summary(rep, ["a1"])
+    s = s[s.metric.isin(METRICS)]
+    s = s.assign(cell=[aggregation._fmt(m, lo, hi) for m, lo, hi in zip(s["mean"], s.ci_lo, s.ci_hi)])
+    wide = s.pivot(index="metric", columns="a1", values="cell").loc[list(METRICS), ["1/T", "K/T"]]
+    nd = rep.groupby("a1").status.apply(lambda x: int((x == "diverged").sum()))
+    wide.loc["diverged replicates"] = [f"{nd[c]} / {runs}" for c in ("1/T", "K/T")]
+    return wide
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description="reproduce the paper's figures and tables")
     p.add_argument("--quick", action="store_true", help="short runs, few replicates (tests)")
@@ -145,6 +160,12 @@ def main(argv=None):
         ]
     )
     facts.round(3).to_csv(out / "facts.csv", index=False)
+    sens = sensitivity_a1(runs, duration)
+    sens.to_csv(out / "sensitivity_a1.csv")
+    (out / "sensitivity_a1.md").write_text(
+        f"**ESO-BFTSM with a1 = 1/T (default) and a1 = K/T**: {runs} replicates of {duration} s, common "
+        "random numbers, mean ± 95 % bootstrap CI half-width\n\n" + sens.to_markdown() + "\n"
+    )
     print(wide.to_string())
     print(f"written {out}")
 

@@ -71,6 +71,7 @@ class ShipConf:
     K: float = MISSING  # 1/s, Nomoto gain
     T: float = MISSING  # s, Nomoto time constant
     alpha: float = 0.0  # s^3, Norrbin cubic coefficient
+    norrbin_beta: float | None = None  # Norrbin's linear coefficient; None: 1/K, so a1 = 1/T (docs/model.md)
     speed: float | None = None  # m/s, None = U
     table_U: list[float] | None = None  # m/s
     table_K: list[float] | None = None  # 1/s

@@ -46,7 +46,13 @@ def rngs(seed: int, indices, stream: int):
 
 
 def make_ship(c) -> Ship:
-    servo = dict(K_E=c.K_E, T_E=c.T_E, delta_max=np.deg2rad(c.delta_max_deg), rate_max=np.deg2rad(c.rate_max_deg_s))
+    servo = dict(
+        K_E=c.K_E,
+        T_E=c.T_E,
+        delta_max=np.deg2rad(c.delta_max_deg),
+        rate_max=np.deg2rad(c.rate_max_deg_s),
+        beta=c.norrbin_beta,
+    )
     hull = dict(L=c.L, B=c.B, d=c.d, Cb=c.Cb)
     speed = c.U if c.speed is None else c.speed
     if c.table_U:

@@ -48,6 +48,13 @@ def validate(cfg: DictConfig) -> None:
     for f in ("K", "T", "L", "B", "d"):
         _check(_finite(sh[f]) and sh[f] > 0, f"ship.{f}", sh[f], "> 0")
     _check(sh.T_E >= 0, "ship.T_E", sh.T_E, ">= 0 s (0 = ideal servo)")
+    if sh.norrbin_beta is not None:
+        _check(
+            _finite(sh.norrbin_beta) and sh.norrbin_beta > 0,
+            "ship.norrbin_beta",
+            sh.norrbin_beta,
+            "a finite value > 0, or null (1/K: a1 = 1/T)",
+        )
     _check(0 < sh.delta_max_deg <= 90, "ship.delta_max_deg", sh.delta_max_deg, "(0, 90] deg")
     _check(sh.rate_max_deg_s > 0, "ship.rate_max_deg_s", sh.rate_max_deg_s, "> 0 deg/s")
     _check(_finite(s.duration) and s.duration > 0, "sim.duration", s.duration, "> 0 s")

@@ -68,11 +68,12 @@ class Ship:
     T_E: float  #: servo time constant [s]; 0 = ideal servo
     delta_max: float  #: rudder angle limit [rad]
     rate_max: float  #: rudder rate limit [rad/s]
+    beta: float | None = None  #: Norrbin's linear coefficient of H(r) [-]; None: 1/K, so a1 = 1/T
 
     @property
     def a1(self) -> float:
-        """Linear yaw damping a1 = 1/T [1/s] (beta = 1/K)."""
-        return 1.0 / self.T
+        """Linear yaw damping a1 = K beta / T [1/s]: 1/T with beta = 1/K (the default)."""
+        return 1.0 / self.T if self.beta is None else self.K * self.beta / self.T
 
     @property
     def a2(self) -> float:
@@ -132,7 +133,8 @@ class ShipBatch:
 
     @property
     def a1(self):
-        return 1.0 / self.T
+        beta = self.nominal.beta
+        return 1.0 / self.T if beta is None else self.K * beta / self.T
 
     @property
     def a2(self):

@@ -257,10 +257,21 @@ def _final_state(dt, scheme):
 
 @pytest.mark.slow
 def test_etdrk4_converges_at_its_order():
-    """ETD-RK4 against an RK4 reference at dt = 0.0025 s: the observed order between dt = 0.3 and
+    """ETD-RK4 against an RK4 reference at dt = 0.005 s: the observed order between dt = 0.3 and
     0.15 s is about 3 (Cox-Matthews' stiff order at w0 dt = 0.3-0.6); a wrong stage combination
     (e.g. stage c with P2 N_b instead of P2 (2 N_b - N_u)) drops it below 2."""
-    ref = _final_state(0.0025, "rk4")
+    ref = _final_state(0.005, "rk4")
     e1, e2 = (np.abs(_final_state(h, "etdrk4") - ref) for h in (0.3, 0.15))
     order = np.log2(e1 / e2)
     assert np.all(order > 2.5), order
+
+
+def test_norrbin_beta_sets_the_linear_damping():
+    """ship.norrbin_beta: a1 = K beta / T; with beta = 1 the linear ship settles at r = delta / beta
+    (instead of K delta with the default beta = 1/K)."""
+    ship = Ship("lin", 126, 20.8, 8, 0.68, 7.2, 0.478, 216, 0.0, **{**SERVO, "T_E": 0.0}, beta=1.0)
+    assert ship.a1 == pytest.approx(0.478 / 216) and Ship("d", 1, 1, 1, 1, 1, 2.0, 5.0, 0, **SERVO).a1 == 0.2
+    d = np.deg2rad(0.05)  # small: the ship turns 130 deg in the run, short of the circling detector
+    rec = Recorder(["t", "r"])
+    run(calm_loop(ship, Constant(d)), sim_settings(3000.0, 1.0), rec)
+    assert rec["r"][-1, 0] == pytest.approx(d / 1.0 * (1 - np.exp(-3000 * ship.a1)), rel=1e-6)
