@@ -6,7 +6,8 @@ dt = 0.1 s), ``robust`` (the robust preset as a 10 Hz sampled autopilot on the p
 sea) and ``physical`` (``scenario=physical``, the default: the physical sea, marine sensors, the
 Kalman wave filter and the robust ESO-BFTSM at 10 Hz).  Rows:
 
-- batch sizes 1, 16, 256, 4096 in one process, and the whole machine (all cores, mc.workers);
+- batch sizes 1, 16, 256, 4096 in one process (4096: the fastest of three runs), and the whole
+  machine (all cores, mc.workers);
 - the baseline a user would otherwise write: the same closed loop, one replicate at a time,
   through scipy.integrate.solve_ivp (RK45, rtol 1e-6) on a few replicates;
 - accuracy: relative difference of cross-track RMS, rudder travel and max rudder against a run
@@ -45,10 +46,15 @@ def cfg_of(preset, *over):
     return common.cfg_of(*PRESETS[preset], *over)
 
 
-def timed(cfg, n, workers=1):
-    t = time.perf_counter()
-    df = montecarlo.run(cfg, workers=workers)
-    wall = time.perf_counter() - t
+def timed(cfg, n, workers=1, repeat=1):
+    """(metrics, wall [s], ship-s/s) of the fastest of ``repeat`` runs: single runs of the same
+    job scatter by 20 % here."""
+    walls = []
+    for _ in range(repeat):
+        t = time.perf_counter()
+        df = montecarlo.run(cfg, workers=workers)
+        walls.append(time.perf_counter() - t)
+    wall = min(walls)
     return df, wall, n * cfg.sim.duration / wall
 
 
@@ -126,7 +132,7 @@ def main(argv=None):
         for n in (1, 16, 256, 4096):
             d = dur if n >= 16 else dur / 4
             cfg = cfg_of(preset, f"sim.duration={d}", f"mc.runs={n}", "mc.batch=4096")
-            _, wall, thr = timed(cfg, n)
+            _, wall, thr = timed(cfg, n, repeat=3 if n == 4096 else 1)
             add(preset, "vectorised, one process", n, 1, thr, wall)
         n = 4096 * cores
         cfg = cfg_of(preset, f"sim.duration={dur}", f"mc.runs={n}", "mc.batch=4096")
@@ -163,7 +169,7 @@ def main(argv=None):
     )
     for preset, over, what in steps:
         cfg = cfg_of(preset, *over, f"sim.duration={dur}", "mc.runs=4096", "mc.batch=4096")
-        _, wall, thr = timed(cfg, 4096)
+        _, wall, thr = timed(cfg, 4096, repeat=3)
         add(preset, what, 4096, 1, thr, wall)
     if not args.quick:
         cfg = cfg_of("robust", "mc.runs=10000", "mc.batch=2048")
