@@ -11,11 +11,13 @@ from __future__ import annotations
 
 import logging
 import os
+import socket
 import sys
 import time
 import traceback
 from importlib import resources
 from pathlib import Path
+from urllib.parse import urlparse
 
 import hydra
 import pandas as pd
@@ -53,6 +55,33 @@ def preflight(cfg: DictConfig) -> None:
     contract)."""
     validate(cfg)
     ClosedLoop(montecarlo.build_loop(cfg, [0])).initial_state()
+    check_viewer(cfg)
+
+
+def check_viewer(cfg: DictConfig) -> None:
+    """record=spawn needs a display and record=connect a listening viewer: refused before anything
+    runs, so that a missing viewer never costs a simulation."""
+    rc = cfg.get("record")
+    if rc is None or not rc.replicates:
+        return
+    if (
+        rc.sink == "spawn"
+        and sys.platform.startswith("linux")
+        and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
+    ):
+        raise ConfigError(
+            "record.sink=spawn: no display to open a Rerun viewer on (DISPLAY is unset); "
+            "allowed here: record=save (open the .rrd later with rerun FILE) or record=connect"
+        )
+    if rc.sink == "connect":
+        u = urlparse(rc.url)
+        try:
+            socket.create_connection((u.hostname or "127.0.0.1", u.port or 9876), timeout=2).close()
+        except OSError as e:
+            raise ConfigError(
+                f"record.url={rc.url!r}: no Rerun viewer listening there ({e.strerror or e}); "
+                "start one with `rerun`, or use record=save"
+            ) from None
 
 
 def run_job(cfg: DictConfig, out: Path) -> pd.DataFrame:

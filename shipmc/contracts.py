@@ -67,6 +67,7 @@ class Signals:
     delta_dot: np.ndarray | None = None  #: rudder rate [rad/s] (None: ideal servo)
     t: float | None = None  #: time [s] (at sample instants)
     eta: Any = None  #: wave elevation at the ship [m] (when traced)
+    live: Any = None  #: 1 while a replicate is integrated, 0 once frozen (diverged or done; when traced)
 
 
 @runtime_checkable

@@ -265,6 +265,7 @@ def simulate(loop: Loop, st: Settings, metrics, trace=None, progress: Callable[[
             sig.t = n * st.dt
             if trace is not None:
                 sig.eta = sea.eta if sea is not None else F.elevation()
+                sig.live = live
                 trace.update(sig)
             stop = metrics.update(sig, sch.sample_dt)
             if stop is not None and stop.any():

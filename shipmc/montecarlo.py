@@ -9,6 +9,9 @@ new random feature (a new stream) changes none of the existing draws.
 
 from __future__ import annotations
 
+import hashlib
+from pathlib import Path
+
 import numpy as np
 import pandas as pd
 from hydra.utils import instantiate
@@ -216,18 +219,22 @@ def recorder(cfg: DictConfig, loop, indices, out):
         return None
     from .recording import Recorder
 
+    text = OmegaConf.to_yaml(cfg, resolve=True)
+    # the job's folder and config: the same in every worker of a job, different between jobs
+    run_id = hashlib.sha1(f"{Path(out).resolve() if out else ''}\n{text}".encode()).hexdigest()[:12]
     return Recorder(
         [indices.index(r) for r in wanted],
         wanted,
         loop.ship,
         loop.track,
-        OmegaConf.to_yaml(cfg),
+        text,
         sink=rc.sink,
         out=out,
         url=rc.url,
         every=rc.every,
         chunk=rc.chunk,
         extent=1.2 * loop.ship.U * cfg.sim.duration,
+        run_id=run_id,
     )
 
 

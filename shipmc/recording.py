@@ -35,18 +35,19 @@ import rerun.blueprint as rrb
 
 from .trace import Trace
 
-#: plot entity -> (trace signal, scale to the unit in the name)
+DEG = np.rad2deg(1.0)
+#: plot entity -> (trace signal, scale to the unit in the name, legend label)
 SERIES = {
-    "plots/cross_track/xte_m": ("dy", 1.0),
-    "plots/heading/psi_deg": ("psi", np.rad2deg(1.0)),
-    "plots/heading/psi_d_deg": ("psi_d", np.rad2deg(1.0)),
-    "plots/rudder/delta_deg": ("delta", np.rad2deg(1.0)),
-    "plots/rudder/delta_E_deg": ("delta_E", np.rad2deg(1.0)),
-    "plots/rudder_rate/delta_dot_deg_s": ("delta_dot", np.rad2deg(1.0)),
-    "plots/sliding/s": ("s", 1.0),
-    "plots/eso/z3_rad_s2": ("h_hat", 1.0),
-    "plots/eso/h_rad_s2": ("h", 1.0),
-    "plots/waves/eta_m": ("eta", 1.0),
+    "plots/cross_track/xte_m": ("dy", 1.0, "cross-track error dy [m]"),
+    "plots/heading/psi_deg": ("psi", DEG, "heading psi [deg]"),
+    "plots/heading/psi_d_deg": ("psi_d", DEG, "desired heading psi_d [deg]"),
+    "plots/rudder/delta_deg": ("delta", DEG, "rudder delta [deg]"),
+    "plots/rudder/delta_E_deg": ("delta_E", DEG, "command delta_E [deg]"),
+    "plots/rudder_rate/delta_dot_deg_s": ("delta_dot", DEG, "rudder rate [deg/s]"),
+    "plots/sliding/s": ("s", 1.0, "sliding variable s [rad]"),
+    "plots/eso/z3_rad_s2": ("h_hat", 1.0, "ESO estimate z3 [rad/s^2]"),
+    "plots/eso/h_rad_s2": ("h", 1.0, "true disturbance h [rad/s^2]"),
+    "plots/waves/eta_m": ("eta", 1.0, "wave elevation at the ship [m]"),
 }
 
 
@@ -72,7 +73,11 @@ def blueprint():
         rrb.Horizontal(
             rrb.Vertical(
                 rrb.Spatial2DView(origin="/map", name="map (east right, north up) [m]"),
-                rrb.TextDocumentView(origin="/meta", name="config and metrics"),
+                rrb.Tabs(
+                    rrb.TextLogView(origin="/events", name="events"),
+                    rrb.TextDocumentView(origin="/meta/metrics", name="metrics"),
+                    rrb.TextDocumentView(origin="/meta/config", name="config"),
+                ),
                 row_shares=[3, 1],
             ),
             rrb.Grid(*plots),
@@ -98,10 +103,12 @@ class Recorder:
         every: int = 1,
         chunk: int = 1000,
         extent: float = 10000.0,
+        run_id: str = "",
     ):
         self.ship, self.streams, self.paths = ship, [], []
         for rep in replicates:
-            rec = rr.RecordingStream("shipmc", recording_id=f"replicate_{rep:03d}")
+            # unique per job and replicate, so that recordings of different jobs open side by side
+            rec = rr.RecordingStream("shipmc", recording_id=f"{run_id}-replicate_{rep:03d}")
             if sink == "save":
                 path = Path(out) / f"replicate_{rep:03d}.rrd"
                 rec.save(path, default_blueprint=blueprint())
@@ -113,6 +120,8 @@ class Recorder:
             else:
                 raise ValueError(f"record.sink={sink!r}: allowed save, spawn, connect, none")
             rec.log("meta/config", rr.TextDocument(config_yaml, media_type="text/plain"), static=True)
+            for entity, (_, _, label) in SERIES.items():
+                rec.log(entity, rr.SeriesLines(names=label), static=True)
             self._log_track(rec, track, extent)
             self.streams.append(rec)
         self.trace = Trace(positions, every=every, chunk=chunk, on_chunk=self._send)
@@ -134,38 +143,58 @@ class Recorder:
         return to_map(hx, hy)  # (T, 6, 2)
 
     def _send(self, a):
+        for j, rec in enumerate(self.streams):
+            # a replicate stops being recorded when it is frozen (diverged or done)
+            keep = a["live"][:, j] > 0
+            if keep.any():
+                self._send_one(rec, j, {k: v[keep] if k == "t" else v[keep, j] for k, v in a.items()})
+
+    def _send_one(self, rec, j, a):
         times = [rr.TimeColumn("time", duration=a["t"])]
         T = len(a["t"])
-        for j, rec in enumerate(self.streams):
-            x, y, psi = a["x"][:, j], a["y"][:, j], a["psi"][:, j]
-            pos = to_map(x, y)
-            self.xy[j].append(pos)
-            rec.send_columns("map/ship/position", indexes=times, columns=rr.Points2D.columns(positions=pos))
-            rec.send_columns(
-                "map/ship/hull",
-                indexes=times,
-                columns=rr.LineStrips2D.columns(strips=list(self._hull(x, y, psi))).partition([1] * T),
-            )
-            psi_d = a["psi_d"][:, j]
-            arrow = to_map(self.ship.L * np.cos(psi_d), self.ship.L * np.sin(psi_d))
-            rec.send_columns(
-                "map/ship/desired_heading", indexes=times, columns=rr.Arrows2D.columns(origins=pos, vectors=arrow)
-            )
-            # the nearest track point: back along the normal by dy
-            psi_p, dy = a["psi_p"][:, j], a["dy"][:, j]
-            foot = to_map(x + dy * np.sin(psi_p), y - dy * np.cos(psi_p))
-            rec.send_columns(
-                "map/ship/cross_track",
-                indexes=times,
-                columns=rr.LineStrips2D.columns(strips=list(np.stack([pos, foot], 1))).partition([1] * T),
-            )
-            for entity, (name, scale) in SERIES.items():
-                rec.send_columns(entity, indexes=times, columns=rr.Scalars.columns(scalars=a[name][:, j] * scale))
+        x, y, psi = a["x"], a["y"], a["psi"]
+        pos = to_map(x, y)
+        self.xy[j].append(pos)
+        rec.send_columns("map/ship/position", indexes=times, columns=rr.Points2D.columns(positions=pos))
+        rec.send_columns(
+            "map/ship/hull",
+            indexes=times,
+            columns=rr.LineStrips2D.columns(strips=list(self._hull(x, y, psi))).partition([1] * T),
+        )
+        psi_d = a["psi_d"]
+        arrow = to_map(self.ship.L * np.cos(psi_d), self.ship.L * np.sin(psi_d))
+        rec.send_columns(
+            "map/ship/desired_heading", indexes=times, columns=rr.Arrows2D.columns(origins=pos, vectors=arrow)
+        )
+        # the nearest track point: back along the normal by dy
+        psi_p, dy = a["psi_p"], a["dy"]
+        foot = to_map(x + dy * np.sin(psi_p), y - dy * np.cos(psi_p))
+        rec.send_columns(
+            "map/ship/cross_track",
+            indexes=times,
+            columns=rr.LineStrips2D.columns(strips=list(np.stack([pos, foot], 1))).partition([1] * T),
+        )
+        for entity, (name, scale, _) in SERIES.items():
+            rec.send_columns(entity, indexes=times, columns=rr.Scalars.columns(scalars=a[name] * scale))
 
     def finish(self, metrics_rows):
-        """Flush, then log each replicate's path and final metrics (dicts) as static data."""
+        """Flush, then log each replicate's path and final metrics (dicts) as static data, and its
+        end as an event: diverged (with the reason, an error) or track completed."""
         self.trace.flush()
         for j, rec in enumerate(self.streams):
+            row = metrics_rows[j]
+            if row["status"] == "diverged":
+                rec.set_time("time", duration=row["t_diverged_s"])
+                rec.log(
+                    "events",
+                    rr.TextLog(
+                        f"diverged ({row['diverged_reason']}) at t = {row['t_diverged_s']:g} s; not recorded after",
+                        level="ERROR",
+                    ),
+                )
+            elif row["status"] == "done":
+                rec.set_time("time", duration=row["duration_s"])
+                rec.log("events", rr.TextLog(f"track completed at t = {row['duration_s']:g} s", level="INFO"))
             if self.xy[j]:
                 rec.log("map/path", rr.LineStrips2D([np.concatenate(self.xy[j])], colors=[(30, 110, 220)]), static=True)
             table = "\n".join(

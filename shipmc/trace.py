@@ -10,7 +10,8 @@ from __future__ import annotations
 import numpy as np
 
 #: signals kept: t [s]; x, y, dy, sigma [m]; psi, delta, delta_E, psi_d, psi_p, e1, s [rad];
-#: r, delta_dot [rad/s]; h_hat (z3), h (true r' - b0 delta) [rad/s^2]; eta (wave elevation) [m]
+#: r, delta_dot [rad/s]; h_hat (z3), h (true r' - b0 delta) [rad/s^2]; eta (wave elevation) [m];
+#: live (1 while integrated, 0 once frozen: after this the replicate's samples are not its motion)
 SIGNALS = (
     "t",
     "x",
@@ -29,6 +30,7 @@ SIGNALS = (
     "h",
     "eta",
     "sigma",
+    "live",
 )
 
 
@@ -43,8 +45,8 @@ def _read(sig, name):
         return sig.r_dot - sig.b0 * sig.delta
     if name == "sigma":
         return sig.frame.sigma
-    if name == "eta":
-        return np.broadcast_to(sig.eta, sig.psi.shape)
+    if name in ("eta", "live"):
+        return np.broadcast_to(getattr(sig, name), sig.psi.shape)
     if name == "delta_dot" and getattr(sig, "delta_dot", None) is None:
         return np.zeros_like(sig.psi)  # ideal servo: no rudder state
     return np.broadcast_to(getattr(sig, name), sig.psi.shape)

@@ -55,3 +55,58 @@ def test_no_recording_without_a_job_folder_or_with_sink_none(tmp_path):
     c = make_cfg("sim.duration=5", "mc.runs=2", "record=none")
     montecarlo.run_batch(c, [0, 1], out=tmp_path)
     assert not list(tmp_path.glob("*.rrd"))
+
+
+def _store(path):
+    from rerun.chunk import RrdReader
+
+    (entry,) = RrdReader(str(path)).recordings()
+    return entry
+
+
+def test_recording_ids_are_unique_per_job_and_replicate(tmp_path):
+    c = make_cfg("sim.duration=5", "mc.runs=2", "record.replicates=[0,1]")
+    for job in ("a", "b"):
+        (tmp_path / job).mkdir()
+        montecarlo.run_batch(c, [0, 1], out=tmp_path / job)
+    ids = {(job, r): _store(tmp_path / job / f"replicate_00{r}.rrd").recording_id for job in "ab" for r in (0, 1)}
+    assert len(set(ids.values())) == 4
+    assert all(i.endswith(f"replicate_00{r}") for (_, r), i in ids.items())
+    assert _store(tmp_path / "a" / "replicate_000.rrd").application_id == "shipmc"
+
+
+def test_a_diverged_replicate_stops_being_recorded_and_says_why(tmp_path):
+    c = make_cfg("scenario=paper", "sim.init.dpsi_deg=30", "sim.duration=400", "mc.runs=1")
+    df = montecarlo.run_batch(c, [0], out=tmp_path)
+    assert df.status[0] == "diverged"
+    t_div = df.t_diverged_s[0]
+    data = read_back(tmp_path / "replicate_000.rrd")
+    t, _ = data["/plots/cross_track/xte_m"]["Scalars:scalars"]
+    assert t.max() == pytest.approx(t_div) and t.max() < 400
+    te, text = data["/events"]["TextLog:text"]
+    assert te[0] == pytest.approx(t_div) and df.diverged_reason[0] in text[0][0] and "diverged" in text[0][0]
+    assert data["/events"]["TextLog:level"][1][0][0] == "ERROR"
+
+
+def test_series_have_readable_names(recorded):
+    out, _, _ = recorded
+    data = read_back(out / "replicate_000.rrd")
+    assert data["/plots/rudder_rate/delta_dot_deg_s"]["SeriesLines:names"][1][0] == ["rudder rate [deg/s]"]
+
+
+def test_spawn_without_a_display_and_connect_without_a_viewer_are_refused(monkeypatch):
+    import socket
+
+    import shipmc
+    from shipmc.errors import ConfigError
+
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    with pytest.raises(ConfigError, match="record.sink=spawn: no display"):
+        shipmc.compose(["record=spawn"])
+    s = socket.socket()
+    s.bind(("127.0.0.1", 0))
+    port = s.getsockname()[1]
+    s.close()  # a port nobody listens on
+    with pytest.raises(ConfigError, match="record.url=.*no Rerun viewer listening"):
+        shipmc.compose(["record=connect", f"record.url=rerun+http://127.0.0.1:{port}/proxy"])
