@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 import re
 
-from omegaconf import DictConfig
+from omegaconf import DictConfig, OmegaConf
 
 from .config import RENAMED
 from .errors import ConfigError
@@ -37,8 +37,27 @@ def refuse_renamed(overrides) -> None:
             )
 
 
+#: keys whose value may be infinite (an unbounded track)
+INFINITE_OK = {"track.length_x"}
+
+
+def _numbers(node, prefix=""):
+    """(key, value) of every float in a resolved config container."""
+    if isinstance(node, dict):
+        for k, v in node.items():
+            yield from _numbers(v, f"{prefix}{k}.")
+    elif isinstance(node, list):
+        for i, v in enumerate(node):
+            yield from _numbers(v, f"{prefix[:-1]}[{i}].")
+    elif isinstance(node, float):
+        yield prefix[:-1], node
+
+
 def validate(cfg: DictConfig) -> None:
     """Raise ConfigError for the first value out of its range."""
+    for key, v in _numbers(OmegaConf.to_container(cfg, resolve=True)):
+        # a NaN anywhere (a gain, a threshold, a speed) would silently change the physics
+        _check(not math.isnan(v) and (math.isfinite(v) or key in INFINITE_OK), key, v, "a finite number")
     s, mc, w, sh = cfg.sim, cfg.mc, cfg.waves, cfg.ship
     _check(_finite(w.Hs) and w.Hs >= 0, "waves.Hs", w.Hs, "a finite value >= 0 m (0 = calm sea)")
     _check(w.n_components >= 0, "waves.n_components", w.n_components, ">= 0")
@@ -59,6 +78,35 @@ def validate(cfg: DictConfig) -> None:
     _check(sh.rate_max_deg_s > 0, "ship.rate_max_deg_s", sh.rate_max_deg_s, "> 0 deg/s")
     _check(_finite(s.duration) and s.duration > 0, "sim.duration", s.duration, "> 0 s")
     _check(_finite(s.dt) and 0 < s.dt <= s.duration, "sim.dt", s.dt, "0 < dt <= sim.duration")
+    steps = s.duration / s.dt
+    _check(
+        abs(steps - round(steps)) < 1e-9 * max(1.0, steps),
+        "sim.duration",
+        s.duration,
+        f"a whole number of steps sim.dt = {s.dt} s (it would simulate {round(steps) * s.dt:g} s)",
+    )
+    _check(sh.K_E > 0, "ship.K_E", sh.K_E, "> 0 (servo gain)")
+    for key, v, allowed in (
+        ("sim.diverge_xte", s.diverge_xte, "> 0 m"),
+        ("sim.diverge_r_deg_s", s.diverge_r_deg_s, "> 0 deg/s"),
+        ("metrics.xte_band", cfg.metrics.xte_band, "> 0 m"),
+        ("metrics.s_band", cfg.metrics.s_band, "> 0 rad"),
+    ):
+        _check(v > 0, key, v, allowed)
+    for key, v in (
+        ("metrics.steady_after", cfg.metrics.steady_after),
+        ("metrics.reversal_deadband_deg", cfg.metrics.reversal_deadband_deg),
+        ("waves.ramp", w.ramp),
+        ("wind.speed", cfg.wind.speed),
+        ("current.speed", cfg.current.speed),
+        ("mc.init_dy_std", mc.init_dy_std),
+        ("mc.init_dpsi_std_deg", mc.init_dpsi_std_deg),
+    ):
+        _check(v >= 0, key, v, ">= 0")
+    for k in ("K_pct", "T_pct", "alpha_pct"):
+        v = mc.perturb[k]
+        _check(0 <= v < 100, f"mc.perturb.{k}", v, "[0, 100) % (a factor 1 +- pct/100 must stay positive)")
+    _check(mc.seed >= 0, "mc.seed", mc.seed, ">= 0 (numpy seeds are non-negative)")
     _check(s.mode in ("continuous", "sampled"), "sim.mode", s.mode, "continuous, sampled")
     if s.mode == "sampled":
         _check(_finite(s.Ts) and s.Ts >= s.dt, "sim.Ts", s.Ts, f">= sim.dt = {s.dt} s")

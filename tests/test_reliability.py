@@ -1,6 +1,7 @@
 """Bad input, diverging replicates, and a sweep killed midway then resumed."""
 
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -173,3 +174,27 @@ def test_resume_refuses_a_different_config(tmp_path):
     assert cli("mc.runs=2", "sim.duration=5", f"hydra.run.dir={tmp_path}").returncode == 0
     again = cli("mc.runs=3", "sim.duration=5", "resume=true", f"hydra.run.dir={tmp_path}")
     assert again.returncode == 2 and "different config" in again.stderr
+
+
+@pytest.mark.parametrize(
+    "override, says",
+    [
+        ("controller.c1=nan", "controller.c1=nan"),
+        ("wind=gusty wind.speed=nan", "wind.speed=nan"),
+        ("sim.diverge_xte=nan", "sim.diverge_xte=nan"),
+        ("controller.w0=inf", "controller.w0=inf"),
+        ("mc.seed=-1", "mc.seed=-1"),
+        ("sim.duration=1 sim.dt=0.3", "it would simulate 0.9 s"),
+        ("ship.K_E=0", "ship.K_E=0.0"),
+        ("current=uniform current.speed=-1", "current.speed=-1.0"),
+        ("mc.perturb.K_pct=150", "mc.perturb.K_pct=150.0"),
+        ("metrics.xte_band=0", "metrics.xte_band=0.0"),
+    ],
+)
+def test_numbers_that_would_change_the_physics_silently_are_refused(override, says):
+    with pytest.raises(ConfigError, match=re.escape(says)):
+        shipmc.compose(override.split())
+
+
+def test_an_unbounded_track_is_allowed():
+    assert shipmc.compose(["mc.runs=1"]).track.length_x == float("inf")
