@@ -254,8 +254,12 @@ def run_batch(cfg: DictConfig, indices, trace=None, progress=None, out=None) -> 
 
 
 def chunks(n: int, batch: int, workers: int):
-    """Replicate indices in chunks of at most ``batch``, at least one chunk per worker."""
-    size = max(1, min(batch, -(-n // max(workers, 1))))
+    """Replicate indices in chunks of at most ``batch``, as many chunks as a multiple of the
+    workers and of nearly equal size, so that no worker idles in the last round (10,000 on 2
+    workers with batch 2048: six of 1667, not five of 2048 with one left over)."""
+    w = max(workers, 1)
+    count = min(n, w * -(-n // (w * batch)))
+    size = -(-n // count)
     return [np.arange(i, min(i + size, n)) for i in range(0, n, size)]
 
 

@@ -221,8 +221,13 @@ def test_workers_and_chunking_do_not_change_the_numbers(cfg):
     whole = montecarlo.run_batch(c, np.arange(7))
     pd.testing.assert_frame_equal(one, two, check_exact=True)
     pd.testing.assert_frame_equal(one, whole, check_exact=True)
-    assert [len(p) for p in montecarlo.chunks(7, 3, 2)] == [3, 3, 1]
+    assert [len(p) for p in montecarlo.chunks(7, 3, 2)] == [2, 2, 2, 1]
     assert [len(p) for p in montecarlo.chunks(64, 1024, 2)] == [32, 32]
+    assert [len(p) for p in montecarlo.chunks(10000, 2048, 2)] == [1667] * 5 + [1665]
+    assert [len(p) for p in montecarlo.chunks(3, 1024, 8)] == [1, 1, 1]
+    for n, batch, w in ((1, 1, 1), (97, 10, 3), (1000, 1024, 1)):
+        parts = montecarlo.chunks(n, batch, w)
+        assert np.array_equal(np.concatenate(parts), np.arange(n)) and max(map(len, parts)) <= batch
 
 
 def _final_state(dt, scheme):
