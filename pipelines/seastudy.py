@@ -47,32 +47,22 @@ def wilson(k: int, n: int, z: float = norm.ppf(0.975)):
 
 def loads_table() -> pd.DataFrame:
     """Expected wave loads on YULONG at 7.2 m/s, waves at 135 deg on a northward course, per Hs:
-    WF yaw std, mean yaw drift (as a fraction of the rudder's authority b 35 deg) and mean sway
-    drift velocity, from the spectrum (no simulation)."""
-    from shipmc.sea import PhysicalSea, ursell_reflection
-    from shipmc.vessel import RHO_WATER
-    from shipmc.waves import G, Realisation
+    WF yaw std, mean yaw drift (also as a fraction of the rudder's authority b 35 deg) and mean
+    sway drift velocity, from the spectrum (no simulation)."""
+    from shipmc.sea import expected_loads
 
     rows = []
     for Hs in HS:
         cfg = cfg_of("scenario=physical", f"waves.Hs={Hs}")
         ship, sea = montecarlo.make_ship(cfg.ship), montecarlo.make_sea(cfg.waves)
-        beta = np.deg2rad(cfg.waves.chi_deg)
-        lo, hi = sea.f_lo * sea.omega_p, sea.f_hi * sea.omega_p
-        dw = (hi - lo) / 4000
-        omega = lo + dw * (np.arange(4000) + 0.5)
-        a2 = 2 * sea.density(omega) * dw
-        grid = PhysicalSea(Realisation(omega[None], omega[None], np.sqrt(a2)[None], 0 * omega[None]), ship, beta)
-        env = np.sum(a2 * ursell_reflection(omega**2 / G * ship.d) ** 2)
-        q = 0.5 * RHO_WATER * G * env
-        w = q * np.interp(beta, grid.grid, grid.GN) / ship.yaw_inertia
+        e = expected_loads(sea, ship, np.deg2rad(cfg.waves.chi_deg))
         rows.append(
             dict(
                 Hs_m=Hs,
-                psi_w_std_deg=np.rad2deg(montecarlo.wf_yaw_std(sea, ship, cfg.waves.chi_deg, beta)),
-                mean_drift_rad_s2=w,
-                mean_drift_over_rudder_authority=w / (ship.b * ship.delta_max),
-                sway_drift_m_s=q * np.interp(beta, grid.grid, grid.Gy) / grid.Yv,
+                psi_w_std_deg=np.rad2deg(e["psi_w_std"]),
+                mean_drift_rad_s2=e["w"],
+                mean_drift_over_rudder_authority=e["w"] / (ship.b * ship.delta_max),
+                sway_drift_m_s=e["v"],
             )
         )
     return pd.DataFrame(rows)

@@ -7,6 +7,11 @@ from __future__ import annotations
 import numpy as np
 
 
+def wrap(a):
+    """Angle wrapped to [-pi, pi)."""
+    return (a + np.pi) % (2 * np.pi) - np.pi
+
+
 def matvec(M, v):
     """M @ v for a small (m, n) matrix and (n, N) rows, summed left to right."""
     rows = []

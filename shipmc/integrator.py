@@ -34,9 +34,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .batchmath import matvec
+from .batchmath import matvec, wrap
 from .forcing import Forcing
-from .loop import ClosedLoop, Loop, wrap
+from .loop import ClosedLoop, Loop
 from .observer import LESO
 from .vessel import servo
 

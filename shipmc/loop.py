@@ -16,15 +16,11 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import contracts
+from .batchmath import wrap
 from .contracts import Signals
 from .observer import LESO
 from .vessel import Ship, ideal_rudder, servo
 from .waves import YawForcing
-
-
-def wrap(a):
-    """Angle wrapped to [-pi, pi)."""
-    return (a + np.pi) % (2 * np.pi) - np.pi
 
 
 @dataclass

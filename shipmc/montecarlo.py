@@ -18,11 +18,12 @@ from hydra.utils import instantiate
 from omegaconf import DictConfig, OmegaConf
 
 from . import contracts
+from .batchmath import wrap
 from .errors import ConfigError
 from .integrator import Settings, simulate
 from .loop import Loop
 from .metrics import Metrics, MetricSettings
-from .sea import PhysicalSea
+from .sea import PhysicalSea, expected_loads
 from .sensors import Sensors, SensorSpec
 from .vessel import Ship, ship_from_table
 from .wavefilter import KalmanWaveFilter, NotchWaveFilter
@@ -145,7 +146,7 @@ def build_loop(cfg: DictConfig, indices) -> Loop:
     if physical:
         every = max(1, round(cfg.waves.transfer_update / cfg.sim.dt))
         ocean = PhysicalSea(real, ship, np.deg2rad(cfg.waves.chi_deg), every)
-    sensors, wave_filter = autopilot_inputs(cfg, ship, ocean, psi_p, rngs(seed, indices, STREAM_SENSORS))
+    sensors, wave_filter = autopilot_inputs(cfg, ship, sea, physical, psi_p, rngs(seed, indices, STREAM_SENSORS))
     return Loop(
         ship=ship,
         plant=plant,
@@ -173,37 +174,21 @@ def sensor_spec(c) -> SensorSpec:
     )
 
 
-def wf_yaw_std(sea: SeaState, ship: Ship, chi_deg: float, beta: float, n: int = 2000) -> float:
-    """Expected std [rad] of the WF yaw at relative wave direction beta [rad]: the spectrum's
-    integral of |N H|^2 on a fine grid of the realised band (not a realisation, so that it is the
-    same for every batch)."""
-    if sea.Hs <= 0:
-        return 0.0
-    lo, hi = sea.f_lo * sea.omega_p, sea.f_hi * sea.omega_p
-    dw = (hi - lo) / n
-    omega = (lo + dw * (np.arange(n) + 0.5))[None]
-    z = np.zeros_like(omega)
-    grid = PhysicalSea(Realisation(omega, omega, np.sqrt(2 * sea.density(omega) * dw), z), ship, np.deg2rad(chi_deg))
-    Hpsi, _ = grid.transfer(np.array([beta]))
-    return float(np.sqrt(np.sum(np.abs(Hpsi) ** 2) / 2))
-
-
-def autopilot_inputs(cfg, ship, ocean, psi_course, gens):
+def autopilot_inputs(cfg, ship, sea: SeaState, physical: bool, psi_course, gens):
     """(Sensors or None, wave filter or None) of the ``sensors`` and ``wave_filter`` groups.  The
     wave filter is tuned to the sea on the course psi_course [rad] (the track's start tangent):
-    its peak encounter frequency and WF yaw variance."""
+    its peak encounter frequency and, on a physical sea, its WF yaw variance."""
     spec = sensor_spec(cfg)
     sensors = Sensors(spec, gens) if spec.noisy else None
     kind = cfg.wave_filter.kind
     if kind == "none":
         return sensors, None
-    sea = make_sea(cfg.waves)
-    beta = (np.deg2rad(cfg.waves.chi_deg) - psi_course + np.pi) % (2 * np.pi) - np.pi
+    beta = float(wrap(np.deg2rad(cfg.waves.chi_deg) - psi_course))
     wp = sea.omega_p if sea.omega_p > 0 else 1.0
     w0 = max(abs(float(encounter_frequency(wp, ship.U, beta))), 0.1)
     if kind == "notch":
         return sensors, NotchWaveFilter(w0, cfg.sim.Ts)
-    psi_w_std = wf_yaw_std(sea, ship, cfg.waves.chi_deg, beta) if ocean is not None else 0.0
+    psi_w_std = expected_loads(sea, ship, beta)["psi_w_std"] if physical else 0.0
     return sensors, KalmanWaveFilter(ship.K, ship.T, w0, psi_w_std, cfg.sim.Ts, spec.heading_std, spec.rate_std)
 
 

@@ -50,8 +50,9 @@ from __future__ import annotations
 import numpy as np
 from scipy.special import i1, k1
 
+from .batchmath import wrap
 from .vessel import RHO_WATER, Ship
-from .waves import G, Realisation, fk_box_yaw_moment_rao
+from .waves import G, Realisation, SeaState, fk_box_yaw_moment_rao
 
 OMEGA_E_MIN = 0.05  #: rad/s, floor of |omega_e| in the WF response (components almost riding with the ship)
 
@@ -123,14 +124,14 @@ class PhysicalSea:
         self.grid, self.Gy, self.GN = grid, gy, gn
         self.every, self.count = max(1, int(transfer_every)), 0
         self.theta = self.t_last = self.p_last = None  # phases at the ship (N, n) [rad]
-        self.Cc = self.Cs = None  # (N, 4, n): what multiplies cos and sin of the phases
+        self.Cc = self.Cs = None  # (N, 4, n), (N, 3, n): what multiplies cos and sin of the phases
         N = self.a.shape[0]
         self.psi_w, self.r_w, self.w, self.v_drift, self.eta = (np.zeros(N) for _ in range(5))
         self.active = self.a.size > 0 and bool(np.any(self.a > 0))
 
     def beta(self, psi):
         """Relative wave direction wrap(theta_w - psi) [rad], 0 following, +-pi head seas."""
-        return (self.theta_w - psi + np.pi) % (2 * np.pi) - np.pi
+        return wrap(self.theta_w - psi)
 
     def transfer(self, beta):
         """(a_i N_i H_i, i omega_e,i a_i N_i H_i) of every component at the relative direction
@@ -160,18 +161,38 @@ class PhysicalSea:
         self.t_last, self.p_last = t, p
         if self.count % self.every == 0:
             # wrapped, so that single precision suffices for the trigonometry
-            self.theta = (self.theta + np.pi) % (2 * np.pi) - np.pi
+            self.theta = wrap(self.theta)
             Hpsi, Hr = self.transfer(beta)
             self.Cc = np.stack([self.a, Hpsi.real, Hr.real, self.aR], axis=1).astype(np.float32)
-            self.Cs = np.stack([0 * self.a, -Hpsi.imag, -Hr.imag, self.aR], axis=1).astype(np.float32)
+            self.Cs = np.stack([-Hpsi.imag, -Hr.imag, self.aR], axis=1).astype(np.float32)
         self.count += 1
         # single-precision cos and sin: 10 times faster than double, errors ~1e-7 of each sum
         th = self.theta.astype(np.float32)
         re = np.einsum("icj,ij->ic", self.Cc, np.cos(th)).astype(float)
         im = np.einsum("icj,ij->ic", self.Cs, np.sin(th)).astype(float)
         self.eta = gain * re[:, 0]
-        self.psi_w = gain * (re[:, 1] + im[:, 1])
-        self.r_w = gain * (re[:, 2] + im[:, 2])
-        q = 0.5 * RHO_WATER * G * gain * gain * (re[:, 3] ** 2 + im[:, 3] ** 2)
+        self.psi_w = gain * (re[:, 1] + im[:, 0])
+        self.r_w = gain * (re[:, 2] + im[:, 1])
+        q = 0.5 * RHO_WATER * G * gain * gain * (re[:, 3] ** 2 + im[:, 2] ** 2)
         self.w = q * np.interp(beta, self.grid, self.GN) / self.I
         self.v_drift = q * np.interp(beta, self.grid, self.Gy) / self.Yv
+
+
+def expected_loads(sea: SeaState, ship: Ship, beta: float, n: int = 2000) -> dict:
+    """What the sea state does on average at the relative direction beta [rad], from its spectrum
+    on a fine grid of the realised band (not a realisation, so the same for every batch):
+    ``psi_w_std`` [rad] of the WF yaw, mean yaw drift ``w`` [rad/s^2], mean sway drift ``v`` [m/s]."""
+    if sea.Hs <= 0:
+        return dict(psi_w_std=0.0, w=0.0, v=0.0)
+    lo, hi = sea.f_lo * sea.omega_p, sea.f_hi * sea.omega_p
+    dw = (hi - lo) / n
+    omega = (lo + dw * (np.arange(n) + 0.5))[None]
+    z = np.zeros_like(omega)
+    grid = PhysicalSea(Realisation(omega, omega, np.sqrt(2 * sea.density(omega) * dw), z), ship, beta)
+    Hpsi, _ = grid.transfer(np.array([beta]))
+    q = 0.5 * RHO_WATER * G * np.sum(grid.aR**2)  # the drift's time mean: 1/2 rho g sum (a R)^2 times G
+    return dict(
+        psi_w_std=float(np.sqrt(np.sum(np.abs(Hpsi) ** 2) / 2)),
+        w=float(q * np.interp(beta, grid.grid, grid.GN) / grid.I),
+        v=float(q * np.interp(beta, grid.grid, grid.Gy) / grid.Yv),
+    )

@@ -9,7 +9,8 @@ constant compass bias per replicate, b_psi ~ N(0, heading_bias_std^2) (0 by defa
 position is the GNSS antenna's, updated every ``position_every`` samples and held in between.
 Every replicate draws its noise from its own generator on its own stream (``montecarlo``), in
 blocks of samples, so replicate i sees the same noise whatever the batch, and the other streams
-(sea, model, start) are untouched.  ``ideal`` sensors (all stds 0) give the true total motion.
+(sea, model, start) are untouched.  ``ideal`` sensors (all stds 0) build no Sensors: the
+autopilot reads the true total motion.
 """
 
 from __future__ import annotations
@@ -56,8 +57,6 @@ class Sensors:
     def measure(self, x, y, psi, r):
         """(x_m, y_m, psi_m, r_m) of the true total position [m], heading [rad], rate [rad/s]."""
         s = self.spec
-        if not s.noisy:
-            return x, y, psi, r
         v = self._noise()
         if self.count % s.position_every == 0:
             self.xy = (x + s.position_std * v[:, 0], y + s.position_std * v[:, 1])

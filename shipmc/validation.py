@@ -14,6 +14,7 @@ from omegaconf import DictConfig, OmegaConf
 
 from .config import RENAMED
 from .errors import ConfigError
+from .montecarlo import sensor_spec
 from .observer import RK4_STABILITY
 
 
@@ -121,13 +122,11 @@ def validate(cfg: DictConfig) -> None:
             s.dt,
             f"<= {RK4_STABILITY / w0:.4g} s for the ESO bandwidth controller.w0 = {w0} rad/s (or sim.scheme=etdrk4)",
         )
-    measured = (
-        cfg.waves.yaw_model == "physical"
-        or cfg.wave_filter.kind != "none"
-        or any(
-            cfg.sensors[k] > 0 for k in ("heading_std_deg", "rate_std_deg_s", "position_std", "heading_bias_std_deg")
-        )
-    )
+    for k in ("heading_std_deg", "rate_std_deg_s", "position_std", "heading_bias_std_deg", "position_period"):
+        v = cfg.sensors[k]
+        _check(_finite(v) and v >= 0, f"sensors.{k}", v, "a finite value >= 0")
+    _check(_finite(s.Ts) and s.Ts > 0, "sim.Ts", s.Ts, "> 0 s")
+    measured = w.yaw_model == "physical" or cfg.wave_filter.kind != "none" or sensor_spec(cfg).noisy
     _check(
         not measured or s.mode == "sampled",
         "sim.mode",
@@ -140,9 +139,6 @@ def validate(cfg: DictConfig) -> None:
         cfg.wave_filter.kind,
         "none, kalman, notch",
     )
-    for k in ("heading_std_deg", "rate_std_deg_s", "position_std", "heading_bias_std_deg", "position_period"):
-        v = cfg.sensors[k]
-        _check(_finite(v) and v >= 0, f"sensors.{k}", v, "a finite value >= 0")
     _check(_finite(w.transfer_update) and w.transfer_update > 0, "waves.transfer_update", w.transfer_update, "> 0 s")
     _check(mc.runs >= 1, "mc.runs", mc.runs, ">= 1")
     _check(mc.batch >= 1, "mc.batch", mc.batch, ">= 1")

@@ -26,7 +26,7 @@ sensors' (floored at 0.01 deg, 0.001 deg/s).
 the encounter frequency moves with the heading) in series with a first-order low-pass at w0 / 3
 on heading and rate, discretised by Tustin's rule with prewarping at w0.
 
-``none``: the measurements as they are.
+``none`` (no filter object): the measurements as they are.
 """
 
 from __future__ import annotations
@@ -144,16 +144,6 @@ class NotchWaveFilter:
                 v = f(v)
             out.append(v)
         return tuple(out)
-
-    def predict(self, delta):
-        pass
-
-
-class NoWaveFilter:
-    """The measurements as they are."""
-
-    def update(self, psi_m, r_m):
-        return psi_m, r_m
 
     def predict(self, delta):
         pass
