@@ -25,6 +25,7 @@ from hydra.core.config_store import ConfigStore
 from omegaconf import MISSING, OmegaConf
 
 from . import controllers, guidance, tracks, waves
+from .mmg import MMGParams
 
 CONF_MODULE = "shipmc.conf"
 
@@ -82,7 +83,10 @@ class ShipConf:
     delta_max_deg: float = 35.0
     rate_max_deg_s: float = 3.0
     A_L: float | None = None  # m^2, lateral windage area (None: 0.1 L^2)
-    model: Any | None = None  # a plant (truth) model node (_target_, contracts.PlantModel); None: Norrbin
+    # truth plant: norrbin (the design model itself) | clarke (linear sway-yaw from L, B, d, Cb) | mmg
+    # (the ship's mmg parameters), or a node with a _target_ (contracts.PlantModel, ManoeuvringModel)
+    model: Any = "norrbin"
+    mmg: MMGParams | None = None  # MMG standard-method parameters (shipmc/mmg.py; ship=kvlcc2)
     source: str = ""
 
 

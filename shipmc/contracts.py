@@ -16,7 +16,8 @@ guidance           ``guidance``         :class:`Guidance`
 track              ``track``            :class:`Track` (subclass ``shipmc.tracks.Track`` for free
                                         projection, curvature and arc length)
 sea spectrum       ``waves.spectrum``   :class:`Spectrum`
-plant (truth)      ``ship.model``       :class:`PlantModel`
+plant (truth)      ``ship.model``       :class:`PlantModel` (yaw only) or :class:`ManoeuvringModel`
+                                        (3-DOF: owns u, v and so the ground velocity)
 yaw disturbance    ``waves.yaw_model``  :class:`YawModel`
 =================  ===================  ==============================================================
 """
@@ -68,6 +69,8 @@ class Signals:
     t: float | None = None  #: time [s] (at sample instants)
     eta: Any = None  #: wave elevation at the ship [m] (when traced)
     live: Any = None  #: 1 while a replicate is integrated, 0 once frozen (diverged or done; when traced)
+    u: Any = None  #: surge velocity [m/s] (3-DOF plants)
+    v: Any = None  #: sway velocity at the reference point [m/s] (3-DOF plants)
 
 
 @runtime_checkable
@@ -150,6 +153,26 @@ class PlantModel(Protocol):
 
 
 @runtime_checkable
+class ManoeuvringModel(Protocol):
+    """Truth surge-sway-yaw dynamics (``shipmc.mmg.MMG``, ``shipmc.clarke.ClarkeLinear``).  The plant
+    owns ``n_states`` rows after (x, y, psi, r, delta), the first two being the body velocities u, v
+    [m/s] at the reference point, so the ground velocity is R(psi) (u, v) plus the current."""
+
+    n_states: int
+
+    def bind(self, batch) -> Any:
+        """Receive the per-replicate Norrbin data (``vessel.ShipBatch``; its ``nominal`` ship gives
+        the main dimensions and speed); returns self."""
+
+    def init(self, N: int) -> np.ndarray:
+        """Initial plant states (n_states, N), u and v first."""
+
+    def rates(self, q, r, delta, w, Y) -> tuple[np.ndarray, np.ndarray]:
+        """(q' (n_states, N), r' [rad/s^2]) from the plant states q, r [rad/s], delta [rad], the yaw
+        disturbance w [rad/s^2] and the sway drift force Y [N] (None when there is none)."""
+
+
+@runtime_checkable
 class YawModel(Protocol):
     """Wave-to-yaw model: ``(real, sea, ship, b) -> waves.YawForcing`` (a mean [rad/s^2] per
     replicate plus cosine components on the realised sea's frequencies and phases; b [1/s^2] is
@@ -184,6 +207,8 @@ def check(obj, kind: str):
     """Refuse ``obj`` as a plug-in of ``kind`` (a key of :data:`KINDS`) unless it has every
     member of the Protocol, with one line naming both; returns obj."""
     proto = KINDS[kind]
+    if kind == "ship.model" and hasattr(obj, "n_states"):
+        proto = ManoeuvringModel
     missing = sorted(m for m in _members(proto) if not hasattr(obj, m))
     if missing:
         raise ConfigError(

@@ -159,7 +159,8 @@ class Sampled(Scheme):
         self.sample_dt = self.m * st.dt
         obs = loop.observer
         self.Phi, self.Gamma, self.Lobs = obs.discretise(st.Ts) if obs else (None,) * 3
-        self.Xa = np.empty((5, loop.N))
+        self.np = self.cl.truth.rows  # plant rows: x, y, psi, r, delta (u, v, ...)
+        self.Xa = np.empty((self.np, loop.N))
         self.delta_E = None
         self.measured = loop.sensors is not None or loop.sea is not None or loop.wave_filter is not None
         self.sigma_true = None
@@ -184,7 +185,7 @@ class Sampled(Scheme):
     def _truth(self, sig, X, psi, r):
         cl = self.cl
         ap_sigma, cl.sigma = cl.sigma, self.sigma_true
-        true = cl.geometry(X[0], X[1], psi, r, sig.w)
+        true = cl.geometry(X[0], X[1], psi, r, sig.w, cl.plant_states(X))
         self.sigma_true, cl.sigma = cl.sigma, ap_sigma
         for f in ("psi_d", "psi_d_dot", "dg", "r_hat", "h_hat", "delta_E", "dc", "extras", "delta"):
             setattr(true, f, getattr(sig, f))
@@ -201,7 +202,7 @@ class Sampled(Scheme):
         sig = cl.signals(Xa, w)
         if self.measured:
             sig = self._truth(sig, X, psi, r)
-        sig.r_dot = loop.plant.yaw_accel(X[3], sig.delta, w)
+        sig.r_dot = cl.yaw_accel(X, sig.delta, w)
         sig.delta_dot = None if cl.ideal_servo else servo(X[4], sig.delta_E, loop.ship)
         return sig
 
@@ -217,22 +218,22 @@ class Sampled(Scheme):
         self.delta_E = sig.delta_E
 
     def step(self, X, F, live):
-        cl, k, h, Xa, dE = self.cl, self.k, self.h, self.Xa, self.delta_E
-        Xp = X[:5]
+        cl, k, h, Xa, dE, p = self.cl, self.k, self.h, self.Xa, self.delta_E, self.np
+        Xp = X[:p]
         cl.plant_rates(Xp, dE, F.value(), k[0])
         F.half_step()
         wm = F.value()
-        np.multiply(k[0][:5], 0.5 * h, out=Xa)
+        np.multiply(k[0][:p], 0.5 * h, out=Xa)
         Xa += Xp
         cl.plant_rates(Xa, dE, wm, k[1])
-        np.multiply(k[1][:5], 0.5 * h, out=Xa)
+        np.multiply(k[1][:p], 0.5 * h, out=Xa)
         Xa += Xp
         cl.plant_rates(Xa, dE, wm, k[2])
         F.half_step()
-        np.multiply(k[2][:5], h, out=Xa)
+        np.multiply(k[2][:p], h, out=Xa)
         Xa += Xp
         cl.plant_rates(Xa, dE, F.value(), k[3])
-        X[:5] += (k[0][:5] + 2 * k[1][:5] + 2 * k[2][:5] + k[3][:5]) * ((h / 6) * live)
+        X[:p] += (k[0][:p] + 2 * k[1][:p] + 2 * k[2][:p] + k[3][:p]) * ((h / 6) * live)
 
 
 def scheme(loop: Loop, st: Settings) -> Scheme:
@@ -259,7 +260,7 @@ def simulate(loop: Loop, st: Settings, metrics, trace=None, progress: Callable[[
         if sea is not None:
             # the sea at the ship now; its drift loads are held over the step
             sea.update(X, n * st.dt, F.gain())
-            F.extra, sch.cl.v_drift = sea.w, sea.v_drift
+            F.extra, sch.cl.truth.v_drift, sch.cl.truth.Y_drift = sea.w, sea.v_drift, sea.Y_drift
         sig = sch.sample(X, F.value(), n)
         if sig is not None:
             sig.t = n * st.dt

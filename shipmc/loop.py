@@ -1,12 +1,15 @@
 r"""Closed loop: the wiring of plant, track, guidance, observer and controller over a batch.
 
-State of a replicate, rows of X (nx, N): plant (x, y, psi, r, delta), then the guidance states,
+State of a replicate, rows of X (nx, N): plant (x, y, psi, r, delta, then a 3-DOF plant's own rows,
+u and v first: ``contracts.ManoeuvringModel``), then the guidance states,
 the ESO (z1, z2, z3, or in error coordinates eps = z - (psi, r, 0)), then the controller states.
 One evaluation at a state (:meth:`ClosedLoop.signals`) projects the ship on the track, runs
 guidance, observer readout and controller, and returns the :class:`~shipmc.contracts.Signals`;
 :meth:`ClosedLoop.rhs` adds the derivatives of every row (continuous-time control).
 
-Kinematics: ground velocity = U (cos psi, sin psi) + current (no sway; docs/model.md, Plant).
+Kinematics: ground velocity = U (cos psi, sin psi) + current on a yaw-only plant (docs/model.md,
+Plant), plus the physical sea's drift velocity across the heading; R(psi) (u, v) + current on a
+3-DOF plant, whose sway the drift force drives instead.
 """
 
 from __future__ import annotations
@@ -19,7 +22,7 @@ from . import contracts
 from .batchmath import wrap
 from .contracts import Signals
 from .observer import LESO
-from .vessel import Ship, ideal_rudder, servo
+from .vessel import Ship, Truth, ideal_rudder
 from .waves import YawForcing
 
 
@@ -65,20 +68,23 @@ class ClosedLoop:
     def __init__(self, loop: Loop, error_coordinates: bool = False):
         self.L = loop
         g, c = loop.guidance.n_states, loop.controller.n_states
-        self.ig = slice(5, 5 + g)
-        self.iz = slice(5 + g, 5 + g + (3 if loop.observer else 0))
+        self.truth = Truth(loop.ship, loop.plant, loop.current)
+        self.ip, p = self.truth.ip, self.truth.rows
+        self.ig = slice(p, p + g)
+        self.iz = slice(p + g, p + g + (3 if loop.observer else 0))
         self.ic = slice(self.iz.stop, self.iz.stop + c)
         self.nx = self.ic.stop
-        self.ideal_servo = loop.ship.T_E <= 0
+        self.ideal_servo = self.truth.ideal_servo
         self.error_coordinates = error_coordinates
         self.sigma = None
-        self.v_drift = None  #: sway drift velocity [m/s] across the heading (physical sea), held per step
 
     def initial_state(self):
         """X at t = 0 (z coordinates in the observer rows, whatever ``error_coordinates``)."""
         L = self.L
         X = np.zeros((self.nx, L.N))
         X[:5] = L.x0
+        if self.ip:
+            X[self.ip] = L.plant.init(L.N)
         self.sigma = L.track.initial_sigma(X[0], X[1])
         sig = self.signals(X, 0.0, init=True)
         X[self.ig] = contracts.check_states(L.guidance, "guidance", L.guidance.init(sig), L.N)
@@ -88,15 +94,19 @@ class ClosedLoop:
         X[self.ic] = contracts.check_states(L.controller, "controller", L.controller.init(sig), L.N)
         return X
 
-    def geometry(self, x, y, psi, r, w) -> Signals:
-        """The track frame and kinematics at a pose (warm-started projection)."""
+    def plant_states(self, X):
+        return self.truth.states(X)
+
+    def geometry(self, x, y, psi, r, w, q=None) -> Signals:
+        """The track frame and kinematics at a pose (warm-started projection); q: a 3-DOF plant's
+        states (u, v first), whose body velocities set the ground velocity."""
         L = self.L
         fr = L.track.project(x, y, self.sigma)
         self.sigma = fr.sigma
         tx, ty = fr.tx, fr.ty
-        vx, vy = self.velocity(psi)
+        vx, vy = self.velocity(psi, q)
         s_dot = (vx * tx + vy * ty) / (1 - fr.kappa * fr.dy)
-        return Signals(
+        sig = Signals(
             frame=fr,
             x=x,
             y=y,
@@ -112,12 +122,15 @@ class ClosedLoop:
             s_dot=s_dot,
             psi_p_dot=fr.kappa * s_dot,
         )
+        if q is not None:
+            sig.u, sig.v = q[0], q[1]
+        return sig
 
     def signals(self, X, w, init=False) -> Signals:
         """Everything the autopilot computes from the state, without the derivatives.
         ``init``: before the guidance and controller states exist (psi_d = psi_p)."""
         psi, r = X[2], X[3]
-        sig = self.geometry(X[0], X[1], psi, r, w)
+        sig = self.geometry(X[0], X[1], psi, r, w, self.plant_states(X))
         if init:
             sig.psi_d, sig.psi_d_dot = sig.psi_p, sig.psi_p_dot
             sig.e1 = wrap(psi - sig.psi_d)
@@ -144,31 +157,14 @@ class ClosedLoop:
         sig.delta_E, sig.dc, sig.extras = L.controller(sig, X[self.ic])
         sig.delta = ideal_rudder(sig.delta_E, L.ship) if self.ideal_servo else X[4]
 
-    def velocity(self, psi):
-        """Ground velocity (north, east) [m/s]: surge U along psi plus the current, plus the wave
-        drift velocity across the heading where the sea is physical."""
-        L = self.L
-        c, s = np.cos(psi), np.sin(psi)
-        if self.v_drift is None:
-            return L.ship.U * c + L.current[0], L.ship.U * s + L.current[1]
-        v = self.v_drift
-        return L.ship.U * c - v * s + L.current[0], L.ship.U * s + v * c + L.current[1]
+    def velocity(self, psi, q=None):
+        return self.truth.velocity(psi, q)
+
+    def yaw_accel(self, X, delta, w):
+        return self.truth.yaw_accel(X, delta, w)
 
     def plant_rates(self, X, delta_E, w, out, v=None):
-        """Plant derivatives into out[:5]; returns the rudder angle acting. ``v``: the ground
-        velocity if the caller has it already."""
-        L, P = self.L, self.L.plant
-        psi, r = X[2], X[3]
-        if self.ideal_servo:
-            delta = ideal_rudder(delta_E, L.ship)
-            out[4] = 0.0
-        else:
-            delta = X[4]
-            out[4] = servo(delta, delta_E, L.ship)
-        out[0], out[1] = v if v is not None else self.velocity(psi)
-        out[2] = r
-        out[3] = P.yaw_accel(r, delta, w)
-        return delta
+        return self.truth.rates(X, delta_E, w, out, v)
 
     def rhs(self, X, w, out) -> Signals:
         """Full continuous-mode derivative into ``out``; returns the signals."""

@@ -19,6 +19,8 @@ frac_angle_limit            -        fraction of time with |delta| >= 99% of del
 frac_rate_limit             -        fraction of time with |delta'| >= 99% of the rate limit
 s_conv_time_s               s        last time |s| > s_band (sliding-mode controllers)
 eso_err_rms                 rad/s^2  RMS of z3 - h, h = r' - b0 delta the true total disturbance
+drift_rms_deg, _max_        deg      RMS and max |beta| of the drift angle beta = atan2(-v, u)   (3-DOF plants)
+speed_loss_max_pct          %        max of 1 - sqrt(u^2 + v^2) / U, U the approach speed      (3-DOF plants)
 progress_m                  m        along-track distance reached
 duration_s                  s        time simulated (to completion or divergence)
 status                      -        ok, done (track completed), diverged
@@ -62,8 +64,8 @@ class MetricSettings:
 class Metrics:
     """Running metrics of a batch of N replicates."""
 
-    def __init__(self, N, ship, track, ms: MetricSettings, uses_eso: bool):
-        self.N, self.ship, self.track, self.ms = N, ship, track, ms
+    def __init__(self, N, ship, track, ms: MetricSettings, uses_eso: bool, sway: bool = False):
+        self.N, self.ship, self.track, self.ms, self.sway = N, ship, track, ms, sway
         self.diverge_xte, self.diverge_r, self.uses_eso = ms.diverge_xte, ms.diverge_r, uses_eso
         z = lambda: np.zeros(N)  # noqa: E731
         self.alive = np.ones(N, bool)
@@ -79,6 +81,7 @@ class Metrics:
         self.t_angle, self.t_rate = z(), z()
         self.s_out, self.s_last_out, self.has_s = z(), np.zeros(N, bool), False
         self.eso2 = z()
+        self.beta2, self.beta_max, self.loss_max = z(), z(), z()
         self.prev_delta, self.prev_dpsi, self.turns = None, None, z()
         self.sigma = np.zeros(N)
         self.t = 0.0
@@ -156,6 +159,11 @@ class Metrics:
         if self.uses_eso:
             err = sig.h_hat - (sig.r_dot - self.ship.b * delta)
             self.eso2 += wgt * err * err
+        if self.sway:
+            beta = np.arctan2(-sig.v, sig.u)
+            self.beta2 += wgt * beta * beta
+            _max_into(self.beta_max, np.abs(beta), a)
+            _max_into(self.loss_max, 1 - np.hypot(sig.u, sig.v) / self.ship.U, a)
         np.copyto(self.prev_delta, delta)
         self.prev_dpsi = dpsi
         np.copyto(self.sigma, sig.frame.sigma, where=a)
@@ -193,6 +201,15 @@ class Metrics:
             "frac_rate_limit": self.t_rate / T if self.ship.T_E > 0 else nan,
             "s_conv_time_s": np.where(self.s_last_out, np.nan, self.s_out) if self.has_s else nan,
             "eso_err_rms": np.sqrt(self.eso2 / T) if self.uses_eso else nan,
+            **(
+                {
+                    "drift_rms_deg": deg(np.sqrt(self.beta2 / T)),
+                    "drift_max_deg": deg(self.beta_max),
+                    "speed_loss_max_pct": 100 * self.loss_max,
+                }
+                if self.sway
+                else {}
+            ),
             "progress_m": self.track.arclength(self.sigma),
             "duration_s": np.where(self.reason > 0, self.t_div, np.where(self.done, self.t_done, self.t)),
         }

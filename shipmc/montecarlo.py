@@ -19,13 +19,15 @@ from omegaconf import DictConfig, OmegaConf
 
 from . import contracts
 from .batchmath import wrap
+from .clarke import ClarkeLinear
 from .errors import ConfigError
 from .integrator import Settings, simulate
 from .loop import Loop
 from .metrics import Metrics, MetricSettings
+from .mmg import MMG, MMGParams
 from .sea import PhysicalSea, expected_loads
 from .sensors import Sensors, SensorSpec
-from .vessel import Ship, ship_from_table
+from .vessel import Ship, Truth, ship_from_table
 from .wavefilter import KalmanWaveFilter, NotchWaveFilter
 from .waves import (
     ITTC,
@@ -62,6 +64,38 @@ def make_ship(c) -> Ship:
     if c.table_U:
         return ship_from_table(c.name, speed, c.table_U, c.table_K, c.table_T, c.table_n3, **hull, **servo)
     return Ship(name=c.name, U=c.U, K=c.K, T=c.T, alpha=c.alpha, **hull, **servo).at_speed(speed)
+
+
+PLANTS = ("norrbin", "clarke", "mmg")
+
+
+def make_plant(c, batch):
+    """The truth plant ``ship.model`` names, bound to the per-replicate Norrbin data ``batch``
+    (``norrbin``: the batch itself, the controllers' design model with ``mc.perturb`` applied)."""
+    m = c.model
+    if m is None or m == "norrbin":
+        return batch
+    if m == "clarke":
+        plant = ClarkeLinear()
+    elif m == "mmg":
+        plant = MMG(None if c.mmg is None else MMGParams(**OmegaConf.to_container(c.mmg)))
+    elif isinstance(m, str):
+        raise ConfigError(f"ship.model={m!r}: allowed {', '.join(PLANTS)} or a node with a _target_")
+    else:
+        plant = instantiate(m)
+    return contracts.check(plant, "ship.model").bind(batch)
+
+
+def make_truth(c, N: int = 1) -> Truth:
+    """The truth plant of the ship config ``c`` (servo, dynamics, kinematics) for N replicates,
+    unperturbed and without current: what ``pipelines.manoeuvres`` trials."""
+    ship = make_ship(c)
+    ones = np.ones(N)
+    return Truth(ship, make_plant(c, ship.perturbed(ones, ones, ones)))
+
+
+def _sways(loop) -> bool:
+    return getattr(loop.plant, "n_states", 0) > 0
 
 
 def make_spectrum(c):
@@ -119,8 +153,7 @@ def build_loop(cfg: DictConfig, indices) -> Loop:
         forcing = YawForcing(np.zeros(N), empty, Realisation(empty, empty, empty, empty))
     else:
         forcing = yaw_forcing(ym, real, sea, ship, plant.b, cfg.waves.rudder_deg_per_m)
-    if cfg.ship.get("model"):
-        plant = contracts.check(instantiate(cfg.ship.model), "ship.model").bind(plant)
+    plant = make_plant(cfg.ship, plant)
     wc = cfg.wind
     if wc.speed > 0:
         wind = Wind(
@@ -228,7 +261,7 @@ def run_batch(cfg: DictConfig, indices, trace=None, progress=None, out=None) -> 
     folder ``out`` the replicates of ``record.replicates`` are streamed to Rerun."""
     loop = build_loop(cfg, indices)
     st = settings(cfg)
-    m = Metrics(loop.N, loop.ship, loop.track, metric_settings(cfg), loop.observer is not None)
+    m = Metrics(loop.N, loop.ship, loop.track, metric_settings(cfg), loop.observer is not None, sway=_sways(loop))
     rec = recorder(cfg, loop, indices, out) if trace is None else None
     simulate(loop, st, m, trace=rec.trace if rec else trace, progress=progress)
     df = pd.DataFrame(m.result())

@@ -30,7 +30,8 @@ the sensors see (``shipmc.sensors``).  Loads and motions (SI units)::
                 for long ones, so the drift vanishes smoothly with kd (no fitted polynomial).
     into the LF model   yaw:  w = N_2 / I_z [rad/s^2];   sway: a drift velocity v_d = F_2y / |Y_v| [m/s]
                 (quasi-static: Clarke's (1983) linear sway damping Y_v = -1/2 rho L^2 U pi (d/L)^2
-                (1 + 0.4 Cb B/d)), added to the kinematics across the heading.
+                (1 + 0.4 Cb B/d), ``clarke.sway_damping``), added to the kinematics across the heading;
+                on a 3-DOF plant (``ship.model=mmg|clarke``) the force F_2y itself drives the sway.
 
 Modelling choices: unidirectional sea, deep water; diffraction of the first-order moment, the
 WF sway motion, the surge drift (added resistance) and the Munk moment are neglected; the
@@ -51,6 +52,7 @@ import numpy as np
 from scipy.special import i1, k1
 
 from .batchmath import wrap
+from .clarke import sway_damping
 from .vessel import RHO_WATER, Ship
 from .waves import G, Realisation, SeaState, fk_box_yaw_moment_rao
 
@@ -97,19 +99,13 @@ def drift_geometry(xs, ys, beta):
     return np.array(out).T
 
 
-def clarke_sway_damping(ship: Ship) -> float:
-    """|Y_v| [N s/m]: Clarke (1983) linear sway damping, dimensional at the ship's speed."""
-    yv = np.pi * (ship.d / ship.L) ** 2 * (1 + 0.4 * ship.Cb * ship.B / ship.d)
-    return 0.5 * RHO_WATER * ship.L**2 * ship.U * yv
-
-
 class PhysicalSea:
     """The sea of one batch: phasors at the ship, WF yaw motion and second-order drift loads.
 
     ``theta_w`` [rad]: the direction the waves travel towards (NED, from north); ``update(X, t,
     gain)`` evaluates everything at the state X (rows x, y, psi) and time t [s]; afterwards
-    ``psi_w``, ``r_w`` [rad, rad/s], ``w`` [rad/s^2], ``v_drift`` [m/s] and the elevation at the
-    ship ``eta`` [m] hold the values (N,)."""
+    ``psi_w``, ``r_w`` [rad, rad/s], ``w`` [rad/s^2], ``v_drift`` [m/s], the sway drift force
+    ``Y_drift`` [N] and the elevation at the ship ``eta`` [m] hold the values (N,)."""
 
     def __init__(self, real: Realisation, ship: Ship, theta_w: float, transfer_every: int = 1):
         self.omega, self.a, self.phi = real.omega, real.a, real.phi
@@ -118,7 +114,7 @@ class PhysicalSea:
         self.ship, self.theta_w = ship, float(theta_w)
         self.c, self.s = np.cos(self.theta_w), np.sin(self.theta_w)
         self.I = ship.yaw_inertia
-        self.Yv = clarke_sway_damping(ship)
+        self.Yv = sway_damping(ship)
         grid = np.linspace(-np.pi, np.pi, 721)
         _, gy, gn = drift_geometry(*waterline(ship), grid)
         self.grid, self.Gy, self.GN = grid, gy, gn
@@ -126,7 +122,7 @@ class PhysicalSea:
         self.theta = self.t_last = self.p_last = None  # phases at the ship (N, n) [rad]
         self.Cc = self.Cs = None  # (N, 4, n), (N, 3, n): what multiplies cos and sin of the phases
         N = self.a.shape[0]
-        self.psi_w, self.r_w, self.w, self.v_drift, self.eta = (np.zeros(N) for _ in range(5))
+        self.psi_w, self.r_w, self.w, self.v_drift, self.Y_drift, self.eta = (np.zeros(N) for _ in range(6))
         self.active = self.a.size > 0 and bool(np.any(self.a > 0))
 
     def beta(self, psi):
@@ -175,7 +171,8 @@ class PhysicalSea:
         self.r_w = gain * (re[:, 2] + im[:, 1])
         q = 0.5 * RHO_WATER * G * gain * gain * (re[:, 3] ** 2 + im[:, 2] ** 2)
         self.w = q * np.interp(beta, self.grid, self.GN) / self.I
-        self.v_drift = q * np.interp(beta, self.grid, self.Gy) / self.Yv
+        self.Y_drift = q * np.interp(beta, self.grid, self.Gy)
+        self.v_drift = self.Y_drift / self.Yv
 
 
 def expected_loads(sea: SeaState, ship: Ship, beta: float, n: int = 2000) -> dict:

@@ -107,6 +107,14 @@ def validate(cfg: DictConfig) -> None:
     for k in ("K_pct", "T_pct", "alpha_pct"):
         v = mc.perturb[k]
         _check(0 <= v < 100, f"mc.perturb.{k}", v, "[0, 100) % (a factor 1 +- pct/100 must stay positive)")
+        _check(
+            v == 0 or sh.model in (None, "norrbin"),
+            f"mc.perturb.{k}",
+            v,
+            f"0 with ship.model={sh.model} (the perturbation acts on the Norrbin plant only)",
+        )
+    if sh.model == "mmg":
+        _check(sh.mmg is not None, "ship.model", sh.model, "mmg only for a ship with mmg parameters (ship=kvlcc2)")
     _check(mc.seed >= 0, "mc.seed", mc.seed, ">= 0 (numpy seeds are non-negative)")
     _check(s.mode in ("continuous", "sampled"), "sim.mode", s.mode, "continuous, sampled")
     if s.mode == "sampled":

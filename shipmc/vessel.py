@@ -183,3 +183,67 @@ def servo(delta, delta_E, ship: Ship):
 def ideal_rudder(delta_E, ship: Ship):
     """Rudder angle of an ideal servo (T_E = 0): the clipped command [rad]."""
     return np.clip(ship.K_E * delta_E, -ship.delta_max, ship.delta_max)
+
+
+class Truth:
+    """The truth plant's derivatives: servo, yaw (or surge-sway-yaw) dynamics and kinematics.
+
+    Rows of the state: x, y, psi, r, delta, then a 3-DOF plant's own rows (u, v first;
+    ``contracts.ManoeuvringModel``).  A yaw-only plant (``ShipBatch`` or ``contracts.PlantModel``)
+    moves at U along the heading, plus the physical sea's drift velocity ``v_drift`` across it; a
+    3-DOF plant moves with R(psi) (u, v), its sway driven by the drift force ``Y_drift``.  Both
+    are held per step by the integrator (None: no physical sea)."""
+
+    def __init__(self, ship: Ship, plant, current=(0.0, 0.0)):
+        self.ship, self.plant, self.current = ship, plant, current
+        p = getattr(plant, "n_states", 0)
+        self.ip = slice(5, 5 + p) if p else None  #: a 3-DOF plant's rows (u, v, ...)
+        self.rows = 5 + p
+        self.ideal_servo = ship.T_E <= 0
+        self.v_drift = None  #: sway drift velocity across the heading [m/s] (yaw-only plants)
+        self.Y_drift = None  #: sway drift force [N] (3-DOF plants)
+
+    def states(self, X):
+        """A 3-DOF plant's rows of X (u, v, ...), or None."""
+        return X[self.ip] if self.ip else None
+
+    def velocity(self, psi, q=None):
+        """Ground velocity (north, east) [m/s]: a 3-DOF plant's R(psi) (u, v) plus the current; on a
+        yaw-only plant surge U along psi plus the current, plus the wave drift velocity across the
+        heading where the sea is physical."""
+        cur, U = self.current, self.ship.U
+        c, s = np.cos(psi), np.sin(psi)
+        if q is not None:
+            u, v = q[0], q[1]
+            return u * c - v * s + cur[0], u * s + v * c + cur[1]
+        if self.v_drift is None:
+            return U * c + cur[0], U * s + cur[1]
+        v = self.v_drift
+        return U * c - v * s + cur[0], U * s + v * c + cur[1]
+
+    def yaw_accel(self, X, delta, w):
+        """r' [rad/s^2] at the state X and rudder angle delta [rad]."""
+        if self.ip:
+            return self.plant.rates(X[self.ip], X[3], delta, w, self.Y_drift)[1]
+        return self.plant.yaw_accel(X[3], delta, w)
+
+    def rates(self, X, delta_E, w, out, v=None):
+        """Derivatives of the plant rows into out; returns the rudder angle acting [rad].
+        delta_E: the command [rad]; w: yaw disturbance [rad/s^2]; v: the ground velocity if the
+        caller has it already."""
+        psi, r = X[2], X[3]
+        if self.ideal_servo:
+            delta = ideal_rudder(delta_E, self.ship)
+            out[4] = 0.0
+        else:
+            delta = X[4]
+            out[4] = servo(delta, delta_E, self.ship)
+        if self.ip:
+            q = X[self.ip]
+            out[self.ip], out[3] = self.plant.rates(q, r, delta, w, self.Y_drift)
+            out[0], out[1] = v if v is not None else self.velocity(psi, q)
+        else:
+            out[0], out[1] = v if v is not None else self.velocity(psi)
+            out[3] = self.plant.yaw_accel(r, delta, w)
+        out[2] = r
+        return delta

@@ -1,0 +1,196 @@
+r"""MMG: the 3-DOF manoeuvring model of the MMG standard method (Yasukawa and Yoshimura 2015).
+
+Equations of motion at midship (J Mar Sci Technol 20:37-52, eq. 4), u surge, v sway at midship,
+r yaw rate, hull (H), propeller (P) and rudder (R) forces::
+
+    (m + m_x) u' - (m + m_y) v r - x_G m r^2            = X_H + X_R + X_P
+    (m + m_y) v' + (m + m_x) u r + x_G m r'              = Y_H + Y_R  (+ Y_d)
+    (I_zG + x_G^2 m + J_z) r' + x_G m (v' + u r)         = N_H + N_R            (+ w in r')
+
+    U = sqrt(u^2 + v^2),  beta = atan2(-v, u),  v' = v/U,  r' = r L/U
+    X_H = 1/2 rho L d U^2 (-R_0 + X_vv v'^2 + X_vr v' r' + X_rr r'^2 + X_vvvv v'^4)
+    Y_H = 1/2 rho L d U^2 (Y_v v' + Y_r r' + Y_vvv v'^3 + Y_vvr v'^2 r' + Y_vrr v' r'^2 + Y_rrr r'^3)
+    N_H = 1/2 rho L^2 d U^2 (N_v v' + N_r r' + N_vvv v'^3 + N_vvr v'^2 r' + N_vrr v' r'^2 + N_rrr r'^3)
+    X_P = (1 - t_P) rho n^2 D_P^4 K_T(J),  K_T = k0 + k1 J + k2 J^2,  J = u (1 - w_P) / (n D_P)
+    beta_P = beta - x_P' r',  1 - w_P = (1 - w_P0) (1 + (1 - exp(-C1 |beta_P|)) (C2 - 1))
+             (C2 = C2_plus for beta_P > 0, else C2_minus; ``wake="exp"``: w_P = w_P0 exp(-4 beta_P^2))
+    u_R = eps u (1 - w_P) sqrt(eta (1 + kappa (sqrt(1 + 8 K_T / (pi J^2)) - 1))^2 + 1 - eta),  eta = D_P / H_R
+    v_R = U gamma_R beta_R,  beta_R = beta - l_R' r',  gamma_R = gamma_R_minus (beta_R < 0) | gamma_R_plus
+    F_N = 1/2 rho A_R (u_R^2 + v_R^2) f_alpha sin(delta - atan2(v_R, u_R))
+    X_R = -(1 - t_R) F_N sin(delta),  Y_R = -(1 + a_H) F_N cos(delta),  N_R = -(x_R + a_H x_H) F_N cos(delta)
+
+Modelling choices [documented]: the propeller turns at a constant rate n [1/s], solved so that the
+ship is in surge equilibrium at the configured speed U going straight (the SIMMAN convention);
+I_zG = m (k_zz L)^2, k_zz = 0.25; m = rho nabla; the wave drift sway force Y_d [N] and the yaw
+disturbance w [rad/s^2] (as an acceleration of the hull) are added; the sign convention is the
+project's (x north, y east, psi clockwise, delta > 0 turns to starboard, as in the paper).
+
+Parameters: the ship config's ``mmg`` block (``conf/ship/kvlcc2.yaml``), nondimensional ('primed')
+as in Yasukawa and Yoshimura's Tables; x_G, D_P, H_R [m], A_R [m^2], nabla [m^3]; the positions
+x_P, x_R, x_H, l_R are divided by L; m_x, m_y by 1/2 rho L^2 d, J_z by 1/2 rho L^4 d.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import ConfigError
+from .vessel import RHO_WATER
+
+
+@dataclass
+class MMGParams:
+    """MMG parameters of one hull (units in the module docstring)."""
+
+    nabla: float  #: displacement volume [m^3]
+    x_G: float  #: centre of gravity forward of midship [m]
+    D_P: float  #: propeller diameter [m]
+    H_R: float  #: rudder span [m]
+    A_R: float  #: rudder area [m^2]
+    m_x: float  #: surge added mass [-]
+    m_y: float  #: sway added mass [-]
+    J_z: float  #: yaw added inertia [-]
+    R_0: float  #: straight-ahead resistance coefficient [-]
+    X_vv: float
+    X_vr: float
+    X_rr: float
+    X_vvvv: float
+    Y_v: float
+    Y_r: float
+    Y_vvv: float
+    Y_vvr: float
+    Y_vrr: float
+    Y_rrr: float
+    N_v: float
+    N_r: float
+    N_vvv: float
+    N_vvr: float
+    N_vrr: float
+    N_rrr: float
+    k0: float  #: propeller open-water K_T polynomial
+    k1: float
+    k2: float
+    t_P: float  #: thrust deduction [-]
+    w_P0: float  #: wake fraction going straight [-]
+    x_P: float  #: propeller position / L [-]
+    C1: float  #: wake change in manoeuvres [-]
+    C2_plus: float
+    C2_minus: float
+    t_R: float  #: steering resistance deduction [-]
+    a_H: float  #: rudder force increase factor [-]
+    x_H: float  #: position of the additional lateral force / L [-]
+    x_R: float  #: rudder position / L [-]
+    gamma_R_minus: float  #: flow straightening, beta_R < 0 [-]
+    gamma_R_plus: float  #: flow straightening, beta_R >= 0 [-]
+    l_R: float  #: effective rudder position / L in beta_R [-]
+    epsilon: float  #: wake ratio (1 - w_R) / (1 - w_P) [-]
+    kappa: float  #: propeller-slipstream constant [-]
+    f_alpha: float  #: rudder lift gradient [-]
+    k_zz: float = 0.25  #: yaw radius of gyration / L [-]
+    wake: str = "yasukawa"  #: yasukawa (C1, C2) | exp (w_P0 exp(-4 beta_P^2))
+
+
+class MMG:
+    """MMG 3-DOF truth plant (``ship.model=mmg``) for the ship config's ``mmg`` parameters.
+    States after (x, y, psi, r, delta): u, v [m/s] at midship."""
+
+    n_states = 2
+
+    def __init__(self, params: MMGParams | dict | None = None):
+        self.p = MMGParams(**params) if isinstance(params, dict) else params
+        self.n = None
+
+    def bind(self, batch):
+        """Dimensional constants of the nominal ship and the propeller rate for its speed U."""
+        ship = batch.nominal if hasattr(batch, "nominal") else batch
+        if self.p is None:
+            raise ConfigError(f"ship.model=mmg: ship={ship.name} has no ship.mmg parameters (ship=kvlcc2 has them)")
+        p, L, d = self.p, ship.L, ship.d
+        if p.wake not in ("yasukawa", "exp"):
+            raise ConfigError(f"ship.mmg.wake={p.wake!r}: allowed yasukawa, exp")
+        self.L, self.d, self.U = L, d, ship.U
+        self.m = m = RHO_WATER * p.nabla
+        q = 0.5 * RHO_WATER * L**2 * d
+        self.mx, self.my, self.Jz = p.m_x * q, p.m_y * q, p.J_z * q * L**2
+        self.Iz = m * (p.k_zz * L) ** 2 + p.x_G**2 * m + self.Jz
+        self.eta = p.D_P / p.H_R
+        self.n = self.propeller_rate(ship.U)
+        return self
+
+    def propeller_rate(self, U):
+        """n [1/s] with X_P = R_0 1/2 rho L d U^2 going straight at U: a quadratic in n."""
+        p = self.p
+        ua = (1 - p.w_P0) * U
+        # (1 - t_P) D^2 (k0 n^2 D^2 + k1 ua n D + k2 ua^2) = 1/2 L d U^2 R_0
+        a = p.k0 * p.D_P**2
+        b = p.k1 * ua * p.D_P
+        c = p.k2 * ua**2 - 0.5 * self.L * self.d * U**2 * p.R_0 / ((1 - p.t_P) * p.D_P**2)
+        return (-b + np.sqrt(b * b - 4 * a * c)) / (2 * a)
+
+    def init(self, N):
+        """(u, v) at t = 0: straight ahead at U."""
+        return np.stack([np.full(N, self.U), np.zeros(N)])
+
+    def forces(self, u, v, r, delta):
+        """(X, Y, N) [N, N, N m] of hull, propeller and rudder at midship."""
+        p, L, d, n = self.p, self.L, self.d, self.n
+        U2 = u * u + v * v
+        U = np.sqrt(U2)
+        beta = np.arctan2(-v, u)
+        vp, rp = v / U, r * L / U
+        vp2, rp2 = vp * vp, rp * rp
+        qh = 0.5 * RHO_WATER * L * d * U2
+        X_H = qh * (-p.R_0 + p.X_vv * vp2 + p.X_vr * vp * rp + p.X_rr * rp2 + p.X_vvvv * vp2 * vp2)
+        Y_H = qh * (
+            p.Y_v * vp + p.Y_r * rp + p.Y_vvv * vp2 * vp + p.Y_vvr * vp2 * rp + p.Y_vrr * vp * rp2 + p.Y_rrr * rp2 * rp
+        )
+        N_H = (
+            qh
+            * L
+            * (
+                p.N_v * vp
+                + p.N_r * rp
+                + p.N_vvv * vp2 * vp
+                + p.N_vvr * vp2 * rp
+                + p.N_vrr * vp * rp2
+                + p.N_rrr * rp2 * rp
+            )
+        )
+        beta_P = beta - p.x_P * rp
+        if p.wake == "exp":
+            one_w = 1 - p.w_P0 * np.exp(-4.0 * beta_P * beta_P)
+        else:
+            C2 = np.where(beta_P > 0, p.C2_plus, p.C2_minus)
+            one_w = (1 - p.w_P0) * (1 + (1 - np.exp(-p.C1 * np.abs(beta_P))) * (C2 - 1))
+        J = u * one_w / (n * p.D_P)
+        K_T = p.k0 + p.k1 * J + p.k2 * J * J
+        X_P = (1 - p.t_P) * RHO_WATER * n * n * p.D_P**4 * K_T
+        beta_R = beta - p.l_R * rp
+        v_R = U * np.where(beta_R < 0, p.gamma_R_minus, p.gamma_R_plus) * beta_R
+        slip = 1 + p.kappa * (np.sqrt(1 + 8 * K_T / (np.pi * J * J)) - 1)
+        u_R = p.epsilon * u * one_w * np.sqrt(self.eta * slip * slip + 1 - self.eta)
+        F_N = 0.5 * RHO_WATER * p.A_R * (u_R * u_R + v_R * v_R) * p.f_alpha * np.sin(delta - np.arctan2(v_R, u_R))
+        cd = np.cos(delta)
+        X = X_H + X_P - (1 - p.t_R) * F_N * np.sin(delta)
+        Y = Y_H - (1 + p.a_H) * F_N * cd
+        N = N_H - (p.x_R + p.a_H * p.x_H) * L * F_N * cd
+        return X, Y, N
+
+    def rates(self, q, r, delta, w, Y):
+        """(q' = (u', v') (2, N), r' [rad/s^2]) from q = (u, v) [m/s], r [rad/s], delta [rad],
+        w [rad/s^2] and the sway drift force Y [N] (or None)."""
+        u, v = q[0], q[1]
+        m, mx, my, xG = self.m, self.mx, self.my, self.p.x_G
+        X, Yf, N = self.forces(u, v, r, delta)
+        if Y is not None:
+            Yf = Yf + Y
+        u_dot = (X + (m + my) * v * r + xG * m * r * r) / (m + mx)
+        # the sway-yaw pair is coupled through x_G m: solve the 2x2 system
+        Fy, Fn = Yf - (m + mx) * u * r, N - xG * m * u * r
+        A, B, C = m + my, xG * m, self.Iz
+        det = A * C - B * B
+        v_dot = (C * Fy - B * Fn) / det
+        r_dot = (A * Fn - B * Fy) / det + w
+        return np.stack([u_dot, v_dot]), r_dot
