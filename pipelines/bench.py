@@ -13,7 +13,8 @@ Kalman wave filter and the robust ESO-BFTSM at 10 Hz).  Rows:
 - accuracy: relative difference of cross-track RMS, rudder travel and max rudder against a run
   with a 10x smaller step;
 - memory: peak traced allocation per replicate (numpy reports its buffers to tracemalloc);
-- the cost of each part of the physical sea (sea, sensors, wave filter), batch 4096, one core;
+- the cost of each part of the physical sea (sea, sensors, wave filter) and of the 3-DOF truth
+  plants (Clarke, MMG), batch 4096, one core;
 - the 10,000-replicate study of the robust preset over the full duration in one job.
 """
 
@@ -166,6 +167,8 @@ def main(argv=None):
         ("physical", ["sensors=ideal", "wave_filter=none"], "+ physical sea"),
         ("physical", ["wave_filter=none"], "+ marine sensors"),
         ("physical", [], "+ Kalman wave filter"),
+        ("physical", ["ship.model=clarke"], "on Clarke's 3-DOF truth"),
+        ("physical", ["ship=kvlcc2"], "KVLCC2 on the MMG truth"),
     )
     for preset, over, what in steps:
         cfg = cfg_of(preset, *over, f"sim.duration={dur}", "mc.runs=4096", "mc.batch=4096")

@@ -1,7 +1,8 @@
 """Robustness study the paper did not run: python -m pipelines.robustness [--quick] [--out DIR].
 
 Every controller across wave heights, steering-gear rate limits, initial offsets and model
-uncertainty, on common random numbers; per cell the failure rate (diverged replicates) and the
+uncertainty, on common random numbers (``--plant clarke|mmg``: on a 3-DOF truth plant instead of the
+design model, without the K, T, alpha perturbation); per cell the failure rate (diverged replicates) and the
 rudder wear.  Writes ``cells.csv`` (one row per cell), ``failure_rate.{csv,md}``,
 ``rudder_travel.{csv,md}``, ``xte_steady.{csv,md}``, ``fig_failure_rate.png``,
 ``fig_rudder_wear.png`` and ``finding.md`` into results/robustness/.
@@ -28,9 +29,10 @@ UNCERTAINTY = (0.0, 20.0)  # +- % on K, T, alpha
 
 
 def cell(args):
-    ctrl, Hs, rate, start, unc, runs, duration = args
+    ctrl, Hs, rate, start, unc, runs, duration, truth = args
     over = [
         "scenario=paper",  # the study of the paper's setting (results/robustness/)
+        *truth,
         f"controller={ctrl}",
         f"waves.Hs={Hs}",
         f"ship.rate_max_deg_s={rate}",
@@ -106,6 +108,13 @@ def main(argv=None):
     p = argparse.ArgumentParser(description="Monte-Carlo robustness study")
     p.add_argument("--quick", action="store_true", help="few replicates, short runs (tests)")
     p.add_argument("--out", default="results/robustness")
+    p.add_argument(
+        "--plant",
+        default="norrbin",
+        choices=("norrbin", "clarke", "mmg"),
+        help="truth plant (ship.model); mmg runs KVLCC2. On a 3-DOF truth the mismatch is structural: "
+        "no K, T, alpha perturbation",
+    )
     args = p.parse_args(argv)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -115,7 +124,12 @@ def main(argv=None):
         if args.quick
         else (CONTROLLERS, HS, RATES, STARTS, UNCERTAINTY)
     )
-    jobs = [(c, h, r, s, u, runs, duration) for c, h, r, s, u in itertools.product(*grid)]
+    truth = [] if args.plant == "norrbin" else [f"ship.model={args.plant}"]
+    if args.plant == "mmg":
+        truth.insert(0, "ship=kvlcc2")
+    if truth:
+        grid = grid[:-1] + (UNCERTAINTY[:1],)
+    jobs = [(c, h, r, s, u, runs, duration, truth) for c, h, r, s, u in itertools.product(*grid)]
     with ProcessPoolExecutor(max_workers=CORES) as pool:
         cells = pd.DataFrame(list(pool.map(cell, jobs)))
     cells.to_csv(out / "cells.csv", index=False)
@@ -149,8 +163,9 @@ def main(argv=None):
     )
     ax.legend(fontsize=7)
     save(fig, out / "fig_rudder_wear.png")
-    (out / "finding.md").write_text(finding(cells))
-    print(finding(cells))
+    text = finding(cells) + (f"\nTruth plant: {' '.join(truth)}.\n" if truth else "")
+    (out / "finding.md").write_text(text)
+    print(text)
 
 
 if __name__ == "__main__":

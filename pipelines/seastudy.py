@@ -23,26 +23,16 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
-from scipy.stats import norm
 
-from pipelines.common import CORES, LABELS, cfg_of, plt
+from pipelines.common import CORES, LABELS, cell_table, cfg_of, plt
 from shipmc import aggregation, montecarlo
 
 CONTROLLERS = ("eso_bftsm_robust", "pid", "backstepping", "eso_bntsm", "eso_bftsm")
 FILTERS = ("kalman", "none")
 HS = (1.0, 2.0, 3.0, 4.0, 5.0, 6.0)
 DIRECTIONS = (45.0, 90.0, 135.0, 180.0)  # deg, the direction the waves travel towards (0 following)
+KEYS = ("controller", "wave_filter", "Hs_m", "chi_deg")
 METRICS = ("rudder_travel_deg", "rudder_reversals", "frac_rate_limit", "xte_rms_m", "heading_err_rms_deg")
-
-
-def wilson(k: int, n: int, z: float = norm.ppf(0.975)):
-    """Wilson score interval of a binomial proportion k / n."""
-    if n == 0:
-        return np.nan, np.nan
-    p = k / n
-    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
-    half = z * np.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
-    return centre - half, centre + half
 
 
 def loads_table() -> pd.DataFrame:
@@ -84,23 +74,6 @@ def run_cell(args):
     for k, v in (("chi_deg", chi), ("Hs_m", Hs), ("wave_filter", filt), ("controller", ctrl)):
         df.insert(0, k, v)
     return df
-
-
-def cells(rep: pd.DataFrame) -> pd.DataFrame:
-    rows = []
-    for key, g in rep.groupby(["controller", "wave_filter", "Hs_m", "chi_deg"], sort=False):
-        n, k = len(g), int((g.status == "diverged").sum())
-        lo, hi = wilson(k, n)
-        row = dict(zip(("controller", "wave_filter", "Hs_m", "chi_deg"), key, strict=True))
-        row.update(n=n, n_diverged=k, failure_rate=k / n, failure_ci_lo=lo, failure_ci_hi=hi)
-        ok = g[g.status != "diverged"]
-        for m in METRICS:
-            v = ok[m].to_numpy(float)
-            v = v[np.isfinite(v)]
-            clo, chi_ = aggregation.bootstrap_ci(v)
-            row.update({m: v.mean() if v.size else np.nan, f"{m}_ci_lo": clo, f"{m}_ci_hi": chi_})
-        rows.append(row)
-    return pd.DataFrame(rows)
 
 
 def filter_effect(rep: pd.DataFrame) -> pd.DataFrame:
@@ -239,7 +212,7 @@ def main(argv=None):
             frames.append(df)
             print(f"  cell {i}/{len(jobs)} done", flush=True)
     rep = pd.concat(frames, ignore_index=True)
-    c, eff = cells(rep), filter_effect(rep)
+    c, eff = cell_table(rep, KEYS, METRICS), filter_effect(rep)
     loads_table().round(6).to_csv(out / "loads.csv", index=False)
     c.to_csv(out / "cells.csv", index=False)
     eff.to_csv(out / "filter_effect.csv", index=False)

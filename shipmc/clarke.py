@@ -117,6 +117,18 @@ class ClarkeLinear:
         self.U = ship.U
         return self
 
+    def nomoto(self) -> dict:
+        """Linear-theory Nomoto indices of the bound model (small rudder): K [1/s] = steady r per
+        rad of rudder, T1, T2 [s] = -1/eigenvalues, T3 [s] the zero, T = T1 + T2 - T3 (Nomoto's
+        first-order approximation); ``stable``: both eigenvalues in the left half-plane."""
+        A, Bd = self.A, self.Bd
+        lam = np.linalg.eigvals(A)
+        T1, T2 = sorted(-1 / lam.real, key=abs, reverse=True)
+        T3 = Bd[1] / (A[1, 0] * Bd[0] - A[0, 0] * Bd[1])
+        K = -np.linalg.solve(A, Bd)[1]
+        return {"K": float(K), "T1": float(T1), "T2": float(T2), "T3": float(T3), "T": float(T1 + T2 - T3),
+                "stable": bool(np.all(lam.real < 0))}  # fmt: skip
+
     def init(self, N):
         """(u, v) at t = 0: straight ahead at U."""
         return np.stack([np.full(N, self.U), np.zeros(N)])

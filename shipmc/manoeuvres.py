@@ -16,10 +16,11 @@ the plant's u, v rows), by RK4 at ``dt``; the command is held over each step (a 
 autopilot's zero-order hold).
 
 Nomoto fit [the identification procedure the ship configs' K, T come from]: the first-order model
-T r' + r = K delta is simulated with the rudder angle delta(t) recorded in the 10/10 zig-zag of
-the truth plant, and (K, T) minimise the squared yaw-rate error over the trial (four reversals;
-scipy ``least_squares``).  ``python -m pipelines.manoeuvres`` writes the fits beside
-the trials.
+T r' + r = K (delta - delta_0) is simulated with the rudder angle delta(t) recorded in the 10/10
+zig-zag of the truth plant, and (K, T, delta_0) minimise the squared heading and yaw-rate errors
+(each scaled by its range) over the trial (four reversals; scipy ``least_squares``); delta_0 takes
+up an asymmetry such as the propeller's, which the controllers' ESO estimates as a disturbance.
+``python -m pipelines.manoeuvres`` writes the fits beside the trials.
 """
 
 from __future__ import annotations
@@ -146,18 +147,35 @@ def nomoto_response(t, delta, K: float, T: float, r0: float = 0.0):
     return r
 
 
-def fit_nomoto(t, delta, r, K0: float, T0: float) -> tuple[float, float, float]:
-    """(K [1/s], T [s], RMS yaw-rate error [rad/s]) of T r' + r = K delta(t) fitted to r(t)."""
-    res = least_squares(
-        lambda p: nomoto_response(t, delta, p[0], p[1], r[0]) - r, [K0, T0], bounds=([1e-6, 1.0], [10.0, 1e4])
-    )
-    K, T = res.x
-    return float(K), float(T), float(np.sqrt(np.mean(res.fun**2)))
+def heading(t, r):
+    """psi(t) [rad] from r(t) by the trapezoidal rule, psi(0) = 0."""
+    return np.concatenate([[0.0], np.cumsum(0.5 * (r[1:] + r[:-1]) * np.diff(t))])
 
 
-def nomoto_from_zigzag(truth: Truth) -> tuple[float, float, float]:
-    """The ship config's Nomoto K, T [1/s, s] and fit RMS [rad/s] from the truth's 10/10 zig-zag
-    (four reversals)."""
+def fit_nomoto(t, delta, psi, r, K0: float, T0: float) -> dict:
+    """T r' + r = K (delta - delta_0) fitted to the heading psi(t) and yaw rate r(t) of a trial
+    (residuals scaled by their ranges): K [1/s], T [s], delta_0 [rad] (the rudder the plant needs
+    to go straight, e.g. a propeller's asymmetry), RMS heading error [rad]."""
+    ps, rs = np.ptp(psi) or 1.0, np.ptp(r) or 1.0
+
+    def resid(p):
+        rm = nomoto_response(t, delta - p[2], p[0], p[1], r[0])
+        return np.concatenate([(heading(t, rm) + psi[0] - psi) / ps, (rm - r) / rs])
+
+    res = least_squares(resid, [K0, T0, 0.0], bounds=([1e-6, 1.0, -0.2], [10.0, 1e4, 0.2]))
+    K, T, d0 = res.x
+    rm = nomoto_response(t, delta - d0, K, T, r[0])
+    return {
+        "K": float(K),
+        "T": float(T),
+        "delta_0": float(d0),
+        "psi_rms": float(np.sqrt(np.mean((heading(t, rm) + psi[0] - psi) ** 2))),
+    }
+
+
+def nomoto_from_zigzag(truth: Truth) -> dict:
+    """The ship config's Nomoto K, T (with delta_0 and the fit's RMS heading error, see
+    :func:`fit_nomoto`) from the truth's 10/10 zig-zag (four reversals)."""
     tr = zigzag(truth, np.deg2rad(10), np.deg2rad(10), dt=0.5)["trace"]
     ship: Ship = truth.ship
-    return fit_nomoto(tr["t"][:, 0], tr["delta"][:, 0], tr["r"][:, 0], ship.K, ship.T)
+    return fit_nomoto(tr["t"][:, 0], tr["delta"][:, 0], tr["psi"][:, 0], tr["r"][:, 0], ship.K, ship.T)

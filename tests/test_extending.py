@@ -86,9 +86,9 @@ def test_a_plant_model_replaces_the_truth_and_keeps_the_design_model():
     from shipmc import montecarlo
 
     base = montecarlo.run_batch(_cfg(), [0, 1])
-    same = montecarlo.run_batch(_cfg("+ship.model={_target_:mylab.WeakRudder,factor:1.0}"), [0, 1])
+    same = montecarlo.run_batch(_cfg("ship.model={_target_:mylab.WeakRudder,factor:1.0}"), [0, 1])
     pd.testing.assert_frame_equal(base, same, check_exact=True)
     # the controller designs with b, the truth has 0.7 b: the ESO absorbs the mismatch, and the
     # rudder settles where the weaker rudder balances the moment, delta = -w / (0.7 b)
-    delta, b = _steady_rudder("+ship.model={_target_:mylab.WeakRudder,factor:0.7}")
+    delta, b = _steady_rudder("ship.model={_target_:mylab.WeakRudder,factor:0.7}")
     assert delta == pytest.approx(-2e-4 / (0.7 * b), rel=0.01)

@@ -84,3 +84,27 @@ def test_sea_study_pipeline(tmp_path):
     assert (loads.psi_w_std_deg.diff().dropna() > 0).all() and (loads.mean_drift_rad_s2.diff().dropna() > 0).all()
     for f in ("filter_effect.csv", "fig_wear_vs_hs.png", "fig_wear_vs_direction.png", "finding.md", "table_hs.md"):
         assert (tmp_path / f).exists()
+
+
+def test_manoeuvres_pipeline(tmp_path):
+    run("pipelines.manoeuvres", "--quick", "--out", str(tmp_path))
+    man = pd.read_csv(tmp_path / "manoeuvres.csv")
+    assert set(man.plant) == {"mmg", "norrbin"} and (man.advance_L > 2).all() and (man.tactical_diameter_L < 5).all()
+    fit = pd.read_csv(tmp_path / "nomoto_fit.csv")
+    assert fit.K_ratio.between(0.99, 1.01).all()  # the stored design model is the fit to the MMG zig-zag
+    for f in ("spiral.csv", "fig_zigzag_kvlcc2.png", "fig_spiral.png", "manoeuvres.md"):
+        assert (tmp_path / f).exists()
+
+
+def test_plant_study_pipeline(tmp_path):
+    run("pipelines.plantstudy", "--quick", "--out", str(tmp_path))
+    cells = pd.read_csv(tmp_path / "cells.csv")
+    assert set(zip(cells.ship, cells.plant)) == {
+        ("yulong", "norrbin"),
+        ("yulong", "clarke"),
+        ("kvlcc2", "norrbin"),
+        ("kvlcc2", "mmg"),
+    }
+    three_dof = cells.plant != "norrbin"
+    assert cells.drift_rms_deg[three_dof].gt(0).all() and cells.drift_rms_deg[~three_dof].isna().all()
+    assert len(pd.read_csv(tmp_path / "plant_effect.csv")) == 2

@@ -121,6 +121,8 @@ def test_clarke_steady_turn_is_the_linear_solution():
     v, r = np.linalg.solve(D, b * np.sin(d) * np.cos(d))
     assert out["r"][-1, 0] == pytest.approx(r, rel=1e-6)
     assert out["v"][-1, 0] == pytest.approx(v, rel=1e-6)
+    assert tr.plant.nomoto()["K"] == pytest.approx(r / (np.sin(d) * np.cos(d)), rel=1e-9)
+    assert tr.plant.nomoto()["stable"]
 
 
 def test_turning_circle_of_a_nomoto_ship_is_2U_over_K_delta():
@@ -140,19 +142,21 @@ def test_turning_circle_of_a_nomoto_ship_is_2U_over_K_delta():
 @pytest.mark.parametrize("K, T", [(0.185, 107.3), (0.3, 80.0)])
 def test_nomoto_fit_recovers_a_first_order_ship(K, T):
     tr = _truth("ship=mariner", "ship.T_E=0.5", f"ship.K={K}", f"ship.T={T}")
-    assert manoeuvres.nomoto_from_zigzag(tr)[:2] == pytest.approx((K, T), rel=5e-3)
+    f = manoeuvres.nomoto_from_zigzag(tr)
+    assert (f["K"], f["T"]) == pytest.approx((K, T), rel=5e-3) and abs(f["delta_0"]) < 1e-4
     # from a guess far off: the same fit
     trace = manoeuvres.zigzag(tr, np.deg2rad(10), np.deg2rad(10), dt=0.5)["trace"]
-    t, d, r = (trace[k][:, 0] for k in ("t", "delta", "r"))
-    assert manoeuvres.fit_nomoto(t, d, r, K / 4, 3 * T)[:2] == pytest.approx((K, T), rel=5e-3)
+    t, d, psi, r = (trace[k][:, 0] for k in ("t", "delta", "psi", "r"))
+    f = manoeuvres.fit_nomoto(t, d, psi, r, K / 4, 3 * T)
+    assert (f["K"], f["T"]) == pytest.approx((K, T), rel=5e-3)
 
 
 @pytest.mark.slow
 def test_the_stored_kvlcc2_nomoto_indices_are_the_fit():
     """conf/ship/kvlcc2.yaml's K, T are what the documented procedure gives (1 %)."""
     tr = _truth("ship=kvlcc2")
-    K, T, _ = manoeuvres.nomoto_from_zigzag(tr)
-    assert K == pytest.approx(tr.ship.K, rel=0.01) and T == pytest.approx(tr.ship.T, rel=0.01)
+    f = manoeuvres.nomoto_from_zigzag(tr)
+    assert f["K"] == pytest.approx(tr.ship.K, rel=0.01) and f["T"] == pytest.approx(tr.ship.T, rel=0.01)
 
 
 @pytest.mark.parametrize("model", ["mmg", "clarke"])
