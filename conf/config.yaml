@@ -34,5 +34,7 @@ hydra:
   job:
     chdir: false
   callbacks:
+    slurm:
+      _target_: shipmc.slurm.SlurmCallback
     aggregate:
       _target_: shipmc.aggregation.AggregateCallback

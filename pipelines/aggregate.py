@@ -20,6 +20,8 @@ def main(argv=None):
         return 2
     rep = out["replicates"]
     print(f"{rep['job'].nunique()} jobs, {len(rep)} replicates; swept: {', '.join(rep.attrs['swept']) or '-'}")
+    for m in out["missing"].itertuples():
+        print(f"missing: job #{m.job} (Slurm {m.slurm_job}) ended {m.state} ({m.reason}): {m.overrides}")
     for metric, t in out["tables"].items():
         print(f"\n{metric}\n{t.to_string()}")
     return 0

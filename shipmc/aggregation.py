@@ -224,7 +224,9 @@ def paired_comparisons(rep: pd.DataFrame, swept, label: str = "controller") -> p
 
 def aggregate(sweep_dir) -> dict:
     """Write replicates.csv, summary.csv, tables/<metric>.{csv,tex,md} and paired.csv into
-    ``sweep_dir``, from every finished job (complete or partial sweeps alike)."""
+    ``sweep_dir``, from every finished job (complete or partial sweeps alike); ``missing``: the
+    jobs ``missing.csv`` lists (the Slurm launcher writes it for tasks that ended without
+    results), each also logged with its Slurm state and reason."""
     sweep_dir = Path(sweep_dir)
     rep = collect(sweep_dir)
     swept = rep.attrs["swept"]
@@ -244,7 +246,12 @@ def aggregate(sweep_dir) -> dict:
         (tdir / f"{metric}.md").write_text(f"**{caption}**\n\n" + t.to_markdown() + "\n")
     if not paired.empty:
         write_csv(paired, sweep_dir / "paired.csv")
-    return {"replicates": rep, "summary": summary, "tables": tables, "paired": paired}
+    # jobs a cluster launcher saw end without results (shipmc.slurm): reported, never dropped silently
+    path = sweep_dir / "missing.csv"
+    missing = pd.read_csv(path) if path.exists() else pd.DataFrame()
+    for m in missing.itertuples():
+        log.warning("job #%d is missing: Slurm %s ended %s (%s)", m.job, m.slurm_job, m.state, m.reason)
+    return {"replicates": rep, "summary": summary, "tables": tables, "paired": paired, "missing": missing}
 
 
 def write_csv(df: pd.DataFrame, path: Path) -> None:
