@@ -2,7 +2,8 @@
 
 Diverged replicates have NaN performance metrics (see ``metrics``); they are counted in
 ``n_diverged`` and never enter the statistics.  Confidence intervals are percentile bootstraps of
-the mean (2000 resamples, fixed seed, so the tables are reproducible); paired comparisons use
+the mean (2000 resamples, fixed seed, so the tables are reproducible; above 20,000 values the
+normal interval, :func:`bootstrap_ci`); paired comparisons use
 common random numbers: replicate i of controller A against replicate i of controller B.
 """
 
@@ -61,11 +62,23 @@ CONFIDENCE = 0.95
 BOOTSTRAP = 2000
 
 
+#: above this many values the CI of the mean is the normal (CLT) interval mean +- z s / sqrt(n):
+#: there the percentile bootstrap agrees with it to well within its own resampling error
+#: (tests/test_sweeps.py), and 2000 resamples of a million values would take minutes per metric
+BOOTSTRAP_MAX_N = 20_000
+
+
 def bootstrap_ci(v: np.ndarray, seed: int = 0):
-    """Percentile bootstrap CI of the mean (deterministic: fixed seed)."""
+    """CI of the mean: percentile bootstrap (deterministic: fixed seed) up to
+    :data:`BOOTSTRAP_MAX_N` values, the normal interval above."""
     v = v[np.isfinite(v)]
     if v.size < 2:
         return np.nan, np.nan
+    if v.size > BOOTSTRAP_MAX_N:
+        from scipy.stats import norm
+
+        half = norm.ppf(0.5 + CONFIDENCE / 2) * v.std(ddof=1) / np.sqrt(v.size)
+        return v.mean() - half, v.mean() + half
     rng = np.random.default_rng(seed)
     block = max(1, 2_000_000 // v.size)  # resamples per draw: the index block stays ~16 MB
     means = np.concatenate(

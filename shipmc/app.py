@@ -11,8 +11,10 @@ from __future__ import annotations
 
 import logging
 import os
+import signal
 import socket
 import sys
+import threading
 import time
 import traceback
 from importlib import resources
@@ -26,7 +28,7 @@ from hydra.errors import InstantiationException
 from omegaconf import DictConfig, OmegaConf
 
 from . import aggregation, config, montecarlo
-from .errors import ConfigError
+from .errors import ConfigError, Interrupted
 from .loop import ClosedLoop
 from .validation import refuse_renamed, validate
 
@@ -99,7 +101,10 @@ def run_job(cfg: DictConfig, out: Path) -> pd.DataFrame:
                 f"resume=true: {out} holds results of a different config; allowed: the same config, or a new folder"
             )
         log.info("resume: %s is complete, skipped", out)
-        return pd.read_csv(done)
+        df = pd.read_csv(done)
+        if not (out / "summary.csv").exists():  # killed between metrics.csv and its summary
+            aggregation.write_csv(aggregation.summarise(df), out / "summary.csv")
+        return df
     out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
     last = [-1]
@@ -111,12 +116,13 @@ def run_job(cfg: DictConfig, out: Path) -> pd.DataFrame:
             log.info("%3d%% simulated (%.1f s)", pct, time.perf_counter() - t0)
 
     df = montecarlo.run(cfg, workers=workers(cfg), progress=progress, out=out)
-    summary = aggregation.summarise(df)
     (out / "config.yaml.tmp").write_text(_config_text(cfg))
     os.replace(out / "config.yaml.tmp", out / "config.yaml")
-    # summary before metrics: a job counts as finished when metrics.csv exists
-    aggregation.write_csv(summary, out / "summary.csv")
+    # the replicates first: a job counts as finished when metrics.csv exists, and a kill during the
+    # summary costs only the summary (resume writes it)
     aggregation.write_csv(df, out / "metrics.csv")
+    summary = aggregation.summarise(df)
+    aggregation.write_csv(summary, out / "summary.csv")
     elapsed = time.perf_counter() - t0
     show = summary[summary.metric.isin(aggregation.HEADLINE)].set_index("metric")
     n_ok, n_div = int(show.n_ok.iloc[0]), int(show.n_diverged.iloc[0])
@@ -133,6 +139,10 @@ def run_job(cfg: DictConfig, out: Path) -> pd.DataFrame:
     return df
 
 
+def _raise_interrupted(signum, _frame):
+    raise Interrupted(signum)
+
+
 def input_error(e: BaseException) -> ConfigError | None:
     """The ConfigError behind ``e`` (Hydra wraps errors raised while instantiating), or None."""
     while e is not None:
@@ -146,8 +156,20 @@ def input_error(e: BaseException) -> ConfigError | None:
 
 @hydra.main(config_path=f"pkg://{config.CONF_MODULE}", config_name="config", version_base="1.3")
 def main(cfg: DictConfig) -> None:
+    out = Path(HydraConfig.get().runtime.output_dir)
+    # SIGTERM (a scheduler's stop) as an exception: workers and recordings are closed on the way out
+    if threading.current_thread() is threading.main_thread():  # a launcher may run jobs in threads
+        signal.signal(signal.SIGTERM, _raise_interrupted)
     try:
-        run_job(cfg, Path(HydraConfig.get().runtime.output_dir))
+        run_job(cfg, out)
+    except KeyboardInterrupt as e:
+        signum = getattr(e, "signum", signal.SIGINT)
+        print(
+            f"interrupted ({signal.Signals(signum).name}): {out} has no results (resume=true reruns it); "
+            "finished jobs are kept",
+            file=sys.stderr,
+        )
+        sys.exit(128 + signum)
     except Exception as e:
         err = input_error(e)
         if err is None:

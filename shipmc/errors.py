@@ -1,6 +1,20 @@
-"""Errors that are the user's input, not the code's: shown as one line, exit code 2."""
+"""Errors that are the user's input, not the code's (one line, exit code 2), and interruptions."""
 
 
 class ConfigError(ValueError):
     """A config value outside its allowed range, an unreadable input file or a plug-in that does
     not meet its contract; ``str()`` is the one-line message naming the field."""
+
+
+class Interrupted(KeyboardInterrupt):
+    """SIGTERM (what a scheduler sends) or SIGINT (Ctrl-C) during a job: it stops within seconds,
+    its workers stopped, its recordings closed; exit code 128 + the signal number."""
+
+    def __init__(self, signum: int):
+        import signal
+
+        super().__init__(signal.Signals(signum).name)
+        self.signum = signum
+
+    def __reduce__(self):  # it crosses from a worker process to its parent
+        return Interrupted, (self.signum,)

@@ -10,6 +10,7 @@ new random feature (a new stream) changes none of the existing draws.
 from __future__ import annotations
 
 import hashlib
+import os
 from pathlib import Path
 
 import numpy as np
@@ -20,7 +21,7 @@ from omegaconf import DictConfig, OmegaConf
 from . import contracts
 from .batchmath import wrap
 from .clarke import ClarkeLinear
-from .errors import ConfigError
+from .errors import ConfigError, Interrupted
 from .integrator import Settings, simulate
 from .loop import Loop
 from .metrics import Metrics, MetricSettings
@@ -263,7 +264,18 @@ def run_batch(cfg: DictConfig, indices, trace=None, progress=None, out=None) -> 
     st = settings(cfg)
     m = Metrics(loop.N, loop.ship, loop.track, metric_settings(cfg), loop.observer is not None, sway=_sways(loop))
     rec = recorder(cfg, loop, indices, out) if trace is None else None
-    simulate(loop, st, m, trace=rec.trace if rec else trace, progress=progress)
+    global _IN_BATCH
+    _IN_BATCH = True
+    try:
+        simulate(loop, st, m, trace=rec.trace if rec else trace, progress=progress)
+    except KeyboardInterrupt as e:
+        if rec:
+            rec.interrupted(str(e) or "SIGINT")
+        if _IN_WORKER:  # the parent is stopping the pool: nothing to send back
+            os._exit(128 + getattr(e, "signum", 2))
+        raise
+    finally:
+        _IN_BATCH = False
     df = pd.DataFrame(m.result())
     df.insert(0, "replicate", np.asarray(indices))
     if rec:
@@ -301,13 +313,54 @@ def run(cfg: DictConfig, workers: int = 1, progress=None, out=None) -> pd.DataFr
 
     plain = OmegaConf.create(to_container(cfg))  # resolved: workers need no Hydra context
     frames = [None] * len(parts)
-    with ProcessPoolExecutor(max_workers=min(workers, len(parts))) as pool:
+    pool = ProcessPoolExecutor(max_workers=min(workers, len(parts)), initializer=_worker_init)
+    try:
         futures = {pool.submit(run_batch, plain, idx, None, None, out): j for j, idx in enumerate(parts)}
         for done, f in enumerate(as_completed(futures), 1):
             frames[futures[f]] = f.result()
             if progress:
                 progress(done / len(parts), 0.0)
+    except BaseException:
+        # fail fast: the first error or an interruption stops every worker now, not after its chunk
+        procs = list(pool._processes.values())
+        for proc in procs:
+            proc.terminate()  # a worker closes its recording and stops (_worker_stop)
+        pool.shutdown(wait=False, cancel_futures=True)
+        for proc in procs:
+            proc.join(10)
+            if proc.is_alive():
+                proc.kill()
+        raise
+    pool.shutdown()
     return pd.concat(frames, ignore_index=True)
+
+
+_IN_BATCH = False  #: inside run_batch (a worker's SIGTERM handler then closes the recording first)
+_IN_WORKER = False  #: this process is a worker of run()
+
+
+def _worker_stop(signum, _frame):
+    if _IN_BATCH:
+        raise Interrupted(signum)
+    os._exit(128 + signum)
+
+
+def _worker_init():
+    """A worker leaves SIGINT to its parent, which stops it with SIGTERM; SIGTERM ends a batch as an
+    interruption (its recording closed valid) and an idle worker at once; the worker gets SIGTERM
+    when its parent dies (Linux)."""
+    import signal
+
+    global _IN_WORKER
+    _IN_WORKER = True
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, _worker_stop)
+    try:
+        import ctypes
+
+        ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG
+    except (OSError, AttributeError):
+        pass
 
 
 def to_container(cfg) -> dict:

@@ -177,6 +177,13 @@ class Recorder:
         for entity, (name, scale, _) in SERIES.items():
             rec.send_columns(entity, indexes=times, columns=rr.Scalars.columns(scalars=a[name] * scale))
 
+    def interrupted(self, why: str):
+        """Close the streams valid after an interruption, with a warning event saying so."""
+        for rec in self.streams:
+            rec.log("events", rr.TextLog(f"interrupted ({why}): not recorded after", level="WARN"))
+            rec.flush()
+            rec.disconnect()
+
     def finish(self, metrics_rows):
         """Flush, then log each replicate's path and final metrics (dicts) as static data, and its
         end as an event: diverged (with the reason, an error) or track completed."""

@@ -59,3 +59,18 @@ def test_online_metrics_equal_the_trace(mode):
     assert 0 < m.frac_rate_limit < 1  # the 50 m start does push the 3 deg/s gear
     assert m.eso_err_rms == pytest.approx(np.sqrt(np.mean((a["h_hat"] - a["h"]) ** 2)), rel=1e-9)
     assert m.s_conv_time_s == pytest.approx(last_out(np.abs(a["s"]) > c.metrics.s_band), nan_ok=True)
+
+
+def test_the_ci_of_a_million_replicates_is_the_normal_interval_and_agrees_with_the_bootstrap():
+    """Above BOOTSTRAP_MAX_N the CI is mean +- z s/sqrt(n); on skewed data just above the limit it
+    agrees with an independent percentile bootstrap to a few percent of its width."""
+    from shipmc import aggregation
+
+    rng = np.random.default_rng(1)
+    v = rng.exponential(2.0, aggregation.BOOTSTRAP_MAX_N + 10_000)
+    lo, hi = aggregation.bootstrap_ci(v)
+    half = 1.959964 * v.std(ddof=1) / np.sqrt(v.size)
+    assert (lo, hi) == pytest.approx((v.mean() - half, v.mean() + half), rel=1e-9)
+    means = np.array([v[rng.integers(0, v.size, v.size)].mean() for _ in range(2000)])
+    blo, bhi = np.percentile(means, [2.5, 97.5])
+    assert abs(lo - blo) < 0.05 * (hi - lo) and abs(hi - bhi) < 0.05 * (hi - lo)

@@ -198,3 +198,37 @@ def test_numbers_that_would_change_the_physics_silently_are_refused(override, sa
 
 def test_an_unbounded_track_is_allowed():
     assert shipmc.compose(["mc.runs=1"]).track.length_x == float("inf")
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("sig, workers", [(signal.SIGTERM, 2), (signal.SIGINT, 2), (signal.SIGTERM, 1)])
+def test_a_signal_stops_a_job_at_once_and_cleanly(tmp_path, sig, workers):
+    """SIGTERM (a scheduler) to the job, SIGINT (Ctrl-C) to its process group: exit 128 + signal
+    within seconds, one line and no traceback, no process left, no results, a valid recording."""
+    out = tmp_path / "job"
+    p = subprocess.Popen(
+        [sys.executable, "-m", "shipmc", "mc.runs=4000", f"mc.workers={workers}", f"hydra.run.dir={out}"],
+        cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True,
+    )  # fmt: skip
+    deadline = time.time() + 60
+    while not (out / "replicate_000.rrd").exists() and time.time() < deadline:
+        time.sleep(0.2)
+    time.sleep(2)  # simulating, the recording open
+    t0 = time.time()
+    os.killpg(p.pid, sig) if sig == signal.SIGINT else p.send_signal(sig)
+    _, err = p.communicate(timeout=60)
+    assert p.returncode == 128 + sig, err[-2000:]
+    assert time.time() - t0 < 5
+    assert err.strip().splitlines() == [
+        f"interrupted ({sig.name}): {out} has no results (resume=true reruns it); finished jobs are kept"
+    ]
+    time.sleep(0.5)
+    left = subprocess.run(["pgrep", "-f", f"hydra.run.dir={out}"], capture_output=True, text=True).stdout.split()
+    assert left == []
+    assert not (out / "metrics.csv").exists()
+    rerun = Path(sys.executable).with_name("rerun")
+    if rerun.exists():
+        v = subprocess.run(
+            [str(rerun), "rrd", "verify", str(out / "replicate_000.rrd")], capture_output=True, text=True
+        )
+        assert v.returncode == 0, v.stdout + v.stderr

@@ -21,4 +21,7 @@ table_n3: [0.4, 0.6, 0.3]
 T_E: 1.0
 delta_max_deg: 30.0
 rate_max_deg_s: 10.0
+# truth plant: the design model itself; ship.model=clarke: the linear 3-DOF model of L, B, d, Cb
+# (docs/model.md, Truth plants; results/manoeuvres/ compares the two)
+model: norrbin
 source: "Fossen, MSS frigate.m (Van Amerongen 1982)"

@@ -17,4 +17,7 @@ alpha: 0.0
 T_E: 1.0
 delta_max_deg: 40.0
 rate_max_deg_s: 5.0
+# truth plant: the design model itself; ship.model=clarke: the linear 3-DOF model of L, B, d, Cb
+# (docs/model.md, Truth plants; results/manoeuvres/ compares the two)
+model: norrbin
 source: "Fossen, MSS SIMmariner.m"

@@ -12,4 +12,7 @@ U: 7.2
 K: 0.478
 T: 216.0
 alpha: 30.0
+# truth plant: the design model itself; ship.model=clarke: the linear 3-DOF model of L, B, d, Cb
+# (docs/model.md, Truth plants; results/manoeuvres/ compares the two)
+model: norrbin
 source: "Ning et al. 2021, IEEE Access 9, §IV"
