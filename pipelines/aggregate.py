@@ -1,6 +1,7 @@
 """Aggregate a sweep folder, complete or partial: python -m pipelines.aggregate DIR.
 
-Writes replicates.csv, summary.csv, tables/<metric>.{csv,tex,md} and paired.csv into DIR.
+Writes replicates.csv, summary.csv, tables/<metric>.{csv,tex,md} and paired.csv into DIR, and lists
+the jobs missing.csv names (cluster tasks that ended without results).
 """
 
 import argparse
@@ -22,7 +23,7 @@ def main(argv=None):
     print(f"{rep['job'].nunique()} jobs, {len(rep)} replicates; swept: {', '.join(rep.attrs['swept']) or '-'}")
     for m in out["missing"].itertuples():
         print(f"missing: job #{m.job} (Slurm {m.slurm_job}) ended {m.state} ({m.reason}): {m.overrides}")
-    for metric, t in out["tables"].items():
+    for metric, (_, t) in out["tables"].items():
         print(f"\n{metric}\n{t.to_string()}")
     return 0
 

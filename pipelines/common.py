@@ -19,14 +19,7 @@ from shipmc.trace import Trace  # noqa: E402
 
 config.register()
 CORES = os.cpu_count() or 1
-LABELS = {
-    "eso_bftsm": "ESO-BFTSM",
-    "eso_bntsm": "ESO-BNTSM",
-    "backstepping": "ESO-backstepping",
-    "eso_bftsm_robust": "ESO-BFTSM (robust)",
-    "backstepping_noeso": "backstepping",
-    "pid": "PID",
-}
+LABELS = aggregation.LABELS  # one source for tables, figures and findings
 
 
 def cfg_of(*overrides):

@@ -118,6 +118,8 @@ def collect(sweep_dir) -> pd.DataFrame:
         raise FileNotFoundError(f"{sweep_dir}: no finished job (no */metrics.csv)")
     keys = sorted({k for o in overrides for k in o})
     swept = [k for k in keys if len({o.get(k) for o in overrides}) > 1]
+    # what every job shares (e.g. controller=eso_bntsm held through a waves sweep): recorded, not lost
+    constant = {k: overrides[0][k] for k in keys if k not in swept and all(k in o for o in overrides)}
     for df, o in zip(frames, overrides):
         for j, k in enumerate(swept):
             df.insert(1 + j, k, o.get(k))
@@ -127,11 +129,13 @@ def collect(sweep_dir) -> pd.DataFrame:
         if conv.notna().all():
             out[k] = conv
     out.attrs["swept"] = swept
+    out.attrs["constant"] = {k: v for k, v in constant.items() if k not in ("sweep", "resume")}
     return out
 
 
 def cell_summary(rep: pd.DataFrame, swept) -> pd.DataFrame:
-    """Per sweep cell and metric: n, n_diverged, mean, std, 95% bootstrap CI, p5, p50, p95."""
+    """Per sweep cell and metric: n, n_diverged, n_undefined (replicates that did not diverge but
+    have no value, e.g. never settled), mean, std, 95% bootstrap CI, p5, p50, p95."""
     rows = []
     groups = rep.groupby(list(swept), sort=True, dropna=False) if swept else [((), rep)]
     for key, g in groups:
@@ -141,6 +145,7 @@ def cell_summary(rep: pd.DataFrame, swept) -> pd.DataFrame:
             if c in swept:
                 continue
             v = g.loc[ok, c].to_numpy(float)
+            n_undefined = int((~np.isfinite(v)).sum())  # e.g. never settled: not a number to average
             v = v[np.isfinite(v)]
             lo, hi = bootstrap_ci(v)
             q = np.percentile(v, [5, 50, 95]) if v.size else [np.nan] * 3
@@ -150,6 +155,7 @@ def cell_summary(rep: pd.DataFrame, swept) -> pd.DataFrame:
                     "metric": c,
                     "n": v.size,
                     "n_diverged": int((~ok).sum()),
+                    "n_undefined": n_undefined,
                     "mean": v.mean() if v.size else np.nan,
                     "std": v.std(ddof=1) if v.size > 1 else np.nan,
                     "ci_lo": lo,
@@ -162,16 +168,49 @@ def cell_summary(rep: pd.DataFrame, swept) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def _fmt(mean, lo, hi) -> str:
+#: readable names of the controllers (tables here, figures and findings in pipelines/)
+LABELS = {
+    "eso_bftsm": "ESO-BFTSM",
+    "eso_bntsm": "ESO-BNTSM",
+    "backstepping": "ESO-backstepping",
+    "eso_bftsm_robust": "ESO-BFTSM (robust)",
+    "backstepping_noeso": "backstepping",
+    "pid": "PID",
+}
+#: readable headers, with units, of the usual swept keys
+KEY_LABELS = {
+    "waves.Hs": "Hs [m]",
+    "waves.chi_deg": "wave direction [deg]",
+    "ship.speed": "speed [m/s]",
+    "ship.rate_max_deg_s": "rudder rate limit [deg/s]",
+    "ship.model": "truth plant",
+    "sim.dt": "dt [s]",
+    "sim.Ts": "Ts [s]",
+    "mc.runs": "replicates",
+}
+
+
+def _fmt(mean, lo, hi, n_div=0, n=0, n_undef=0) -> str:
+    """A table cell, mean [lo, hi], rounded to the CI's precision (two significant digits of its
+    width), with the failures (diverged) and the replicates without a value (e.g. never settled)
+    when there are any: a skewed CI stays asymmetric and no digit claims more than the CI supports."""
+    total = n + n_div + n_undef
+    notes = [f"{n_div}/{total} failed"] * bool(n_div) + [f"{n_undef}/{total} never reached"] * bool(n_undef)
+    failed = f" ({'; '.join(notes)})" if notes else ""
     if not np.isfinite(mean):
-        return "n/a"
-    half = (hi - lo) / 2 if np.isfinite(lo) else np.nan
-    return f"{mean:.4g} ± {half:.2g}" if np.isfinite(half) else f"{mean:.4g}"
+        return "n/a" + failed
+    width = hi - lo if np.isfinite(lo) and np.isfinite(hi) else np.nan
+    if np.isfinite(width) and width > 0:
+        d = max(0, 1 - int(np.floor(np.log10(width))))
+        return f"{mean:.{d}f} [{lo:.{d}f}, {hi:.{d}f}]" + failed
+    return f"{mean:.4g}" + failed
 
 
 def paper_tables(summary: pd.DataFrame, swept, label: str = "controller") -> dict:
-    """Wide tables, one per headline metric: rows = the other swept values, columns = controllers
-    (or the single run), cells "mean ± CI half-width"."""
+    """Per headline metric, (numeric, formatted): ``numeric`` has one row per cell and controller
+    (the swept values, mean, ci_lo, ci_hi, n, n_diverged, n_undefined); ``formatted`` is the paper table, rows
+    the other swept values, columns the controllers (or the single run), cells mean [95 % CI] with
+    the failure count, readable headers."""
     cols = label if label in swept else None
     rows = [k for k in swept if k != label]
     out = {}
@@ -179,24 +218,29 @@ def paper_tables(summary: pd.DataFrame, swept, label: str = "controller") -> dic
         s = summary[summary.metric == metric].copy()
         if s.empty:
             continue
-        s["cell"] = [_fmt(m, lo, hi) for m, lo, hi in zip(s["mean"], s.ci_lo, s.ci_hi)]
+        numeric = s[[*swept, "mean", "ci_lo", "ci_hi", "n", "n_diverged", "n_undefined"]].reset_index(drop=True)
+        s["cell"] = [_fmt(*a) for a in zip(s["mean"], s.ci_lo, s.ci_hi, s.n_diverged, s.n, s.n_undefined)]
+        if cols:
+            s[cols] = s[cols].map(lambda c: LABELS.get(c, c))
         if cols and rows:
-            t = s.pivot_table(index=rows, columns=cols, values="cell", aggfunc="first")
+            t = s.pivot_table(index=rows, columns=cols, values="cell", aggfunc="first", sort=False)
         elif cols:
-            t = s.set_index(cols)[["cell"]].T.rename(index={"cell": metric})
+            t = s.set_index(cols)[["cell"]].T.rename(index={"cell": TABLE_METRICS[metric]})
         elif rows:
-            t = s.set_index(rows)[["cell"]].rename(columns={"cell": metric})
+            t = s.set_index(rows)[["cell"]].rename(columns={"cell": TABLE_METRICS[metric]})
         else:
-            t = s[["cell"]].rename(columns={"cell": metric})
+            t = s[["cell"]].rename(columns={"cell": TABLE_METRICS[metric]})
         t.columns.name = None
-        out[metric] = t
+        t.index.names = [KEY_LABELS.get(k, k) for k in t.index.names]
+        out[metric] = (numeric, t)
     return out
 
 
 def paired_comparisons(rep: pd.DataFrame, swept, label: str = "controller") -> pd.DataFrame:
     """Controller pairs on common random numbers, per cell of the other swept parameters:
     mean paired difference (A - B), its bootstrap CI and the Wilcoxon signed-rank p-value, over the
-    replicates where both converged."""
+    replicates where both converged; ``p_fdr_bh``: the p-values adjusted for the number of tests
+    of each metric (Benjamini-Hochberg false discovery rate)."""
     if label not in swept:
         return pd.DataFrame()
     from scipy.stats import wilcoxon
@@ -232,7 +276,18 @@ def paired_comparisons(rep: pd.DataFrame, swept, label: str = "controller") -> p
                             "wilcoxon_p": p,
                         }
                     )
-    return pd.DataFrame(rows)
+    out = pd.DataFrame(rows)
+    if not out.empty:
+        from scipy.stats import false_discovery_control
+
+        # many pairs and cells per metric: Benjamini-Hochberg within each metric's family of tests
+        out["p_fdr_bh"] = np.nan
+        for _, idx in out.groupby("metric").groups.items():
+            p = out.loc[idx, "wilcoxon_p"]
+            ok = p.notna()
+            if ok.any():
+                out.loc[p[ok].index, "p_fdr_bh"] = false_discovery_control(p[ok].to_numpy())
+    return out
 
 
 def aggregate(sweep_dir) -> dict:
@@ -250,12 +305,13 @@ def aggregate(sweep_dir) -> dict:
     write_csv(summary, sweep_dir / "summary.csv")
     tdir = sweep_dir / "tables"
     tdir.mkdir(exist_ok=True)
-    for metric, t in tables.items():
-        t.to_csv(tdir / f"{metric}.csv")
-        caption = f"{TABLE_METRICS[metric]}: mean ± {CONFIDENCE:.0%} CI half-width"
-        tex_caption = caption.replace("%", r"\%").replace("±", r"$\pm$")
-        tex = t.to_latex(escape=True, caption=tex_caption, label=f"tab:{metric}")
-        (tdir / f"{metric}.tex").write_text(tex.replace("±", r"$\pm$"))
+    fixed = ", ".join(f"{k}={v}" for k, v in rep.attrs.get("constant", {}).items())
+    for metric, (numeric, t) in tables.items():
+        write_csv(numeric, tdir / f"{metric}.csv")
+        caption = f"{TABLE_METRICS[metric]}: mean [{CONFIDENCE:.0%} CI] over the replicates that did not diverge"
+        caption += f"; {fixed}" if fixed else ""
+        tex = t.to_latex(escape=True, caption=caption.replace("%", r"\%"), label=f"tab:{metric}")
+        (tdir / f"{metric}.tex").write_text(tex)
         (tdir / f"{metric}.md").write_text(f"**{caption}**\n\n" + t.to_markdown() + "\n")
     if not paired.empty:
         write_csv(paired, sweep_dir / "paired.csv")

@@ -37,8 +37,8 @@ def test_the_walk_through(tmp_path):
     m = pd.read_csv(work / "runs" / "spiral" / "metrics.csv")
     assert len(m) == 16 and (m.status == "ok").all()
     assert (work / "runs" / "spiral" / "replicate_000.rrd").exists()
-    t = pd.read_csv(work / "sweeps" / "mine" / "tables" / "rudder_travel_deg.csv", index_col=0)
-    assert set(t.columns) == {"eso_bftsm_robust", "los_pd"} and list(t.index) == [2, 4]
+    t = pd.read_csv(work / "sweeps" / "mine" / "tables" / "rudder_travel_deg.csv")
+    assert set(t.controller) == {"eso_bftsm_robust", "los_pd"} and sorted(t["waves.Hs"].unique()) == [2, 4]
     paired = pd.read_csv(work / "sweeps" / "mine" / "paired.csv")
     assert set(paired.A) | set(paired.B) == {"eso_bftsm_robust", "los_pd"}
     figs = work / "sweeps" / "mine" / "figures"

@@ -74,3 +74,13 @@ def test_the_ci_of_a_million_replicates_is_the_normal_interval_and_agrees_with_t
     means = np.array([v[rng.integers(0, v.size, v.size)].mean() for _ in range(2000)])
     blo, bhi = np.percentile(means, [2.5, 97.5])
     assert abs(lo - blo) < 0.05 * (hi - lo) and abs(hi - bhi) < 0.05 * (hi - lo)
+
+
+def test_a_table_cell_keeps_the_ci_asymmetric_its_digits_honest_and_counts_the_rest():
+    from shipmc.aggregation import _fmt
+
+    assert _fmt(4.0512, 1.2, 9.7) == "4.1 [1.2, 9.7]"  # skewed: not "4.05 ± 4.2"
+    assert _fmt(0.0054491, 0.0054485, 0.0054497) == "0.0054491 [0.0054485, 0.0054497]"
+    assert _fmt(12.3, 11.0, 13.9, n_div=2, n=14) == "12.3 [11.0, 13.9] (2/16 failed)"
+    assert _fmt(300.0, 250.0, 350.0, n=887, n_undef=39) == "300 [250, 350] (39/926 never reached)"
+    assert _fmt(float("nan"), float("nan"), float("nan"), n_div=16) == "n/a (16/16 failed)"

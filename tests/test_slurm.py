@@ -132,6 +132,11 @@ def test_a_requeued_task_is_waited_for(tmp_path):
             break
         time.sleep(0.2)
     subprocess.run(["scontrol", "requeue", running[0]], check=True)
+    # Slurm holds a requeued task for about two minutes (Reason=BeginTime): once it is pending
+    # again, release it now
+    while array_tasks(array).get(running[0]) not in ("PENDING", None):
+        time.sleep(0.2)
+    subprocess.run(["scontrol", "update", f"JobId={running[0]}", "StartTime=now"], check=True)
     _, err = p.communicate(timeout=600)
     assert p.returncode == 0, err[-3000:]
     rep = pd.read_csv(out / "replicates.csv")

@@ -80,7 +80,7 @@ def test_waves_sweep_writes_jobs_and_aggregates(launcher_sweeps):
     body = "\n".join(line for line in tex.splitlines() if not line.startswith(r"\label"))  # labels may hold _
     assert re.search(r"(?<!\\)%", body) is None and re.search(r"(?<!\\)_", body) is None
     md = (out / "tables" / "rudder_max_deg.md").read_text()
-    assert md.count("\n|") == 6 + 2
+    assert md.count("\n|") == 6 + 2 and "Hs [m]" in md
 
 
 def test_the_launchers_give_identical_numbers(launcher_sweeps):
@@ -99,8 +99,12 @@ def test_paired_controller_comparison(tmp_path):
     b = rep[rep.controller == row.B].set_index("replicate").rudder_travel_deg
     assert row.mean_diff == pytest.approx((a - b).mean())
     assert row.n_pairs == 8
-    tab = pd.read_csv(out / "tables" / "rudder_travel_deg.csv", index_col=0)
-    assert set(tab.columns) == {"eso_bftsm", "pid"}
+    tab = pd.read_csv(out / "tables" / "rudder_travel_deg.csv")
+    assert set(tab.controller) == {"eso_bftsm", "pid"} and tab["mean"].dtype == float
+    assert (tab.ci_lo <= tab["mean"]).all() and (tab["mean"] <= tab.ci_hi).all() and (tab.n == 8).all()
+    md = (out / "tables" / "rudder_travel_deg.md").read_text()
+    assert "ESO-BFTSM" in md and "PID" in md and "mc.runs=8" in md  # names, and the fixed settings
+    assert "p_fdr_bh" in paired.columns and (paired.p_fdr_bh.dropna() >= paired.wilcoxon_p.dropna()).all()
 
 
 def test_partial_sweep_aggregates(tmp_path, launcher_sweeps):
