@@ -4,6 +4,7 @@ numbers, and the figure style."""
 from __future__ import annotations
 
 import os
+import time
 
 import matplotlib
 
@@ -30,8 +31,11 @@ def cfg_of(*overrides):
 def monte_carlo(cells: dict, workers: int = CORES) -> pd.DataFrame:
     """{label columns (dict) : overrides (list)} -> tidy replicates with the label columns."""
     frames = []
-    for labels, over in cells.items():
+    for i, (labels, over) in enumerate(cells.items(), 1):
+        t0 = time.perf_counter()
         df = montecarlo.run(cfg_of(*over), workers=workers)
+        cell = ", ".join(f"{k}={v}" for k, v in dict(labels).items())
+        print(f"  cell {i}/{len(cells)} ({cell}): {len(df)} replicates in {time.perf_counter() - t0:.1f} s", flush=True)
         for k, v in reversed(dict(labels).items()):
             df.insert(0, k, v)
         frames.append(df)

@@ -86,12 +86,12 @@ def check_viewer(cfg: DictConfig) -> None:
             ) from None
 
 
-def run_job(cfg: DictConfig, out: Path) -> pd.DataFrame:
+def run_job(cfg: DictConfig, out: Path, label: str = "") -> pd.DataFrame:
     """Validate, simulate, write metrics.csv, summary.csv and config.yaml into ``out``.
 
     With ``resume=true`` a folder that already holds this job's results (same config) is kept
     as it is and the job is skipped: re-running a killed sweep into its folder runs only the
-    jobs that had not finished."""
+    jobs that had not finished. ``label`` prefixes the progress lines (a sweep's job number)."""
     preflight(cfg)
     done = out / "metrics.csv"
     if cfg.get("resume") and done.exists():
@@ -113,7 +113,7 @@ def run_job(cfg: DictConfig, out: Path) -> pd.DataFrame:
         pct = int(frac * 10) * 10
         if pct > last[0]:
             last[0] = pct
-            log.info("%3d%% simulated (%.1f s)", pct, time.perf_counter() - t0)
+            log.info("%s%3d%% simulated (%.1f s)", label, pct, time.perf_counter() - t0)
 
     df = montecarlo.run(cfg, workers=workers(cfg), progress=progress, out=out)
     (out / "config.yaml.tmp").write_text(_config_text(cfg))
@@ -161,7 +161,10 @@ def main(cfg: DictConfig) -> None:
     if threading.current_thread() is threading.main_thread():  # a launcher may run jobs in threads
         signal.signal(signal.SIGTERM, _raise_interrupted)
     try:
-        run_job(cfg, out)
+        hc = HydraConfig.get()
+        # parallel sweep jobs interleave their lines: each says which job it is
+        multirun = str(hc.mode) in ("MULTIRUN", "RunMode.MULTIRUN")
+        run_job(cfg, out, f"job {hc.job.num}: " if multirun else "")
     except KeyboardInterrupt as e:
         signum = getattr(e, "signum", signal.SIGINT)
         print(

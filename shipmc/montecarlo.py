@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import hashlib
 import os
+import time
 from pathlib import Path
 
 import numpy as np
@@ -309,17 +310,27 @@ def run(cfg: DictConfig, workers: int = 1, progress=None, out=None) -> pd.DataFr
 
             frames.append(run_batch(cfg, idx, progress=prog, out=out))
         return pd.concat(frames, ignore_index=True)
-    from concurrent.futures import ProcessPoolExecutor, as_completed
+    import multiprocessing as mp
+    from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 
     plain = OmegaConf.create(to_container(cfg))  # resolved: workers need no Hydra context
     frames = [None] * len(parts)
-    pool = ProcessPoolExecutor(max_workers=min(workers, len(parts)), initializer=_worker_init)
+    shares = mp.get_context("fork").Array("d", len(parts), lock=False)  # each chunk's fraction done
+    pool = ProcessPoolExecutor(
+        max_workers=min(workers, len(parts)),
+        mp_context=mp.get_context("fork"),
+        initializer=_worker_init,
+        initargs=(shares,),
+    )
     try:
-        futures = {pool.submit(run_batch, plain, idx, None, None, out): j for j, idx in enumerate(parts)}
-        for done, f in enumerate(as_completed(futures), 1):
-            frames[futures[f]] = f.result()
-            if progress:
-                progress(done / len(parts), 0.0)
+        futures = {pool.submit(_run_chunk, plain, idx, out, j): j for j, idx in enumerate(parts)}
+        pending, t0 = set(futures), time.perf_counter()
+        while pending:
+            done, pending = wait(pending, timeout=1.0, return_when=FIRST_COMPLETED)
+            for f in done:
+                frames[futures[f]] = f.result()
+            if progress:  # the workers' progress, as it happens, not only when a chunk ends
+                progress(sum(shares) / len(parts), time.perf_counter() - t0)
     except BaseException:
         # fail fast: the first error or an interruption stops every worker now, not after its chunk
         procs = list(pool._processes.values())
@@ -337,6 +348,16 @@ def run(cfg: DictConfig, workers: int = 1, progress=None, out=None) -> pd.DataFr
 
 _IN_BATCH = False  #: inside run_batch (a worker's SIGTERM handler then closes the recording first)
 _IN_WORKER = False  #: this process is a worker of run()
+_SHARES = None  #: in a worker: the fraction done of each chunk, shared with the parent
+
+
+def _run_chunk(cfg, idx, out, j):
+    def report(frac, _elapsed):
+        _SHARES[j] = frac
+
+    df = run_batch(cfg, idx, None, report, out)
+    _SHARES[j] = 1.0
+    return df
 
 
 def _worker_stop(signum, _frame):
@@ -345,14 +366,14 @@ def _worker_stop(signum, _frame):
     os._exit(128 + signum)
 
 
-def _worker_init():
+def _worker_init(shares=None):
     """A worker leaves SIGINT to its parent, which stops it with SIGTERM; SIGTERM ends a batch as an
     interruption (its recording closed valid) and an idle worker at once; the worker gets SIGTERM
     when its parent dies (Linux)."""
     import signal
 
-    global _IN_WORKER
-    _IN_WORKER = True
+    global _IN_WORKER, _SHARES
+    _IN_WORKER, _SHARES = True, shares
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, _worker_stop)
     try:

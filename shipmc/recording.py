@@ -9,11 +9,13 @@ Entities (units in the names):
 
 =====================================  ==================================================
 ``map/track``                          desired track (static), east right, north up [m]
-``map/path``                           the ship's path so far (static, at the end) [m]
-``map/ship/position``                  ship position [m]
+``map/ship/position``                  ship position [m]; the map view shows all of them up to
+                                       the time cursor: the path so far
 ``map/ship/hull``                      hull outline (L x B), oriented by psi [m]
 ``map/ship/desired_heading``           arrow along psi_d, one ship length [m]
 ``map/ship/cross_track``               segment from the ship to its nearest track point [m]
+``follow/hull``, ``desired_heading``,  the same relative to the ship (ship-centred view, 5 L wide),
+``cross_track``, ``track_tangent``     with the track's tangent at the nearest point, +-3 L [m]
 ``plots/cross_track/xte_m``            dy [m]
 ``plots/heading/psi_deg``, ``psi_d_deg``  heading and desired heading [deg]
 ``plots/rudder/delta_deg``, ``delta_E_deg``  rudder angle and command [deg]
@@ -56,7 +58,11 @@ def to_map(x, y):
     return np.stack([y, -x], axis=-1)
 
 
-def blueprint():
+def blueprint(ship_length: float = 100.0):
+    """Map of the whole track with the path so far (the ship's positions up to the time cursor), a
+    view that follows the ship (a ship-centred frame 5 ship lengths wide: hull, desired heading,
+    cross-track segment and the track's tangent), events, metrics, config,
+    and the time series, each showing the whole run."""
     plots = [
         rrb.TimeSeriesView(origin=f"/plots/{g}", name=name)
         for g, name in (
@@ -72,7 +78,26 @@ def blueprint():
     return rrb.Blueprint(
         rrb.Horizontal(
             rrb.Vertical(
-                rrb.Spatial2DView(origin="/map", name="map (east right, north up) [m]"),
+                rrb.Horizontal(
+                    rrb.Spatial2DView(
+                        origin="/map",
+                        name="track and path so far (east right, north up) [m]",
+                        contents=["/map/track", "/map/ship/position"],
+                        time_ranges=rrb.VisibleTimeRange(
+                            "time",
+                            start=rrb.TimeRangeBoundary.infinite(),
+                            end=rrb.TimeRangeBoundary.cursor_relative(),
+                        ),
+                    ),
+                    rrb.Spatial2DView(
+                        origin="/follow",
+                        name="following the ship (ship-centred, north up) [m]",
+                        visual_bounds=rrb.VisualBounds2D(
+                            x_range=[-2.5 * ship_length, 2.5 * ship_length],
+                            y_range=[-2.5 * ship_length, 2.5 * ship_length],
+                        ),
+                    ),
+                ),
                 rrb.Tabs(
                     rrb.TextLogView(origin="/events", name="events"),
                     rrb.TextDocumentView(origin="/meta/metrics", name="metrics"),
@@ -111,21 +136,29 @@ class Recorder:
             rec = rr.RecordingStream("shipmc", recording_id=f"{run_id}-replicate_{rep:03d}")
             if sink == "save":
                 path = Path(out) / f"replicate_{rep:03d}.rrd"
-                rec.save(path, default_blueprint=blueprint())
+                rec.save(path, default_blueprint=blueprint(ship.L))
                 self.paths.append(path)
             elif sink == "spawn":
-                rec.spawn(default_blueprint=blueprint())
+                rec.spawn(default_blueprint=blueprint(ship.L))
             elif sink == "connect":
-                rec.connect_grpc(url, default_blueprint=blueprint())
+                rec.connect_grpc(url, default_blueprint=blueprint(ship.L))
             else:
                 raise ValueError(f"record.sink={sink!r}: allowed save, spawn, connect, none")
             rec.log("meta/config", rr.TextDocument(config_yaml, media_type="text/plain"), static=True)
             for entity, (_, _, label) in SERIES.items():
                 rec.log(entity, rr.SeriesLines(names=label), static=True)
             self._log_track(rec, track, extent)
+            # colours that tell the overlays apart: track grey, desired heading green, cross-track red
+            for entity, colour in (
+                ("follow/track_tangent", (120, 120, 120)),
+                ("follow/cross_track", (230, 60, 60)),
+                ("map/ship/cross_track", (230, 60, 60)),
+            ):
+                rec.log(entity, rr.LineStrips2D.from_fields(colors=[colour]), static=True)
+            for entity in ("follow/desired_heading", "map/ship/desired_heading"):
+                rec.log(entity, rr.Arrows2D.from_fields(colors=[(60, 200, 90)]), static=True)
             self.streams.append(rec)
         self.trace = Trace(positions, every=every, chunk=chunk, on_chunk=self._send)
-        self.xy = [[] for _ in replicates]
 
     @staticmethod
     def _log_track(rec, track, extent):
@@ -154,7 +187,6 @@ class Recorder:
         T = len(a["t"])
         x, y, psi = a["x"], a["y"], a["psi"]
         pos = to_map(x, y)
-        self.xy[j].append(pos)
         rec.send_columns("map/ship/position", indexes=times, columns=rr.Points2D.columns(positions=pos))
         rec.send_columns(
             "map/ship/hull",
@@ -174,8 +206,42 @@ class Recorder:
             indexes=times,
             columns=rr.LineStrips2D.columns(strips=list(np.stack([pos, foot], 1))).partition([1] * T),
         )
+        self._send_follow(rec, times, a, pos, foot, arrow)
         for entity, (name, scale, _) in SERIES.items():
             rec.send_columns(entity, indexes=times, columns=rr.Scalars.columns(scalars=a[name] * scale))
+
+    def _send_follow(self, rec, times, a, pos, foot, arrow):
+        """The ship-centred view: everything relative to the ship's position, so the view stays on it
+        at a scale where the hull and the cross-track segment are visible."""
+        T, L = len(a["t"]), self.ship.L
+        origin = pos[:, None, :]
+        rec.send_columns(
+            "follow/hull",
+            indexes=times,
+            columns=rr.LineStrips2D.columns(strips=list(self._hull(a["x"], a["y"], a["psi"]) - origin)).partition(
+                [1] * T
+            ),
+        )
+        rec.send_columns(
+            "follow/desired_heading",
+            indexes=times,
+            columns=rr.Arrows2D.columns(origins=np.zeros((T, 2)), vectors=arrow),
+        )
+        rec.send_columns(
+            "follow/cross_track",
+            indexes=times,
+            columns=rr.LineStrips2D.columns(strips=list(np.stack([0 * foot, foot - pos], 1))).partition([1] * T),
+        )
+        # the track near the ship: its tangent at the nearest point, 3 ship lengths either way
+        psi_p = a["psi_p"]
+        t = to_map(3 * L * np.cos(psi_p), 3 * L * np.sin(psi_p))
+        rec.send_columns(
+            "follow/track_tangent",
+            indexes=times,
+            columns=rr.LineStrips2D.columns(strips=list(np.stack([foot - pos - t, foot - pos + t], 1))).partition(
+                [1] * T
+            ),
+        )
 
     def interrupted(self, why: str):
         """Close the streams valid after an interruption, with a warning event saying so."""
@@ -202,8 +268,6 @@ class Recorder:
             elif row["status"] == "done":
                 rec.set_time("time", duration=row["duration_s"])
                 rec.log("events", rr.TextLog(f"track completed at t = {row['duration_s']:g} s", level="INFO"))
-            if self.xy[j]:
-                rec.log("map/path", rr.LineStrips2D([np.concatenate(self.xy[j])], colors=[(30, 110, 220)]), static=True)
             table = "\n".join(
                 ["| metric | value |", "|---|---|"] + [f"| {k} | {v} |" for k, v in metrics_rows[j].items()]
             )

@@ -110,3 +110,18 @@ def test_spawn_without_a_display_and_connect_without_a_viewer_are_refused(monkey
     s.close()  # a port nobody listens on
     with pytest.raises(ConfigError, match="record.url=.*no Rerun viewer listening"):
         shipmc.compose(["record=connect", f"record.url=rerun+http://127.0.0.1:{port}/proxy"])
+
+
+def test_the_follow_view_is_ship_centred_and_the_path_is_not_drawn_ahead(recorded):
+    out, _, a = recorded
+    data = read_back(out / "replicate_002.rrd")
+    t, hulls = data["/follow/hull"]["LineStrips2D:strips"]
+    np.testing.assert_allclose(t, a["t"], atol=1e-9)  # one hull per sample instant, time-indexed
+    hull = np.array(hulls[-1][0], float)
+    L = 126.0
+    assert np.abs(hull).max() < L  # relative to the ship: the bow half a length from the origin
+    # the cross-track segment runs from the ship to its nearest track point, |dy| long
+    seg = np.array(data["/follow/cross_track"]["LineStrips2D:strips"][1][-1][0], float)
+    assert np.allclose(seg[0], 0) and np.hypot(*seg[1]) == pytest.approx(abs(a["dy"][-1, 0]), rel=1e-6, abs=1e-9)
+    # no static whole-path entity: the map shows the positions up to the time cursor instead
+    assert "/map/path" not in data
