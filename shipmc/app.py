@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import logging
 import os
+import re
 import signal
 import socket
 import sys
@@ -223,6 +224,59 @@ def help_text() -> str:
     )
 
 
+def precheck(args) -> None:
+    """Before Hydra starts (and makes a run folder): compose the config the command line asks for
+    and validate it, once per value of each swept key (the other keys at their first value); Hydra's
+    own composition errors (an unknown option or key, a malformed override) become
+    :class:`ConfigError` too, so every input error is one line and exit 2 and leaves nothing on disk.
+    Skipped when Hydra flags other than -m are given (--cfg, --info, ...): Hydra handles those."""
+    from hydra.core.override_parser.overrides_parser import OverridesParser
+    from hydra.errors import HydraException
+    from omegaconf.errors import OmegaConfBaseException
+
+    if any(a.startswith("-") and a not in ("-m", "--multirun") for a in args):
+        return
+    try:
+        parsed = OverridesParser.create().parse_overrides([a for a in args if not a.startswith("-")])
+        keys, choices = [], []
+        for o in parsed:
+            key = o.input_line.split("=", 1)[0]
+            if key.lstrip("+~").startswith("hydra"):
+                continue  # launcher and output settings: Hydra's, checked by Hydra
+            values = list(o.sweep_string_iterator()) if o.is_sweep_override() else [None]
+            keys.append((key, o.input_line))
+            choices.append(values)
+        base = [line if v[0] is None else f"{k}={v[0]}" for (k, line), v in zip(keys, choices)]
+        variants = [base] + [
+            base[:i] + [f"{k}={v}"] + base[i + 1 :] for i, ((k, _), vs) in enumerate(zip(keys, choices)) for v in vs[1:]
+        ]
+        for over in variants:
+            validate(_compose(over))
+    except (HydraException, OmegaConfBaseException) as e:
+        raise ConfigError(_one_line(e)) from None
+
+
+def _compose(overrides):
+    from hydra import compose, initialize_config_module
+
+    with initialize_config_module(config_module=config.CONF_MODULE, version_base="1.3"):
+        return compose(config_name="config", overrides=list(overrides))
+
+
+def _one_line(e: Exception) -> str:
+    """Hydra's composition error as one line: its message and the options it lists; for a key that
+    does not exist, which keys do (instead of Hydra's hint to add it with +, unchecked)."""
+    text = str(e).split("Config search path")[0]
+    lines = [ln.strip() for ln in text.splitlines() if ln.strip()]
+    bad = re.search(r"Could not override '([^']+)'", text)
+    if bad and "To append to your config" in text:
+        return f"{bad.group(1)}: no such key (`shipmc --cfg job` prints the config with every key)"
+    if any(ln.startswith("Available options") for ln in lines):
+        i = next(i for i, ln in enumerate(lines) if ln.startswith("Available options"))
+        lines = lines[:i] + [f"{lines[i].rstrip(':').lower()}: {', '.join(lines[i + 1 :])}"]
+    return "; ".join(ln for ln in lines if not ln.startswith(("full_key", "object_type", "reference_type")))
+
+
 def cli() -> None:
     """The ``shipmc`` console script (and ``python -m shipmc``)."""
     args = sys.argv[1:]
@@ -231,6 +285,7 @@ def cli() -> None:
         return
     try:
         refuse_renamed(a for a in args if not a.startswith("-"))
+        precheck(args)
     except ConfigError as e:
         print(f"error: {e}", file=sys.stderr)
         sys.exit(2)

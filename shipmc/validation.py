@@ -7,6 +7,7 @@ as one line with exit code 2, the Python API raises it as :class:`~shipmc.errors
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import re
 
@@ -54,8 +55,25 @@ def _numbers(node, prefix=""):
         yield prefix[:-1], node
 
 
+def refuse_unknown_keys(node: DictConfig, path: str = "") -> None:
+    """A key the schema does not declare (a typo added with Hydra's ``+key=``, which Hydra itself
+    suggests) would be ignored silently: refuse it, naming the keys that exist."""
+    t = OmegaConf.get_type(node)
+    if dataclasses.is_dataclass(t):
+        allowed = {f.name for f in dataclasses.fields(t)}
+        for k in node.keys():
+            if k not in allowed:
+                where = path[:-1] or "the config"
+                raise ConfigError(f"{path}{k}: no such key in {where} (its keys: {', '.join(sorted(allowed))})")
+    for k in node.keys():
+        child = node._get_node(k)
+        if isinstance(child, DictConfig) and not child._is_none() and not child._is_missing():
+            refuse_unknown_keys(child, f"{path}{k}.")
+
+
 def validate(cfg: DictConfig) -> None:
     """Raise ConfigError for the first value out of its range."""
+    refuse_unknown_keys(cfg)
     for key, v in _numbers(OmegaConf.to_container(cfg, resolve=True)):
         # a NaN anywhere (a gain, a threshold, a speed) would silently change the physics
         _check(not math.isnan(v) and (math.isfinite(v) or key in INFINITE_OK), key, v, "a finite number")

@@ -74,14 +74,28 @@ def test_bad_input_is_one_line_on_the_cli(tmp_path, override, field):
 @pytest.mark.parametrize(
     "override, says",
     [
-        ("controller=foo", "Available options in 'controller'"),
-        ("waves.wave_height=3", "wave_height"),
+        ("controller=foo", "available options in 'controller': backstepping, backstepping_noeso, eso_bftsm"),
+        ("waves.wave_height=3", "waves.wave_height: no such key"),
+        ("+waves.wave_height=3", "waves.wave_height: no such key in waves (its keys: Hs, chi_deg,"),
         ("mc.runs=many", "mc.runs"),
+        ("+sweep=nosuch", "available options in 'sweep':"),
     ],
 )
-def test_composition_errors_are_short_and_list_options(override, says):
-    p = cli(override)
-    assert p.returncode != 0 and says in p.stderr and "Traceback" not in p.stderr
+def test_composition_errors_are_one_line_exit_2_and_write_nothing(tmp_path, override, says):
+    """Hydra's composition errors as the project's own: one line, exit 2, no run folder; a misspelt
+    key added with Hydra's suggested + is refused too, not silently ignored."""
+    p = cli(override, f"hydra.run.dir={tmp_path}/run", f"hydra.sweep.dir={tmp_path}/sweep")
+    assert p.returncode == 2 and "Traceback" not in p.stderr
+    lines = p.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("error: ") and says in lines[0], lines
+    assert not (tmp_path / "run").exists() and not (tmp_path / "sweep").exists()
+
+
+@pytest.mark.slow
+def test_every_value_of_a_command_line_sweep_is_checked_before_any_job_runs(tmp_path):
+    p = cli("-m", "waves.Hs=1,-2", "mc.runs=1", "sim.duration=1", f"hydra.sweep.dir={tmp_path}/sweep")
+    assert p.returncode == 2 and p.stderr.strip().startswith("error: waves.Hs=-2.0 is out of range")
+    assert not (tmp_path / "sweep").exists()
 
 
 @pytest.mark.slow
