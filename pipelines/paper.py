@@ -4,7 +4,7 @@ Writes ``sensitivity_a1.{csv,md}`` (the a1 = 1/T choice against the printed a1 =
 ``table1.csv`` (Hs, PM peak frequency and period, encounter peak frequencies), the figures
 ``fig04_spectra.png`` ... ``fig11_heading_comparison.png`` in the spirit of the paper's Figs 4-11,
 and ``comparison.csv``/``comparison.md``: ESO-BFTSM vs ESO-BNTSM vs ESO-backstepping over
-Monte-Carlo replicates on common random numbers (mean ± 95 % bootstrap CI).
+Monte-Carlo replicates on common random numbers (mean [95 % bootstrap CI]).
 Scenario: ``scenario=paper`` (the paper's YULONG, 7.2 m/s, Hs = 3 m, its track and gains, the
 calibrated sea and true-state feedback).
 """
@@ -143,7 +143,7 @@ def main(argv=None):
     wide.to_csv(out / "comparison.csv")
     (out / "comparison.md").write_text(
         f"**ESO-BFTSM vs ESO-BNTSM vs ESO-backstepping**: {runs} replicates of {duration} s each, "
-        "common random numbers, mean ± 95 % bootstrap CI half-width\n\n" + wide.to_markdown() + "\n"
+        "common random numbers, mean [95 % bootstrap CI]\n\n" + wide.to_markdown() + "\n"
     )
     # the numbers docs/paper.md quotes, for replicate 0 of the paper controller
     t, d = tr["t"], deg(tr["delta"])
@@ -164,7 +164,7 @@ def main(argv=None):
     sens.to_csv(out / "sensitivity_a1.csv")
     (out / "sensitivity_a1.md").write_text(
         f"**ESO-BFTSM with a1 = 1/T (default) and a1 = K/T**: {runs} replicates of {duration} s, common "
-        "random numbers, mean ± 95 % bootstrap CI half-width\n\n" + sens.to_markdown() + "\n"
+        "random numbers, mean [95 % bootstrap CI]\n\n" + sens.to_markdown() + "\n"
     )
     print(wide.to_string())
     print(f"written {out}")

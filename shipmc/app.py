@@ -241,8 +241,9 @@ def precheck(args) -> None:
         keys, choices = [], []
         for o in parsed:
             key = o.input_line.split("=", 1)[0]
-            if key.lstrip("+~").startswith("hydra"):
-                continue  # launcher and output settings: Hydra's, checked by Hydra
+            if key.lstrip("+~").startswith("hydra") and key != "hydra.searchpath":
+                continue  # launcher and output settings: Hydra's, checked by Hydra (the search path
+                # decides which options exist, so it is kept)
             values = list(o.sweep_string_iterator()) if o.is_sweep_override() else [None]
             keys.append((key, o.input_line))
             choices.append(values)

@@ -338,8 +338,8 @@ def run(cfg: DictConfig, workers: int = 1, progress=None, out=None) -> pd.DataFr
             proc.terminate()  # a worker closes its recording and stops (_worker_stop)
         pool.shutdown(wait=False, cancel_futures=True)
         for proc in procs:
-            proc.join(10)
-            if proc.is_alive():
+            proc.join(10)  # closing a recording takes well under a second, longer on a loaded machine
+            if proc.is_alive():  # stuck: the exit must not wait for it
                 proc.kill()
         raise
     pool.shutdown()

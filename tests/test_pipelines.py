@@ -1,5 +1,6 @@
 """Each pipeline in quick mode, as a new user would run it."""
 
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -38,7 +39,9 @@ def test_paper_pipeline(tmp_path):
         assert (tmp_path / f"fig{n}.png").stat().st_size > 10_000
     comp = pd.read_csv(tmp_path / "comparison.csv", index_col=0)
     assert list(comp.columns) == ["ESO-BFTSM", "ESO-BNTSM", "ESO-backstepping"]
-    assert "rudder_travel_deg" in comp.index and "±" in comp.loc["rudder_max_deg", "ESO-BFTSM"]
+    assert "rudder_travel_deg" in comp.index and re.fullmatch(
+        r"[\d.]+ \[[\d.]+, [\d.]+\]( \(.*\))?", comp.loc["rudder_max_deg", "ESO-BFTSM"]
+    )
 
 
 def test_robustness_pipeline(tmp_path):

@@ -232,7 +232,7 @@ def test_a_signal_stops_a_job_at_once_and_cleanly(tmp_path, sig, workers):
     os.killpg(p.pid, sig) if sig == signal.SIGINT else p.send_signal(sig)
     _, err = p.communicate(timeout=60)
     assert p.returncode == 128 + sig, err[-2000:]
-    assert time.time() - t0 < 5
+    assert time.time() - t0 < 15  # about 0.4 s on a quiet machine; a loaded CI machine needs more
     assert err.strip().splitlines() == [
         f"interrupted ({sig.name}): {out} has no results (resume=true reruns it); finished jobs are kept"
     ]

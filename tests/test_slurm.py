@@ -146,7 +146,8 @@ def test_a_requeued_task_is_waited_for(tmp_path):
 def test_a_job_over_its_time_limit_is_reported(tmp_path):
     out = tmp_path / "s"
     # two jobs: 2 replicates (seconds) and 6000 (minutes, over the 1-minute limit)
-    p = run(out, "waves.Hs=3", "mc.runs=2,6000", "hydra.launcher.timeout_min=1")
+    # submitit's warning signal 15 s before the limit (its default, 120 s, would reach both at once)
+    p = run(out, "waves.Hs=3", "mc.runs=2,6000", "hydra.launcher.timeout_min=1", "hydra.launcher.signal_delay_s=15")
     assert p.returncode == 3, p.stderr[-3000:]
     missing = pd.read_csv(out / "missing.csv")
     assert list(missing.job) == [1] and list(missing.state) == ["TIMEOUT"]
