@@ -116,7 +116,7 @@ def test_clarke_steady_turn_is_the_linear_solution():
     """Small rudder, stable hull (Mariner): the trial's steady (v, r) solves D [v, r] = b sin d cos d."""
     tr = _truth("ship=mariner", "ship.model=clarke", "ship.T_E=0")
     d = np.deg2rad(1.0)
-    out = manoeuvres.run(tr, lambda t, X: np.full(1, d), 6000.0, 0.5)
+    out = manoeuvres.run(tr, lambda t, X: np.full(1, d), 6000.0, 2.0)  # RK4's fixed point is the exact one
     M, D, b = ClarkeLinear().matrices(tr.ship)
     v, r = np.linalg.solve(D, b * np.sin(d) * np.cos(d))
     assert out["r"][-1, 0] == pytest.approx(r, rel=1e-6)
@@ -139,6 +139,7 @@ def test_turning_circle_of_a_nomoto_ship_is_2U_over_K_delta():
     assert tc["transfer_m"] == pytest.approx(np.trapezoid(tr.ship.U * np.sin(psi), t), rel=1e-4)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("K, T", [(0.185, 107.3), (0.3, 80.0)])
 def test_nomoto_fit_recovers_a_first_order_ship(K, T):
     tr = _truth("ship=mariner", "ship.T_E=0.5", f"ship.K={K}", f"ship.T={T}")
@@ -159,6 +160,7 @@ def test_the_stored_kvlcc2_nomoto_indices_are_the_fit():
     assert f["K"] == pytest.approx(tr.ship.K, rel=0.01) and f["T"] == pytest.approx(tr.ship.T, rel=0.01)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("model", ["mmg", "clarke"])
 def test_batch_equals_single_runs_on_a_3dof_plant(cfg, model):
     c = cfg(
