@@ -87,3 +87,16 @@ def cell_table(rep: pd.DataFrame, keys, metrics) -> pd.DataFrame:
             row.update({m: v.mean() if v.size else np.nan, f"{m}_ci_lo": clo, f"{m}_ci_hi": chi_})
         rows.append(row)
     return pd.DataFrame(rows)
+
+
+def run_cells(fn, jobs) -> pd.DataFrame:
+    """``fn(job)`` (a DataFrame of replicates) for every job on all cores, each cell reported as it
+    finishes; the frames concatenated in job order."""
+    from concurrent.futures import ProcessPoolExecutor
+
+    frames = []
+    with ProcessPoolExecutor(max_workers=CORES) as pool:
+        for i, df in enumerate(pool.map(fn, jobs), 1):
+            frames.append(df)
+            print(f"  cell {i}/{len(jobs)} done", flush=True)
+    return pd.concat(frames, ignore_index=True)

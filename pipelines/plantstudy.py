@@ -18,13 +18,12 @@ from __future__ import annotations
 
 import argparse
 import itertools
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
-from pipelines.common import CORES, LABELS, cell_table, cfg_of
+from pipelines.common import CORES, LABELS, cell_table, cfg_of, run_cells
 from shipmc import aggregation, montecarlo
 
 CONTROLLERS = ("eso_bftsm_robust", "eso_bftsm", "eso_bntsm", "backstepping", "pid")
@@ -122,12 +121,7 @@ def main(argv=None):
     ctrls = CONTROLLERS[:1] if args.quick else CONTROLLERS
     jobs = [(c, s, m, runs, duration) for c, (s, m) in itertools.product(ctrls, PLANTS)]
     print(f"{len(jobs)} cells x {runs} replicates x {duration:g} s on {CORES} processes", flush=True)
-    with ProcessPoolExecutor(max_workers=CORES) as pool:
-        frames = []
-        for i, df in enumerate(pool.map(run_cell, jobs), 1):
-            frames.append(df)
-            print(f"  cell {i}/{len(jobs)} done", flush=True)
-    rep = pd.concat(frames, ignore_index=True)
+    rep = run_cells(run_cell, jobs)
     c, eff = cell_table(rep, KEYS, METRICS), plant_effect(rep)
     c.to_csv(out / "cells.csv", index=False, float_format="%.5g")
     eff.to_csv(out / "plant_effect.csv", index=False, float_format="%.5g")

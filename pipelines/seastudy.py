@@ -18,13 +18,12 @@ from __future__ import annotations
 
 import argparse
 import itertools
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
-from pipelines.common import CORES, LABELS, cell_table, cfg_of, plt
+from pipelines.common import CORES, LABELS, cell_table, cfg_of, plt, run_cells
 from shipmc import aggregation, montecarlo
 
 CONTROLLERS = ("eso_bftsm_robust", "pid", "backstepping", "eso_bntsm", "eso_bftsm")
@@ -206,12 +205,7 @@ def main(argv=None):
     jobs = [(c, f, h, 135.0, runs, duration) for c, f, h in itertools.product(CONTROLLERS, FILTERS, hs)]
     jobs += [(c, f, 3.0, d, runs, duration) for c, f, d in itertools.product(CONTROLLERS, FILTERS, dirs) if d != 135.0]
     print(f"{len(jobs)} cells x {runs} replicates x {duration:g} s on {CORES} processes", flush=True)
-    with ProcessPoolExecutor(max_workers=CORES) as pool:
-        frames = []
-        for i, df in enumerate(pool.map(run_cell, jobs), 1):
-            frames.append(df)
-            print(f"  cell {i}/{len(jobs)} done", flush=True)
-    rep = pd.concat(frames, ignore_index=True)
+    rep = run_cells(run_cell, jobs)
     c, eff = cell_table(rep, KEYS, METRICS), filter_effect(rep)
     loads_table().round(6).to_csv(out / "loads.csv", index=False)
     c.to_csv(out / "cells.csv", index=False)

@@ -159,8 +159,8 @@ class Sampled(Scheme):
         self.sample_dt = self.m * st.dt
         obs = loop.observer
         self.Phi, self.Gamma, self.Lobs = obs.discretise(st.Ts) if obs else (None,) * 3
-        self.np = self.cl.truth.rows  # plant rows: x, y, psi, r, delta (u, v, ...)
-        self.Xa = np.empty((self.np, loop.N))
+        self.rows = self.cl.truth.rows  # plant rows: x, y, psi, r, delta (u, v, ...)
+        self.Xa = np.empty((self.rows, loop.N))
         self.delta_E = None
         self.measured = loop.sensors is not None or loop.sea is not None or loop.wave_filter is not None
         self.sigma_true = None
@@ -185,7 +185,7 @@ class Sampled(Scheme):
     def _truth(self, sig, X, psi, r):
         cl = self.cl
         ap_sigma, cl.sigma = cl.sigma, self.sigma_true
-        true = cl.geometry(X[0], X[1], psi, r, sig.w, cl.plant_states(X))
+        true = cl.geometry(X[0], X[1], psi, r, sig.w, cl.truth.states(X))
         self.sigma_true, cl.sigma = cl.sigma, ap_sigma
         for f in ("psi_d", "psi_d_dot", "dg", "r_hat", "h_hat", "delta_E", "dc", "extras", "delta"):
             setattr(true, f, getattr(sig, f))
@@ -202,7 +202,7 @@ class Sampled(Scheme):
         sig = cl.signals(Xa, w)
         if self.measured:
             sig = self._truth(sig, X, psi, r)
-        sig.r_dot = cl.yaw_accel(X, sig.delta, w)
+        sig.r_dot = cl.truth.yaw_accel(X, sig.delta, w)
         sig.delta_dot = None if cl.ideal_servo else servo(X[4], sig.delta_E, loop.ship)
         return sig
 
@@ -218,21 +218,21 @@ class Sampled(Scheme):
         self.delta_E = sig.delta_E
 
     def step(self, X, F, live):
-        cl, k, h, Xa, dE, p = self.cl, self.k, self.h, self.Xa, self.delta_E, self.np
+        cl, k, h, Xa, dE, p = self.cl, self.k, self.h, self.Xa, self.delta_E, self.rows
         Xp = X[:p]
-        cl.plant_rates(Xp, dE, F.value(), k[0])
+        cl.truth.rates(Xp, dE, F.value(), k[0])
         F.half_step()
         wm = F.value()
         np.multiply(k[0][:p], 0.5 * h, out=Xa)
         Xa += Xp
-        cl.plant_rates(Xa, dE, wm, k[1])
+        cl.truth.rates(Xa, dE, wm, k[1])
         np.multiply(k[1][:p], 0.5 * h, out=Xa)
         Xa += Xp
-        cl.plant_rates(Xa, dE, wm, k[2])
+        cl.truth.rates(Xa, dE, wm, k[2])
         F.half_step()
         np.multiply(k[2][:p], h, out=Xa)
         Xa += Xp
-        cl.plant_rates(Xa, dE, F.value(), k[3])
+        cl.truth.rates(Xa, dE, F.value(), k[3])
         X[:p] += (k[0][:p] + 2 * k[1][:p] + 2 * k[2][:p] + k[3][:p]) * ((h / 6) * live)
 
 

@@ -94,9 +94,6 @@ class ClosedLoop:
         X[self.ic] = contracts.check_states(L.controller, "controller", L.controller.init(sig), L.N)
         return X
 
-    def plant_states(self, X):
-        return self.truth.states(X)
-
     def geometry(self, x, y, psi, r, w, q=None) -> Signals:
         """The track frame and kinematics at a pose (warm-started projection); q: a 3-DOF plant's
         states (u, v first), whose body velocities set the ground velocity."""
@@ -104,7 +101,7 @@ class ClosedLoop:
         fr = L.track.project(x, y, self.sigma)
         self.sigma = fr.sigma
         tx, ty = fr.tx, fr.ty
-        vx, vy = self.velocity(psi, q)
+        vx, vy = self.truth.velocity(psi, q)
         s_dot = (vx * tx + vy * ty) / (1 - fr.kappa * fr.dy)
         sig = Signals(
             frame=fr,
@@ -130,7 +127,7 @@ class ClosedLoop:
         """Everything the autopilot computes from the state, without the derivatives.
         ``init``: before the guidance and controller states exist (psi_d = psi_p)."""
         psi, r = X[2], X[3]
-        sig = self.geometry(X[0], X[1], psi, r, w, self.plant_states(X))
+        sig = self.geometry(X[0], X[1], psi, r, w, self.truth.states(X))
         if init:
             sig.psi_d, sig.psi_d_dot = sig.psi_p, sig.psi_p_dot
             sig.e1 = wrap(psi - sig.psi_d)
@@ -157,19 +154,10 @@ class ClosedLoop:
         sig.delta_E, sig.dc, sig.extras = L.controller(sig, X[self.ic])
         sig.delta = ideal_rudder(sig.delta_E, L.ship) if self.ideal_servo else X[4]
 
-    def velocity(self, psi, q=None):
-        return self.truth.velocity(psi, q)
-
-    def yaw_accel(self, X, delta, w):
-        return self.truth.yaw_accel(X, delta, w)
-
-    def plant_rates(self, X, delta_E, w, out, v=None):
-        return self.truth.rates(X, delta_E, w, out, v)
-
     def rhs(self, X, w, out) -> Signals:
         """Full continuous-mode derivative into ``out``; returns the signals."""
         sig = self.signals(X, w)
-        sig.delta = self.plant_rates(X, sig.delta_E, w, out, (sig.vx, sig.vy))
+        sig.delta = self.truth.rates(X, sig.delta_E, w, out, (sig.vx, sig.vy))
         # views of the stage's rows: read (metrics, trace) before the next step rewrites them
         sig.r_dot = out[3]
         sig.delta_dot = None if self.ideal_servo else out[4]

@@ -59,6 +59,11 @@ def run(truth: Truth, command, duration: float, dt: float, N: int = 1) -> dict:
     return out
 
 
+def max_drift_deg(trace) -> float:
+    """The largest drift angle |beta| = |atan2(-v, u)| of a trial [deg]."""
+    return float(np.rad2deg(np.abs(np.arctan2(-trace["v"], trace["u"])).max()))
+
+
 def _cross(t, y, level):
     """First time y(t) reaches level (linear interpolation), NaN if never."""
     i = np.nonzero(y >= level)[0]
@@ -70,13 +75,15 @@ def _cross(t, y, level):
 
 def turning_circle(truth: Truth, delta: float, dt: float = 0.5, duration: float | None = None) -> dict:
     """Turning circle to starboard at rudder delta [rad]: advance, transfer, tactical diameter [m],
-    steady turning diameter [m], steady speed and drift angle, time to 90 deg [s]."""
+    steady turning diameter [m], steady speed and drift angle, time to 90 deg [s], the largest
+    drift angle of the trial [deg]."""
     ship = truth.ship
     duration = duration or 40 * ship.L / ship.U
     tr = run(truth, lambda t, X: np.full(X.shape[1], delta), duration, dt)
     t, x, y, psi = tr["t"][:, 0], tr["x"][:, 0], tr["y"][:, 0], tr["psi"][:, 0]
+    drift = max_drift_deg(tr)
     if psi[-1] < np.pi:
-        return {"advance_m": np.nan, "transfer_m": np.nan, "tactical_diameter_m": np.nan}
+        return {"advance_m": np.nan, "transfer_m": np.nan, "tactical_diameter_m": np.nan, "max_drift_deg": drift}
     t90, t180 = _cross(t, psi, np.pi / 2), _cross(t, psi, np.pi)
     last = psi >= psi[-1] - 2 * np.pi  # the last full circle: steady turning
     U_end = np.hypot(tr["u"][-1, 0], tr["v"][-1, 0])
@@ -89,6 +96,7 @@ def turning_circle(truth: Truth, delta: float, dt: float = 0.5, duration: float 
         "steady_r_deg_s": float(np.rad2deg(tr["r"][-1, 0])),
         "steady_speed_ratio": float(U_end / ship.U),
         "steady_drift_deg": float(np.rad2deg(np.arctan2(-tr["v"][-1, 0], tr["u"][-1, 0]))),
+        "max_drift_deg": drift,
     }
 
 
@@ -175,7 +183,10 @@ def fit_nomoto(t, delta, psi, r, K0: float, T0: float) -> dict:
 
 def nomoto_from_zigzag(truth: Truth) -> dict:
     """The ship config's Nomoto K, T (with delta_0 and the fit's RMS heading error, see
-    :func:`fit_nomoto`) from the truth's 10/10 zig-zag (four reversals)."""
+    :func:`fit_nomoto`) from the truth's 10/10 zig-zag (four reversals), and the trial's largest
+    drift angle [deg]."""
     tr = zigzag(truth, np.deg2rad(10), np.deg2rad(10), dt=0.5)["trace"]
     ship: Ship = truth.ship
-    return fit_nomoto(tr["t"][:, 0], tr["delta"][:, 0], tr["psi"][:, 0], tr["r"][:, 0], ship.K, ship.T)
+    fit = fit_nomoto(tr["t"][:, 0], tr["delta"][:, 0], tr["psi"][:, 0], tr["r"][:, 0], ship.K, ship.T)
+    fit["max_drift_deg"] = max_drift_deg(tr)
+    return fit
