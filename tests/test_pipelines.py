@@ -76,6 +76,10 @@ def test_figures_from_a_sweep(tmp_path):
     run("pipelines.figures", str(d))
     for f in ("xte_rms_m.png", "xte_rms_m.pdf", "rudder_travel_deg.png", "tradeoff.png", "tradeoff.pdf"):
         assert (d / "figures" / f).stat().st_size > 5_000
+    for f in ("xte_rms_m.pdf", "tradeoff.pdf"):
+        pdf = (d / "figures" / f).read_bytes()
+        # embedded TrueType (Type 42 in matplotlib's terms), no Type 3 fonts, which journals refuse
+        assert b"/FontFile2" in pdf and b"/Type3" not in pdf
 
 
 def test_sea_study_pipeline(tmp_path):
