@@ -55,20 +55,15 @@ def plant_effect(rep: pd.DataFrame) -> pd.DataFrame:
     over the replicates that survived both."""
     rows = []
     for (ctrl, ship), g in rep.groupby(["controller", "ship"], sort=False):
-        design = g[g.plant == "norrbin"].set_index("replicate")
-        truth = g[g.plant != "norrbin"].set_index("replicate")
-        both = design.index.intersection(truth.index)
-        ok = (design.loc[both, "status"] != "diverged").to_numpy() & (
-            truth.loc[both, "status"] != "diverged"
-        ).to_numpy()
-        d = (truth.loc[both, "xte_rms_m"] - design.loc[both, "xte_rms_m"]).to_numpy(float)[ok]
+        design, truth = g[g.plant == "norrbin"], g[g.plant != "norrbin"]
+        d = aggregation.paired_differences(truth, design, "xte_rms_m")
         lo, hi = aggregation.bootstrap_ci(d)
         rows.append(
             dict(
                 controller=ctrl,
                 ship=ship,
                 truth=truth.plant.iloc[0],
-                n_pairs=int(ok.sum()),
+                n_pairs=d.size,
                 d_xte_rms_m=d.mean() if d.size else np.nan,
                 ci_lo=lo,
                 ci_hi=hi,

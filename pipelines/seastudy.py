@@ -80,11 +80,9 @@ def filter_effect(rep: pd.DataFrame) -> pd.DataFrame:
     controller and sea, over the replicates that survived both."""
     rows = []
     for (ctrl, Hs, chi), g in rep.groupby(["controller", "Hs_m", "chi_deg"], sort=False):
-        a = g[g.wave_filter == "kalman"].set_index("replicate")
-        b = g[g.wave_filter == "none"].set_index("replicate")
-        both = a.index.intersection(b.index)
-        ok = (a.loc[both, "status"] != "diverged").to_numpy() & (b.loc[both, "status"] != "diverged").to_numpy()
-        d = (a.loc[both, "rudder_travel_deg"] - b.loc[both, "rudder_travel_deg"]).to_numpy(float)[ok]
+        d = aggregation.paired_differences(
+            g[g.wave_filter == "kalman"], g[g.wave_filter == "none"], "rudder_travel_deg"
+        )
         lo, hi = aggregation.bootstrap_ci(d)
         rows.append(
             dict(

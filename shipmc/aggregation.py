@@ -236,6 +236,16 @@ def paper_tables(summary: pd.DataFrame, swept, label: str = "controller") -> dic
     return out
 
 
+def paired_differences(A: pd.DataFrame, B: pd.DataFrame, metric: str) -> np.ndarray:
+    """A - B of ``metric`` on common random numbers: replicate i against replicate i, over the
+    replicates both hold and neither diverged (non-finite differences dropped)."""
+    A, B = A.set_index("replicate"), B.set_index("replicate")
+    both = A.index.intersection(B.index)
+    ok = (A.loc[both, "status"] != "diverged").to_numpy() & (B.loc[both, "status"] != "diverged").to_numpy()
+    d = (A.loc[both[ok], metric] - B.loc[both[ok], metric]).to_numpy(float)
+    return d[np.isfinite(d)]
+
+
 def paired_comparisons(rep: pd.DataFrame, swept, label: str = "controller") -> pd.DataFrame:
     """Controller pairs on common random numbers, per cell of the other swept parameters:
     mean paired difference (A - B), its bootstrap CI and the Wilcoxon signed-rank p-value, over the
@@ -253,14 +263,9 @@ def paired_comparisons(rep: pd.DataFrame, swept, label: str = "controller") -> p
         names = sorted(g[label].unique())
         for i, a in enumerate(names):
             for b in names[i + 1 :]:
-                A = g[g[label] == a].set_index("replicate")
-                B = g[g[label] == b].set_index("replicate")
-                both = A.index.intersection(B.index)
-                ok = (A.loc[both, "status"] != "diverged") & (B.loc[both, "status"] != "diverged")
-                both = both[ok.to_numpy()]
+                A, B = g[g[label] == a], g[g[label] == b]
                 for metric in TABLE_METRICS:
-                    d = (A.loc[both, metric] - B.loc[both, metric]).to_numpy(float)
-                    d = d[np.isfinite(d)]
+                    d = paired_differences(A, B, metric)
                     lo, hi = bootstrap_ci(d)
                     p = wilcoxon(d).pvalue if d.size >= 6 and np.any(d != 0) else np.nan
                     rows.append(
