@@ -17,8 +17,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from pipelines.common import LABELS, deg, monte_carlo, plt, save, trajectory
-from shipmc import aggregation
+from pipelines.common import LABELS, cfg_of, deg, monte_carlo, plt, save, trajectory
+from shipmc import aggregation, recording
 from shipmc.waves import encounter_frequency, pm_peak_frequency, pm_spectrum
 
 CONTROLLERS = ("eso_bftsm", "eso_bntsm", "backstepping")
@@ -139,6 +139,11 @@ def main(argv=None):
     tr = trs["eso_bftsm"]
     fig_single(out, tr, 300 * np.sin(0.0004 * np.pi * tr["x"]))
     fig_comparison(out, trs)
+    # the same replicate of each controller in one Rerun recording (not committed: a few MB)
+    recording.compare(
+        {c: cfg_of("scenario=paper", f"controller={c}", f"sim.duration={duration}") for c in CONTROLLERS},
+        out / "compare_controllers.rrd",
+    )
     rep, wide = comparison(runs, duration)
     wide.to_csv(out / "comparison.csv")
     (out / "comparison.md").write_text(

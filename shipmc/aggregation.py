@@ -177,6 +177,24 @@ LABELS = {
     "backstepping_noeso": "backstepping",
     "pid": "PID",
 }
+#: one colour per controller (matplotlib's tab10, as hex), for figures and comparison recordings
+COLOURS = {
+    "eso_bftsm": "#1f77b4",
+    "eso_bftsm_robust": "#ff7f0e",
+    "eso_bntsm": "#2ca02c",
+    "backstepping": "#d62728",
+    "backstepping_noeso": "#9467bd",
+    "pid": "#8c564b",
+}
+#: colours for anything else compared (other controllers, other factors), in turn
+OTHER_COLOURS = ("#e377c2", "#7f7f7f", "#bcbd22", "#17becf")
+
+
+def colour(key: str, i: int = 0) -> str:
+    """The colour of controller ``key``, or the i-th of the others."""
+    return COLOURS.get(key, OTHER_COLOURS[i % len(OTHER_COLOURS)])
+
+
 #: readable headers, with units, of the usual swept keys
 KEY_LABELS = {
     "waves.Hs": "Hs [m]",
@@ -342,3 +360,9 @@ class AggregateCallback(Callback):
         out = aggregate(config.hydra.sweep.dir)
         n_jobs = out["replicates"]["job"].nunique()
         log.info("aggregated %d jobs into %s", n_jobs, config.hydra.sweep.dir)
+        rc = config.get("record")
+        if rc is not None and rc.get("compare") and rc.replicates:
+            from .recording import compare_sweep
+
+            for path in compare_sweep(config.hydra.sweep.dir, rc.replicates[0]):
+                log.info("comparison recording: rerun %s", path)

@@ -165,6 +165,8 @@ def main(cfg: DictConfig) -> None:
         hc = HydraConfig.get()
         # parallel sweep jobs interleave their lines: each says which job it is
         multirun = str(hc.mode) in ("MULTIRUN", "RunMode.MULTIRUN")
+        if cfg.record.get("compare") and not multirun:
+            log.warning("record.compare=true compares the jobs of a sweep (+sweep=NAME or -m): nothing to compare here")
         run_job(cfg, out, f"job {hc.job.num}: " if multirun else "")
     except KeyboardInterrupt as e:
         signum = getattr(e, "signum", signal.SIGINT)

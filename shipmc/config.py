@@ -196,6 +196,9 @@ class RecordConf:
     every: int = 1  # keep every n-th sample instant
     chunk: int = 1000  # sample instants per columnar send
     url: str = "rerun+http://127.0.0.1:9876/proxy"  # connect: a running viewer's gRPC address
+    # a sweep: one recording (compare*.rrd in the sweep folder) of replicates[0] of every controller,
+    # on the same sea, on one map and one set of plots
+    compare: bool = False
 
 
 @dataclass

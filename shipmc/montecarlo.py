@@ -29,6 +29,7 @@ from .metrics import Metrics, MetricSettings
 from .mmg import MMG, MMGParams
 from .sea import PhysicalSea, expected_loads
 from .sensors import Sensors, SensorSpec
+from .trace import Tee, Trace
 from .vessel import Ship, Truth, ship_from_table
 from .wavefilter import KalmanWaveFilter, NotchWaveFilter
 from .waves import (
@@ -265,10 +266,15 @@ def run_batch(cfg: DictConfig, indices, trace=None, progress=None, out=None) -> 
     st = settings(cfg)
     m = Metrics(loop.N, loop.ship, loop.track, metric_settings(cfg), loop.observer is not None, sway=_sways(loop))
     rec = recorder(cfg, loop, indices, out) if trace is None else None
+    kept = comparison_trace(cfg, indices, out) if trace is None else None
+    traces = [t for t in (trace, rec.trace if rec else None, kept) if t is not None]
+    trace = None if not traces else traces[0] if len(traces) == 1 else Tee(*traces)
+    if trace is not None:
+        trace.estimated = loop.observer is not None
     global _IN_BATCH
     _IN_BATCH = True
     try:
-        simulate(loop, st, m, trace=rec.trace if rec else trace, progress=progress)
+        simulate(loop, st, m, trace=trace, progress=progress)
     except KeyboardInterrupt as e:
         if rec:
             rec.interrupted(str(e) or "SIGINT")
@@ -281,7 +287,28 @@ def run_batch(cfg: DictConfig, indices, trace=None, progress=None, out=None) -> 
     df.insert(0, "replicate", np.asarray(indices))
     if rec:
         rec.finish([df.iloc[p].to_dict() for p in rec.trace.idx])
+    if kept:
+        save_comparison_trace(kept, out, cfg.record.replicates[0])
     return df
+
+
+def comparison_trace(cfg, indices, out):
+    """With ``record.compare`` in a job folder, a kept trace of the job's first recorded replicate,
+    if this batch holds it: the sweep's comparison recording is made from these (no rerun)."""
+    rc = cfg.get("record")
+    if rc is None or not rc.get("compare") or out is None or not rc.replicates:
+        return None
+    indices = list(np.asarray(indices))
+    rep = rc.replicates[0]
+    return Trace([indices.index(rep)], every=rc.every) if rep in indices else None
+
+
+def save_comparison_trace(trace, out, replicate: int) -> None:
+    """The kept trace as ``compare_NNN.npz`` in the job folder, atomically."""
+    path = Path(out) / f"compare_{replicate:03d}.npz"
+    tmp = path.with_name(path.name + ".tmp.npz")
+    np.savez(tmp, **trace.arrays())
+    os.replace(tmp, path)
 
 
 def chunks(n: int, batch: int, workers: int):

@@ -25,16 +25,26 @@ Entities (units in the names):
 ``plots/waves/eta_m``                  wave elevation at the ship [m]
 ``meta/config``, ``meta/metrics``      the run's config (YAML) and final metrics (Markdown)
 =====================================  ==================================================
+
+Comparison recordings (:func:`compare`, :func:`compare_sweep`, ``record.compare=true`` in a sweep):
+the same replicate of several runs (one per controller) in one recording, under ``map/<key>/``,
+``follow/<key>/`` (relative to the first run's ship) and ``plots/<quantity>/<key>``, coloured by
+``shipmc.aggregation.COLOURS``.
 """
 
 from __future__ import annotations
 
+import hashlib
+import re
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 import rerun as rr
 import rerun.blueprint as rrb
+from omegaconf import OmegaConf
 
+from .batchmath import wrap
 from .trace import Trace
 
 DEG = np.rad2deg(1.0)
@@ -112,6 +122,55 @@ def blueprint(ship_length: float = 100.0):
     )
 
 
+def hull(ship, x, y, psi):
+    """The hull outline (L x B, pointed bow) at each sample instant, in the map frame: (T, 6, 2)."""
+    L, B = ship.L, ship.B
+    shape = np.array([[L / 2, 0], [L / 4, B / 2], [-L / 2, B / 2], [-L / 2, -B / 2], [L / 4, -B / 2], [L / 2, 0]])
+    c, s = np.cos(psi)[:, None], np.sin(psi)[:, None]
+    hx = x[:, None] + c * shape[:, 0] - s * shape[:, 1]
+    hy = y[:, None] + s * shape[:, 0] + c * shape[:, 1]
+    return to_map(hx, hy)
+
+
+def _strips(rec, entity, times, strips):
+    """One line strip (or set of strips) per sample instant."""
+    rec.send_columns(
+        entity, indexes=times, columns=rr.LineStrips2D.columns(strips=list(strips)).partition([1] * len(strips))
+    )
+
+
+def send_ship(rec, times, base, a, ship, origin=None, arrow=True):
+    """One ship's hull, desired-heading arrow (one ship length along psi_d) and cross-track segment
+    (to its nearest track point) under ``base``, and its position when ``origin`` is None; with an
+    ``origin`` (T, 2) everything relative to it (a view centred on that ship).  Returns the position."""
+    x, y, psi = a["x"], a["y"], a["psi"]
+    pos = to_map(x, y)
+    o = np.zeros(2) if origin is None else origin
+    o3 = np.asarray(o)[..., None, :]  # broadcast over the points of each strip
+    if origin is None:
+        rec.send_columns(f"{base}/position", indexes=times, columns=rr.Points2D.columns(positions=pos))
+    _strips(rec, f"{base}/hull", times, hull(ship, x, y, psi) - o3)
+    if arrow:
+        psi_d = a["psi_d"]
+        vec = to_map(ship.L * np.cos(psi_d), ship.L * np.sin(psi_d))
+        rec.send_columns(
+            f"{base}/desired_heading", indexes=times, columns=rr.Arrows2D.columns(origins=pos - o, vectors=vec)
+        )
+    # the nearest track point: back along the normal by dy
+    psi_p, dy = a["psi_p"], a["dy"]
+    foot = to_map(x + dy * np.sin(psi_p), y - dy * np.cos(psi_p))
+    _strips(rec, f"{base}/cross_track", times, np.stack([pos, foot], 1) - o3)
+    return pos
+
+
+def send_tangent(rec, times, entity, a, L, origin):
+    """The track near the ship: its tangent at the nearest point, 3 ship lengths either way."""
+    x, y, psi_p, dy = a["x"], a["y"], a["psi_p"], a["dy"]
+    foot = to_map(x + dy * np.sin(psi_p), y - dy * np.cos(psi_p)) - origin
+    t = to_map(3 * L * np.cos(psi_p), 3 * L * np.sin(psi_p))
+    _strips(rec, entity, times, np.stack([foot - t, foot + t], 1))
+
+
 class Recorder:
     """Streams the replicates at batch positions ``positions`` (global numbers ``replicates``)."""
 
@@ -167,14 +226,6 @@ class Recorder:
         x, y = track.curve(s)[:2]
         rec.log("map/track", rr.LineStrips2D([to_map(x, y)], colors=[(120, 120, 120)], radii=[2.0]), static=True)
 
-    def _hull(self, x, y, psi):
-        L, B = self.ship.L, self.ship.B
-        shape = np.array([[L / 2, 0], [L / 4, B / 2], [-L / 2, B / 2], [-L / 2, -B / 2], [L / 4, -B / 2], [L / 2, 0]])
-        c, s = np.cos(psi)[:, None], np.sin(psi)[:, None]
-        hx = x[:, None] + c * shape[:, 0] - s * shape[:, 1]
-        hy = y[:, None] + s * shape[:, 0] + c * shape[:, 1]
-        return to_map(hx, hy)  # (T, 6, 2)
-
     def _send(self, a):
         for j, rec in enumerate(self.streams):
             # a replicate stops being recorded when it is frozen (diverged or done)
@@ -184,64 +235,13 @@ class Recorder:
 
     def _send_one(self, rec, j, a):
         times = [rr.TimeColumn("time", duration=a["t"])]
-        T = len(a["t"])
-        x, y, psi = a["x"], a["y"], a["psi"]
-        pos = to_map(x, y)
-        rec.send_columns("map/ship/position", indexes=times, columns=rr.Points2D.columns(positions=pos))
-        rec.send_columns(
-            "map/ship/hull",
-            indexes=times,
-            columns=rr.LineStrips2D.columns(strips=list(self._hull(x, y, psi))).partition([1] * T),
-        )
-        psi_d = a["psi_d"]
-        arrow = to_map(self.ship.L * np.cos(psi_d), self.ship.L * np.sin(psi_d))
-        rec.send_columns(
-            "map/ship/desired_heading", indexes=times, columns=rr.Arrows2D.columns(origins=pos, vectors=arrow)
-        )
-        # the nearest track point: back along the normal by dy
-        psi_p, dy = a["psi_p"], a["dy"]
-        foot = to_map(x + dy * np.sin(psi_p), y - dy * np.cos(psi_p))
-        rec.send_columns(
-            "map/ship/cross_track",
-            indexes=times,
-            columns=rr.LineStrips2D.columns(strips=list(np.stack([pos, foot], 1))).partition([1] * T),
-        )
-        self._send_follow(rec, times, a, pos, foot, arrow)
+        pos = send_ship(rec, times, "map/ship", a, self.ship)
+        # the ship-centred view: everything relative to the ship's position, so the view stays on it
+        # at a scale where the hull and the cross-track segment are visible
+        send_ship(rec, times, "follow", a, self.ship, origin=pos)
+        send_tangent(rec, times, "follow/track_tangent", a, self.ship.L, origin=pos)
         for entity, (name, scale, _) in SERIES.items():
             rec.send_columns(entity, indexes=times, columns=rr.Scalars.columns(scalars=a[name] * scale))
-
-    def _send_follow(self, rec, times, a, pos, foot, arrow):
-        """The ship-centred view: everything relative to the ship's position, so the view stays on it
-        at a scale where the hull and the cross-track segment are visible."""
-        T, L = len(a["t"]), self.ship.L
-        origin = pos[:, None, :]
-        rec.send_columns(
-            "follow/hull",
-            indexes=times,
-            columns=rr.LineStrips2D.columns(strips=list(self._hull(a["x"], a["y"], a["psi"]) - origin)).partition(
-                [1] * T
-            ),
-        )
-        rec.send_columns(
-            "follow/desired_heading",
-            indexes=times,
-            columns=rr.Arrows2D.columns(origins=np.zeros((T, 2)), vectors=arrow),
-        )
-        rec.send_columns(
-            "follow/cross_track",
-            indexes=times,
-            columns=rr.LineStrips2D.columns(strips=list(np.stack([0 * foot, foot - pos], 1))).partition([1] * T),
-        )
-        # the track near the ship: its tangent at the nearest point, 3 ship lengths either way
-        psi_p = a["psi_p"]
-        t = to_map(3 * L * np.cos(psi_p), 3 * L * np.sin(psi_p))
-        rec.send_columns(
-            "follow/track_tangent",
-            indexes=times,
-            columns=rr.LineStrips2D.columns(strips=list(np.stack([foot - pos - t, foot - pos + t], 1))).partition(
-                [1] * T
-            ),
-        )
 
     def interrupted(self, why: str):
         """Close the streams valid after an interruption, with a warning event saying so."""
@@ -274,6 +274,197 @@ class Recorder:
             rec.log("meta/metrics", rr.TextDocument(table, media_type="text/markdown"), static=True)
             rec.flush()
             rec.disconnect()
+
+
+#: comparison plot group -> (trace signal or a function of the arrays, scale, unit, view name)
+COMPARED = {
+    "cross_track": ("dy", 1.0, "m", "cross-track error dy [m]"),
+    "heading_error": (lambda a: wrap(a["psi"] - a["psi_d"]), DEG, "deg", "heading error psi - psi_d [deg]"),
+    "rudder": ("delta", DEG, "deg", "rudder delta [deg]"),
+    "rudder_rate": ("delta_dot", DEG, "deg/s", "rudder rate [deg/s]"),
+    "sliding": ("s", 1.0, "rad", "sliding variable s [rad]"),
+    "eso": ("h_hat", 1.0, "rad/s^2", "ESO estimate z3 [rad/s^2]"),
+}
+
+
+def entity_name(key: str) -> str:
+    """A compared run's key (``eso_bftsm``, ``waves.Hs=3``) as one entity-path part."""
+    return re.sub(r"[^A-Za-z0-9_]+", "_", key).strip("_") or "run"
+
+
+def comparison_blueprint(ship_length: float, names, first_label: str):
+    """The map with every compared ship's path so far, a view centred on the first ship with every
+    hull and cross-track segment relative to it, the metrics side by side and events, and one time
+    series view per quantity with a line per compared run."""
+    return rrb.Blueprint(
+        rrb.Horizontal(
+            rrb.Vertical(
+                rrb.Horizontal(
+                    rrb.Spatial2DView(
+                        origin="/map",
+                        name="track and paths so far (east right, north up) [m]",
+                        contents=["/map/track"] + [f"/map/{n}/position" for n in names],
+                        time_ranges=rrb.VisibleTimeRange(
+                            "time",
+                            start=rrb.TimeRangeBoundary.infinite(),
+                            end=rrb.TimeRangeBoundary.cursor_relative(),
+                        ),
+                    ),
+                    rrb.Spatial2DView(
+                        origin="/follow",
+                        name=f"centred on {first_label}: every hull and cross-track segment [m]",
+                        visual_bounds=rrb.VisualBounds2D(
+                            x_range=[-2.5 * ship_length, 2.5 * ship_length],
+                            y_range=[-2.5 * ship_length, 2.5 * ship_length],
+                        ),
+                    ),
+                ),
+                rrb.Tabs(
+                    rrb.TextDocumentView(origin="/meta/metrics", name="metrics side by side"),
+                    rrb.TextLogView(origin="/events", name="events"),
+                    rrb.TextDocumentView(origin="/meta/config", name="config"),
+                ),
+                row_shares=[3, 1],
+            ),
+            rrb.Grid(*[rrb.TimeSeriesView(origin=f"/plots/{g}", name=v[3]) for g, v in COMPARED.items()]),
+            column_shares=[2, 3],
+        ),
+        collapse_panels=True,
+    )
+
+
+def write_comparison(path, runs, ship, track, extent: float = 10000.0, config_yaml: str = "") -> Path:
+    """One recording of several runs of the same replicate (common random numbers: the same sea and
+    start) on one map and one set of time-series views, each run its own colour.
+
+    ``runs``: dicts with ``key`` (e.g. the controller option), ``label`` (legend), ``colour`` (hex),
+    ``arrays`` (a one-replicate :class:`~shipmc.trace.Trace`'s arrays) and ``row`` (its metrics).
+    A run that diverged is drawn up to its divergence, with an error event saying when and why."""
+    path = Path(path)
+    names = [entity_name(r["key"]) for r in runs]
+    if len(set(names)) != len(names):
+        raise ValueError(f"compared runs need distinct keys, got {[r['key'] for r in runs]}")
+    rid = hashlib.sha1(f"{path.resolve()}\n{config_yaml}\n{names}".encode()).hexdigest()[:12]
+    rec = rr.RecordingStream("shipmc", recording_id=f"{rid}-compare")
+    rec.save(path, default_blueprint=comparison_blueprint(ship.L, names, runs[0]["label"]))
+    Recorder._log_track(rec, track, extent)
+    rec.log("meta/config", rr.TextDocument(config_yaml, media_type="text/plain"), static=True)
+    ref = None
+    for r, n in zip(runs, names, strict=True):
+        rgb = [int(r["colour"][k : k + 2], 16) for k in (1, 3, 5)]
+        a = {k: v if k == "t" else v[:, 0] for k, v in r["arrays"].items()}
+        keep = a["live"] > 0
+        a = {k: v[keep] for k, v in a.items()}
+        rec.log(f"map/{n}/position", rr.Points2D.from_fields(colors=[rgb], radii=[1.5]), static=True)
+        for e in ("hull", "cross_track"):
+            rec.log(f"follow/{n}/{e}", rr.LineStrips2D.from_fields(colors=[rgb]), static=True)
+        times = [rr.TimeColumn("time", duration=a["t"])]
+        pos = to_map(a["x"], a["y"])  # the map shows paths; the hulls are in the follow view
+        rec.send_columns(f"map/{n}/position", indexes=times, columns=rr.Points2D.columns(positions=pos))
+        if ref is None:  # the first run's ship is the centre of the follow view
+            ref = dict(zip(a["t"], pos))
+            send_tangent(rec, times, "follow/track_tangent", a, ship.L, origin=pos)
+        # relative to the first ship at the same instant (absolute where it has stopped)
+        origin = np.array([ref.get(t, p) for t, p in zip(a["t"], pos)])
+        send_ship(rec, times, f"follow/{n}", a, ship, origin=origin, arrow=False)
+        for g, (sig, scale, unit, _) in COMPARED.items():
+            v = (sig(a) if callable(sig) else a[sig]) * scale
+            if not np.isfinite(v).any():
+                continue  # not this controller's (no ESO estimate for PID, no s for backstepping)
+            rec.log(f"plots/{g}/{n}", rr.SeriesLines(colors=[rgb], names=f"{r['label']} [{unit}]"), static=True)
+            rec.send_columns(f"plots/{g}/{n}", indexes=times, columns=rr.Scalars.columns(scalars=v))
+        row = r["row"]
+        if row["status"] == "diverged":
+            rec.set_time("time", duration=row["t_diverged_s"])
+            rec.log(
+                "events",
+                rr.TextLog(
+                    f"{r['label']} diverged ({row['diverged_reason']}) at t = {row['t_diverged_s']:g} s",
+                    level="ERROR",
+                    color=rgb,
+                ),
+            )
+    rec.log("follow/track_tangent", rr.LineStrips2D.from_fields(colors=[(120, 120, 120)]), static=True)
+    keys = list(runs[0]["row"])
+    table = "\n".join(
+        ["| metric | " + " | ".join(r["label"] for r in runs) + " |", "|---" * (len(runs) + 1) + "|"]
+        + [f"| {k} | " + " | ".join(_cell(r["row"].get(k)) for r in runs) + " |" for k in keys]
+    )
+    rec.log("meta/metrics", rr.TextDocument(table, media_type="text/markdown"), static=True)
+    rec.flush()
+    rec.disconnect()
+    return path
+
+
+def _cell(v) -> str:
+    return f"{v:.4g}" if isinstance(v, float) else str(v)
+
+
+def _run(key, label, i, arrays, row) -> dict:
+    from .aggregation import LABELS, colour
+
+    return dict(key=key, label=label or LABELS.get(key, key), colour=colour(key, i), arrays=arrays, row=row)
+
+
+def _write(path, runs, cfg, replicate) -> Path:
+    from hydra.utils import instantiate
+
+    from .montecarlo import make_ship
+
+    ship = make_ship(cfg.ship)
+    text = f"# comparison of replicate {replicate}: {', '.join(r['key'] for r in runs)}; the first's config:\n"
+    return write_comparison(
+        path,
+        runs,
+        ship,
+        instantiate(cfg.track),
+        extent=1.2 * ship.U * cfg.sim.duration,
+        config_yaml=text + OmegaConf.to_yaml(cfg, resolve=True),
+    )
+
+
+def compare(cfgs, path, replicate: int = 0, labels=None) -> Path:
+    """Simulate replicate ``replicate`` of each config in ``cfgs`` ({key: config}, e.g. one per
+    controller, otherwise alike) and write their comparison recording to ``path``."""
+    from .montecarlo import run_batch
+
+    runs = []
+    for i, (key, cfg) in enumerate(cfgs.items()):
+        tr = Trace([0], every=cfg.record.every)
+        df = run_batch(cfg, [replicate], trace=tr)
+        runs.append(_run(key, (labels or {}).get(key), i, tr.arrays(), df.iloc[0].to_dict()))
+    return _write(path, runs, next(iter(cfgs.values())), replicate)
+
+
+def compare_sweep(sweep_dir, replicate: int) -> list[Path]:
+    """The comparison recordings of a sweep run with ``record.compare=true``, from the traces its
+    jobs kept (``compare_NNN.npz``): one recording per combination of the swept keys other than
+    the controller, comparing the controllers (or, if the controller is not swept, every job)."""
+    from .aggregation import job_overrides
+
+    d = Path(sweep_dir)
+    jobs = sorted(p.parent for p in d.glob(f"*/compare_{replicate:03d}.npz") if (p.parent / "metrics.csv").exists())
+    over = {j: job_overrides(j) for j in jobs}
+    keys = sorted({k for o in over.values() for k in o} - {"sweep", "resume"})
+    swept = [k for k in keys if len({o.get(k) for o in over.values()}) > 1]
+    by = [k for k in swept if k != "controller"] if "controller" in swept else []
+    groups: dict = {}
+    for j in jobs:
+        o = over[j]
+        key = o["controller"] if by or "controller" in swept else ", ".join(f"{k}={o.get(k)}" for k in swept)
+        groups.setdefault(tuple(o.get(k) for k in by), []).append((key or j.name, j))
+    written = []
+    for values, members in groups.items():
+        runs = []
+        for i, (key, j) in enumerate(members):
+            with np.load(j / f"compare_{replicate:03d}.npz") as z:
+                arrays = dict(z)
+            metrics = pd.read_csv(j / "metrics.csv")
+            row = metrics[metrics.replicate == replicate].iloc[0].to_dict()
+            runs.append(_run(key, None, i, arrays, row))
+        name = "compare" + "".join(f"_{entity_name(k)}-{entity_name(str(v))}" for k, v in zip(by, values, strict=True))
+        written.append(_write(d / f"{name}.rrd", runs, OmegaConf.load(members[0][1] / "config.yaml"), replicate))
+    return written
 
 
 def read_back(path) -> dict:

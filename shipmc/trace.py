@@ -10,7 +10,8 @@ from __future__ import annotations
 import numpy as np
 
 #: signals kept: t [s]; x, y, dy, sigma [m]; psi, delta, delta_E, psi_d, psi_p, e1, s [rad];
-#: r, delta_dot [rad/s]; h_hat (z3), h (true r' - b0 delta) [rad/s^2]; eta (wave elevation) [m];
+#: r, delta_dot [rad/s]; h_hat (the ESO's z3; NaN without an ESO), h (true r' - b0 delta) [rad/s^2];
+#: eta (wave elevation) [m];
 #: live (1 while integrated, 0 once frozen: after this the replicate's samples are not its motion)
 SIGNALS = (
     "t",
@@ -34,13 +35,15 @@ SIGNALS = (
 )
 
 
-def _read(sig, name):
+def _read(sig, name, estimated=True):
     if name == "t":
         return np.asarray(sig.t)
     if name in ("x", "y"):
         return getattr(sig, name)
     if name == "s":
         return sig.extras.get("s", np.full_like(sig.psi, np.nan))
+    if name == "h_hat" and not estimated:
+        return np.full_like(sig.psi, np.nan)  # without an ESO h_hat is the model term, not an estimate
     if name == "h":  # true total disturbance r' - b0 delta
         return sig.r_dot - sig.b0 * sig.delta
     if name == "sigma":
@@ -53,6 +56,9 @@ def _read(sig, name):
 
 
 class Trace:
+    #: whether the loop runs an ESO (set by the Monte-Carlo batch): without one h_hat is NaN
+    estimated = True
+
     def __init__(self, indices, every: int = 1, chunk: int = 0, on_chunk=None):
         self.idx = np.asarray(indices, int)
         self.every, self.chunk, self.on_chunk = max(1, int(every)), chunk, on_chunk
@@ -65,7 +71,7 @@ class Trace:
         if (self.count - 1) % self.every:
             return
         for k in SIGNALS:
-            v = _read(sig, k)
+            v = _read(sig, k, self.estimated)
             self.rows[k].append(v.copy() if k == "t" else np.array(v[self.idx]))
         if self.on_chunk and len(self.rows["t"]) >= self.chunk > 0:
             self.flush()
@@ -89,3 +95,27 @@ class Trace:
         """All kept samples: 't' (T,), every other signal (T, len(indices))."""
         self.flush()
         return {k: np.concatenate(v) if v else np.empty((0,)) for k, v in self.kept.items()}
+
+
+class Tee:
+    """Several traces fed by one integration (a recording and a kept comparison trace)."""
+
+    def __init__(self, *traces):
+        self.traces = traces
+
+    @property
+    def estimated(self):
+        return self.traces[0].estimated
+
+    @estimated.setter
+    def estimated(self, flag):
+        for t in self.traces:
+            t.estimated = flag
+
+    def update(self, sig):
+        for t in self.traces:
+            t.update(sig)
+
+    def flush(self):
+        for t in self.traces:
+            t.flush()

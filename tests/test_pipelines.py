@@ -37,6 +37,11 @@ def test_paper_pipeline(tmp_path):
         "11_heading_comparison",
     ):
         assert (tmp_path / f"fig{n}.png").stat().st_size > 10_000
+    from shipmc.recording import read_back
+
+    assert {f"/plots/rudder/{c}" for c in ("eso_bftsm", "eso_bntsm", "backstepping")} <= set(
+        read_back(tmp_path / "compare_controllers.rrd")
+    )
     comp = pd.read_csv(tmp_path / "comparison.csv", index_col=0)
     assert list(comp.columns) == ["ESO-BFTSM", "ESO-BNTSM", "ESO-backstepping"]
     assert "rudder_travel_deg" in comp.index and re.fullmatch(

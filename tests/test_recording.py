@@ -125,3 +125,41 @@ def test_the_follow_view_is_ship_centred_and_the_path_is_not_drawn_ahead(recorde
     assert np.allclose(seg[0], 0) and np.hypot(*seg[1]) == pytest.approx(abs(a["dy"][-1, 0]), rel=1e-6, abs=1e-9)
     # no static whole-path entity: the map shows the positions up to the time cursor instead
     assert "/map/path" not in data
+
+
+def test_a_comparison_recording_puts_each_controller_on_one_map_and_one_set_of_plots(tmp_path):
+    import shipmc
+    from shipmc.aggregation import COLOURS
+    from shipmc.recording import compare
+
+    over = ["sim.duration=30", "mc.runs=2"]
+    # the paper's gains with a 30 deg heading error diverge on the paper's sea: an error event
+    cfgs = {
+        "eso_bftsm": make_cfg("scenario=paper", "sim.init.dpsi_deg=30", "sim.duration=400", "mc.runs=2"),
+        "pid": make_cfg("scenario=paper", "sim.init.dpsi_deg=30", "controller=pid", *over),
+    }
+    path = compare(cfgs, tmp_path / "compare.rrd", replicate=1)
+    data = read_back(path)
+    for c in cfgs:
+        for g in ("cross_track", "heading_error", "rudder", "rudder_rate"):
+            assert f"/plots/{g}/{c}" in data, (g, c)
+        assert f"/map/{c}/position" in data and f"/follow/{c}/hull" in data
+    assert "/plots/eso/pid" not in data and "/plots/eso/eso_bftsm" in data  # PID estimates nothing
+    # the values are replicate 1's, computed independently through the public trace API
+    tr = shipmc.trace(["controller=pid", "scenario=paper", "sim.init.dpsi_deg=30", *over], replicates=[1])
+    _, dy = data["/plots/cross_track/pid"]["Scalars:scalars"]
+    np.testing.assert_array_equal(np.ravel(dy), tr.dy.to_numpy())
+    # each controller its own colour, from the one colour table, and its label in the legend
+    col = data["/plots/rudder/pid"]["SeriesLines:colors"][1][0][0]
+    assert f"#{col:08x}"[:7] == COLOURS["pid"]
+    assert data["/plots/rudder/pid"]["SeriesLines:names"][1][0] == ["PID [deg]"]
+    # the diverged run stops where it diverged, with an event naming it
+    te, text = data["/events"]["TextLog:text"]
+    assert "ESO-BFTSM diverged" in text[0][0]
+    t_bftsm, _ = data["/plots/cross_track/eso_bftsm"]["Scalars:scalars"]
+    assert t_bftsm.max() == pytest.approx(te[0]) and t_bftsm.max() < 400
+    # the follow view is centred on the first ship: its hull within half a length of the origin
+    _, hulls = data["/follow/eso_bftsm/hull"]["LineStrips2D:strips"]
+    assert np.abs(np.array(hulls[0][0], float)).max() < 126.0
+    (entry,) = __import__("rerun.chunk", fromlist=["RrdReader"]).RrdReader(str(path)).recordings()
+    assert entry.recording_id.endswith("-compare")

@@ -91,7 +91,9 @@ def test_the_launchers_give_identical_numbers(launcher_sweeps):
 
 def test_paired_controller_comparison(tmp_path):
     # a command-line sweep of the same key narrows the preset (Hydra merges it over the params)
-    out = sweep(tmp_path, "controllers", "controller=eso_bftsm,pid", "mc.runs=8")
+    out = sweep(
+        tmp_path, "controllers", "controller=eso_bftsm,pid", "mc.runs=8", "record.compare=true", "record.replicates=[3]"
+    )
     paired = pd.read_csv(out / "paired.csv")
     row = paired[(paired.metric == "rudder_travel_deg")].iloc[0]
     rep = pd.read_csv(out / "replicates.csv")
@@ -105,6 +107,19 @@ def test_paired_controller_comparison(tmp_path):
     md = (out / "tables" / "rudder_travel_deg.md").read_text()
     assert "ESO-BFTSM" in md and "PID" in md and "mc.runs=8" in md  # names, and the fixed settings
     assert "p_fdr_bh" in paired.columns and (paired.p_fdr_bh.dropna() >= paired.wilcoxon_p.dropna()).all()
+    # record.compare: one recording of replicate 3 of both controllers, on the same sea
+    from shipmc.recording import read_back
+
+    data = read_back(out / "compare.rrd")
+    assert {"/plots/cross_track/eso_bftsm", "/plots/cross_track/pid"} <= set(data)
+    text = data["/meta/metrics"]["TextDocument:text"][1][0][0]
+    for c in ("eso_bftsm", "pid"):
+        xte = rep[(rep.controller == c) & (rep.replicate == 3)].xte_rms_m.iloc[0]
+        assert f"{xte:.4g}" in text
+    # same start and same sea: the wave elevation at the two ships agrees while they are together
+    a, b = (np.load(j / "compare_003.npz") for j in sorted(out.glob("[0-9]*")))
+    assert all(a[k][0, 0] == b[k][0, 0] for k in ("x", "y", "psi"))
+    assert np.ptp(a["eta"]) > 0 and np.allclose(a["eta"][:10], b["eta"][:10], rtol=0, atol=1e-6)
 
 
 def test_partial_sweep_aggregates(tmp_path, launcher_sweeps):
