@@ -38,3 +38,5 @@ hydra:
       _target_: shipmc.slurm.SlurmCallback
     aggregate:
       _target_: shipmc.aggregation.AggregateCallback
+    progress:
+      _target_: shipmc.progress.ProgressCallback

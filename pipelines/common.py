@@ -5,12 +5,31 @@ from __future__ import annotations
 
 import os
 import time
+from pathlib import Path
 
 import matplotlib
 
 matplotlib.use("Agg")
-# TrueType (Type 42) fonts in PDF and PS: IEEE PDF eXpress and most journals reject Type 3
-matplotlib.rcParams.update({"pdf.fonttype": 42, "ps.fonttype": 42})
+# TrueType (Type 42) fonts in PDF and PS: IEEE PDF eXpress and most journals reject Type 3; text
+# sized for a figure printed at its own width (8 pt labels, 7 pt ticks and legends)
+matplotlib.rcParams.update(
+    {
+        "pdf.fonttype": 42,
+        "ps.fonttype": 42,
+        "font.size": 8,
+        "axes.titlesize": 8,
+        "axes.labelsize": 8,
+        "xtick.labelsize": 7,
+        "ytick.labelsize": 7,
+        "legend.fontsize": 7,
+        "lines.linewidth": 1.0,
+        "lines.markersize": 3,
+        "axes.grid": True,
+        "grid.linewidth": 0.4,
+        "grid.alpha": 0.5,
+        "legend.framealpha": 0.85,
+    }
+)
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
@@ -18,11 +37,14 @@ from hydra import compose, initialize_config_module  # noqa: E402
 from scipy.stats import norm  # noqa: E402
 
 from shipmc import aggregation, config, montecarlo  # noqa: E402
+from shipmc.progress import eta  # noqa: E402
 from shipmc.trace import Trace  # noqa: E402
 
 config.register()
 CORES = os.cpu_count() or 1
 LABELS = aggregation.LABELS  # one source for tables, figures and findings
+COLOURS = aggregation.COLOURS  # colour = controller, in figures and comparison recordings
+COLUMN, PAGE = 3.5, 7.16  # IEEE single-column and full-page figure widths [in]
 
 
 def cfg_of(*overrides):
@@ -32,12 +54,17 @@ def cfg_of(*overrides):
 
 def monte_carlo(cells: dict, workers: int = CORES) -> pd.DataFrame:
     """{label columns (dict) : overrides (list)} -> tidy replicates with the label columns."""
-    frames = []
+    frames, start = [], time.perf_counter()
     for i, (labels, over) in enumerate(cells.items(), 1):
         t0 = time.perf_counter()
         df = montecarlo.run(cfg_of(*over), workers=workers)
         cell = ", ".join(f"{k}={v}" for k, v in dict(labels).items())
-        print(f"  cell {i}/{len(cells)} ({cell}): {len(df)} replicates in {time.perf_counter() - t0:.1f} s", flush=True)
+        elapsed = time.perf_counter() - start
+        print(
+            f"  cell {i}/{len(cells)} ({cell}): {len(df)} replicates in {time.perf_counter() - t0:.1f} s; "
+            f"ETA {eta(i / len(cells), elapsed)}",
+            flush=True,
+        )
         for k, v in reversed(dict(labels).items()):
             df.insert(0, k, v)
         frames.append(df)
@@ -51,10 +78,20 @@ def trajectory(*overrides, replicate: int = 0) -> dict:
     return {k: (v[:, 0] if v.ndim == 2 else v) for k, v in tr.arrays().items()}
 
 
-def save(fig, path):
-    fig.tight_layout()
-    fig.savefig(path, dpi=130)
+def figure(width: float = COLUMN, height: float | None = None, **kw):
+    """A figure at a journal width (``COLUMN`` or ``PAGE``), 0.7 as high unless given."""
+    return plt.subplots(figsize=(width, height or 0.7 * width), **kw)
+
+
+def save(fig, path, tight: bool = True):
+    """``path`` as PNG (300 dpi: sharp at print size) and the same figure as PDF beside it."""
+    path = Path(path)
+    if tight:
+        fig.tight_layout()
+    fig.savefig(path.with_suffix(".png"), dpi=300)
+    fig.savefig(path.with_suffix(".pdf"))
     plt.close(fig)
+    return [path.with_suffix(".png"), path.with_suffix(".pdf")]
 
 
 def deg(a):
@@ -96,9 +133,10 @@ def run_cells(fn, jobs) -> pd.DataFrame:
     finishes; the frames concatenated in job order."""
     from concurrent.futures import ProcessPoolExecutor
 
-    frames = []
+    frames, start = [], time.perf_counter()
     with ProcessPoolExecutor(max_workers=CORES) as pool:
         for i, df in enumerate(pool.map(fn, jobs), 1):
             frames.append(df)
-            print(f"  cell {i}/{len(jobs)} done", flush=True)
+            elapsed = time.perf_counter() - start
+            print(f"  cell {i}/{len(jobs)} done ({elapsed:.0f} s, ETA {eta(i / len(jobs), elapsed)})", flush=True)
     return pd.concat(frames, ignore_index=True)

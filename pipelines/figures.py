@@ -1,28 +1,98 @@
 """Paper-style figures from any sweep folder: python -m pipelines.figures DIR.
 
-For each headline metric, the metric against the swept parameter, one line per controller with
-its 95 % bootstrap confidence band; and a rudder-wear vs tracking-error trade-off scatter (one point
-per replicate).  PNG and PDF into DIR/figures/.  Aggregates the folder first if needed.
+For each headline metric, the metric against the swept parameter at column width (3.5 in): colour =
+controller (the colours of the comparison recordings), line style = a second swept factor, a
+categorical axis for a categorical factor (a controllers-only sweep: one point per controller),
+the 95 % bootstrap CI on every point (a band on a numeric axis, error bars on a categorical one),
+and one figure per value of any further factor (``<metric>__<key>-<value>.png``).  Also a
+rudder-wear vs tracking-error trade-off scatter (one point per replicate).  PNG (300 dpi) and PDF
+(TrueType fonts) into DIR/figures/.  Aggregates the folder first if needed.
 """
 
 from __future__ import annotations
 
 import argparse
+import itertools
+import re
 import sys
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
-from pipelines.common import LABELS, plt, save
+from pipelines.common import COLUMN, LABELS, figure, save
 from shipmc import aggregation
 
+STYLES = ("-", "--", ":", "-.")
+MARKERS = ("o", "s", "^", "D")
+STATS = ("metric", "n", "n_ok", "n_diverged", "n_undefined", "mean", "std", "ci_lo", "ci_hi", "p5", "p50", "p95")
 
-def _x_axis(swept, summary):
-    """The swept parameter to put on the x axis: a numeric one other than the controller."""
-    cands = [k for k in swept if k != "controller"]
-    num = [k for k in cands if pd.api.types.is_numeric_dtype(summary[k])]
-    return (num or cands or [None])[0]
+
+def layout(swept, summary):
+    """(x, hue, style, rest): the first numeric swept key other than the controller on the x axis
+    (else the first categorical one, else the controller itself), the controller as colour, the
+    next factor as line style, the remaining factors one figure per value."""
+    others = [k for k in swept if k != "controller"]
+    num = [k for k in others if pd.api.types.is_numeric_dtype(summary[k])]
+    order = num + [k for k in others if k not in num]
+    hue = "controller" if "controller" in swept else None
+    if not order:
+        return hue, None, None, []
+    x = order[0]
+    style = order[1] if len(order) > 1 else None
+    return x, hue, style, order[2:]
+
+
+def _label(key, value) -> str:
+    """``ESO-BFTSM`` for a controller, ``Hs = 3 m`` for a key with a unit, ``track = circle`` else."""
+    if key == "controller":
+        return LABELS.get(value, value)
+    name = aggregation.KEY_LABELS.get(key, key)
+    unit = re.fullmatch(r"(.*) \[(.*)\]", name)
+    return f"{unit[1]} = {value:g} {unit[2]}" if unit and isinstance(value, float | int) else f"{name} = {value}"
+
+
+def _plot(ax, s, x, hue, style):
+    numeric = x is not None and pd.api.types.is_numeric_dtype(s[x])
+    ticks = None
+    if x is not None and not numeric:
+        known = list(LABELS)  # controllers in the label table's order, anything else after, sorted
+        ticks = sorted(s[x].unique(), key=lambda v: (known.index(v) if v in known else len(known), str(v)))
+    hues = list(dict.fromkeys(s[hue])) if hue else [None]
+    styles = list(dict.fromkeys(s[style])) if style else [None]
+    width = 0.6 / max(1, len(hues) * len(styles))  # dodge of the categorical points, so none hide
+    for (i, h), (j, st) in itertools.product(enumerate(hues), enumerate(styles)):
+        keep = np.ones(len(s), bool)
+        for k, v in ((hue, h), (style, st)):
+            if k:
+                keep &= (s[k] == v).to_numpy()
+        g = s[keep]
+        if g.empty:
+            continue
+        colour = aggregation.colour(h, i) if hue else "C0"
+        name = ", ".join(_label(k, v) for k, v in ((hue, h), (style, st)) if k)
+        if numeric:
+            g = g.sort_values(x)
+            ax.plot(g[x], g["mean"], STYLES[j % 4], marker=MARKERS[j % 4], color=colour, label=name or None)
+            ax.fill_between(g[x], g.ci_lo, g.ci_hi, color=colour, alpha=0.18, lw=0)
+        else:
+            pos = np.array([ticks.index(v) for v in g[x]]) if ticks else np.zeros(len(g))
+            pos = pos + (i * len(styles) + j - (len(hues) * len(styles) - 1) / 2) * width
+            # on a controller axis each point in its controller's colour
+            colours = [aggregation.colour(v, 0) for v in g[x]] if x == "controller" else [colour] * len(g)
+            for k, (p, m, lo, hi) in enumerate(zip(pos, g["mean"], g.ci_lo, g.ci_hi, strict=True)):
+                ax.errorbar(
+                    [p],
+                    [m],
+                    yerr=[[m - lo], [hi - m]],
+                    fmt=MARKERS[j % 4],
+                    color=colours[k],
+                    capsize=2,
+                    label=(name or None) if k == 0 else None,
+                )
+    if ticks is not None:
+        ax.set_xticks(range(len(ticks)), [_label(x, t) if x == "controller" else t for t in ticks], rotation=30)
+    ax.set_xlabel("" if x in (None, "controller") else aggregation.KEY_LABELS.get(x, x))
 
 
 def figures(sweep_dir) -> list[Path]:
@@ -31,54 +101,44 @@ def figures(sweep_dir) -> list[Path]:
         aggregation.aggregate(d)
     rep = pd.read_csv(d / "replicates.csv")
     summary = pd.read_csv(d / "summary.csv")
-    swept = [
-        c
-        for c in summary.columns
-        if c not in ("metric", "n", "n_diverged", "mean", "std", "ci_lo", "ci_hi", "p5", "p50", "p95")
-    ]
-    x = _x_axis(swept, summary)
-    hue = "controller" if "controller" in swept else None
+    swept = [c for c in summary.columns if c not in STATS]
+    x, hue, style, rest = layout(swept, summary)
+    if x is None and hue:  # a controllers-only sweep: the controllers on a categorical axis
+        x, hue = "controller", None
     out = d / "figures"
     out.mkdir(exist_ok=True)
     written = []
+    panels = [dict(zip(rest, v, strict=True)) for v in itertools.product(*(sorted(summary[k].unique()) for k in rest))]
     for metric, label in aggregation.TABLE_METRICS.items():
-        s = summary[summary.metric == metric]
-        if s.empty or s["mean"].isna().all():
-            continue
-        fig, ax = plt.subplots(figsize=(6, 4))
-        groups = s.groupby(hue) if hue else [(None, s)]
-        for name, g in groups:
-            if x is not None:
-                g = g.sort_values(x)
-                xs = g[x] if pd.api.types.is_numeric_dtype(g[x]) else np.arange(len(g))
-            else:
-                xs = np.zeros(len(g))
-            line = ax.plot(xs, g["mean"], "o-", label=LABELS.get(name, name) if name else None)[0]
-            ax.fill_between(xs, g.ci_lo, g.ci_hi, color=line.get_color(), alpha=0.2)
-        if x is not None and not pd.api.types.is_numeric_dtype(s[x]):
-            ticks = sorted(s[x].unique())
-            ax.set_xticks(range(len(ticks)), ticks, rotation=30)
-        ax.set(xlabel=x or "", ylabel=label, title=f"{label}: mean and 95 % CI")
-        if hue:
-            ax.legend(fontsize=8)
-        fig.savefig(out / f"{metric}.png", dpi=130)
-        save(fig, out / f"{metric}.pdf")
-        written += [out / f"{metric}.png", out / f"{metric}.pdf"]
+        for panel in panels:
+            s = summary[summary.metric == metric]
+            for k, v in panel.items():
+                s = s[s[k] == v]
+            if s.empty or s["mean"].isna().all():
+                continue
+            fig, ax = figure(COLUMN, 2.8)
+            _plot(ax, s, x, hue, style)
+            fixed = ", ".join(_label(k, v) for k, v in panel.items())
+            ax.set(ylabel=label, title=f"mean and 95 % CI{'; ' + fixed if fixed else ''}")
+            if ax.get_legend_handles_labels()[0]:
+                ax.legend(loc="best")
+            suffix = "".join(f"__{k}-{v}" for k, v in panel.items())
+            written += save(fig, out / f"{metric}{suffix}.png")
     ok = rep[rep.status != "diverged"]
-    fig, ax = plt.subplots(figsize=(6, 4))
-    for name, g in ok.groupby(hue) if hue else [(None, ok)]:
-        ax.scatter(g.xte_rms_m, g.rudder_travel_deg, s=10, alpha=0.6, label=LABELS.get(name, name) if name else None)
-    ax.set(
-        xscale="log",
-        xlabel="cross-track RMS [m]",
-        ylabel="rudder travel [deg]",
-        title="Rudder wear vs tracking error (one point per replicate)",
-    )
-    if hue:
-        ax.legend(fontsize=8)
-    fig.savefig(out / "tradeoff.png", dpi=130)
-    save(fig, out / "tradeoff.pdf")
-    return written + [out / "tradeoff.png", out / "tradeoff.pdf"]
+    fig, ax = figure(COLUMN, 2.8)
+    for i, (name, g) in enumerate(ok.groupby("controller") if "controller" in swept else [(None, ok)]):
+        ax.scatter(
+            g.xte_rms_m,
+            g.rudder_travel_deg,
+            s=6,
+            alpha=0.6,
+            color=aggregation.colour(name, i) if name else "C0",
+            label=LABELS.get(name, name) if name else None,
+        )
+    ax.set(xscale="log", xlabel="cross-track RMS [m]", ylabel="rudder travel [deg]", title="one point per replicate")
+    if "controller" in swept:
+        ax.legend(loc="best")
+    return written + save(fig, out / "tradeoff.png")
 
 
 def main(argv=None):

@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from pipelines.common import cfg_of, plt, save
+from pipelines.common import COLUMN, PAGE, cfg_of, figure, save
 from shipmc import manoeuvres as mv
 from shipmc.montecarlo import make_truth
 
@@ -114,7 +114,7 @@ def spiral_rows(ship, model, deltas_deg) -> list[dict]:
 
 
 def fig_turning(out):
-    fig, axes = plt.subplots(1, 4, figsize=(10, 3.2), sharey=True)
+    fig, axes = figure(PAGE, 2.6, ncols=4, sharey=True)
     for ax, ship in zip(axes, ("yulong", "mariner", "frigate", "kvlcc2")):
         for model in [m for s, m in PLANTS if s == ship]:
             tr = truth_of(ship, model)
@@ -136,7 +136,7 @@ def fig_zigzag(out, K, T, d0):
     zz = mv.zigzag(tr, np.deg2rad(10), np.deg2rad(10), dt=0.5)["trace"]
     t, d, psi, r = (zz[k][:, 0] for k in ("t", "delta", "psi", "r"))
     psin = mv.heading(t, mv.nomoto_response(t, d - d0, K, T))
-    fig, ax = plt.subplots(figsize=(7, 3.4))
+    fig, ax = figure(PAGE, 3.0)
     ax.plot(t, np.rad2deg(psi), label="heading, MMG")
     ax.plot(
         t,
@@ -153,7 +153,7 @@ def fig_zigzag(out, K, T, d0):
 
 
 def fig_spiral(sp, out):
-    fig, ax = plt.subplots(figsize=(5, 3.5))
+    fig, ax = figure(COLUMN, 2.8)
     for (ship, model), g in sp.groupby(["ship", "plant"], sort=False):
         ax.plot(g.delta_deg, g.r_steady_deg_s, "o-" if model != "norrbin" else ".--", ms=3, label=f"{ship} {model}")
     ax.set_xlabel("rudder [deg]")

@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from pipelines.common import LABELS, cfg_of, deg, monte_carlo, plt, save, trajectory
+from pipelines.common import COLOURS, COLUMN, LABELS, PAGE, cfg_of, deg, figure, monte_carlo, save, trajectory
 from shipmc import aggregation, recording
 from shipmc.waves import encounter_frequency, pm_peak_frequency, pm_spectrum
 
@@ -41,7 +41,7 @@ def table1(U=7.2):
 
 def fig_spectra(out):
     w = np.linspace(0.2, 3.0, 600)
-    fig, ax = plt.subplots(figsize=(6, 4))
+    fig, ax = figure(COLUMN)
     for Hs in range(1, 7):
         ax.plot(w, pm_spectrum(w, Hs), label=f"Hs = {Hs} m")
     ax.set(xlabel="wave frequency ω [rad/s]", ylabel="S(ω) [m² s]", title="PM spectra (Table 1 heights)")
@@ -49,49 +49,93 @@ def fig_spectra(out):
     save(fig, out / "fig04_spectra.png")
 
 
+def _with_zoom(path, t, series, window, ylabel, title):
+    """``series`` [(y, style, colour, label)] over the whole run, and below it the time ``window``
+    magnified (shaded above), where the paper argues about smoothness; the legend under both."""
+    fig, (ax, zoom) = figure(COLUMN, 3.6, nrows=2)
+    k = (t >= window[0]) & (t <= window[1])
+    for y, style, colour, label in series:
+        ax.plot(t, y, style, color=colour, lw=0.7, label=label)
+        zoom.plot(t[k], y[k], style, color=colour, lw=0.9)
+    ax.axvspan(*window, color="0.85", zorder=0)
+    ax.set(ylabel=ylabel, title=title)
+    zoom.set(xlabel="time [s]", ylabel=ylabel, title=f"{window[0]:g} to {window[1]:g} s magnified")
+    handles, labels = ax.get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=min(3, len(labels)), frameon=False)
+    fig.tight_layout(rect=(0, 0.07, 1, 1))
+    save(fig, path, tight=False)
+
+
 def fig_single(out, tr, track_y):
     t = tr["t"]
-    fig, ax = plt.subplots(figsize=(7, 3.5))
+    c = COLOURS["eso_bftsm"]
+    # where curves coincide at plot scale, the error is what shows the tracking: a panel below
+    fig, (ax, er) = figure(PAGE, 3.6, nrows=2, sharex=True, gridspec_kw={"height_ratios": [2, 1]})
     ax.plot(t, track_y, "k--", label="desired y_d")
-    ax.plot(t, tr["y"], label="ship y")
-    ax.set(xlabel="time [s]", ylabel="lateral position y [m]", title="Lateral position (cf. Fig. 5)")
-    ax.legend()
+    ax.plot(t, tr["y"], color=c, label="ship y (ESO-BFTSM)")
+    ax.set(ylabel="lateral position y [m]", title="Lateral position (cf. Fig. 5)")
+    ax.legend(loc="lower left")
+    er.plot(t, tr["y"] - track_y, color=c)
+    er.set(xlabel="time [s]", ylabel="y - y_d [m]")
     save(fig, out / "fig05_lateral_position.png")
-    fig, ax = plt.subplots(figsize=(7, 3.5))
+    fig, (ax, er) = figure(PAGE, 3.4, nrows=2, sharex=True, gridspec_kw={"height_ratios": [2, 1]})
     xs = np.linspace(0, tr["x"].max(), 800)
     ax.plot(xs, 300 * np.sin(0.0004 * np.pi * xs), "k--", label="desired track")
-    ax.plot(tr["x"], tr["y"], label="ship")
-    ax.set(xlabel="x (north) [m]", ylabel="y (east) [m]", title="Trajectory (cf. Fig. 6)")
-    ax.legend()
+    ax.plot(tr["x"], tr["y"], color=c, label="ship (ESO-BFTSM)")
+    ax.set(ylabel="y (east) [m]", title="Trajectory (cf. Fig. 6)")
+    ax.legend(loc="lower left")
+    # ship and track coincide at this scale: the cross-track error along the track shows the tracking
+    er.plot(tr["x"], tr["dy"], color=c)
+    er.set(xlabel="x (north) [m]", ylabel="cross-track dy [m]")
     save(fig, out / "fig06_trajectory.png")
-    for name, key, ylabel, title in (
-        ("fig07_sliding_surface.png", "s", "s [rad]", "Sliding surface (cf. Fig. 7)"),
-        ("fig08_rudder.png", "delta", "rudder angle δ [deg]", "Rudder angle (cf. Fig. 8)"),
-        ("fig09_heading.png", "psi", "heading [deg]", "Heading (cf. Fig. 9)"),
-    ):
-        fig, ax = plt.subplots(figsize=(7, 3.5))
-        v = tr[key] if key == "s" else deg(tr[key])
-        ax.plot(t, v, label={"s": "s", "delta": "δ", "psi": "ψ"}[key])
-        if key == "psi":
-            ax.plot(t, deg(tr["psi_d"]), "--", label="ψ_d")
-        if key == "delta":
-            ax.plot(t, deg(tr["delta_E"]).clip(-40, 40), ":", lw=0.8, label="command δ_E (clipped to ±40)")
-        ax.set(xlabel="time [s]", ylabel=ylabel, title=title)
-        ax.legend()
-        save(fig, out / name)
+    _with_zoom(
+        out / "fig07_sliding_surface.png",
+        t,
+        [(tr["s"], "-", c, "s")],
+        (150, 400),
+        "s [rad]",
+        "Sliding surface (cf. Fig. 7)",
+    )
+    _with_zoom(
+        out / "fig08_rudder.png",
+        t,
+        [
+            (deg(tr["delta"]), "-", c, "δ"),
+            (deg(tr["delta_E"]).clip(-40, 40), ":", "0.3", "command δ_E (clipped to ±40)"),
+        ],
+        (600, 700),
+        "rudder angle δ [deg]",
+        "Rudder angle (cf. Fig. 8)",
+    )
+    fig, (ax, er) = figure(COLUMN, 3.2, nrows=2, sharex=True, gridspec_kw={"height_ratios": [2, 1]})
+    ax.plot(t, deg(tr["psi"]), color=c, label="ψ")
+    ax.plot(t, deg(tr["psi_d"]), "k--", lw=0.8, label="ψ_d")
+    ax.set(ylabel="heading [deg]", title="Heading (cf. Fig. 9)")
+    ax.legend(loc="lower left")
+    er.plot(t, deg(tr["e1"]), color=c)
+    er.set(xlabel="time [s]", ylabel="ψ - ψ_d [deg]")
+    save(fig, out / "fig09_heading.png")
 
 
 def fig_comparison(out, trs):
-    for name, key, ylabel, title in (
-        ("fig10_rudder_comparison.png", "delta", "rudder angle δ [deg]", "Rudder angle comparison (cf. Fig. 10)"),
-        ("fig11_heading_comparison.png", "psi", "heading ψ [deg]", "Heading comparison (cf. Fig. 11)"),
-    ):
-        fig, ax = plt.subplots(figsize=(7, 3.5))
-        for c, tr in trs.items():
-            ax.plot(tr["t"], deg(tr[key]), lw=0.9, label=LABELS[c])
-        ax.set(xlabel="time [s]", ylabel=ylabel, title=title)
-        ax.legend()
-        save(fig, out / name)
+    _with_zoom(
+        out / "fig10_rudder_comparison.png",
+        next(iter(trs.values()))["t"],
+        [(deg(tr["delta"]), "-", COLOURS[c], LABELS[c]) for c, tr in trs.items()],
+        (600, 700),
+        "rudder angle δ [deg]",
+        "Rudder angle comparison (cf. Fig. 10)",
+    )
+    # the headings coincide at plot scale: the heading errors are the comparison
+    fig, (ax, er) = figure(COLUMN, 3.2, nrows=2, sharex=True, gridspec_kw={"height_ratios": [1, 1]})
+    for c, tr in trs.items():
+        ax.plot(tr["t"], deg(tr["psi"]), lw=0.8, color=COLOURS[c], label=LABELS[c])
+        er.plot(tr["t"], deg(tr["e1"]), lw=0.8, color=COLOURS[c])
+    ax.set(ylabel="heading ψ [deg]", title="Heading comparison (cf. Fig. 11)")
+    er.set(xlabel="time [s]", ylabel="ψ - ψ_d [deg]")
+    fig.legend(*ax.get_legend_handles_labels(), loc="lower center", ncol=3, frameon=False)
+    fig.tight_layout(rect=(0, 0.07, 1, 1))
+    save(fig, out / "fig11_heading_comparison.png", tight=False)
 
 
 def comparison(runs, duration):

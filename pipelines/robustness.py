@@ -12,14 +12,14 @@ from __future__ import annotations
 
 import argparse
 import itertools
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
-from pipelines.common import CORES, LABELS, cfg_of, plt, save
+from pipelines.common import COLOURS, COLUMN, LABELS, PAGE, cfg_of, figure, run_cells, save, wilson
 from shipmc import montecarlo
+from shipmc.aggregation import bootstrap_ci
 
 CONTROLLERS = ("eso_bftsm", "eso_bftsm_robust", "eso_bntsm", "backstepping", "pid")
 HS = (1.0, 3.0, 5.0)
@@ -43,20 +43,27 @@ def cell(args):
     ] + ([f"mc.perturb.K_pct={unc}", f"mc.perturb.T_pct={unc}", f"mc.perturb.alpha_pct={unc}"] if unc else [])
     df = montecarlo.run(cfg_of(*over), workers=1)
     ok = df[df.status != "diverged"]
-    return dict(
-        controller=ctrl,
-        Hs_m=Hs,
-        rate_max_deg_s=rate,
-        start=start,
-        uncertainty_pct=unc,
-        n=len(df),
-        n_diverged=int((df.status == "diverged").sum()),
-        failure_rate=float((df.status == "diverged").mean()),
-        rudder_travel_deg=ok.rudder_travel_deg.mean(),
-        rudder_reversals=ok.rudder_reversals.mean(),
-        xte_rms_steady_m=ok.xte_rms_steady_m.mean(),
-        rudder_max_deg=ok.rudder_max_deg.mean(),
-        frac_rate_limit=ok.frac_rate_limit.mean(),
+    return pd.DataFrame(
+        [
+            dict(
+                controller=ctrl,
+                Hs_m=Hs,
+                rate_max_deg_s=rate,
+                start=start,
+                uncertainty_pct=unc,
+                n=len(df),
+                n_diverged=int((df.status == "diverged").sum()),
+                failure_rate=float((df.status == "diverged").mean()),
+                rudder_travel_deg=ok.rudder_travel_deg.mean(),
+                **dict(
+                    zip(("rudder_travel_ci_lo", "rudder_travel_ci_hi"), bootstrap_ci(ok.rudder_travel_deg.to_numpy()))
+                ),
+                rudder_reversals=ok.rudder_reversals.mean(),
+                xte_rms_steady_m=ok.xte_rms_steady_m.mean(),
+                rudder_max_deg=ok.rudder_max_deg.mean(),
+                frac_rate_limit=ok.frac_rate_limit.mean(),
+            )
+        ]
     )
 
 
@@ -107,6 +114,54 @@ def finding(cells) -> str:
     return "\n".join(lines) + "\n"
 
 
+def figures(cells, out, duration):
+    """Failure rate per gear rate and start (pooled over Hs and uncertainty) with Wilson 95 %
+    intervals, each controller dodged so that none hides behind another at 0 %; rudder wear per Hs
+    with 95 % bootstrap CIs, colour = controller and line style = gear rate."""
+    fig, axes = figure(PAGE, 2.6, ncols=2, sharey=True)
+    rates = sorted(cells.rate_max_deg_s.unique())
+    for ax, start in zip(axes, STARTS, strict=True):
+        g = cells[cells.start == start].groupby(["controller", "rate_max_deg_s"])[["n", "n_diverged"]].sum()
+        for i, c in enumerate(CONTROLLERS):
+            x = np.arange(len(rates)) + (i - (len(CONTROLLERS) - 1) / 2) * 0.12
+            k, n = (g.loc[c].reindex(rates)[v].to_numpy() for v in ("n_diverged", "n"))
+            lo, hi = np.array([wilson(int(a), int(b)) for a, b in zip(k, n, strict=True)]).T
+            p = k / n
+            err = 100 * np.maximum([p - lo, hi - p], 0)  # Wilson's bounds can round past p at 0 and 1
+            ax.errorbar(x, 100 * p, yerr=err, fmt="o", capsize=2, color=COLOURS[c], label=LABELS[c])
+        ax.set_xticks(range(len(rates)), [f"{r:g} deg/s" for r in rates])
+        ax.set(xlabel="rudder rate limit", title=f"start {start}", ylim=(-5, 105))
+    n_cell = int(cells.n.iloc[0])
+    axes[0].set_ylabel("failure rate [%]")
+    fig.suptitle(f"Wilson 95 % intervals; {n_cell} replicates per cell, pooled over Hs and uncertainty", fontsize=7)
+    fig.legend(*axes[0].get_legend_handles_labels(), loc="lower center", ncol=len(CONTROLLERS), frameon=False)
+    fig.tight_layout(rect=(0, 0.08, 1, 1))
+    save(fig, out / "fig_failure_rate.png", tight=False)
+    fig, ax = figure(COLUMN, 3.2)
+    g = cells[(cells.start == "on track") & (cells.uncertainty_pct == 0)]
+    for c in CONTROLLERS:
+        for r, ls in zip(rates, ("-", "--"), strict=False):
+            h = g[(g.controller == c) & (g.rate_max_deg_s == r)].sort_values("Hs_m")
+            ax.plot(
+                h.Hs_m,
+                h.rudder_travel_deg,
+                ls,
+                marker="o",
+                color=COLOURS[c],
+                label=LABELS[c] if r == rates[0] else None,
+            )
+            ax.fill_between(h.Hs_m, h.rudder_travel_ci_lo, h.rudder_travel_ci_hi, color=COLOURS[c], alpha=0.15, lw=0)
+    gear = f"solid {rates[0]:g}, dashed {rates[1]:g} deg/s" if len(rates) > 1 else f"{rates[0]:g} deg/s"
+    ax.set(
+        xlabel="significant wave height Hs [m]",
+        ylabel=f"rudder travel in {duration:g} s [deg]",
+        title=f"survivors, on-track start; {gear}",
+    )
+    fig.legend(*ax.get_legend_handles_labels(), loc="lower center", ncol=3, frameon=False)
+    fig.tight_layout(rect=(0, 0.12, 1, 1))
+    save(fig, out / "fig_rudder_wear.png", tight=False)
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description="Monte-Carlo robustness study")
     p.add_argument("--quick", action="store_true", help="few replicates, short runs (tests)")
@@ -117,6 +172,11 @@ def main(argv=None):
         choices=("norrbin", "clarke", "mmg"),
         help="truth plant (ship.model); mmg runs KVLCC2. On a 3-DOF truth the mismatch is structural: "
         "no K, T, alpha perturbation",
+    )
+    p.add_argument(
+        "--from-cells",
+        action="store_true",
+        help="redo the tables, figures and finding from OUT/cells.csv, no simulation",
     )
     args = p.parse_args(argv)
     out = Path(args.out)
@@ -132,10 +192,12 @@ def main(argv=None):
         truth.insert(0, "ship=kvlcc2")
     if truth:
         grid = grid[:-1] + (UNCERTAINTY[:1],)
-    jobs = [(c, h, r, s, u, runs, duration, truth) for c, h, r, s, u in itertools.product(*grid)]
-    with ProcessPoolExecutor(max_workers=CORES) as pool:
-        cells = pd.DataFrame(list(pool.map(cell, jobs)))
-    cells.to_csv(out / "cells.csv", index=False)
+    if args.from_cells:
+        cells = pd.read_csv(out / "cells.csv")
+    else:
+        jobs = [(c, h, r, s, u, runs, duration, truth) for c, h, r, s, u in itertools.product(*grid)]
+        cells = run_cells(cell, jobs)
+        cells.to_csv(out / "cells.csv", index=False)
     for name, value, fmt in (
         ("failure_rate", "failure_rate", lambda v: f"{v:.0%}"),
         ("rudder_travel", "rudder_travel_deg", lambda v: "n/a" if np.isnan(v) else f"{v:.0f}"),
@@ -144,28 +206,7 @@ def main(argv=None):
         t = wide(cells, value, fmt)
         t.to_csv(out / f"{name}.csv", index=False)
         (out / f"{name}.md").write_text(t.to_markdown(index=False) + "\n")
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4), sharey=True)
-    for ax, start in zip(axes, STARTS):
-        g = cells[cells.start == start].groupby(["controller", "rate_max_deg_s"]).failure_rate.mean().unstack(0)
-        for c in CONTROLLERS:
-            ax.plot(g.index, 100 * g[c], "o-", label=LABELS[c])
-        ax.set(xlabel="rudder rate limit [deg/s]", title=f"start {start}")
-    axes[0].set_ylabel("failure rate [%] (mean over Hs, uncertainty)")
-    axes[0].legend(fontsize=8)
-    save(fig, out / "fig_failure_rate.png")
-    fig, ax = plt.subplots(figsize=(6, 4))
-    g = cells[(cells.start == "on track") & (cells.uncertainty_pct == 0)]
-    for c in CONTROLLERS:
-        for r, ls in zip(RATES, ("-", "--")):
-            h = g[(g.controller == c) & (g.rate_max_deg_s == r)]
-            ax.plot(h.Hs_m, h.rudder_travel_deg, ls, marker="o", label=f"{LABELS[c]}, {r:g} deg/s")
-    ax.set(
-        xlabel="significant wave height Hs [m]",
-        ylabel=f"rudder travel in {duration:g} s [deg]",
-        title="Rudder wear (survivors, on-track start)",
-    )
-    ax.legend(fontsize=7)
-    save(fig, out / "fig_rudder_wear.png")
+    figures(cells, out, duration)
     text = finding(cells) + (f"\nTruth plant: {' '.join(truth)}.\n" if truth else "")
     (out / "finding.md").write_text(text)
     print(text)

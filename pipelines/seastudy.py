@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from pipelines.common import CORES, LABELS, cell_table, cfg_of, plt, run_cells
+from pipelines.common import COLOURS, CORES, LABELS, PAGE, cell_table, cfg_of, figure, run_cells, save
 from shipmc import aggregation, montecarlo
 
 CONTROLLERS = ("eso_bftsm_robust", "pid", "backstepping", "eso_bntsm", "eso_bftsm")
@@ -102,9 +102,8 @@ def fmt(m, lo, hi, digits=0):
     return "n/a" if not np.isfinite(m) else f"{m:.{digits}f} [{lo:.{digits}f}, {hi:.{digits}f}]"
 
 
-def figure(c: pd.DataFrame, x: str, xlabel: str, path: Path):
-    fig, axes = plt.subplots(1, 3, figsize=(7.16, 2.6))
-    colours = dict(zip(CONTROLLERS, plt.rcParams["axes.prop_cycle"].by_key()["color"], strict=False))
+def wear_figure(c: pd.DataFrame, x: str, xlabel: str, path: Path):
+    fig, axes = figure(PAGE, 2.6, ncols=3)
     for ax, (m, label) in zip(
         axes,
         (
@@ -126,10 +125,10 @@ def figure(c: pd.DataFrame, x: str, xlabel: str, path: Path):
                 ls,
                 marker="o",
                 ms=3,
-                color=colours[ctrl],
+                color=COLOURS[ctrl],
                 label=f"{LABELS[ctrl]}" if filt == "kalman" else None,
             )
-            ax.fill_between(g[x], lo, hi, color=colours[ctrl], alpha=0.15, lw=0)
+            ax.fill_between(g[x], lo, hi, color=COLOURS[ctrl], alpha=0.15, lw=0)
         ax.set(xlabel=xlabel, ylabel=label)
         if m == "xte_rms_m":
             ax.set_yscale("log")
@@ -145,8 +144,7 @@ def figure(c: pd.DataFrame, x: str, xlabel: str, path: Path):
         title_fontsize=6,
     )
     fig.tight_layout(rect=(0, 0, 1, 0.84))
-    fig.savefig(path, dpi=150)
-    plt.close(fig)
+    save(fig, path, tight=False)
 
 
 def finding(c: pd.DataFrame, eff: pd.DataFrame, runs: int, duration: float) -> str:
@@ -214,8 +212,8 @@ def main(argv=None):
     (out / "table_hs.md").write_text(
         "**Rudder travel [deg] in " + f"{duration:g} s, waves at 135 deg**\n\n" + t.round(0).to_markdown() + "\n"
     )
-    figure(c[c.chi_deg == 135.0], "Hs_m", "Hs [m]", out / "fig_wear_vs_hs.png")
-    figure(c[c.Hs_m == 3.0], "chi_deg", "wave direction [deg], 180: head", out / "fig_wear_vs_direction.png")
+    wear_figure(c[c.chi_deg == 135.0], "Hs_m", "Hs [m]", out / "fig_wear_vs_hs.png")
+    wear_figure(c[c.Hs_m == 3.0], "chi_deg", "wave direction [deg], 180: head", out / "fig_wear_vs_direction.png")
     text = finding(c, eff, runs, duration)
     (out / "finding.md").write_text(text)
     print(text)

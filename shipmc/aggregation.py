@@ -18,6 +18,8 @@ import pandas as pd
 from hydra.experimental.callback import Callback
 from omegaconf import DictConfig, OmegaConf
 
+from . import manifest
+
 log = logging.getLogger("shipmc")
 
 STATUS_COLUMNS = ("replicate", "status", "diverged_reason", "t_diverged_s", "duration_s")
@@ -92,12 +94,16 @@ def bootstrap_ci(v: np.ndarray, seed: int = 0):
 
 
 def job_overrides(job_dir: Path) -> dict:
-    """The overrides of one Hydra job as {key: value} (group choices under the group name)."""
-    f = job_dir / ".hydra" / "overrides.yaml"
-    if not f.exists():
-        return {}
+    """The overrides of one job as {key: value} (group choices under the group name): from its
+    manifest, else (a folder written before manifests) Hydra's ``.hydra/overrides.yaml``."""
+    m = manifest.read(job_dir)
+    if m is not None:
+        lines = m["overrides"]
+    else:
+        f = job_dir / ".hydra" / "overrides.yaml"
+        lines = OmegaConf.load(f) if f.exists() else []
     out = {}
-    for line in OmegaConf.load(f):
+    for line in lines:
         key, _, value = str(line).partition("=")
         out[key.lstrip("+~")] = value
     return out
@@ -106,17 +112,27 @@ def job_overrides(job_dir: Path) -> dict:
 def collect(sweep_dir) -> pd.DataFrame:
     """Every finished job's metrics under ``sweep_dir``, with the swept parameters as columns.
 
-    A job counts as finished when its metrics.csv exists (it is written last, atomically)."""
+    A job counts as finished when its manifest agrees with its metrics.csv (``shipmc.manifest``);
+    a damaged job (a metrics.csv that is truncated, edited or without its manifest) is left out,
+    logged by name and listed in ``attrs["damaged"]`` (``resume=true`` reruns it).  A folder
+    written before manifests existed (no manifest.json in any job) is read as it is."""
     sweep_dir = Path(sweep_dir)
-    frames, overrides = [], []
-    for m in sorted(sweep_dir.glob("*/metrics.csv")):
-        df = pd.read_csv(m)
-        df.insert(0, "job", m.parent.name)
+    frames, overrides, damaged = [], [], []
+    jobs = sorted(m.parent for m in sweep_dir.glob("*/metrics.csv"))
+    legacy = jobs and not any((j / manifest.NAME).exists() for j in jobs)
+    for job in jobs:
+        if not legacy and manifest.state(job) != "finished":
+            damaged.append(job.name)
+            log.warning("%s: damaged (metrics.csv does not match its manifest, or has none): left out", job)
+            continue
+        df = pd.read_csv(job / "metrics.csv")
+        df.insert(0, "job", job.name)
         frames.append(df)
-        overrides.append(job_overrides(m.parent))
+        overrides.append(job_overrides(job))
     if not frames:
-        raise FileNotFoundError(f"{sweep_dir}: no finished job (no */metrics.csv)")
-    keys = sorted({k for o in overrides for k in o})
+        raise FileNotFoundError(f"{sweep_dir}: no finished job (no */metrics.csv with its manifest)")
+    # resume=true and Hydra's own settings say how a job ran, not what it computed
+    keys = sorted({k for o in overrides for k in o if k != "resume" and not k.startswith("hydra")})
     swept = [k for k in keys if len({o.get(k) for o in overrides}) > 1]
     # what every job shares (e.g. controller=eso_bntsm held through a waves sweep): recorded, not lost
     constant = {k: overrides[0][k] for k in keys if k not in swept and all(k in o for o in overrides)}
@@ -129,7 +145,11 @@ def collect(sweep_dir) -> pd.DataFrame:
         if conv.notna().all():
             out[k] = conv
     out.attrs["swept"] = swept
-    out.attrs["constant"] = {k: v for k, v in constant.items() if k not in ("sweep", "resume")}
+    out.attrs["damaged"] = damaged
+    # what changes no number (where results and recordings go) stays out of the captions
+    out.attrs["constant"] = {
+        k: v for k, v in constant.items() if k not in ("sweep", "resume") and not k.startswith(("record", "hydra"))
+    }
     return out
 
 
@@ -226,7 +246,7 @@ def _fmt(mean, lo, hi, n_div=0, n=0, n_undef=0) -> str:
 
 def paper_tables(summary: pd.DataFrame, swept, label: str = "controller") -> dict:
     """Per headline metric, (numeric, formatted): ``numeric`` has one row per cell and controller
-    (the swept values, mean, ci_lo, ci_hi, n, n_diverged, n_undefined); ``formatted`` is the paper table, rows
+    (the swept values, mean, ci_lo, ci_hi, median, n, n_diverged, n_undefined); ``formatted`` is the paper table, rows
     the other swept values, columns the controllers (or the single run), cells mean [95 % CI] with
     the failure count, readable headers."""
     cols = label if label in swept else None
@@ -236,7 +256,8 @@ def paper_tables(summary: pd.DataFrame, swept, label: str = "controller") -> dic
         s = summary[summary.metric == metric].copy()
         if s.empty:
             continue
-        numeric = s[[*swept, "mean", "ci_lo", "ci_hi", "n", "n_diverged", "n_undefined"]].reset_index(drop=True)
+        numeric = s[[*swept, "mean", "ci_lo", "ci_hi", "p50", "n", "n_diverged", "n_undefined"]]
+        numeric = numeric.rename(columns={"p50": "median"}).reset_index(drop=True)
         s["cell"] = [_fmt(*a) for a in zip(s["mean"], s.ci_lo, s.ci_hi, s.n_diverged, s.n, s.n_undefined)]
         if cols:
             s[cols] = s[cols].map(lambda c: LABELS.get(c, c))
@@ -346,11 +367,20 @@ def aggregate(sweep_dir) -> dict:
     return {"replicates": rep, "summary": summary, "tables": tables, "paired": paired, "missing": missing}
 
 
+def write_atomic(path: Path, write) -> None:
+    """``write(tmp)`` then rename onto ``path``: a reader never sees half a file, and a failed write
+    (a full disk) leaves neither a partial file nor a temp file behind."""
+    path = Path(path)
+    tmp = path.with_name(path.name + ".tmp" + path.suffix)
+    try:
+        write(tmp)
+        os.replace(tmp, path)
+    finally:
+        tmp.unlink(missing_ok=True)
+
+
 def write_csv(df: pd.DataFrame, path: Path) -> None:
-    """Atomic: a reader never sees half a file."""
-    tmp = path.with_suffix(path.suffix + ".tmp")
-    df.to_csv(tmp, index=False)
-    os.replace(tmp, path)
+    write_atomic(path, lambda tmp: df.to_csv(tmp, index=False))
 
 
 class AggregateCallback(Callback):

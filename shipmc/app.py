@@ -9,9 +9,11 @@ other exception is a bug and shows its traceback.
 
 from __future__ import annotations
 
+import errno
 import logging
 import os
 import re
+import shutil
 import signal
 import socket
 import sys
@@ -28,13 +30,16 @@ from hydra.core.hydra_config import HydraConfig
 from hydra.errors import InstantiationException
 from omegaconf import DictConfig, OmegaConf
 
-from . import aggregation, config, montecarlo
+from . import aggregation, config, manifest, montecarlo
 from .errors import ConfigError, Interrupted
 from .loop import ClosedLoop
+from .progress import JobProgress, job_label
 from .validation import refuse_renamed, validate
 
 log = logging.getLogger("shipmc")
 config.register()
+#: the write errors that are the disk's, not a bug: full, read-only, no permission, over quota
+WRITE_ERRORS = {errno.ENOSPC, errno.EROFS, errno.EACCES, errno.EDQUOT}
 
 
 def workers(cfg: DictConfig) -> int:
@@ -87,43 +92,36 @@ def check_viewer(cfg: DictConfig) -> None:
             ) from None
 
 
-def run_job(cfg: DictConfig, out: Path, label: str = "") -> pd.DataFrame:
-    """Validate, simulate, write metrics.csv, summary.csv and config.yaml into ``out``.
+def run_job(cfg: DictConfig, out: Path, label: str = "", overrides=()) -> pd.DataFrame:
+    """Validate, simulate, write metrics.csv, config.yaml, manifest.json and summary.csv into
+    ``out``, holding the folder's lock (a second writer is refused).
 
-    With ``resume=true`` a folder that already holds this job's results (same config) is kept
-    as it is and the job is skipped: re-running a killed sweep into its folder runs only the
-    jobs that had not finished. ``label`` prefixes the progress lines (a sweep's job number)."""
+    With ``resume=true`` a folder whose manifest says it holds this job's results (same config,
+    metrics.csv intact) is kept as it is and the job is skipped: re-running a killed sweep into its
+    folder runs only the jobs that had not finished, and a damaged one (results without an intact
+    manifest) is rerun. ``label`` prefixes the progress lines (a sweep's job number); ``overrides``
+    (the job's command-line overrides) go into the manifest, which the sweep's aggregate reads."""
     preflight(cfg)
-    done = out / "metrics.csv"
-    if cfg.get("resume") and done.exists():
-        saved = (out / "config.yaml").read_text() if (out / "config.yaml").exists() else ""
-        if saved != _config_text(cfg):
-            raise ConfigError(
-                f"resume=true: {out} holds results of a different config; allowed: the same config, or a new folder"
-            )
-        log.info("resume: %s is complete, skipped", out)
-        df = pd.read_csv(done)
-        if not (out / "summary.csv").exists():  # killed between metrics.csv and its summary
-            aggregation.write_csv(aggregation.summarise(df), out / "summary.csv")
-        return df
-    out.mkdir(parents=True, exist_ok=True)
-    t0 = time.perf_counter()
-    last = [-1]
-
-    def progress(frac, _elapsed):
-        pct = int(frac * 10) * 10
-        if pct > last[0]:
-            last[0] = pct
-            log.info("%s%3d%% simulated (%.1f s)", label, pct, time.perf_counter() - t0)
-
-    df = montecarlo.run(cfg, workers=workers(cfg), progress=progress, out=out)
-    (out / "config.yaml.tmp").write_text(_config_text(cfg))
-    os.replace(out / "config.yaml.tmp", out / "config.yaml")
-    # the replicates first: a job counts as finished when metrics.csv exists, and a kill during the
-    # summary costs only the summary (resume writes it)
-    aggregation.write_csv(df, out / "metrics.csv")
-    summary = aggregation.summarise(df)
-    aggregation.write_csv(summary, out / "summary.csv")
+    text = _config_text(cfg)
+    with manifest.lock(out):
+        if cfg.get("resume"):
+            df = _resumed(cfg, out, text)
+            if df is not None:
+                return df
+        check_space(cfg, out)
+        t0 = time.perf_counter()
+        progress = JobProgress(label, bar=not label)  # a sweep's jobs (labelled) share the terminal
+        try:
+            df = montecarlo.run(cfg, workers=workers(cfg), progress=progress, out=out)
+        finally:
+            progress.close()
+        aggregation.write_atomic(out / "config.yaml", lambda tmp: tmp.write_text(text))
+        # the replicates first, then the manifest that says they are complete: a kill during the
+        # summary costs only the summary (resume writes it)
+        aggregation.write_csv(df, out / "metrics.csv")
+        manifest.write(out, text, overrides, len(df))
+        summary = aggregation.summarise(df)
+        aggregation.write_csv(summary, out / "summary.csv")
     elapsed = time.perf_counter() - t0
     show = summary[summary.metric.isin(aggregation.HEADLINE)].set_index("metric")
     n_ok, n_div = int(show.n_ok.iloc[0]), int(show.n_diverged.iloc[0])
@@ -138,6 +136,50 @@ def run_job(cfg: DictConfig, out: Path, label: str = "") -> pd.DataFrame:
         print(f"recordings: rerun {rrds[0]}" + (f" (and {len(rrds) - 1} more)" if len(rrds) > 1 else ""))
     print(f"results: {out}")
     return df
+
+
+def _resumed(cfg: DictConfig, out: Path, text: str) -> pd.DataFrame | None:
+    """The kept results of a finished job with this config, or None when the job must run."""
+    st = manifest.state(out)
+    if st == "damaged":
+        log.warning("resume: %s has results without an intact manifest (killed, truncated or edited): rerun", out)
+        return None
+    if st == "missing":
+        return None
+    if manifest.read(out)["config_sha256"] != manifest.config_sha256(text):
+        raise ConfigError(
+            f"resume=true: {out} holds results of a different config; allowed: the same config, or a new folder"
+        )
+    log.info("resume: %s is complete, skipped", out)
+    df = pd.read_csv(out / "metrics.csv")
+    if not (out / "summary.csv").exists():  # killed between the manifest and the summary
+        aggregation.write_csv(aggregation.summarise(df), out / "summary.csv")
+    return df
+
+
+#: bytes written per replicate (a metrics.csv row) and per recorded sample instant (an .rrd), measured
+#: on the default job with margin: 280 B and 560 B
+BYTES_PER_REPLICATE, BYTES_PER_SAMPLE, BYTES_FIXED = 400, 800, 200_000
+
+
+def output_bytes(cfg: DictConfig) -> int:
+    """An upper estimate of what a job writes: metrics and summaries, and its recordings."""
+    rc = cfg.get("record")
+    n_rec = len(rc.replicates) if rc is not None and rc.sink == "save" else 0
+    n_rec += 1 if rc is not None and rc.get("compare") else 0
+    samples = cfg.sim.duration / cfg.sim.dt / max(1, rc.every if rc is not None else 1)
+    return int(BYTES_FIXED + cfg.mc.runs * BYTES_PER_REPLICATE + n_rec * samples * BYTES_PER_SAMPLE)
+
+
+def check_space(cfg: DictConfig, out: Path) -> None:
+    """Refuse a job whose outputs would not fit in its folder's free space, before simulating."""
+    need, free = output_bytes(cfg), shutil.disk_usage(out).free
+    if free < need:
+        raise ConfigError(
+            f"{out}: {free / 1e6:.1f} MB free, the job writes about {need / 1e6:.1f} MB "
+            "(metrics and recordings); allowed: a folder with room (hydra.run.dir=...), or record=none "
+            "or record.every=N to record less"
+        )
 
 
 def _raise_interrupted(signum, _frame):
@@ -167,7 +209,7 @@ def main(cfg: DictConfig) -> None:
         multirun = str(hc.mode) in ("MULTIRUN", "RunMode.MULTIRUN")
         if cfg.record.get("compare") and not multirun:
             log.warning("record.compare=true compares the jobs of a sweep (+sweep=NAME or -m): nothing to compare here")
-        run_job(cfg, out, f"job {hc.job.num}: " if multirun else "")
+        run_job(cfg, out, job_label(hc.job.num, hc.overrides.task) if multirun else "", list(hc.overrides.task))
     except KeyboardInterrupt as e:
         signum = getattr(e, "signum", signal.SIGINT)
         print(
@@ -176,6 +218,12 @@ def main(cfg: DictConfig) -> None:
             file=sys.stderr,
         )
         sys.exit(128 + signum)
+    except OSError as e:
+        if e.errno not in WRITE_ERRORS:
+            raise
+        # a full or read-only disk: the environment, not a bug; one line, and what was written stays
+        print(f"error: cannot write the results to {out}: {e.strerror} ({e.filename or out})", file=sys.stderr)
+        sys.exit(1)
     except Exception as e:
         err = input_error(e)
         if err is None:
@@ -257,6 +305,21 @@ def precheck(args) -> None:
             validate(_compose(over))
     except (HydraException, OmegaConfBaseException) as e:
         raise ConfigError(_one_line(e)) from None
+    given = dict(a.split("=", 1) for a in args if a.startswith(("hydra.run.dir=", "hydra.sweep.dir=")))
+    multirun = "-m" in args or "--multirun" in args or any(a.startswith("+sweep=") for a in args)
+    check_writable(Path(given.get("hydra.sweep.dir" if multirun else "hydra.run.dir", "results")))
+
+
+def check_writable(folder: Path) -> None:
+    """Refuse an output folder that cannot be written (a read-only disk, no permission) before
+    Hydra makes it: its nearest existing ancestor must be writable."""
+    p = folder if folder.is_absolute() else Path.cwd() / folder
+    while not p.exists() and p != p.parent:
+        p = p.parent
+    if not os.access(p, os.W_OK | os.X_OK):
+        raise ConfigError(
+            f"{folder}: cannot write there ({p} is read-only or not writable); allowed: a writable folder"
+        )
 
 
 def _compose(overrides):

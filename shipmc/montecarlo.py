@@ -305,10 +305,9 @@ def comparison_trace(cfg, indices, out):
 
 def save_comparison_trace(trace, out, replicate: int) -> None:
     """The kept trace as ``compare_NNN.npz`` in the job folder, atomically."""
-    path = Path(out) / f"compare_{replicate:03d}.npz"
-    tmp = path.with_name(path.name + ".tmp.npz")
-    np.savez(tmp, **trace.arrays())
-    os.replace(tmp, path)
+    from .aggregation import write_atomic
+
+    write_atomic(Path(out) / f"compare_{replicate:03d}.npz", lambda tmp: np.savez(tmp, **trace.arrays()))
 
 
 def chunks(n: int, batch: int, workers: int):

@@ -35,6 +35,7 @@ the same replicate of several runs (one per controller) in one recording, under 
 from __future__ import annotations
 
 import hashlib
+import logging
 import re
 from pathlib import Path
 
@@ -47,6 +48,7 @@ from omegaconf import OmegaConf
 from .batchmath import wrap
 from .trace import Trace
 
+log = logging.getLogger("shipmc")
 DEG = np.rad2deg(1.0)
 #: plot entity -> (trace signal, scale to the unit in the name, legend label)
 SERIES = {
@@ -189,7 +191,7 @@ class Recorder:
         extent: float = 10000.0,
         run_id: str = "",
     ):
-        self.ship, self.streams, self.paths = ship, [], []
+        self.ship, self.streams, self.paths, self.failed = ship, [], [], None
         for rep in replicates:
             # unique per job and replicate, so that recordings of different jobs open side by side
             rec = rr.RecordingStream("shipmc", recording_id=f"{run_id}-replicate_{rep:03d}")
@@ -226,12 +228,31 @@ class Recorder:
         x, y = track.curve(s)[:2]
         rec.log("map/track", rr.LineStrips2D([to_map(x, y)], colors=[(120, 120, 120)], radii=[2.0]), static=True)
 
+    def _guard(self, what, fn):
+        """Run a recording step; a failure (a full disk, a viewer gone) ends the recording with one
+        warning and never the simulation: the metrics do not depend on it."""
+        if self.failed:
+            return
+        try:
+            fn()
+        except (OSError, RuntimeError) as e:
+            self.failed = f"{type(e).__name__}: {e}"
+            log.warning(
+                "recording failed while %s (%s): not recorded after this; the metrics are unaffected%s",
+                what,
+                self.failed,
+                f" ({', '.join(map(str, self.paths))} may be incomplete)" if self.paths else "",
+            )
+
     def _send(self, a):
-        for j, rec in enumerate(self.streams):
-            # a replicate stops being recorded when it is frozen (diverged or done)
-            keep = a["live"][:, j] > 0
-            if keep.any():
-                self._send_one(rec, j, {k: v[keep] if k == "t" else v[keep, j] for k, v in a.items()})
+        def send():
+            for j, rec in enumerate(self.streams):
+                # a replicate stops being recorded when it is frozen (diverged or done)
+                keep = a["live"][:, j] > 0
+                if keep.any():
+                    self._send_one(rec, j, {k: v[keep] if k == "t" else v[keep, j] for k, v in a.items()})
+
+        self._guard(f"sending t = {a['t'][0]:g} to {a['t'][-1]:g} s", send)
 
     def _send_one(self, rec, j, a):
         times = [rr.TimeColumn("time", duration=a["t"])]
@@ -245,15 +266,22 @@ class Recorder:
 
     def interrupted(self, why: str):
         """Close the streams valid after an interruption, with a warning event saying so."""
-        for rec in self.streams:
-            rec.log("events", rr.TextLog(f"interrupted ({why}): not recorded after", level="WARN"))
-            rec.flush()
-            rec.disconnect()
+
+        def close():
+            for rec in self.streams:
+                rec.log("events", rr.TextLog(f"interrupted ({why}): not recorded after", level="WARN"))
+                rec.flush()
+                rec.disconnect()
+
+        self._guard("closing after an interruption", close)
 
     def finish(self, metrics_rows):
         """Flush, then log each replicate's path and final metrics (dicts) as static data, and its
         end as an event: diverged (with the reason, an error) or track completed."""
         self.trace.flush()
+        self._guard("writing the final metrics", lambda: self._finish(metrics_rows))
+
+    def _finish(self, metrics_rows):
         for j, rec in enumerate(self.streams):
             row = metrics_rows[j]
             if row["status"] == "diverged":

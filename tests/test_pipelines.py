@@ -85,6 +85,11 @@ def test_figures_from_a_sweep(tmp_path):
         pdf = (d / "figures" / f).read_bytes()
         # embedded TrueType (Type 42 in matplotlib's terms), no Type 3 fonts, which journals refuse
         assert b"/FontFile2" in pdf and b"/Type3" not in pdf
+    # an IEEE column wide (3.5 in at 300 dpi) and sharp at that size
+    from PIL import Image
+
+    assert Image.open(d / "figures" / "xte_rms_m.png").size[0] == 3.5 * 300
+    assert b"/MediaBox [ 0 0 252 " in (d / "figures" / "xte_rms_m.pdf").read_bytes()  # 3.5 in = 252 pt
 
 
 def test_sea_study_pipeline(tmp_path):

@@ -164,11 +164,12 @@ def test_a_killed_sweep_keeps_finished_jobs_and_resumes(tmp_path):
     ]
     p = subprocess.Popen(args, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
     t0 = time.time()
-    while len(list(out.glob("*/metrics.csv"))) < 2 and time.time() - t0 < 120:
+    while len(list(out.glob("*/manifest.json"))) < 2 and time.time() - t0 < 120:
         time.sleep(0.05)
     os.killpg(p.pid, signal.SIGKILL)
     p.wait()
-    finished = sorted(out.glob("*/metrics.csv"))
+    # a job is finished when its manifest is written (after its metrics.csv)
+    finished = sorted(m.parent / "metrics.csv" for m in out.glob("*/manifest.json"))
     assert 2 <= len(finished) < 6, "the sweep should have been killed midway"
     stamps = {f: f.stat().st_mtime_ns for f in finished}
     for f in finished:
@@ -246,3 +247,136 @@ def test_a_signal_stops_a_job_at_once_and_cleanly(tmp_path, sig, workers):
             [str(rerun), "rrd", "verify", str(out / "replicate_000.rrd")], capture_output=True, text=True
         )
         assert v.returncode == 0, v.stdout + v.stderr
+
+
+def _mount_tmpfs(path: Path, *opts) -> bool:
+    """A small tmpfs at ``path`` (root only: CI and this machine run as root), or False."""
+    path.mkdir()
+    r = subprocess.run(["mount", "-t", "tmpfs", "-o", ",".join(opts), "tmpfs", str(path)], capture_output=True)
+    return r.returncode == 0
+
+
+@pytest.fixture
+def tmpfs(tmp_path):
+    mounted = []
+
+    def make(name, *opts):
+        p = tmp_path / name
+        if not _mount_tmpfs(p, *opts):
+            pytest.skip("cannot mount a tmpfs here (needs root)")
+        mounted.append(p)
+        return p
+
+    yield make
+    for p in mounted:
+        subprocess.run(["umount", str(p)], capture_output=True)
+
+
+@pytest.mark.slow
+def test_a_full_disk_is_refused_before_simulating_in_one_line(tmpfs):
+    full = tmpfs("full", "size=200k")
+    p = cli("mc.runs=4", "sim.duration=300", f"hydra.run.dir={full}/job")
+    assert p.returncode == 2 and p.stderr.count("\n") == 1, p.stderr
+    assert "MB free, the job writes about" in p.stderr and "record=none" in p.stderr
+    assert not list(full.rglob("metrics.csv")) and not list(full.rglob("*.tmp*"))
+
+
+@pytest.mark.slow
+def test_a_read_only_folder_is_refused_in_one_line(tmpfs):
+    ro = tmpfs("ro", "ro", "size=1m")
+    for args in (["mc.runs=2", f"hydra.run.dir={ro}/job"], ["-m", "waves.Hs=1,2", f"hydra.sweep.dir={ro}/sweep"]):
+        p = cli(*args, "sim.duration=10")
+        assert p.returncode == 2 and p.stderr.startswith("error: ") and p.stderr.count("\n") == 1, p.stderr
+        assert "read-only or not writable" in p.stderr
+
+
+def test_a_failing_recording_never_costs_the_metrics(tmp_path, monkeypatch, caplog):
+    from shipmc import recording
+
+    c = make_cfg("sim.duration=30", "mc.runs=2")
+    expected = montecarlo.run_batch(make_cfg("sim.duration=30", "mc.runs=2", "record=none"), [0, 1])
+
+    def full_disk(*_a, **_k):
+        raise RuntimeError("File-writer thread shut down prematurely")  # what rerun raises on ENOSPC
+
+    monkeypatch.setattr(recording.Recorder, "_send_one", full_disk)
+    with caplog.at_level("WARNING", logger="shipmc"):
+        df = montecarlo.run_batch(c, [0, 1], out=tmp_path)
+    pd.testing.assert_frame_equal(df, expected)
+    assert sum("recording failed" in r.message for r in caplog.records) == 1  # one warning, not one per chunk
+
+
+def test_an_atomic_write_that_fails_leaves_nothing_behind(tmp_path):
+    from shipmc.aggregation import write_atomic
+
+    def half(tmp):
+        tmp.write_text("half a file")
+        raise OSError(28, "No space left on device")
+
+    with pytest.raises(OSError):
+        write_atomic(tmp_path / "metrics.csv", half)
+    assert list(tmp_path.iterdir()) == []
+
+
+def _sweep(out, *over, resume=False):
+    return cli(
+        "-m",
+        "waves.Hs=1,2",
+        "sim.duration=10",
+        "record=none",
+        "hydra/launcher=basic",
+        f"hydra.sweep.dir={out}",
+        *over,
+        *(["resume=true"] if resume else []),
+    )
+
+
+@pytest.mark.slow
+def test_a_damaged_job_is_named_left_out_and_rerun_on_resume(tmp_path):
+    out = tmp_path / "sweep"
+    assert _sweep(out, "mc.runs=4").returncode == 0
+    before = pd.read_csv(out / "replicates.csv")
+    metrics = out / "1" / "metrics.csv"
+    metrics.write_text("".join(metrics.read_text().splitlines(keepends=True)[:3]))  # truncated: 2 of 4 rows
+    p = subprocess.run(
+        [sys.executable, "-m", "pipelines.aggregate", str(out)], cwd=ROOT, capture_output=True, text=True
+    )
+    assert "1: damaged" in p.stderr + p.stdout
+    left = pd.read_csv(out / "replicates.csv")
+    assert left.job.unique().tolist() == [0] and len(left) == 4  # job 1 never averaged in
+    r = _sweep(out, "mc.runs=4", resume=True)
+    assert r.returncode == 0 and "has results without an intact manifest" in r.stderr + r.stdout
+    pd.testing.assert_frame_equal(pd.read_csv(out / "replicates.csv"), before)  # rerun: the same numbers
+
+
+@pytest.mark.slow
+def test_a_refused_resume_leaves_the_aggregate_right(tmp_path):
+    out = tmp_path / "sweep"
+    assert _sweep(out, "mc.runs=3").returncode == 0
+    r = _sweep(out, "mc.runs=4", resume=True)
+    assert r.returncode == 2 and "different config" in r.stderr
+    p = subprocess.run(
+        [sys.executable, "-m", "pipelines.aggregate", str(out)], cwd=ROOT, capture_output=True, text=True
+    )
+    assert p.returncode == 0
+    rep = pd.read_csv(out / "replicates.csv")
+    assert len(rep) == 6  # 3 replicates per job, labelled from the manifests, not Hydra's rewritten files
+    assert "mc.runs=3" in (out / "tables" / "xte_rms_m.md").read_text()
+
+
+@pytest.mark.slow
+def test_without_hydra_subdirs_the_cells_stay_apart(tmp_path):
+    out = tmp_path / "sweep"
+    assert _sweep(out, "mc.runs=2", "hydra.output_subdir=null").returncode == 0
+    assert sorted(pd.read_csv(out / "replicates.csv")["waves.Hs"].unique()) == [1, 2]
+
+
+@pytest.mark.slow
+def test_a_second_writer_into_a_job_folder_is_refused(tmp_path):
+    from shipmc import manifest
+
+    with manifest.lock(tmp_path / "job"):
+        p = cli("mc.runs=2", "sim.duration=5", "record=none", f"hydra.run.dir={tmp_path / 'job'}")
+    assert p.returncode == 2 and p.stderr.count("\n") == 1 and "another shipmc is writing there" in p.stderr
+    assert f"pid {os.getpid()}" in p.stderr
+    assert not (tmp_path / "job" / "metrics.csv").exists()

@@ -1,0 +1,115 @@
+"""Manifests and locks: a job folder whose state can be trusted.
+
+A job is finished when its ``manifest.json`` exists and agrees with its ``metrics.csv``.  The
+manifest is written last, atomically, and holds:
+
+=====================  =========================================================================
+``config_sha256``      SHA-256 of the resolved config (``config.yaml``, without ``resume``)
+``overrides``          the job's command-line overrides (``waves.Hs=3``, ...): what the sweep's
+                       aggregate labels it with (Hydra's ``.hydra/`` files are rewritten by a
+                       later run into the same folder, so they are not read)
+``rows``               the number of replicates in metrics.csv
+``metrics_sha256``     SHA-256 of metrics.csv
+``shipmc``             the package version that wrote it
+=====================  =========================================================================
+
+Resume and the aggregate read the manifest: a metrics.csv without one, truncated, or edited is a
+damaged job, reported by name and rerun by ``resume=true``.  While a job runs it holds an exclusive
+lock (``.lock``, ``flock``) on its folder, so a second writer into the same folder is refused.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import fcntl
+import hashlib
+import json
+import os
+from importlib.metadata import PackageNotFoundError, version
+from pathlib import Path
+
+from .errors import ConfigError
+
+NAME = "manifest.json"
+
+
+def sha256(path: Path) -> str:
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+def _version() -> str:
+    try:
+        return version("shipmc")
+    except PackageNotFoundError:
+        return "unknown"
+
+
+def write(job_dir: Path, config_text: str, overrides, rows: int) -> dict:
+    """The manifest of a job whose metrics.csv and config.yaml are written (atomically)."""
+    from .aggregation import write_atomic
+
+    job_dir = Path(job_dir)
+    m = {
+        "config_sha256": hashlib.sha256(config_text.encode()).hexdigest(),
+        "overrides": list(overrides),
+        "rows": int(rows),
+        "metrics_sha256": sha256(job_dir / "metrics.csv"),
+        "shipmc": _version(),
+    }
+    write_atomic(job_dir / NAME, lambda tmp: tmp.write_text(json.dumps(m, indent=1) + "\n"))
+    return m
+
+
+def read(job_dir: Path) -> dict | None:
+    """The manifest of a finished, intact job, or None (never finished, damaged or edited)."""
+    job_dir = Path(job_dir)
+    try:
+        m = json.loads((job_dir / NAME).read_text())
+        if sha256(job_dir / "metrics.csv") != m["metrics_sha256"]:
+            return None
+        return m
+    except (OSError, ValueError, KeyError):
+        return None
+
+
+def state(job_dir: Path) -> str:
+    """``finished`` (an intact manifest), ``damaged`` (results without one, or not matching it)
+    or ``missing`` (no results)."""
+    job_dir = Path(job_dir)
+    if read(job_dir) is not None:
+        return "finished"
+    return "damaged" if (job_dir / "metrics.csv").exists() or (job_dir / NAME).exists() else "missing"
+
+
+def config_sha256(config_text: str) -> str:
+    return hashlib.sha256(config_text.encode()).hexdigest()
+
+
+@contextlib.contextmanager
+def lock(folder: Path):
+    """An exclusive lock on ``folder`` for the duration (released if the process dies); a second
+    holder is refused with one line naming the holder."""
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    f = open(folder / ".lock", "a+")
+    try:
+        try:
+            fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            f.seek(0)
+            holder = f.read().strip() or "another process"
+            raise ConfigError(
+                f"{folder}: another shipmc is writing there ({holder}); allowed: one writer per folder "
+                "(wait for it, or choose another hydra.run.dir / hydra.sweep.dir)"
+            ) from None
+        f.seek(0)
+        f.truncate()
+        f.write(f"pid {os.getpid()}\n")
+        f.flush()
+        yield
+    finally:
+        f.close()
