@@ -8,8 +8,9 @@ Kalman wave filter and the robust ESO-BFTSM at 10 Hz).  Rows:
 
 - batch sizes 1, 16, 256, 4096 in one process (4096: the fastest of three runs), and the whole
   machine (all cores, mc.workers);
-- the baseline a user would otherwise write: the same closed loop, one replicate at a time,
-  through scipy.integrate.solve_ivp (RK45, rtol 1e-6) on a few replicates;
+- the baseline a user would otherwise write: the same closed loop as a plain scalar Python loop,
+  one replicate at a time through scipy.integrate.solve_ivp (RK45, rtol 1e-6), on three replicates,
+  with its metrics checked against shipmc's;
 - accuracy: relative difference of cross-track RMS, rudder travel and max rudder against a run
   with a 10x smaller step;
 - memory: peak traced allocation per replicate (numpy reports its buffers to tracemalloc);
@@ -21,6 +22,7 @@ Kalman wave filter and the robust ESO-BFTSM at 10 Hz).  Rows:
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import time
 import tracemalloc
@@ -32,7 +34,6 @@ from scipy.integrate import solve_ivp
 
 from pipelines import common
 from shipmc import montecarlo
-from shipmc.loop import ClosedLoop
 
 PRESETS = {
     "paper": ["scenario=paper"],
@@ -59,29 +60,111 @@ def timed(cfg, n, workers=1, repeat=1):
     return df, wall, n * cfg.sim.duration / wall
 
 
+def scalar_closed_loop(cfg, i):
+    """Replicate ``i`` of the paper preset written as a user would without shipmc: the closed loop
+    in plain Python floats (the ``math`` module), one replicate, scipy's ``solve_ivp`` (RK45,
+    rtol 1e-6, atol 1e-9), the metrics from its dense output at the sample instants.  Only the data
+    come from shipmc (the ship's coefficients, the sea's draw, the start), so that its metrics can
+    be checked against shipmc's.  Returns (metrics, wall seconds)."""
+    loop = montecarlo.build_loop(cfg, [i])
+    sh, g, c, f, tr = loop.ship, loop.guidance, loop.controller, loop.forcing, loop.track
+    a1, a2, b = float(loop.plant.a1[0]), float(loop.plant.a2[0]), float(loop.plant.b[0])
+    A, k = float(tr.A[0, 0]), float(tr.k[0, 0])
+    amp, om, ph = (np.asarray(v)[0].tolist() for v in (f.c, f.real.omega_e, f.real.phi))
+    w0, ramp, U = c.w0, cfg.waves.ramp, sh.U
+    x0, y0, psi0, r0, d0 = (float(v) for v in loop.x0[:, 0])
+    sigma = [x0]  # the warm start of the nearest-point search, as any tracker keeps it
+
+    def spow(v, a):
+        return math.copysign(abs(v) ** a, v)
+
+    def frame(x, y):
+        s = sigma[0]
+        for _ in range(2):  # Newton on the squared distance to (s, A sin ks)
+            ex, ey = s - x, A * math.sin(k * s) - y
+            dyds, d2 = A * k * math.cos(k * s), -A * k * k * math.sin(k * s)
+            s -= (ex + ey * dyds) / max(1 + dyds * dyds + ey * d2, 0.1 * (1 + dyds * dyds))
+        sigma[0] = s
+        dyds, d2 = A * k * math.cos(k * s), -A * k * k * math.sin(k * s)
+        n = math.hypot(1.0, dyds)
+        tx, ty = 1 / n, dyds / n
+        dy = -(x - s) * ty + (y - A * math.sin(k * s)) * tx
+        return dy, math.atan2(dyds, 1.0), d2 / n**3, tx, ty
+
+    def wrap(a):
+        return (a + math.pi) % (2 * math.pi) - math.pi
+
+    def autopilot(X):
+        x, y, psi, r, delta, dpsi_d, z1, z2, z3, r_d, E = X
+        dy, psi_p, kappa, tx, ty = frame(x, y)
+        vx, vy = U * math.cos(psi), U * math.sin(psi)
+        dy_dot = -vx * ty + vy * tx
+        psi_p_dot = kappa * (vx * tx + vy * ty) / (1 - kappa * dy)
+        rate = -g.l2 * math.tanh(dy_dot + g.l1 * math.tanh(g.l0 * dy))
+        e1 = wrap(psi - (dpsi_d + psi_p))
+        rbar = -c.c1 * e1 + rate + psi_p_dot
+        r_d_dot = (rbar - r_d) / c.tau
+        e2 = r - r_d
+        sv = E + c.alpha * spow(E, c.gamma) + c.beta * spow(e2, c.lam)
+        gain = (1 + c.alpha * c.gamma * abs(E) ** (c.gamma - 1)) / (c.beta * c.lam)
+        delta_E = -(z3 - r_d_dot + gain * spow(e2, 2 - c.lam) + c.mu * spow(sv, c.m_over_n) + c.eta * sv) / b
+        return dy, e1, vx, vy, rate, r_d_dot, e2, delta_E
+
+    def rhs(t, X):
+        x, y, psi, r, delta, dpsi_d, z1, z2, z3, r_d, E = X
+        dy, e1, vx, vy, rate, r_d_dot, e2, delta_E = autopilot(X)
+        gw = 0.5 * (1 - math.cos(math.pi * t / ramp)) if t < ramp else 1.0
+        w = gw * sum(a * math.cos(o * t + p) for a, o, p in zip(amp, om, ph))
+        target = min(max(sh.K_E * delta_E, -sh.delta_max), sh.delta_max)
+        ddelta = min(max((target - delta) / sh.T_E, -sh.rate_max), sh.rate_max)
+        e = z1 - psi
+        return [
+            vx,
+            vy,
+            r,
+            -a1 * r - a2 * r**3 + b * delta + w,
+            ddelta,
+            rate,
+            z2 - 3 * w0 * e,
+            z3 - 3 * w0**2 * e + b * delta,
+            -(w0**3) * e,
+            r_d_dot,
+            e2,
+        ]
+
+    # initial state: psi_d on the path tangent, r_d on the virtual yaw rate, the ESO on (psi, r, 0)
+    dy, psi_p, kappa, tx, ty = frame(x0, y0)
+    vx, vy = U * math.cos(psi0), U * math.sin(psi0)
+    rbar = -c.c1 * wrap(psi0 - psi_p) + kappa * (vx * tx + vy * ty) / (1 - kappa * dy)
+    X0 = [x0, y0, psi0, r0, d0, 0.0, psi0, r0, 0.0, rbar, 0.0]
+    T, dt = cfg.sim.duration, cfg.sim.dt
+    t_k = np.arange(round(T / dt) + 1) * dt
+    t = time.perf_counter()
+    sol = solve_ivp(rhs, (0.0, T), X0, method="RK45", rtol=1e-6, atol=1e-9, dense_output=True)
+    wall = time.perf_counter() - t
+    Xk = sol.sol(t_k)
+    sigma[0] = x0
+    dys = np.array([autopilot(Xk[:, j])[0] for j in range(len(t_k))])
+    delta = Xk[4]
+    metrics = dict(
+        xte_rms_m=float(np.sqrt(np.mean(dys**2))),
+        rudder_travel_deg=float(np.rad2deg(np.abs(np.diff(delta)).sum())),
+        rudder_max_deg=float(np.rad2deg(np.abs(delta).max())),
+    )
+    return metrics, wall
+
+
 def solve_ivp_baseline(cfg, indices):
-    """One replicate at a time through solve_ivp (RK45, rtol 1e-6) on the same closed loop:
-    the plain z-form ESO, the forcing summed at each requested time."""
-    wall, sim = 0.0, 0.0
-    for i in indices:
-        loop = montecarlo.build_loop(cfg, [i])
-        cl = ClosedLoop(loop)
-        X0 = cl.initial_state()
-        f, T = loop.forcing, cfg.sim.duration
-        ramp = cfg.waves.ramp
-        out = np.empty((cl.nx, 1))
-
-        def rhs(t, x):
-            g = 0.5 * (1 - np.cos(np.pi * t / ramp)) if t < ramp else 1.0
-            w = g * (f.mean + np.sum(f.c * np.cos(f.real.omega_e * t + f.real.phi), axis=1))
-            cl.rhs(x.reshape(-1, 1), w, out)
-            return out[:, 0].copy()
-
-        t = time.perf_counter()
-        solve_ivp(rhs, (0.0, T), X0[:, 0], method="RK45", rtol=1e-6, atol=1e-9)
-        wall += time.perf_counter() - t
-        sim += T
-    return sim / wall
+    """Ship-seconds per second of :func:`scalar_closed_loop` over ``indices``, and the largest
+    relative difference of its metrics from shipmc's on the same replicates (the check that it is
+    the same closed loop)."""
+    wall, worst = 0.0, 0.0
+    ref = montecarlo.run_batch(cfg, list(indices))
+    for j, i in enumerate(indices):
+        m, w = scalar_closed_loop(cfg, i)
+        wall += w
+        worst = max(worst, *(abs(m[k] - ref[k].iloc[j]) / abs(ref[k].iloc[j]) for k in m))
+    return len(indices) * cfg.sim.duration / wall, worst
 
 
 def peak_bytes_per_replicate(cfg):
@@ -104,10 +187,88 @@ def accuracy(cfg, preset, n):
     return {m: float(np.max(np.abs(run[m] - ref[m]) / np.abs(ref[m]))) for m in HEADLINE}
 
 
+#: metrics the step must not change (counts such as rudder reversals and threshold times such as
+#: settling time jump by whole units with any change and are left out)
+ACCURACY_METRICS = ("xte_rms_m", "xte_max_m", "heading_err_rms_deg", "rudder_max_deg", "rudder_travel_deg")
+TOLERANCE = 0.01  # worst-replicate relative difference allowed against the fine reference
+#: candidate steps [s] per preset: continuous control (paper) any step the ETD-RK4 takes; a 10 Hz
+#: autopilot (robust, physical) a step that divides its sample time Ts = 0.1 s
+STEPS = {"paper": (0.05, 0.1, 0.2, 0.25, 0.4, 0.5), "robust": (0.025, 0.05, 0.1), "physical": (0.025, 0.05, 0.1)}
+REFERENCE_DT = 0.01  # s, checked against dt = 0.005 s below
+
+
+def accuracy_study(preset, runs=32, duration=600.0, steps=None) -> pd.DataFrame:
+    """For each candidate step, the worst and median relative difference of each metric across
+    ``runs`` replicates against the reference step; the reference itself against half its step."""
+
+    def at(dt):
+        return montecarlo.run(
+            cfg_of(preset, f"sim.dt={dt}", f"mc.runs={runs}", f"sim.duration={duration}"), workers=os.cpu_count() or 1
+        )
+
+    ref = at(REFERENCE_DT)
+    rows = []
+    for dt in (*(steps or STEPS[preset]), REFERENCE_DT / 2):
+        t = time.perf_counter()
+        run = at(dt)
+        wall = time.perf_counter() - t
+        both = (run.status != "diverged") & (ref.status != "diverged")
+        for m in ACCURACY_METRICS:
+            rel = np.abs(run[m][both] - ref[m][both]) / np.abs(ref[m][both])
+            rows.append(
+                dict(
+                    preset=preset,
+                    dt=dt,
+                    metric=m,
+                    worst_rel=float(rel.max()),
+                    median_rel=float(rel.median()),
+                    n=int(both.sum()),
+                    n_diverged_diff=int((run.status == "diverged").sum() - (ref.status == "diverged").sum()),
+                    wall_s=round(wall, 2),
+                )
+            )
+    return pd.DataFrame(rows)
+
+
+def largest_step(acc: pd.DataFrame) -> float:
+    """The largest candidate step whose every metric stays within TOLERANCE on every replicate
+    and which makes no replicate diverge that the reference does not."""
+    ok = (
+        acc[acc.dt != REFERENCE_DT / 2]
+        .groupby("dt")
+        .apply(
+            lambda g: bool((g.worst_rel <= TOLERANCE).all() and (g.n_diverged_diff == 0).all()), include_groups=False
+        )
+    )
+    good = ok[ok].index
+    return float(good.max()) if len(good) else float("nan")
+
+
+def accuracy_main(args) -> None:
+    frames = []
+    for preset in PRESETS:
+        acc = accuracy_study(preset, runs=4 if args.quick else 32, duration=60.0 if args.quick else 600.0)
+        frames.append(acc)
+        worst = acc.pivot_table(index="dt", columns="metric", values="worst_rel")
+        print(f"\n{preset}: worst-replicate relative difference against dt = {REFERENCE_DT} s")
+        print(worst.to_string(float_format=lambda v: f"{v:.2e}"))
+        print(
+            f"{preset}: largest step within {TOLERANCE:.0%} on every metric: dt = {largest_step(acc):g} s", flush=True
+        )
+    df = pd.concat(frames, ignore_index=True)
+    OUT.mkdir(parents=True, exist_ok=True)
+    name = "accuracy_quick.csv" if args.quick else "accuracy.csv"
+    df.to_csv(OUT / name, index=False)
+    print(f"\nwritten {OUT / name}")
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description="shipmc benchmark")
     p.add_argument("--quick", action="store_true", help="short runs (for tests)")
+    p.add_argument("--accuracy", action="store_true", help="the step accuracy study only (results/bench/accuracy.csv)")
     args = p.parse_args(argv)
+    if args.accuracy:
+        return accuracy_main(args)
     dur = 20.0 if args.quick else 120.0
     cores = os.cpu_count() or 1
     rows = []
@@ -140,9 +301,12 @@ def main(argv=None):
         _, wall, thr = timed(cfg, n, workers=cores)
         add(preset, "whole machine", 4096, cores, thr, wall)
         if preset == "paper":  # the baseline integrates the continuous-time closed loop
-            base = solve_ivp_baseline(cfg_of(preset, f"sim.duration={dur / 4}"), range(2))
-            add(preset, "solve_ivp RK45, one at a time", 1, 1, base, dur / 2 / base)
+            base, diff = solve_ivp_baseline(cfg_of(preset, f"sim.duration={dur}"), range(3))
+            add(preset, "plain scalar loop, solve_ivp RK45", 1, 1, base, 3 * dur / base)
+            rows[-1]["speedup_one_core"] = round(rows[-3]["ship_s_per_s"] / base, 1)
             rows[-1]["speedup_whole_machine"] = round(rows[-2]["ship_s_per_s"] / base, 1)
+            rows[-1]["metrics_vs_shipmc_rel"] = diff
+            print(f"        its metrics differ from shipmc's by at most {diff:.1e} (relative)", flush=True)
         acc = accuracy(cfg_of(preset, f"sim.duration={dur}", "mc.runs=32"), preset, 32)
         mem = peak_bytes_per_replicate(cfg_of(preset, "sim.duration=5"))
         rows.append(

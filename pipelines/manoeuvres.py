@@ -114,7 +114,7 @@ def spiral_rows(ship, model, deltas_deg) -> list[dict]:
 
 
 def fig_turning(out):
-    fig, axes = figure(PAGE, 2.6, ncols=4, sharey=True)
+    fig, axes = figure(PAGE, 2.4, ncols=4)
     for ax, ship in zip(axes, ("yulong", "mariner", "frigate", "kvlcc2")):
         for model in [m for s, m in PLANTS if s == ship]:
             tr = truth_of(ship, model)
@@ -126,7 +126,7 @@ def fig_turning(out):
         ax.set_title(ship)
         ax.set_xlabel("y / L (east)")
         ax.set_aspect("equal")
-        ax.legend(fontsize=7, loc="lower right")
+        ax.legend(fontsize=6, loc="upper left")
     axes[0].set_ylabel("x / L (north)")
     save(fig, out / "fig_turning.png")
 

@@ -288,7 +288,14 @@ class WaypointRoute(Track):
     def _project_sigma(self, x, y, sigma0):
         best_s = np.zeros_like(x)
         best_d = np.full_like(x, np.inf)
-        for j in range(len(self.seg_L)):
+        segments = range(len(self.seg_L))
+        if sigma0 is not None:
+            # only the segments some replicate's window reaches: the cost does not grow with the
+            # route's length, and a segment outside a replicate's window never wins for it anyway
+            lo = np.searchsorted(self.seg_s0 + self.seg_L, np.min(sigma0) - self.window, side="left")
+            hi = np.searchsorted(self.seg_s0, np.max(sigma0) + self.window, side="right")
+            segments = range(max(0, lo), min(len(self.seg_L), hi))
+        for j in segments:
             s, d = self._nearest_on(j, x, y)
             if sigma0 is not None:
                 lo, hi = self.seg_s0[j], self.seg_s0[j] + self.seg_L[j]

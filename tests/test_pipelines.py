@@ -125,3 +125,34 @@ def test_plant_study_pipeline(tmp_path):
     three_dof = cells.plant != "norrbin"
     assert cells.drift_rms_deg[three_dof].gt(0).all() and cells.drift_rms_deg[~three_dof].isna().all()
     assert len(pd.read_csv(tmp_path / "plant_effect.csv")) == 2
+
+
+def test_the_benchmarks_scalar_baseline_is_the_same_closed_loop():
+    """pipelines.bench's solve_ivp baseline is written without shipmc's code (plain floats): its
+    metrics must be shipmc's to within the step error of shipmc's dt = 0.1 s (0.2 %, the accuracy
+    study), else it would time a different problem."""
+    from pipelines import bench
+    from shipmc import montecarlo
+
+    cfg = bench.cfg_of("paper", "sim.duration=120", "mc.runs=2")
+    ref = montecarlo.run_batch(cfg, [0, 1])
+    for i in (0, 1):
+        m, _ = bench.scalar_closed_loop(cfg, i)
+        for k, v in m.items():
+            assert v == pytest.approx(ref[k].iloc[i], rel=5e-3), (i, k)
+
+
+def test_the_accuracy_study_picks_the_largest_step_within_tolerance():
+    from pipelines.bench import REFERENCE_DT, TOLERANCE, largest_step
+
+    rows = [
+        dict(dt=dt, metric=m, worst_rel=err, n_diverged_diff=nd)
+        for dt, err, nd in (
+            (0.1, 0.001, 0),
+            (0.2, 0.5 * TOLERANCE, 0),
+            (0.25, 0.9 * TOLERANCE, 1),
+            (0.4, 3 * TOLERANCE, 0),
+        )
+        for m in ("a", "b")
+    ] + [dict(dt=REFERENCE_DT / 2, metric="a", worst_rel=0.0, n_diverged_diff=0)]
+    assert largest_step(pd.DataFrame(rows)) == 0.2  # 0.25 changes a replicate's fate, 0.4 is off by 3 %

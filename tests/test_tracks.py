@@ -77,3 +77,29 @@ def test_arclength_of_one_period():
     k = 2 * np.pi / lam
     ref = quad(lambda x: np.sqrt(1 + (A * k * np.cos(k * x)) ** 2), 0, lam)[0]
     assert tr.length == pytest.approx(ref, rel=1e-9)
+
+
+def test_route_projection_looks_only_near_the_previous_point_and_finds_the_nearest(monkeypatch):
+    from shipmc.tracks import WaypointRoute as Route
+
+    # a long zig-zag route: 2000 waypoints, 1 km legs, fillets of 200 m
+    P = [[1000.0 * i, 300.0 * (i % 2)] for i in range(2000)]
+    route = Route(P, turn_radius=200.0, window=1000.0)
+    rng = np.random.default_rng(0)
+    sigma0 = route.sigma_end / 2 + rng.uniform(-300, 300, 64)  # a batch near one place on the route
+    x, y = route.curve(sigma0)[:2]
+    x, y = x + rng.normal(0, 30, 64), y + rng.normal(0, 30, 64)
+    calls = []
+    nearest = Route._nearest_on
+    monkeypatch.setattr(Route, "_nearest_on", lambda self, j, x, y: calls.append(j) or nearest(self, j, x, y))
+    got = route._project_sigma(x, y, sigma0)
+    assert len(calls) < 12  # the segments within the window, not all ~4000
+    # the same as the brute-force search over every segment within each replicate's window
+    for i in range(64):
+        best = (np.inf, None)
+        for j in range(len(route.seg_L)):
+            lo, hi = route.seg_s0[j], route.seg_s0[j] + route.seg_L[j]
+            if lo - route.window < sigma0[i] < hi + route.window:
+                s, d = nearest(route, j, x[i : i + 1], y[i : i + 1])
+                best = min(best, (d[0], s[0]))
+        assert got[i] == best[1]
