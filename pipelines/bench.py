@@ -262,13 +262,41 @@ def accuracy_main(args) -> None:
     print(f"\nwritten {OUT / name}")
 
 
+BATCHES = (256, 512, 1024, 2048, 4096, 8192, 16384)
+
+
+def batches_main(args) -> None:
+    """Throughput against the batch size on one core, the same replicates in every row: where the
+    arrays of one batch stop fitting the caches the throughput falls (results/bench/batches.csv)."""
+    runs, dur = (2048, 5.0) if args.quick else (16384, 30.0)
+    rows = []
+    for preset in ("paper", "physical"):
+        for batch in BATCHES:
+            cfg = cfg_of(preset, f"sim.duration={dur}", f"mc.runs={runs}", f"mc.batch={batch}")
+            _, wall, thr = timed(cfg, runs, repeat=2)
+            rows.append(dict(preset=preset, batch=batch, runs=runs, ship_s_per_s=round(thr), wall_s=round(wall, 2)))
+            print(f"{preset:8s} batch={batch:6d} {thr:10,.0f} ship-s/s ({wall:.1f} s)", flush=True)
+    df = pd.DataFrame(rows)
+    OUT.mkdir(parents=True, exist_ok=True)
+    name = "batches_quick.csv" if args.quick else "batches.csv"
+    df.to_csv(OUT / name, index=False)
+    best = df.loc[df.groupby("preset").ship_s_per_s.idxmax()]
+    print("fastest batch: " + ", ".join(f"{r.preset} {r.batch}" for r in best.itertuples()))
+    print(f"written {OUT / name}")
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description="shipmc benchmark")
     p.add_argument("--quick", action="store_true", help="short runs (for tests)")
     p.add_argument("--accuracy", action="store_true", help="the step accuracy study only (results/bench/accuracy.csv)")
+    p.add_argument(
+        "--batches", action="store_true", help="throughput against mc.batch only (results/bench/batches.csv)"
+    )
     args = p.parse_args(argv)
     if args.accuracy:
         return accuracy_main(args)
+    if args.batches:
+        return batches_main(args)
     dur = 20.0 if args.quick else 120.0
     cores = os.cpu_count() or 1
     rows = []

@@ -18,7 +18,7 @@ import numpy as np
 import pandas as pd
 
 from pipelines.common import COLOURS, COLUMN, LABELS, PAGE, cfg_of, figure, run_cells, save, wilson
-from shipmc import montecarlo
+from shipmc import aggregation, montecarlo
 from shipmc.aggregation import bootstrap_ci
 
 CONTROLLERS = ("eso_bftsm", "eso_bftsm_robust", "eso_bntsm", "backstepping", "pid")
@@ -198,9 +198,18 @@ def main(argv=None):
         jobs = [(c, h, r, s, u, runs, duration, truth) for c, h, r, s, u in itertools.product(*grid)]
         cells = run_cells(cell, jobs)
         cells.to_csv(out / "cells.csv", index=False)
+    # failure rates with their Wilson 95 % intervals, rudder travel with its bootstrap CI
+    wil = [wilson(int(k), int(n)) for k, n in zip(cells.n_diverged, cells.n, strict=True)]
+    cells["failure_cell"] = [
+        f"{p:.0%} [{lo:.0%}, {hi:.0%}]" for p, (lo, hi) in zip(cells.failure_rate, wil, strict=True)
+    ]
+    cells["travel_cell"] = [
+        aggregation._fmt(m, lo, hi)
+        for m, lo, hi in zip(cells.rudder_travel_deg, cells.rudder_travel_ci_lo, cells.rudder_travel_ci_hi, strict=True)
+    ]
     for name, value, fmt in (
-        ("failure_rate", "failure_rate", lambda v: f"{v:.0%}"),
-        ("rudder_travel", "rudder_travel_deg", lambda v: "n/a" if np.isnan(v) else f"{v:.0f}"),
+        ("failure_rate", "failure_cell", str),
+        ("rudder_travel", "travel_cell", str),
         ("xte_steady", "xte_rms_steady_m", lambda v: "n/a" if np.isnan(v) else f"{v:.3g}"),
     ):
         t = wide(cells, value, fmt)

@@ -354,7 +354,9 @@ def aggregate(sweep_dir) -> dict:
         write_csv(numeric, tdir / f"{metric}.csv")
         caption = f"{TABLE_METRICS[metric]}: mean [{CONFIDENCE:.0%} CI] over the replicates that did not diverge"
         caption += f"; {fixed}" if fixed else ""
-        tex = t.to_latex(escape=True, caption=caption.replace("%", r"\%"), label=f"tab:{metric}")
+        # booktabs rules; the row labels left, the number cells right-aligned
+        fmt = "l" * max(1, t.index.nlevels) + "r" * t.shape[1]
+        tex = t.to_latex(escape=True, caption=caption.replace("%", r"\%"), label=f"tab:{metric}", column_format=fmt)
         (tdir / f"{metric}.tex").write_text(tex)
         (tdir / f"{metric}.md").write_text(f"**{caption}**\n\n" + t.to_markdown() + "\n")
     if not paired.empty:

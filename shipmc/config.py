@@ -19,6 +19,7 @@ import inspect
 import typing
 from dataclasses import dataclass, field, make_dataclass
 from importlib import resources
+from typing import Annotated as A
 from typing import Any
 
 from hydra.core.config_store import ConfigStore
@@ -26,6 +27,7 @@ from omegaconf import MISSING, OmegaConf
 
 from . import controllers, guidance, tracks, waves
 from .mmg import MMGParams
+from .ranges import at_least, between, finite, nonneg, positive
 
 CONF_MODULE = "shipmc.conf"
 
@@ -39,7 +41,7 @@ def builds(cls, **defaults):
     """A structured-config dataclass for ``cls``: ``_target_`` plus one typed field per
     constructor parameter with the constructor's default (``defaults`` replace some, e.g. an
     interpolation); a parameter without a default is required (MISSING)."""
-    hints = typing.get_type_hints(cls.__init__)
+    hints = typing.get_type_hints(cls.__init__, include_extras=True)  # with the declared ranges
     fields = [
         ("_target_", str, field(default=f"{cls.__module__}.{cls.__qualname__}")),
         ("_convert_", str, field(default="all")),
@@ -64,25 +66,26 @@ class ShipConf:
     scaling, or the speed table where one is given)."""
 
     name: str = MISSING
-    L: float = MISSING  # m, length between perpendiculars
-    B: float = MISSING  # m, beam
-    d: float = MISSING  # m, draught
-    Cb: float = MISSING  # -, block coefficient
-    U: float = MISSING  # m/s, speed of the K, T data
-    K: float = MISSING  # 1/s, Nomoto gain
-    T: float = MISSING  # s, Nomoto time constant
-    alpha: float = 0.0  # s^3, Norrbin cubic coefficient
-    norrbin_beta: float | None = None  # Norrbin's linear coefficient; None: 1/K, so a1 = 1/T (docs/model.md)
-    speed: float | None = None  # m/s, None = U
-    table_U: list[float] | None = None  # m/s
-    table_K: list[float] | None = None  # 1/s
-    table_T: list[float] | None = None  # s
-    table_n3: list[float] | None = None  # s^2
-    K_E: float = 1.0  # -, servo gain
-    T_E: float = 2.5  # s, servo time constant, 0 = ideal servo
-    delta_max_deg: float = 35.0
-    rate_max_deg_s: float = 3.0
-    A_L: float | None = None  # m^2, lateral windage area (None: 0.1 L^2)
+    L: A[float, positive("m")] = MISSING  # length between perpendiculars
+    B: A[float, positive("m")] = MISSING  # beam
+    d: A[float, positive("m")] = MISSING  # draught
+    Cb: A[float, between(0, 1, lo_open=True)] = MISSING  # block coefficient
+    U: A[float, positive("m/s")] = MISSING  # speed of the K, T data
+    K: A[float, positive("1/s")] = MISSING  # Nomoto gain
+    T: A[float, positive("s")] = MISSING  # Nomoto time constant
+    alpha: A[float, nonneg("s^3")] = 0.0  # Norrbin cubic coefficient
+    # Norrbin's linear coefficient; None: 1/K, so a1 = 1/T (docs/model.md)
+    norrbin_beta: A[float | None, positive(note="or null: 1/K, a1 = 1/T")] = None
+    speed: A[float | None, positive("m/s", "or null: U")] = None
+    table_U: A[list[float] | None, positive("m/s")] = None
+    table_K: A[list[float] | None, positive("1/s")] = None
+    table_T: A[list[float] | None, positive("s")] = None
+    table_n3: A[list[float] | None, nonneg("s^2")] = None
+    K_E: A[float, positive(note="servo gain")] = 1.0
+    T_E: A[float, nonneg("s", "0 = ideal servo")] = 2.5  # servo time constant
+    delta_max_deg: A[float, between(0, 90, "deg", lo_open=True)] = 35.0
+    rate_max_deg_s: A[float, positive("deg/s")] = 3.0
+    A_L: A[float | None, positive("m^2", "or null: 0.1 L^2")] = None  # lateral windage area
     # truth plant: norrbin (the design model itself) | clarke (linear sway-yaw from L, B, d, Cb) | mmg
     # (the ship's mmg parameters), or a node with a _target_ (contracts.PlantModel, ManoeuvringModel)
     model: Any = "norrbin"
@@ -92,29 +95,30 @@ class ShipConf:
 
 @dataclass
 class WavesConf:
-    Hs: float = 3.0  # m, significant wave height (0 = calm)
-    chi_deg: float = 45.0  # encounter angle (0 following, 180 head seas)
+    Hs: A[float, nonneg("m", "0 = calm sea")] = 3.0  # significant wave height
+    chi_deg: A[float, finite("deg")] = 45.0  # encounter angle (0 following, 180 head seas)
     spectrum: Any = MISSING  # group waves/spectrum: pm | jonswap | ittc (a _target_ node), or a name
-    n_components: int = 64
-    f_lo: float = 0.5  # x omega_p
-    f_hi: float = 5.0  # x omega_p
+    n_components: A[int, nonneg()] = 64
+    f_lo: A[float, positive(note="x omega_p")] = 0.5
+    f_hi: A[float, positive(note="x omega_p")] = 5.0
     # physical (the sea acting through the hull, shipmc/sea.py) | equivalent_rudder | froude_krylov |
     # mean_drift | none, or a _target_ node (contracts.YawModel)
     yaw_model: Any = "equivalent_rudder"
-    rudder_deg_per_m: float = 6.0  # deg of equivalent rudder per m of elevation
-    ramp: float = 60.0  # s, smooth build-up of the sea from rest
-    transfer_update: float = 2.0  # s, physical sea: period of re-evaluating the heading-dependent transfer
+    rudder_deg_per_m: A[float, nonneg("deg/m")] = 6.0  # equivalent rudder per m of elevation
+    ramp: A[float, nonneg("s")] = 60.0  # smooth build-up of the sea from rest
+    # physical sea: period of re-evaluating the heading-dependent transfer
+    transfer_update: A[float, positive("s")] = 2.0
 
 
 @dataclass
 class SensorsConf:
     """White noise (1 sigma) of the autopilot's sensors; all 0: the true total motion."""
 
-    heading_std_deg: float = 0.0  # gyrocompass
-    rate_std_deg_s: float = 0.0  # rate gyro
-    position_std: float = 0.0  # m, GNSS, per axis
-    heading_bias_std_deg: float = 0.0  # spread of a constant compass bias per replicate
-    position_period: float = 0.0  # s, GNSS update period (0: every autopilot sample)
+    heading_std_deg: A[float, nonneg("deg")] = 0.0  # gyrocompass
+    rate_std_deg_s: A[float, nonneg("deg/s")] = 0.0  # rate gyro
+    position_std: A[float, nonneg("m")] = 0.0  # GNSS, per axis
+    heading_bias_std_deg: A[float, nonneg("deg")] = 0.0  # spread of a constant compass bias per replicate
+    position_period: A[float, nonneg("s", "0: every autopilot sample")] = 0.0  # GNSS update period
 
 
 @dataclass
@@ -124,67 +128,72 @@ class WaveFilterConf:
 
 @dataclass
 class WindConf:
-    speed: float = 0.0  # m/s, mean true wind speed (0 = no wind)
-    gamma_deg: float = 90.0  # direction the wind blows towards, relative to the course
+    speed: A[float, nonneg("m/s", "0 = no wind")] = 0.0  # mean true wind speed
+    gamma_deg: A[float, finite("deg")] = 90.0  # direction the wind blows towards, relative to the course
     gusts: bool = True  # Harris-spectrum gusts
-    n_components: int = 32
-    c_N: float = 0.1  # -, yaw-moment coefficient amplitude
+    n_components: A[int, at_least(1)] = 32
+    c_N: A[float, nonneg()] = 0.1  # yaw-moment coefficient amplitude
 
 
 @dataclass
 class CurrentConf:
-    speed: float = 0.0  # m/s
-    direction_deg: float = 90.0  # direction the water flows towards, from north (NED)
+    speed: A[float, nonneg("m/s")] = 0.0
+    direction_deg: A[float, finite("deg")] = 90.0  # direction the water flows towards, from north (NED)
 
 
 @dataclass
 class InitConf:
     """Initial pose relative to the track point sigma0: lateral offset, heading error, yaw rate."""
 
-    sigma0: float = 0.0  # track parameter of the start point
-    dy: float = 0.0  # m, to starboard of the path
-    dpsi_deg: float = 0.0  # relative to the path tangent
-    r_deg_s: float = 0.0
+    sigma0: A[float, finite()] = 0.0  # track parameter of the start point
+    dy: A[float, finite("m")] = 0.0  # to starboard of the path
+    dpsi_deg: A[float, finite("deg")] = 0.0  # relative to the path tangent
+    r_deg_s: A[float, finite("deg/s")] = 0.0
 
 
 @dataclass
 class SimConf:
-    duration: float = 600.0  # s
-    dt: float = 0.1  # s, integration step
+    duration: A[float, positive("s")] = 600.0
+    dt: A[float, positive("s")] = 0.1  # integration step
     mode: str = "continuous"  # continuous | sampled
     scheme: str = "etdrk4"  # continuous mode: etdrk4 (ESO linear part exact) | rk4
-    Ts: float = 0.1  # s, autopilot sample time (sampled mode)
-    diverge_xte: float = 1000.0  # m
-    diverge_r_deg_s: float = 30.0
+    Ts: A[float, positive("s")] = 0.1  # autopilot sample time (sampled mode)
+    diverge_xte: A[float, positive("m")] = 1000.0
+    diverge_r_deg_s: A[float, positive("deg/s")] = 30.0
     init: InitConf = field(default_factory=InitConf)
+
+
+#: a factor 1 +- pct/100 must stay positive
+_PCT = between(0, 100, "%", "a factor 1 +- pct/100 must stay positive", hi_open=True)
 
 
 @dataclass
 class PerturbConf:
     """Per-replicate model uncertainty: uniform relative factors 1 +- pct/100."""
 
-    K_pct: float = 0.0
-    T_pct: float = 0.0
-    alpha_pct: float = 0.0
+    K_pct: A[float, _PCT] = 0.0
+    T_pct: A[float, _PCT] = 0.0
+    alpha_pct: A[float, _PCT] = 0.0
 
 
 @dataclass
 class MCConf:
-    runs: int = 64
-    seed: int = 0
-    batch: int = 1024  # replicates integrated together
-    workers: int = 0  # processes inside a job; 0 = all cores in a single run, 1 in a multirun
+    runs: A[int, at_least(1)] = 64
+    seed: A[int, nonneg(note="numpy seeds are non-negative")] = 0
+    batch: A[int, at_least(1)] = 1024  # replicates integrated together
+    # processes inside a job; 0 = all cores in a single run, 1 in a multirun
+    workers: A[int, nonneg(note="0 = automatic")] = 0
     perturb: PerturbConf = field(default_factory=PerturbConf)
-    init_dy_std: float = 0.0  # m, Gaussian spread of the initial lateral offset
-    init_dpsi_std_deg: float = 0.0  # Gaussian spread of the initial heading error
+    init_dy_std: A[float, nonneg("m")] = 0.0  # Gaussian spread of the initial lateral offset
+    init_dpsi_std_deg: A[float, nonneg("deg")] = 0.0  # Gaussian spread of the initial heading error
 
 
 @dataclass
 class MetricsConf:
-    xte_band: float = 10.0  # m, settling band
-    s_band: float = 1e-3  # rad, sliding-variable band
-    steady_after: float = 300.0  # s, start of the steady-state window
-    reversal_deadband_deg: float = 0.1
+    xte_band: A[float, positive("m")] = 10.0  # settling band
+    s_band: A[float, positive("rad")] = 1e-3  # sliding-variable band
+    steady_after: A[float, nonneg("s")] = 300.0  # start of the steady-state window
+    reversal_deadband_deg: A[float, nonneg("deg")] = 0.1
 
 
 @dataclass
@@ -192,9 +201,9 @@ class RecordConf:
     """Which replicates of each job stream to Rerun, and where."""
 
     sink: str = "save"  # save (an .rrd beside metrics.csv) | spawn (a viewer) | connect | none
-    replicates: list[int] = field(default_factory=lambda: [0])
-    every: int = 1  # keep every n-th sample instant
-    chunk: int = 1000  # sample instants per columnar send
+    replicates: A[list[int], nonneg()] = field(default_factory=lambda: [0])
+    every: A[int, at_least(1)] = 1  # keep every n-th sample instant
+    chunk: A[int, at_least(1)] = 1000  # sample instants per columnar send
     url: str = "rerun+http://127.0.0.1:9876/proxy"  # connect: a running viewer's gRPC address
     # a sweep: one recording (compare*.rrd in the sweep folder) of replicates[0] of every controller,
     # on the same sea, on one map and one set of plots

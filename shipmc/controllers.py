@@ -37,7 +37,11 @@ w0         rad/s                        ESO bandwidth (paper 100)
 
 from __future__ import annotations
 
+from typing import Annotated as A
+
 import numpy as np
+
+from .ranges import between, nonneg, positive
 
 
 def spow(x, a):
@@ -83,18 +87,18 @@ class EsoBftsm(_SlidingDSC):
 
     def __init__(
         self,
-        c1: float = 1.0,
-        tau: float = 3.0,
-        gamma: float = 7 / 5,
-        lam: float = 9 / 7,
-        alpha: float = 1.0,
-        beta: float = 125.0,
-        m_over_n: float = 53 / 55,
-        mu: float = 1.0,
-        eta: float = 0.01,
+        c1: A[float, positive("1/s")] = 1.0,
+        tau: A[float, positive("s")] = 3.0,
+        gamma: A[float, between(1, 2, lo_open=True, hi_open=True)] = 7 / 5,
+        lam: A[float, between(1, 2, lo_open=True, hi_open=True)] = 9 / 7,
+        alpha: A[float, positive()] = 1.0,
+        beta: A[float, positive()] = 125.0,
+        m_over_n: A[float, between(0, 1, lo_open=True, hi_open=True)] = 53 / 55,
+        mu: A[float, positive()] = 1.0,
+        eta: A[float, nonneg("1/s^2")] = 0.01,
         anti_windup: bool = False,
         use_r_hat: bool = False,
-        w0: float = 100.0,
+        w0: A[float, positive("rad/s")] = 100.0,
     ):
         self.w0 = w0
         self.c1, self.tau, self.gamma, self.lam = c1, tau, gamma, lam
@@ -128,15 +132,15 @@ class EsoBntsm(_SlidingDSC):
 
     def __init__(
         self,
-        c1: float = 1.0,
-        tau: float = 3.0,
-        beta: float = 1 / 125,
-        p_over_q: float = 9 / 7,
-        k: float = 1e-3,
-        phi: float = 1e-3,
+        c1: A[float, positive("1/s")] = 1.0,
+        tau: A[float, positive("s")] = 3.0,
+        beta: A[float, positive()] = 1 / 125,
+        p_over_q: A[float, between(1, 2, lo_open=True, hi_open=True)] = 9 / 7,
+        k: A[float, nonneg()] = 1e-3,
+        phi: A[float, positive("rad")] = 1e-3,
         anti_windup: bool = False,
         use_r_hat: bool = False,
-        w0: float = 100.0,
+        w0: A[float, positive("rad/s")] = 100.0,
     ):
         self.w0 = w0
         self.c1, self.tau, self.beta, self.pq, self.k, self.phi = c1, tau, beta, p_over_q, k, phi
@@ -169,13 +173,13 @@ class Backstepping(_DSC):
 
     def __init__(
         self,
-        c1: float = 0.05,
-        c2: float = 0.2,
-        k1: float = 0.01,
-        tau: float = 3.0,
+        c1: A[float, positive("1/s")] = 0.05,
+        c2: A[float, positive("1/s")] = 0.2,
+        k1: A[float, nonneg("1/s^2")] = 0.01,
+        tau: A[float, positive("s")] = 3.0,
         use_eso: bool = True,
         use_r_hat: bool = False,
-        w0: float = 100.0,
+        w0: A[float, positive("rad/s")] = 100.0,
     ):
         self.w0, self.k1 = w0, k1
         self.c1, self.c2, self.tau, self.uses_eso, self.use_r_hat = c1, c2, tau, use_eso, use_r_hat
@@ -202,7 +206,7 @@ class PID:
     n_states = 1  # integral of e1
     uses_eso = False
 
-    def __init__(self, wn: float = 0.05, zeta: float = 1.0):
+    def __init__(self, wn: A[float, positive("rad/s")] = 0.05, zeta: A[float, positive()] = 1.0):
         self.wn, self.zeta = wn, zeta
 
     def bind(self, ship):

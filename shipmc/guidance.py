@@ -20,7 +20,11 @@ Contract: ``shipmc.contracts.Guidance``.
 
 from __future__ import annotations
 
+from typing import Annotated as A
+
 import numpy as np
+
+from .ranges import positive
 
 
 class TanhGuidance:
@@ -28,7 +32,12 @@ class TanhGuidance:
 
     n_states = 1  # dpsi_d
 
-    def __init__(self, l0: float = 0.003, l1: float = 3.0, l2: float = 0.008):
+    def __init__(
+        self,
+        l0: A[float, positive("1/m")] = 0.003,
+        l1: A[float, positive("m/s")] = 3.0,
+        l2: A[float, positive("rad/s")] = 0.008,
+    ):
         self.l0, self.l1, self.l2 = l0, l1, l2
 
     def init(self, sig):
@@ -45,7 +54,7 @@ class LOSGuidance:
 
     n_states = 0
 
-    def __init__(self, lookahead: float = 500.0):
+    def __init__(self, lookahead: A[float, positive("m")] = 500.0):
         self.lookahead = lookahead
 
     def init(self, sig):

@@ -33,10 +33,12 @@ x_P, x_R, x_H, l_R are divided by L; m_x, m_y by 1/2 rho L^2 d, J_z by 1/2 rho L
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Annotated as A
 
 import numpy as np
 
 from .errors import ConfigError
+from .ranges import between, finite, nonneg, positive
 from .vessel import RHO_WATER
 
 
@@ -44,51 +46,51 @@ from .vessel import RHO_WATER
 class MMGParams:
     """MMG parameters of one hull (units in the module docstring)."""
 
-    nabla: float  #: displacement volume [m^3]
-    x_G: float  #: centre of gravity forward of midship [m]
-    D_P: float  #: propeller diameter [m]
-    H_R: float  #: rudder span [m]
-    A_R: float  #: rudder area [m^2]
-    m_x: float  #: surge added mass [-]
-    m_y: float  #: sway added mass [-]
-    J_z: float  #: yaw added inertia [-]
-    R_0: float  #: straight-ahead resistance coefficient [-]
-    X_vv: float
-    X_vr: float
-    X_rr: float
-    X_vvvv: float
-    Y_v: float
-    Y_r: float
-    Y_vvv: float
-    Y_vvr: float
-    Y_vrr: float
-    Y_rrr: float
-    N_v: float
-    N_r: float
-    N_vvv: float
-    N_vvr: float
-    N_vrr: float
-    N_rrr: float
-    k0: float  #: propeller open-water K_T polynomial
-    k1: float
-    k2: float
-    t_P: float  #: thrust deduction [-]
-    w_P0: float  #: wake fraction going straight [-]
-    x_P: float  #: propeller position / L [-]
-    C1: float  #: wake change in manoeuvres [-]
-    C2_plus: float
-    C2_minus: float
-    t_R: float  #: steering resistance deduction [-]
-    a_H: float  #: rudder force increase factor [-]
-    x_H: float  #: position of the additional lateral force / L [-]
-    x_R: float  #: rudder position / L [-]
-    gamma_R_minus: float  #: flow straightening, beta_R < 0 [-]
-    gamma_R_plus: float  #: flow straightening, beta_R >= 0 [-]
-    l_R: float  #: effective rudder position / L in beta_R [-]
-    epsilon: float  #: wake ratio (1 - w_R) / (1 - w_P) [-]
-    kappa: float  #: propeller-slipstream constant [-]
-    f_alpha: float  #: rudder lift gradient [-]
-    k_zz: float = 0.25  #: yaw radius of gyration / L [-]
+    nabla: A[float, positive("m^3")]  #: displacement volume [m^3]
+    x_G: A[float, finite("m")]  #: centre of gravity forward of midship [m]
+    D_P: A[float, positive("m")]  #: propeller diameter [m]
+    H_R: A[float, positive("m")]  #: rudder span [m]
+    A_R: A[float, positive("m^2")]  #: rudder area [m^2]
+    m_x: A[float, nonneg()]  #: surge added mass [-]
+    m_y: A[float, nonneg()]  #: sway added mass [-]
+    J_z: A[float, nonneg()]  #: yaw added inertia [-]
+    R_0: A[float, nonneg()]  #: straight-ahead resistance coefficient [-]
+    X_vv: A[float, finite()]
+    X_vr: A[float, finite()]
+    X_rr: A[float, finite()]
+    X_vvvv: A[float, finite()]
+    Y_v: A[float, finite()]
+    Y_r: A[float, finite()]
+    Y_vvv: A[float, finite()]
+    Y_vvr: A[float, finite()]
+    Y_vrr: A[float, finite()]
+    Y_rrr: A[float, finite()]
+    N_v: A[float, finite()]
+    N_r: A[float, finite()]
+    N_vvv: A[float, finite()]
+    N_vvr: A[float, finite()]
+    N_vrr: A[float, finite()]
+    N_rrr: A[float, finite()]
+    k0: A[float, finite()]  #: propeller open-water K_T polynomial
+    k1: A[float, finite()]
+    k2: A[float, finite()]
+    t_P: A[float, between(0, 1, hi_open=True)]  #: thrust deduction [-]
+    w_P0: A[float, between(0, 1, hi_open=True)]  #: wake fraction going straight [-]
+    x_P: A[float, finite()]  #: propeller position / L [-]
+    C1: A[float, finite()]  #: wake change in manoeuvres [-]
+    C2_plus: A[float, finite()]
+    C2_minus: A[float, finite()]
+    t_R: A[float, between(0, 1, hi_open=True)]  #: steering resistance deduction [-]
+    a_H: A[float, nonneg()]  #: rudder force increase factor [-]
+    x_H: A[float, finite()]  #: position of the additional lateral force / L [-]
+    x_R: A[float, finite()]  #: rudder position / L [-]
+    gamma_R_minus: A[float, nonneg()]  #: flow straightening, beta_R < 0 [-]
+    gamma_R_plus: A[float, nonneg()]  #: flow straightening, beta_R >= 0 [-]
+    l_R: A[float, finite()]  #: effective rudder position / L in beta_R [-]
+    epsilon: A[float, positive()]  #: wake ratio (1 - w_R) / (1 - w_P) [-]
+    kappa: A[float, positive()]  #: propeller-slipstream constant [-]
+    f_alpha: A[float, positive()]  #: rudder lift gradient [-]
+    k_zz: A[float, positive()] = 0.25  #: yaw radius of gyration / L [-]
     wake: str = "yasukawa"  #: yasukawa (C1, C2) | exp (w_P0 exp(-4 beta_P^2))
 
 

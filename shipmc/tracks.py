@@ -19,11 +19,13 @@ Paper track: y_d = 300 sin(0.0004 pi x): amplitude 300 m, wavelength 5000 m.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Annotated as A
 
 import numpy as np
 from scipy.interpolate import CubicHermiteSpline
 
 from .errors import ConfigError
+from .ranges import between, finite, nonneg, positive
 
 
 @dataclass
@@ -122,10 +124,10 @@ class Multisine(Track):
 
     def __init__(
         self,
-        amplitudes: list[float] = (300.0,),
-        wavelengths: list[float] = (5000.0,),
-        phases: list[float] | None = None,
-        length_x: float = np.inf,
+        amplitudes: A[list[float], finite("m")] = (300.0,),
+        wavelengths: A[list[float], positive("m")] = (5000.0,),
+        phases: A[list[float] | None, finite("rad")] = None,
+        length_x: A[float, positive("m", inf_ok=True)] = np.inf,
     ):
         self.A = np.asarray(amplitudes, float)[:, None]
         self.k = 2 * np.pi / np.asarray(wavelengths, float)[:, None]
@@ -157,7 +159,12 @@ class Multisine(Track):
 class Sinusoid(Multisine):
     """y = A sin(2 pi x / wavelength), parametrised by x [m]; the paper's track by default."""
 
-    def __init__(self, amplitude: float = 300.0, wavelength: float = 5000.0, length_x: float = np.inf):
+    def __init__(
+        self,
+        amplitude: A[float, finite("m")] = 300.0,
+        wavelength: A[float, positive("m")] = 5000.0,
+        length_x: A[float, positive("m", inf_ok=True)] = np.inf,
+    ):
         super().__init__((amplitude,), (wavelength,), None, length_x)
 
 
@@ -166,7 +173,12 @@ class Circle(Track):
     (direction +1, clockwise seen from above) or port (-1), for ``laps`` laps.
     Parametrised by arc length sigma [m]: heading psi_p = direction sigma / R."""
 
-    def __init__(self, radius: float = 2000.0, direction: int = 1, laps: float = 1.0):
+    def __init__(
+        self,
+        radius: A[float, positive("m")] = 2000.0,
+        direction: A[int, between(-1, 1, note="+1 starboard, -1 port")] = 1,
+        laps: A[float, positive()] = 1.0,
+    ):
         if not radius > 0:
             raise ConfigError(f"track.radius={radius!r} is out of range: allowed > 0 m")
         if direction not in (1, -1):
@@ -185,7 +197,7 @@ class FigureEight(Track):
     """Lemniscate of Gerono x = a sin t, y = (a/2) sin 2t [m] (parameter t [rad]), ``laps`` times
     around; it crosses itself at the origin, where the warm-started projection keeps the branch."""
 
-    def __init__(self, size: float = 3000.0, laps: float = 1.0):
+    def __init__(self, size: A[float, positive("m")] = 3000.0, laps: A[float, positive()] = 1.0):
         self.a = float(size)
         self.sigma_end = 2 * np.pi * laps
 
@@ -201,7 +213,9 @@ class WaypointRoute(Track):
     or arc); among the segments within ``window`` [m] of along-track distance of the previous
     projection the nearest wins, so a route that crosses itself keeps its branch."""
 
-    def __init__(self, waypoints: list, turn_radius: float = 500.0, window: float = 1000.0):
+    def __init__(
+        self, waypoints: list, turn_radius: A[float, nonneg("m")] = 500.0, window: A[float, positive("m")] = 1000.0
+    ):
         P = np.asarray(waypoints, float)
         if P.ndim != 2 or P.shape[1] != 2 or not np.all(np.isfinite(P)):
             raise ConfigError("track.waypoints: need a list of [x, y] pairs in metres")
@@ -335,5 +349,5 @@ def load_route_csv(path: str):
 class CsvRoute(WaypointRoute):
     """A :class:`WaypointRoute` whose waypoints come from a CSV file (columns x_m, y_m)."""
 
-    def __init__(self, path: str, turn_radius: float = 500.0, window: float = 1000.0):
+    def __init__(self, path: str, turn_radius: A[float, nonneg("m")] = 500.0, window: A[float, positive("m")] = 1000.0):
         super().__init__(load_route_csv(path), turn_radius, window)

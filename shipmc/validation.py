@@ -10,13 +10,15 @@ from __future__ import annotations
 import dataclasses
 import math
 import re
+import typing
 
-from omegaconf import DictConfig, OmegaConf
+from omegaconf import DictConfig, ListConfig, OmegaConf
 
 from .config import RENAMED
 from .errors import ConfigError
 from .montecarlo import sensor_spec
 from .observer import RK4_STABILITY
+from .ranges import range_of
 
 
 def _check(ok: bool, key: str, value, allowed: str):
@@ -37,10 +39,6 @@ def refuse_renamed(overrides) -> None:
                 f"{key} was renamed {RENAMED[key]} (SI units are implicit in key names; "
                 "only other units such as _deg, _deg_s, _pct are named)"
             )
-
-
-#: keys whose value may be infinite (an unbounded track)
-INFINITE_OK = {"track.length_x"}
 
 
 def _numbers(node, prefix=""):
@@ -71,31 +69,44 @@ def refuse_unknown_keys(node: DictConfig, path: str = "") -> None:
             refuse_unknown_keys(child, f"{path}{k}.")
 
 
+def check_declared(node: DictConfig, path: str = "", checked: set | None = None) -> set:
+    """Check every field whose schema declares a range (``shipmc.ranges``) against it, in the
+    order of the config; returns the keys checked."""
+    checked = set() if checked is None else checked
+    t = OmegaConf.get_type(node)
+    if dataclasses.is_dataclass(t):
+        for name, hint in typing.get_type_hints(t, include_extras=True).items():
+            r = range_of(hint)
+            if r is None or name not in node:
+                continue
+            child = node._get_node(name)
+            if child._is_missing() or child._is_none():
+                continue
+            v = node[name]
+            values = list(v) if isinstance(v, ListConfig) else [v]
+            shown = OmegaConf.to_container(v) if isinstance(v, ListConfig) else v
+            for x in values:
+                _check(r.allows(x), f"{path}{name}", shown, r.text())
+            checked.add(f"{path}{name}")
+    for k in node.keys():
+        child = node._get_node(k)
+        if isinstance(child, DictConfig) and not child._is_none() and not child._is_missing():
+            check_declared(child, f"{path}{k}.", checked)
+    return checked
+
+
 def validate(cfg: DictConfig) -> None:
-    """Raise ConfigError for the first value out of its range."""
+    """Raise ConfigError for the first value out of its range: the declared ranges first, then
+    NaN or inf in any other number (a plug-in's own parameters), then the checks that relate keys."""
     refuse_unknown_keys(cfg)
+    declared = check_declared(cfg)
     for key, v in _numbers(OmegaConf.to_container(cfg, resolve=True)):
+        if key.split("[")[0] in declared:
+            continue
         # a NaN anywhere (a gain, a threshold, a speed) would silently change the physics
-        _check(not math.isnan(v) and (math.isfinite(v) or key in INFINITE_OK), key, v, "a finite number")
+        _check(math.isfinite(v), key, v, "a finite number")
     s, mc, w, sh = cfg.sim, cfg.mc, cfg.waves, cfg.ship
-    _check(_finite(w.Hs) and w.Hs >= 0, "waves.Hs", w.Hs, "a finite value >= 0 m (0 = calm sea)")
-    _check(w.n_components >= 0, "waves.n_components", w.n_components, ">= 0")
     _check(0 < w.f_lo < w.f_hi, "waves.f_lo", w.f_lo, "0 < f_lo < f_hi")
-    speed = sh.U if sh.speed is None else sh.speed
-    _check(_finite(speed) and speed > 0, "ship.speed", speed, "> 0 m/s")
-    for f in ("K", "T", "L", "B", "d"):
-        _check(_finite(sh[f]) and sh[f] > 0, f"ship.{f}", sh[f], "> 0")
-    _check(sh.T_E >= 0, "ship.T_E", sh.T_E, ">= 0 s (0 = ideal servo)")
-    if sh.norrbin_beta is not None:
-        _check(
-            _finite(sh.norrbin_beta) and sh.norrbin_beta > 0,
-            "ship.norrbin_beta",
-            sh.norrbin_beta,
-            "a finite value > 0, or null (1/K: a1 = 1/T)",
-        )
-    _check(0 < sh.delta_max_deg <= 90, "ship.delta_max_deg", sh.delta_max_deg, "(0, 90] deg")
-    _check(sh.rate_max_deg_s > 0, "ship.rate_max_deg_s", sh.rate_max_deg_s, "> 0 deg/s")
-    _check(_finite(s.duration) and s.duration > 0, "sim.duration", s.duration, "> 0 s")
     _check(_finite(s.dt) and 0 < s.dt <= s.duration, "sim.dt", s.dt, "0 < dt <= sim.duration")
     steps = s.duration / s.dt
     _check(
@@ -104,27 +115,8 @@ def validate(cfg: DictConfig) -> None:
         s.duration,
         f"a whole number of steps sim.dt = {s.dt} s (it would simulate {round(steps) * s.dt:g} s)",
     )
-    _check(sh.K_E > 0, "ship.K_E", sh.K_E, "> 0 (servo gain)")
-    for key, v, allowed in (
-        ("sim.diverge_xte", s.diverge_xte, "> 0 m"),
-        ("sim.diverge_r_deg_s", s.diverge_r_deg_s, "> 0 deg/s"),
-        ("metrics.xte_band", cfg.metrics.xte_band, "> 0 m"),
-        ("metrics.s_band", cfg.metrics.s_band, "> 0 rad"),
-    ):
-        _check(v > 0, key, v, allowed)
-    for key, v in (
-        ("metrics.steady_after", cfg.metrics.steady_after),
-        ("metrics.reversal_deadband_deg", cfg.metrics.reversal_deadband_deg),
-        ("waves.ramp", w.ramp),
-        ("wind.speed", cfg.wind.speed),
-        ("current.speed", cfg.current.speed),
-        ("mc.init_dy_std", mc.init_dy_std),
-        ("mc.init_dpsi_std_deg", mc.init_dpsi_std_deg),
-    ):
-        _check(v >= 0, key, v, ">= 0")
     for k in ("K_pct", "T_pct", "alpha_pct"):
         v = mc.perturb[k]
-        _check(0 <= v < 100, f"mc.perturb.{k}", v, "[0, 100) % (a factor 1 +- pct/100 must stay positive)")
         _check(
             v == 0 or sh.model in (None, "norrbin"),
             f"mc.perturb.{k}",
@@ -133,7 +125,6 @@ def validate(cfg: DictConfig) -> None:
         )
     if sh.model == "mmg":
         _check(sh.mmg is not None, "ship.model", sh.model, "mmg only for a ship with mmg parameters (ship=kvlcc2)")
-    _check(mc.seed >= 0, "mc.seed", mc.seed, ">= 0 (numpy seeds are non-negative)")
     _check(s.mode in ("continuous", "sampled"), "sim.mode", s.mode, "continuous, sampled")
     if s.mode == "sampled":
         _check(_finite(s.Ts) and s.Ts >= s.dt, "sim.Ts", s.Ts, f">= sim.dt = {s.dt} s")
@@ -148,10 +139,6 @@ def validate(cfg: DictConfig) -> None:
             s.dt,
             f"<= {RK4_STABILITY / w0:.4g} s for the ESO bandwidth controller.w0 = {w0} rad/s (or sim.scheme=etdrk4)",
         )
-    for k in ("heading_std_deg", "rate_std_deg_s", "position_std", "heading_bias_std_deg", "position_period"):
-        v = cfg.sensors[k]
-        _check(_finite(v) and v >= 0, f"sensors.{k}", v, "a finite value >= 0")
-    _check(_finite(s.Ts) and s.Ts > 0, "sim.Ts", s.Ts, "> 0 s")
     measured = w.yaw_model == "physical" or cfg.wave_filter.kind != "none" or sensor_spec(cfg).noisy
     _check(
         not measured or s.mode == "sampled",
@@ -165,7 +152,3 @@ def validate(cfg: DictConfig) -> None:
         cfg.wave_filter.kind,
         "none, kalman, notch",
     )
-    _check(_finite(w.transfer_update) and w.transfer_update > 0, "waves.transfer_update", w.transfer_update, "> 0 s")
-    _check(mc.runs >= 1, "mc.runs", mc.runs, ">= 1")
-    _check(mc.batch >= 1, "mc.batch", mc.batch, ">= 1")
-    _check(mc.workers >= 0, "mc.workers", mc.workers, ">= 0 (0 = automatic)")

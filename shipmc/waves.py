@@ -45,10 +45,12 @@ Yaw disturbance w(t) [rad/s^2] (the paper says nothing; docs/model.md, Two seas)
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Annotated as A
 
 import numpy as np
 
 from .errors import ConfigError
+from .ranges import at_least, nonneg, positive
 from .vessel import RHO_WATER, Ship
 
 G = 9.81  # m/s^2
@@ -79,7 +81,7 @@ def encounter_frequency(omega, U, chi):
 class PiersonMoskowitz:
     """The paper's PM spectrum (eq. 38) for significant wave height Hs [m]."""
 
-    def __init__(self, Hs: float):
+    def __init__(self, Hs: A[float, nonneg("m")]):
         self.Hs = float(Hs)
         self.peak_frequency = float(pm_peak_frequency(Hs)) if Hs > 0 else 0.0
 
@@ -108,7 +110,12 @@ class Jonswap:
     A_gamma keeps 4 sqrt(m0) = Hs to about 1 % for 1 <= gamma <= 7; gamma = 1 is PM.
     """
 
-    def __init__(self, Hs: float, Tp: float | None = None, gamma: float | None = None):
+    def __init__(
+        self,
+        Hs: A[float, nonneg("m")],
+        Tp: A[float | None, positive("s", "or null: from Hs")] = None,
+        gamma: A[float | None, at_least(1, note="or null: DNV's from Hs, Tp")] = None,
+    ):
         self.Hs = float(Hs)
         self.peak_frequency = (2 * np.pi / Tp if Tp else float(pm_peak_frequency(Hs))) if Hs > 0 else 0.0
         self.gamma = (
@@ -136,7 +143,7 @@ class ITTC:
         m0 = 173 Hs^2 / (4 * 691) = 0.0626 Hs^2, so 4 sqrt(m0) = 1.0008 Hs
     """
 
-    def __init__(self, Hs: float, T1: float | None = None):
+    def __init__(self, Hs: A[float, nonneg("m")], T1: A[float | None, positive("s", "or null: from Hs")] = None):
         self.Hs = float(Hs)
         if Hs > 0 and not T1:
             T1 = 0.772 * 2 * np.pi / float(pm_peak_frequency(Hs))

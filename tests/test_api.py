@@ -17,6 +17,7 @@ from shipmc.errors import ConfigError
 ROOT = Path(__file__).resolve().parents[1]
 
 
+@pytest.mark.slow  # fast tier under a minute; runs in the full suite
 def test_the_api_docstring_examples_run():
     r = doctest.testmod(api, optionflags=doctest.ELLIPSIS)
     assert r.attempted >= 6 and r.failed == 0

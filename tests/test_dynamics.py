@@ -111,7 +111,13 @@ def test_ideal_servo_step_response():
     np.testing.assert_allclose(rec["r"][:, 0], ship.K * np.deg2rad(2) * (1 - np.exp(-t / ship.T)), rtol=1e-8)
 
 
-@pytest.mark.parametrize("mode", ["continuous", "sampled", "physical"])
+# one mode in the fast tier, all three in the full suite
+SLOW = pytest.mark.slow
+
+
+@pytest.mark.parametrize(
+    "mode", ["continuous", pytest.param("sampled", marks=SLOW), pytest.param("physical", marks=SLOW)]
+)
 def test_batch_equals_single_runs(cfg, mode):
     """Bit for bit; "physical": the physical sea with noisy sensors and the Kalman wave filter."""
     c = cfg(
@@ -156,7 +162,7 @@ def test_eso_estimates_an_injected_disturbance():
     assert z[1] == pytest.approx(sol.sol(t_end)[1], abs=1e-5)
 
 
-@pytest.mark.parametrize("Ts", [0.01, 0.1, 1.0])
+@pytest.mark.parametrize("Ts", [pytest.param(0.01, marks=SLOW), 0.1, 1.0])
 def test_discrete_eso(Ts):
     """Digital ESO on a plant with the input held over each sample (a real autopilot): its error
     poles sit at exp(-w0 Ts), it is exact for a constant h, and tracks a slowly varying one."""
@@ -271,6 +277,7 @@ def test_etdrk4_converges_at_its_order():
     assert np.all(order > 2.5), order
 
 
+@pytest.mark.slow  # fast tier under a minute; runs in the full suite
 def test_norrbin_beta_sets_the_linear_damping():
     """ship.norrbin_beta: a1 = K beta / T; with beta = 1 the linear ship settles at r = delta / beta
     (instead of K delta with the default beta = 1/K)."""

@@ -125,6 +125,7 @@ def test_clarke_steady_turn_is_the_linear_solution():
     assert tr.plant.nomoto()["stable"]
 
 
+@pytest.mark.slow  # fast tier under a minute; runs in the full suite
 def test_turning_circle_of_a_nomoto_ship_is_2U_over_K_delta():
     """Linear Nomoto plant, ideal servo: steady r = K delta, diameter 2 U / r (closed form)."""
     tr = _truth("ship=mariner", "ship.T_E=0")

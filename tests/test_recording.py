@@ -75,6 +75,7 @@ def test_recording_ids_are_unique_per_job_and_replicate(tmp_path):
     assert _store(tmp_path / "a" / "replicate_000.rrd").application_id == "shipmc"
 
 
+@pytest.mark.slow  # fast tier under a minute; runs in the full suite
 def test_a_diverged_replicate_stops_being_recorded_and_says_why(tmp_path):
     c = make_cfg("scenario=paper", "sim.init.dpsi_deg=30", "sim.duration=400", "mc.runs=1")
     df = montecarlo.run_batch(c, [0], out=tmp_path)
@@ -127,6 +128,7 @@ def test_the_follow_view_is_ship_centred_and_the_path_is_not_drawn_ahead(recorde
     assert "/map/path" not in data
 
 
+@pytest.mark.slow  # fast tier under a minute; runs in the full suite
 def test_a_comparison_recording_puts_each_controller_on_one_map_and_one_set_of_plots(tmp_path):
     import shipmc
     from shipmc.aggregation import COLOURS

@@ -380,3 +380,52 @@ def test_a_second_writer_into_a_job_folder_is_refused(tmp_path):
     assert p.returncode == 2 and p.stderr.count("\n") == 1 and "another shipmc is writing there" in p.stderr
     assert f"pid {os.getpid()}" in p.stderr
     assert not (tmp_path / "job" / "metrics.csv").exists()
+
+
+def test_every_numeric_setting_declares_its_range():
+    """A numeric field of any schema (the groups' dataclasses and the plug-ins' constructors)
+    without a declared range would take any value: this fails for a new one added without."""
+    import dataclasses
+    import typing
+
+    from shipmc import config
+    from shipmc.mmg import MMGParams
+    from shipmc.ranges import is_numeric, range_of
+
+    seen, missing = set(), []
+
+    def walk(t):
+        if t in seen:
+            return
+        seen.add(t)
+        for name, hint in typing.get_type_hints(t, include_extras=True).items():
+            for arg in (hint, *typing.get_args(hint)):
+                if isinstance(arg, type) and dataclasses.is_dataclass(arg):
+                    walk(arg)
+            if is_numeric(hint) and range_of(hint) is None:
+                missing.append(f"{t.__name__}.{name}")
+
+    for t in (config.Config, MMGParams, *config.SCHEMAS.values()):
+        walk(t)
+    assert len(seen) > 20 and not missing, missing
+
+
+@pytest.mark.parametrize(
+    "override, says",
+    [
+        ("controller.c1=-1", "controller.c1=-1.0 is out of range: allowed a finite value > 0 1/s"),
+        ("controller.m_over_n=1.5", "controller.m_over_n=1.5 is out of range: allowed (0, 1)"),
+        ("guidance.l2=0", "guidance.l2=0.0"),
+        ("controller=pid controller.zeta=0", "controller.zeta=0.0"),
+        ("track=circle track.laps=0", "track.laps=0.0"),
+        ("track.amplitudes=[300,nan] track=multisine", "track.amplitudes=[300.0, nan]"),
+        ("waves/spectrum=jonswap waves.spectrum.Tp=-3", "waves.spectrum.Tp=-3.0"),
+        ("ship=kvlcc2 ship.mmg.t_P=1.2", "ship.mmg.t_P=1.2 is out of range: allowed [0, 1)"),
+        ("record.every=0", "record.every=0"),
+        ("sim.Ts=0", "sim.Ts=0.0"),
+        ("ship.speed=inf", "ship.speed=inf"),
+    ],
+)
+def test_declared_ranges_refuse_with_the_range(override, says):
+    with pytest.raises(ConfigError, match=re.escape(says)):
+        shipmc.compose(override.split())

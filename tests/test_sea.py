@@ -105,6 +105,7 @@ def test_ursell_reflection_limits():
     assert np.all(np.diff(r) > 0)
 
 
+@pytest.mark.slow  # fast tier under a minute; runs in the full suite
 def test_mean_drift_is_the_coefficient_curve_and_grows_with_hs():
     """The time mean of the second-order yaw moment over a long record equals
     sum_i 1/2 rho g G_N(beta) R(k_i d)^2 a_i^2; and the PM mean drift grows with Hs."""

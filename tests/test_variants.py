@@ -116,6 +116,7 @@ def test_route_csv_validation(tmp_path, text, msg):
         instantiate(make_cfg("track=route_csv", f"track.path={p}").track)
 
 
+@pytest.mark.slow  # fast tier under a minute; runs in the full suite
 def test_track_completion_ends_the_run():
     c = make_cfg("track=straight", "track.waypoints=[[0,0],[1000,0]]", "sim.duration=400", "waves.Hs=0", "mc.runs=2")
     df = montecarlo.run_batch(c, [0, 1])
