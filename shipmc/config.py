@@ -180,7 +180,9 @@ class PerturbConf:
 class MCConf:
     runs: A[int, at_least(1)] = 64
     seed: A[int, nonneg(note="numpy seeds are non-negative")] = 0
-    batch: A[int, at_least(1)] = 1024  # replicates integrated together
+    # replicates integrated together: 4096 is the fastest on this machine (python -m pipelines.bench
+    # --batches: 1024 runs 24 % slower; the physical preset slows down again above 4096)
+    batch: A[int, at_least(1)] = 4096
     # processes inside a job; 0 = all cores in a single run, 1 in a multirun
     workers: A[int, nonneg(note="0 = automatic")] = 0
     perturb: PerturbConf = field(default_factory=PerturbConf)
