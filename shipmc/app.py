@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import errno
 import logging
+import multiprocessing
 import os
 import re
 import shutil
@@ -203,6 +204,10 @@ def main(cfg: DictConfig) -> None:
     # SIGTERM (a scheduler's stop) as an exception: workers and recordings are closed on the way out
     if threading.current_thread() is threading.main_thread():  # a launcher may run jobs in threads
         signal.signal(signal.SIGTERM, _raise_interrupted)
+    if multiprocessing.parent_process() is not None:
+        # a launcher's worker process (joblib's loky): it stops when the sweep's parent is killed
+        # (SIGKILL leaves the parent no chance to stop it) instead of running its job to the end
+        montecarlo.die_with_parent()
     try:
         hc = HydraConfig.get()
         # parallel sweep jobs interleave their lines: each says which job it is

@@ -402,10 +402,15 @@ def _worker_init(shares=None):
     _IN_WORKER, _SHARES = True, shares
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, _worker_stop)
+    die_with_parent()
+
+
+def die_with_parent(signum: int = 15) -> None:
+    """SIGTERM (by default) to this process when its parent dies (Linux; elsewhere nothing)."""
     try:
         import ctypes
 
-        ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG
+        ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signum)  # PR_SET_PDEATHSIG
     except (OSError, AttributeError):
         pass
 

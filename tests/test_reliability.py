@@ -1,5 +1,6 @@
 """Bad input, diverging replicates, and a sweep killed midway then resumed."""
 
+import contextlib
 import os
 import re
 import signal
@@ -429,3 +430,42 @@ def test_every_numeric_setting_declares_its_range():
 def test_declared_ranges_refuse_with_the_range(override, says):
     with pytest.raises(ConfigError, match=re.escape(says)):
         shipmc.compose(override.split())
+
+
+@pytest.mark.slow
+def test_a_killed_sweep_parent_leaves_no_job_running(tmp_path):
+    """SIGKILL gives the parent no chance to stop joblib's workers: a worker running a job dies
+    with it (an idle worker that never got a job exits on loky's idle timeout)."""
+    out = tmp_path / "sweep"
+    p = subprocess.Popen(
+        [sys.executable, "-m", "shipmc", "+sweep=waves", "mc.runs=2000", "record=none", f"hydra.sweep.dir={out}"],
+        cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True,
+    )  # fmt: skip
+    deadline = time.time() + 60
+    while not list(out.glob("*/.lock")) and time.time() < deadline:  # a job running
+        time.sleep(0.2)
+    time.sleep(2)
+    os.kill(p.pid, signal.SIGKILL)
+    p.wait()
+
+    def cpu_ticks():
+        ticks = {}
+        for stat in Path("/proc").glob("[0-9]*/stat"):
+            try:
+                f = stat.read_text().rsplit(")", 1)[1].split()
+            except OSError:
+                continue
+            if f[2] == str(p.pid):  # process group
+                ticks[stat.parent.name] = int(f[11]) + int(f[12])  # utime + stime
+        return ticks
+
+    time.sleep(5)
+    before = cpu_ticks()
+    time.sleep(2)
+    after = cpu_ticks()
+    busy = {pid for pid in after if after[pid] - before.get(pid, 0) > 20}  # > 0.2 s of CPU in 2 s
+    for pid in after:  # the idle leftovers: not the test's to keep
+        with contextlib.suppress(ProcessLookupError):
+            os.kill(int(pid), signal.SIGKILL)
+    assert not busy, f"still computing after the parent was killed: {busy}"
+    assert not list(out.glob("*/metrics.csv"))  # the killed jobs left no results to be mistaken for done
