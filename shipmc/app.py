@@ -312,7 +312,37 @@ def precheck(args) -> None:
         raise ConfigError(_one_line(e)) from None
     given = dict(a.split("=", 1) for a in args if a.startswith(("hydra.run.dir=", "hydra.sweep.dir=")))
     multirun = "-m" in args or "--multirun" in args or any(a.startswith("+sweep=") for a in args)
-    check_writable(Path(given.get("hydra.sweep.dir" if multirun else "hydra.run.dir", "results")))
+    out = given.get("hydra.sweep.dir" if multirun else "hydra.run.dir")
+    check_writable(Path(out or "results"))
+    if out and any(a.lower() == "resume=true" for a in args):
+        check_resume(Path(out), [a for a in args if not a.startswith("-")], multirun)
+
+
+def check_resume(out: Path, args, multirun: bool) -> None:
+    """A resume into a folder whose finished jobs hold another config is refused here, before
+    Hydra starts and rewrites their ``.hydra/`` files: each finished job's config, composed as the
+    new command would compose it (Hydra's own job list for a sweep), against its manifest."""
+    from hydra._internal.core_plugins.basic_sweeper import BasicSweeper
+    from hydra.core.override_parser.overrides_parser import OverridesParser
+
+    if multirun:
+        base = [a for a in args if not a.startswith(("hydra.run.dir=", "hydra.sweep.dir="))]
+        parsed = OverridesParser.create().parse_overrides(base)
+        fixed = [o.input_line for o in parsed if not o.is_sweep_override()]  # a preset's params need them
+        params = _compose(fixed, with_hydra=True).hydra.sweeper.get("params") or {}
+        lines = [f"{k}={v}" for k, v in params.items()] + base
+        jobs = BasicSweeper.split_arguments(OverridesParser.create().parse_overrides(lines), None)[0]
+        folders = [(out / str(i), over) for i, over in enumerate(jobs)]
+    else:
+        folders = [(out, [a for a in args if not a.startswith("hydra.")])]
+    for folder, over in folders:
+        m = manifest.read(folder)
+        if m is None:
+            continue  # not finished, or damaged: the job runs
+        if m["config_sha256"] != manifest.config_sha256(_config_text(_compose(over))):
+            raise ConfigError(
+                f"resume=true: {folder} holds results of a different config; allowed: the same config, or a new folder"
+            )
 
 
 def check_writable(folder: Path) -> None:
@@ -327,11 +357,11 @@ def check_writable(folder: Path) -> None:
         )
 
 
-def _compose(overrides):
+def _compose(overrides, with_hydra: bool = False):
     from hydra import compose, initialize_config_module
 
     with initialize_config_module(config_module=config.CONF_MODULE, version_base="1.3"):
-        return compose(config_name="config", overrides=list(overrides))
+        return compose(config_name="config", overrides=list(overrides), return_hydra_config=with_hydra)
 
 
 def _one_line(e: Exception) -> str:

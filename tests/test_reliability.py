@@ -188,8 +188,12 @@ def test_a_killed_sweep_keeps_finished_jobs_and_resumes(tmp_path):
 @pytest.mark.slow
 def test_resume_refuses_a_different_config(tmp_path):
     assert cli("mc.runs=2", "sim.duration=5", f"hydra.run.dir={tmp_path}").returncode == 0
+    stamps = {f: f.stat().st_mtime_ns for f in tmp_path.rglob("*") if f.is_file()}
     again = cli("mc.runs=3", "sim.duration=5", "resume=true", f"hydra.run.dir={tmp_path}")
     assert again.returncode == 2 and "different config" in again.stderr
+    assert {f: f.stat().st_mtime_ns for f in tmp_path.rglob("*") if f.is_file()} == stamps  # nothing rewritten
+    same = cli("mc.runs=2", "sim.duration=5", "resume=true", f"hydra.run.dir={tmp_path}")
+    assert same.returncode == 0 and "is complete, skipped" in same.stdout + same.stderr
 
 
 @pytest.mark.parametrize(
@@ -354,8 +358,13 @@ def test_a_damaged_job_is_named_left_out_and_rerun_on_resume(tmp_path):
 def test_a_refused_resume_leaves_the_aggregate_right(tmp_path):
     out = tmp_path / "sweep"
     assert _sweep(out, "mc.runs=3").returncode == 0
+    stamps = {f: f.stat().st_mtime_ns for f in out.rglob("*") if f.is_file()}
     r = _sweep(out, "mc.runs=4", resume=True)
-    assert r.returncode == 2 and "different config" in r.stderr
+    assert r.returncode == 2 and "different config" in r.stderr and r.stderr.count("\n") == 1
+    # refused before Hydra started: not one file written, Hydra's .hydra/ and multirun.yaml included
+    assert {f: f.stat().st_mtime_ns for f in out.rglob("*") if f.is_file()} == stamps
+    again = _sweep(out, "mc.runs=3", resume=True)  # the same config resumes: nothing is refused
+    assert again.returncode == 0 and (again.stdout + again.stderr).count("is complete, skipped") == 2
     p = subprocess.run(
         [sys.executable, "-m", "pipelines.aggregate", str(out)], cwd=ROOT, capture_output=True, text=True
     )
