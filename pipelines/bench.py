@@ -285,6 +285,44 @@ def batches_main(args) -> None:
     print(f"written {OUT / name}")
 
 
+def grid_main(args) -> None:
+    """The grid sweep's projected wall time: a sample of its jobs timed in one process, scaled
+    to all of them on this machine's cores (joblib), and per Slurm task with the start-up measured
+    in the Slurm section of the README (3.7 s)."""
+    from shipmc import app
+
+    jobs = app.sweep_jobs(["+sweep=grid", *(["sim.duration=60"] if args.quick else [])])
+    k = 4 if args.quick else 24
+    sample = [jobs[i] for i in np.linspace(0, len(jobs) - 1, k).astype(int)]  # spread over every factor
+    walls = []
+    for over in sample:
+        t = time.perf_counter()
+        montecarlo.run(common.cfg_of(*over), workers=1)
+        walls.append(time.perf_counter() - t)
+    per_job = float(np.mean(walls))
+    cores = os.cpu_count() or 1
+    row = dict(
+        jobs=len(jobs),
+        sampled=k,
+        job_s_mean=round(per_job, 2),
+        job_s_max=round(max(walls), 2),
+        joblib_wall_min=round(len(jobs) * per_job / cores / 60, 1),
+        slurm_cpu_h=round(len(jobs) * (per_job + SLURM_STARTUP_S) / 3600, 2),
+    )
+    print(
+        f"grid: {len(jobs)} jobs, {per_job:.2f} s each on one core (mean of {k}, max {max(walls):.2f} s): "
+        f"about {row['joblib_wall_min']:g} min on {cores} cores with joblib, "
+        f"{row['slurm_cpu_h']:g} CPU-hours as Slurm tasks (with {SLURM_STARTUP_S} s start-up each)"
+    )
+    OUT.mkdir(parents=True, exist_ok=True)
+    name = "grid_quick.csv" if args.quick else "grid.csv"
+    pd.DataFrame([row]).to_csv(OUT / name, index=False)
+    print(f"written {OUT / name}")
+
+
+SLURM_STARTUP_S = 3.7  # s per task: Python, Hydra and the package (README, Running on a cluster)
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description="shipmc benchmark")
     p.add_argument("--quick", action="store_true", help="short runs (for tests)")
@@ -292,7 +330,10 @@ def main(argv=None):
     p.add_argument(
         "--batches", action="store_true", help="throughput against mc.batch only (results/bench/batches.csv)"
     )
+    p.add_argument("--grid", action="store_true", help="the grid sweep's projected wall time (results/bench/grid.csv)")
     args = p.parse_args(argv)
+    if args.grid:
+        return grid_main(args)
     if args.accuracy:
         return accuracy_main(args)
     if args.batches:

@@ -322,17 +322,8 @@ def check_resume(out: Path, args, multirun: bool) -> None:
     """A resume into a folder whose finished jobs hold another config is refused here, before
     Hydra starts and rewrites their ``.hydra/`` files: each finished job's config, composed as the
     new command would compose it (Hydra's own job list for a sweep), against its manifest."""
-    from hydra._internal.core_plugins.basic_sweeper import BasicSweeper
-    from hydra.core.override_parser.overrides_parser import OverridesParser
-
     if multirun:
-        base = [a for a in args if not a.startswith(("hydra.run.dir=", "hydra.sweep.dir="))]
-        parsed = OverridesParser.create().parse_overrides(base)
-        fixed = [o.input_line for o in parsed if not o.is_sweep_override()]  # a preset's params need them
-        params = _compose(fixed, with_hydra=True).hydra.sweeper.get("params") or {}
-        lines = [f"{k}={v}" for k, v in params.items()] + base
-        jobs = BasicSweeper.split_arguments(OverridesParser.create().parse_overrides(lines), None)[0]
-        folders = [(out / str(i), over) for i, over in enumerate(jobs)]
+        folders = [(out / str(i), over) for i, over in enumerate(sweep_jobs(args))]
     else:
         folders = [(out, [a for a in args if not a.startswith("hydra.")])]
     for folder, over in folders:
@@ -355,6 +346,21 @@ def check_writable(folder: Path) -> None:
         raise ConfigError(
             f"{folder}: cannot write there ({p} is read-only or not writable); allowed: a writable folder"
         )
+
+
+def sweep_jobs(args) -> list[list[str]]:
+    """The overrides of each job of the multirun ``args`` asks for, in Hydra's order (job i runs
+    in folder i): a preset's ``hydra.sweeper.params`` and the command line, as Hydra's basic
+    sweeper combines them."""
+    from hydra._internal.core_plugins.basic_sweeper import BasicSweeper
+    from hydra.core.override_parser.overrides_parser import OverridesParser
+
+    base = [a for a in args if not a.startswith(("-", "hydra.run.dir=", "hydra.sweep.dir="))]
+    parsed = OverridesParser.create().parse_overrides(base)
+    fixed = [o.input_line for o in parsed if not o.is_sweep_override()]  # a preset's params need them
+    params = _compose(fixed, with_hydra=True).hydra.sweeper.get("params") or {}
+    lines = [f"{k}={v}" for k, v in params.items()] + base
+    return BasicSweeper.split_arguments(OverridesParser.create().parse_overrides(lines), None)[0]
 
 
 def _compose(overrides, with_hydra: bool = False):
