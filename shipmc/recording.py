@@ -87,14 +87,31 @@ def blueprint(ship_length: float = 100.0):
             ("waves", "wave elevation [m]"),
         )
     ]
+    return _layout(
+        ship_length,
+        ("track and path so far (east right, north up) [m]", ["/map/track", "/map/ship/position"]),
+        "following the ship (ship-centred, north up) [m]",
+        [
+            rrb.TextLogView(origin="/events", name="events"),
+            rrb.TextDocumentView(origin="/meta/metrics", name="metrics"),
+            rrb.TextDocumentView(origin="/meta/config", name="config"),
+        ],
+        plots,
+    )
+
+
+def _layout(ship_length, track_map, follow_name, tabs, plots):
+    """The layout both kinds of recording share: on the left the map of the whole track with the
+    paths up to the time cursor (``track_map``: name, contents) and a view 5 ship lengths wide
+    around ``/follow``'s origin, tabs below them; on the right the grid of time series."""
     return rrb.Blueprint(
         rrb.Horizontal(
             rrb.Vertical(
                 rrb.Horizontal(
                     rrb.Spatial2DView(
                         origin="/map",
-                        name="track and path so far (east right, north up) [m]",
-                        contents=["/map/track", "/map/ship/position"],
+                        name=track_map[0],
+                        contents=track_map[1],
                         time_ranges=rrb.VisibleTimeRange(
                             "time",
                             start=rrb.TimeRangeBoundary.infinite(),
@@ -103,18 +120,14 @@ def blueprint(ship_length: float = 100.0):
                     ),
                     rrb.Spatial2DView(
                         origin="/follow",
-                        name="following the ship (ship-centred, north up) [m]",
+                        name=follow_name,
                         visual_bounds=rrb.VisualBounds2D(
                             x_range=[-2.5 * ship_length, 2.5 * ship_length],
                             y_range=[-2.5 * ship_length, 2.5 * ship_length],
                         ),
                     ),
                 ),
-                rrb.Tabs(
-                    rrb.TextLogView(origin="/events", name="events"),
-                    rrb.TextDocumentView(origin="/meta/metrics", name="metrics"),
-                    rrb.TextDocumentView(origin="/meta/config", name="config"),
-                ),
+                rrb.Tabs(*tabs),
                 row_shares=[3, 1],
             ),
             rrb.Grid(*plots),
@@ -324,40 +337,16 @@ def comparison_blueprint(ship_length: float, names, first_label: str):
     """The map with every compared ship's path so far, a view centred on the first ship with every
     hull and cross-track segment relative to it, the metrics side by side and events, and one time
     series view per quantity with a line per compared run."""
-    return rrb.Blueprint(
-        rrb.Horizontal(
-            rrb.Vertical(
-                rrb.Horizontal(
-                    rrb.Spatial2DView(
-                        origin="/map",
-                        name="track and paths so far (east right, north up) [m]",
-                        contents=["/map/track"] + [f"/map/{n}/position" for n in names],
-                        time_ranges=rrb.VisibleTimeRange(
-                            "time",
-                            start=rrb.TimeRangeBoundary.infinite(),
-                            end=rrb.TimeRangeBoundary.cursor_relative(),
-                        ),
-                    ),
-                    rrb.Spatial2DView(
-                        origin="/follow",
-                        name=f"centred on {first_label}: every hull and cross-track segment [m]",
-                        visual_bounds=rrb.VisualBounds2D(
-                            x_range=[-2.5 * ship_length, 2.5 * ship_length],
-                            y_range=[-2.5 * ship_length, 2.5 * ship_length],
-                        ),
-                    ),
-                ),
-                rrb.Tabs(
-                    rrb.TextDocumentView(origin="/meta/metrics", name="metrics side by side"),
-                    rrb.TextLogView(origin="/events", name="events"),
-                    rrb.TextDocumentView(origin="/meta/config", name="config"),
-                ),
-                row_shares=[3, 1],
-            ),
-            rrb.Grid(*[rrb.TimeSeriesView(origin=f"/plots/{g}", name=v[3]) for g, v in COMPARED.items()]),
-            column_shares=[2, 3],
-        ),
-        collapse_panels=True,
+    return _layout(
+        ship_length,
+        ("track and paths so far (east right, north up) [m]", ["/map/track"] + [f"/map/{n}/position" for n in names]),
+        f"centred on {first_label}: every hull and cross-track segment [m]",
+        [
+            rrb.TextDocumentView(origin="/meta/metrics", name="metrics side by side"),
+            rrb.TextLogView(origin="/events", name="events"),
+            rrb.TextDocumentView(origin="/meta/config", name="config"),
+        ],
+        [rrb.TimeSeriesView(origin=f"/plots/{g}", name=v[3]) for g, v in COMPARED.items()],
     )
 
 
