@@ -54,7 +54,7 @@ def write(job_dir: Path, config_text: str, overrides, rows: int) -> dict:
 
     job_dir = Path(job_dir)
     m = {
-        "config_sha256": hashlib.sha256(config_text.encode()).hexdigest(),
+        "config_sha256": config_sha256(config_text),
         "overrides": list(overrides),
         "rows": int(rows),
         "metrics_sha256": sha256(job_dir / "metrics.csv"),

@@ -268,7 +268,7 @@ def run_batch(cfg: DictConfig, indices, trace=None, progress=None, out=None) -> 
     rec = recorder(cfg, loop, indices, out) if trace is None else None
     kept = comparison_trace(cfg, indices, out) if trace is None else None
     traces = [t for t in (trace, rec.trace if rec else None, kept) if t is not None]
-    trace = None if not traces else traces[0] if len(traces) == 1 else Tee(*traces)
+    trace = Tee(*traces) if traces else None
     if trace is not None:
         trace.estimated = loop.observer is not None
     global _IN_BATCH

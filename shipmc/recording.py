@@ -186,6 +186,13 @@ def send_tangent(rec, times, entity, a, L, origin):
     _strips(rec, entity, times, np.stack([foot - t, foot + t], 1))
 
 
+def log_divergence(rec, row, prefix: str = "", suffix: str = "", colour=None) -> None:
+    """An error event at a diverged replicate's divergence time, with the reason (a metrics row)."""
+    rec.set_time("time", duration=row["t_diverged_s"])
+    text = f"{prefix}diverged ({row['diverged_reason']}) at t = {row['t_diverged_s']:g} s{suffix}"
+    rec.log("events", rr.TextLog(text, level="ERROR", color=colour))
+
+
 class Recorder:
     """Streams the replicates at batch positions ``positions`` (global numbers ``replicates``)."""
 
@@ -298,14 +305,7 @@ class Recorder:
         for j, rec in enumerate(self.streams):
             row = metrics_rows[j]
             if row["status"] == "diverged":
-                rec.set_time("time", duration=row["t_diverged_s"])
-                rec.log(
-                    "events",
-                    rr.TextLog(
-                        f"diverged ({row['diverged_reason']}) at t = {row['t_diverged_s']:g} s; not recorded after",
-                        level="ERROR",
-                    ),
-                )
+                log_divergence(rec, row, suffix="; not recorded after")
             elif row["status"] == "done":
                 rec.set_time("time", duration=row["duration_s"])
                 rec.log("events", rr.TextLog(f"track completed at t = {row['duration_s']:g} s", level="INFO"))
@@ -392,15 +392,7 @@ def write_comparison(path, runs, ship, track, extent: float = 10000.0, config_ya
             rec.send_columns(f"plots/{g}/{n}", indexes=times, columns=rr.Scalars.columns(scalars=v))
         row = r["row"]
         if row["status"] == "diverged":
-            rec.set_time("time", duration=row["t_diverged_s"])
-            rec.log(
-                "events",
-                rr.TextLog(
-                    f"{r['label']} diverged ({row['diverged_reason']}) at t = {row['t_diverged_s']:g} s",
-                    level="ERROR",
-                    color=rgb,
-                ),
-            )
+            log_divergence(rec, row, prefix=f"{r['label']} ", colour=rgb)
     rec.log("follow/track_tangent", rr.LineStrips2D.from_fields(colors=[(120, 120, 120)]), static=True)
     keys = list(runs[0]["row"])
     table = "\n".join(
