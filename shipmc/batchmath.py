@@ -6,10 +6,13 @@ from __future__ import annotations
 
 import numpy as np
 
+TWO_PI = 2 * np.pi
+
 
 def wrap(a):
-    """Angle wrapped to [-pi, pi)."""
-    return (a + np.pi) % (2 * np.pi) - np.pi
+    """Angle wrapped to [-pi, pi), to within an ulp at the ends (floor, not %: numpy's float modulo
+    is 6x slower)."""
+    return a - TWO_PI * np.floor((a + np.pi) * (1 / TWO_PI))
 
 
 def matvec(M, v):

@@ -38,6 +38,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .batchmath import wrap
+
 REASONS = ("", "nonfinite", "xte", "yaw_rate", "circling")
 
 
@@ -96,7 +98,7 @@ class Metrics:
         # -- divergence -------------------------------------------------------------------
         if self.prev_dpsi is None:
             self.prev_dpsi, self.prev_delta, self.ext = dpsi, delta.copy(), delta.copy()
-        self.turns += (dpsi - self.prev_dpsi + np.pi) % (2 * np.pi) - np.pi
+        self.turns += wrap(dpsi - self.prev_dpsi)
         ady, ar = np.abs(dy), np.abs(sig.r)
         bad = ~np.isfinite(sig.psi + sig.r + dy + delta + sig.delta_E + sig.frame.sigma)
         bad |= (ady > self.diverge_xte) | (ar > self.diverge_r) | (np.abs(self.turns) > 2 * np.pi)

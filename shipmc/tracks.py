@@ -11,7 +11,9 @@ g(sigma) = (c - p) . c' = 0, warm-started from the previous value) follow (docs/
     s     = int |c'| dsigma                         along-track progress [m]
 
 Interface for other shapes: subclass :class:`Track` and give ``curve`` (point, first and second
-derivative, vectorised) and the parameter range; or override ``project`` for piecewise shapes.
+derivative, vectorised) and the parameter range; or :class:`PhaseTrack` for a curve built from
+sines and cosines of phases linear in sigma (its projection reuses the trigonometry); or override
+``project`` for piecewise shapes.
 
 Paper track: y_d = 300 sin(0.0004 pi x): amplitude 300 m, wavelength 5000 m.
 """
@@ -24,6 +26,7 @@ from typing import Annotated as A
 import numpy as np
 from scipy.interpolate import CubicHermiteSpline
 
+from .batchmath import wrap
 from .errors import ConfigError
 from .ranges import between, finite, nonneg, positive
 
@@ -69,8 +72,9 @@ class Track:
             sigma = self._newton(x, y, sigma)
         return sigma
 
-    def _newton(self, x, y, sigma):
-        cx, cy, dx, dy, ddx, ddy = self.curve(sigma)
+    def _newton(self, x, y, sigma, curve=None):
+        """One Newton step from sigma; ``curve``: the curve at sigma if the caller has it."""
+        cx, cy, dx, dy, ddx, ddy = self.curve(sigma) if curve is None else curve
         ex, ey = cx - x, cy - y
         g = ex * dx + ey * dy
         gp = dx * dx + dy * dy + ex * ddx + ey * ddy
@@ -86,11 +90,11 @@ class Track:
             sigma = self._newton(x, y, sigma)
         return self.frame(x, y, sigma)
 
-    def frame(self, x, y, sigma) -> Frame:
-        cx, cy, dx, dy, ddx, ddy = self.curve(sigma)
-        speed = np.hypot(dx, dy)
+    def frame(self, x, y, sigma, curve=None) -> Frame:
+        cx, cy, dx, dy, ddx, ddy = self.curve(sigma) if curve is None else curve
+        speed = np.sqrt(dx * dx + dy * dy)  # |c'| is O(1): no need for hypot's overflow guard (4x slower)
         psi_p = np.arctan2(dy, dx)
-        kappa = (dx * ddy - dy * ddx) / speed**3
+        kappa = (dx * ddy - dy * ddx) / (speed * speed * speed)
         tx, ty = dx / speed, dy / speed
         e = -(x - cx) * ty + (y - cy) * tx
         return Frame(sigma, psi_p, kappa, e, speed, tx, ty)
@@ -118,7 +122,58 @@ class Track:
         return float(self.arclength(self.sigma_end)) if np.isfinite(self.sigma_end) else np.inf
 
 
-class Multisine(Track):
+#: largest phase increment |k dsigma| [rad] whose sine and cosine come from their Taylor series
+#: (sine to d^5, cosine to d^6: truncation below 3e-18); a larger one (a jump) gets np.sin and
+#: np.cos.  Warm-started increments are about k U dt / 2: 1.1e-3 rad on the paper's track at dt 0.25 s
+SERIES_MAX = 0.01
+
+
+def _rotate(s, c, d):
+    """sin and cos of (theta + d) from s = sin theta, c = cos theta and a small d (angle addition)."""
+    d2 = d * d
+    sd = d * (1 + d2 * (d2 * (1 / 120) - 1 / 6))
+    cd = 1 + d2 * (d2 * (1 / 24 - d2 * (1 / 720)) - 0.5)
+    return s * cd + c * sd, c * cd - s * sd
+
+
+class PhaseTrack(Track):
+    r"""A track whose curve is linear in sin theta_j and cos theta_j of phases
+    theta_j = k_j sigma + phi_j (arrays (m, 1) ``k`` [rad per unit sigma], ``phi`` [rad]).
+
+    The warm-started projection evaluates one sine-cosine pair per call instead of one per Newton
+    iterate: each iterate's sines and cosines are rotated from the previous ones by the small
+    increment k_j dsigma (:func:`_rotate`), which stays within a few ulp of np.sin and np.cos.
+    Subclasses give ``curve_trig(sigma, s, c)`` with s, c of shape (m, N)."""
+
+    k: np.ndarray
+    phi: np.ndarray
+
+    def curve_trig(self, sigma, s, c):
+        """(x, y, x', y', x'', y'') at sigma from s = sin theta, c = cos theta."""
+        raise NotImplementedError
+
+    def curve(self, sigma):
+        sigma = np.asarray(sigma, float)
+        theta = self.k * sigma + self.phi
+        return self.curve_trig(sigma, np.sin(theta), np.cos(theta))
+
+    def project(self, x, y, sigma0) -> Frame:
+        sigma = sigma0
+        theta = self.k * sigma + self.phi
+        s, c = np.sin(theta), np.cos(theta)
+        for _ in range(self.newton_iters):
+            new = self._newton(x, y, sigma, self.curve_trig(sigma, s, c))
+            d = self.k * (new - sigma)
+            s, c = _rotate(s, c, d)
+            big = np.abs(d) > SERIES_MAX
+            if big.any():
+                theta = (self.k * new + self.phi)[big]
+                s[big], c[big] = np.sin(theta), np.cos(theta)
+            sigma = new
+        return self.frame(x, y, sigma, self.curve_trig(sigma, s, c))
+
+
+class Multisine(PhaseTrack):
     """y = sum_j A_j sin(2 pi x / lambda_j + phi_j), parametrised by x [m]: the paper's "complex
     curve" as a sum of sinusoids. amplitudes [m], wavelengths [m], phases [rad]."""
 
@@ -136,16 +191,12 @@ class Multisine(Track):
             raise ConfigError("track: amplitudes, wavelengths and phases must have the same length")
         self.sigma_end = length_x
 
-    def curve(self, sigma):
-        if self.A.shape[0] == 1:  # one sinusoid: no component axis (the paper's hot path)
-            A, k, phi = self.A[0, 0], self.k[0, 0], self.phi[0, 0]
-            arg = k * sigma + phi if phi else k * sigma
-            s, c = np.sin(arg), np.cos(arg)
-            Ak = A * k
-            return sigma, A * s, np.ones_like(sigma), Ak * c, np.zeros_like(sigma), -(Ak * k) * s
-        arg = self.k * sigma[None] + self.phi
-        s, c = np.sin(arg), np.cos(arg)
+    def curve_trig(self, sigma, s, c):
         one = np.ones_like(sigma)
+        if self.A.shape[0] == 1:  # one sinusoid: no sum over components (the paper's hot path)
+            A, k = self.A[0, 0], self.k[0, 0]
+            Ak = A * k
+            return sigma, A * s[0], one, Ak * c[0], 0.0 * one, -(Ak * k) * s[0]
         return (
             sigma,
             (self.A * s).sum(0),
@@ -168,7 +219,7 @@ class Sinusoid(Multisine):
         super().__init__((amplitude,), (wavelength,), None, length_x)
 
 
-class Circle(Track):
+class Circle(PhaseTrack):
     """Circle of radius R [m] entered at the origin heading north (psi = 0), turning to starboard
     (direction +1, clockwise seen from above) or port (-1), for ``laps`` laps.
     Parametrised by arc length sigma [m]: heading psi_p = direction sigma / R."""
@@ -185,25 +236,24 @@ class Circle(Track):
             raise ConfigError(f"track.direction={direction!r} is out of range: allowed +1 (starboard), -1 (port)")
         self.R, self.dir = float(radius), int(direction)
         self.sigma_end = 2 * np.pi * self.R * laps
+        self.k, self.phi = np.array([[self.dir / self.R]]), np.zeros((1, 1))  # phase: heading psi_p
 
-    def curve(self, sigma):
-        psi = self.dir * sigma / self.R
-        s, c = np.sin(psi), np.cos(psi)
-        k = self.dir / self.R
+    def curve_trig(self, sigma, s, c):
+        s, c, k = s[0], c[0], self.k[0, 0]
         return (self.dir * self.R * s, self.dir * self.R * (1 - c), c, s, -k * s, k * c)
 
 
-class FigureEight(Track):
+class FigureEight(PhaseTrack):
     """Lemniscate of Gerono x = a sin t, y = (a/2) sin 2t [m] (parameter t [rad]), ``laps`` times
     around; it crosses itself at the origin, where the warm-started projection keeps the branch."""
 
     def __init__(self, size: A[float, positive("m")] = 3000.0, laps: A[float, positive()] = 1.0):
         self.a = float(size)
         self.sigma_end = 2 * np.pi * laps
+        self.k, self.phi = np.array([[1.0], [2.0]]), np.zeros((2, 1))  # phases t and 2t
 
-    def curve(self, t):
-        a = self.a
-        s, c, s2, c2 = np.sin(t), np.cos(t), np.sin(2 * t), np.cos(2 * t)
+    def curve_trig(self, t, s, c):
+        a, (s, s2), (c, c2) = self.a, s, c
         return (a * s, 0.5 * a * s2, a * c, a * c2, -a * s, -2 * a * s2)
 
 
@@ -229,7 +279,7 @@ class WaypointRoute(Track):
         if turn_radius < 0:
             raise ConfigError(f"track.turn_radius={turn_radius}: must be >= 0 m")
         head = np.arctan2(legs[:, 1], legs[:, 0])
-        turn = (np.diff(head) + np.pi) % (2 * np.pi) - np.pi  # signed turn at inner waypoints
+        turn = wrap(np.diff(head))  # signed turn at inner waypoints
         cut = turn_radius * np.tan(np.abs(turn) / 2)  # tangent length of each fillet
         room = lengths.copy()
         for j, c in enumerate(cut):  # fillet j sits at waypoint j + 1, between legs j and j + 1
@@ -293,7 +343,7 @@ class WaypointRoute(Track):
             cx, cy = px - np.sin(h) / k, py + np.cos(h) / k  # arc centre
             ang = np.arctan2(y - cy, x - cx)
             ang0 = np.arctan2(py - cy, px - cx)
-            du = ((ang - ang0) * np.sign(k) + np.pi) % (2 * np.pi) - np.pi
+            du = wrap((ang - ang0) * np.sign(k))
             u = np.clip(du / abs(k), 0, L)
             # a point beyond the arc's ends projects on the nearer end
         qx, qy = self._seg_eval(j, u)[:2]

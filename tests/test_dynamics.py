@@ -287,3 +287,24 @@ def test_norrbin_beta_sets_the_linear_damping():
     rec = Recorder(["t", "r"])
     run(calm_loop(ship, Constant(d)), sim_settings(3000.0, 1.0), rec)
     assert rec["r"][-1, 0] == pytest.approx(d / 1.0 * (1 - np.exp(-3000 * ship.a1)), rel=1e-6)
+
+
+def test_wrap_lands_in_one_turn_and_keeps_small_angles_exact():
+    from shipmc.batchmath import wrap
+
+    a = np.random.default_rng(5).uniform(-100, 100, 100000)
+    w = wrap(a)
+    ulp = np.spacing(np.pi)
+    assert w.min() >= -np.pi - ulp and w.max() < np.pi
+    np.testing.assert_allclose(np.cos(w), np.cos(a), atol=1e-13)
+    np.testing.assert_allclose(np.sin(w), np.sin(a), atol=1e-13)
+    np.testing.assert_allclose(np.rint((a - w) / (2 * np.pi)), (a - w) / (2 * np.pi), atol=1e-12)
+    small = a[np.abs(a) < np.pi]
+    np.testing.assert_array_equal(wrap(small), small)  # no rounding where nothing wraps
+
+
+def test_replicate_generators_are_numpys_default_streams():
+    from shipmc.montecarlo import rngs
+
+    for g, i in zip(rngs(7, [0, 5, 123456], 2), [0, 5, 123456]):
+        np.testing.assert_array_equal(g.random(4), np.random.default_rng([7, i, 2]).random(4))

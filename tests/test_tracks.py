@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from scipy.optimize import minimize_scalar
 
-from shipmc.tracks import Sinusoid
+from shipmc.tracks import SERIES_MAX, Circle, FigureEight, Multisine, Sinusoid, Track, _rotate
 
 
 def brute_force(track, x, y, lo, hi):
@@ -103,3 +103,37 @@ def test_route_projection_looks_only_near_the_previous_point_and_finds_the_neare
                 s, d = nearest(route, j, x[i : i + 1], y[i : i + 1])
                 best = min(best, (d[0], s[0]))
         assert got[i] == best[1]
+
+
+@pytest.mark.parametrize(
+    "track",
+    [Sinusoid(300, 5000), Multisine((300, 100), (5000, 1800), (0, 1)), Circle(2000, -1, 2), FigureEight(3000, 2)],
+    ids=["sinusoid", "multisine", "circle", "figure_eight"],
+)
+def test_phase_track_projection_equals_the_plain_newton_projection(track):
+    """The projection with rotated sines and cosines against Track.project's, which evaluates the
+    curve at every Newton iterate: warm starts a stage away and far ones (the np.sin fallback)."""
+    rng = np.random.default_rng(3)
+    n = 400
+    sigma_true = rng.uniform(0.1, 0.9, n) * (track.sigma_end if np.isfinite(track.sigma_end) else 20000)
+    cx, cy, dx, dy = track.curve(sigma_true)[:4]
+    off = rng.uniform(-50, 50, n) / np.hypot(dx, dy)
+    x, y = cx - off * dy, cy + off * dx
+    speed = np.hypot(dx, dy)
+    for step in (0.4, 5.0, 300.0):  # [m] along the track between warm start and pose
+        sigma0 = sigma_true - rng.uniform(-1, 1, n) * step / speed
+        got, ref = track.project(x, y, sigma0), Track.project(track, x, y, sigma0)
+        np.testing.assert_allclose(got.sigma, ref.sigma, rtol=1e-13, atol=1e-9)
+        np.testing.assert_allclose(got.dy, ref.dy, rtol=1e-11, atol=1e-9)
+        np.testing.assert_allclose(got.psi_p, ref.psi_p, rtol=0, atol=1e-13)
+        np.testing.assert_allclose(got.kappa, ref.kappa, rtol=1e-11, atol=1e-15)
+
+
+def test_rotated_sine_and_cosine_are_within_an_ulp_of_extended_precision():
+    rng = np.random.default_rng(4)
+    th = rng.uniform(-20, 20, 20000)
+    d = rng.uniform(-SERIES_MAX, SERIES_MAX, 20000)
+    s, c = _rotate(np.sin(th), np.cos(th), d)
+    exact = th.astype(np.longdouble) + d.astype(np.longdouble)
+    assert np.max(np.abs(s - np.sin(exact))) < 4.5e-16
+    assert np.max(np.abs(c - np.cos(exact))) < 4.5e-16
