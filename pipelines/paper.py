@@ -194,9 +194,10 @@ def main(argv=None):
         f"**ESO-BFTSM vs ESO-BNTSM vs ESO-backstepping**: {runs} replicates of {duration} s each, "
         "common random numbers, mean [95 % bootstrap CI]\n\n" + wide.to_markdown() + "\n"
     )
-    # the numbers docs/paper.md quotes, for replicate 0 of the paper controller
+    # the numbers docs/paper.md quotes: replicate 0 of the paper controller, and its replicates' medians
     t, d = tr["t"], deg(tr["delta"])
     late = t >= 150
+    paper = rep[rep.controller == "eso_bftsm"]
     facts = pd.DataFrame(
         [
             dict(
@@ -204,11 +205,13 @@ def main(argv=None):
                 rudder_max_deg=d.max(),
                 rudder_min_after_150s_deg=d[late].min(),
                 rudder_max_after_150s_deg=d[late].max(),
-                s_conv_time_s_median=rep[rep.controller == "eso_bftsm"].s_conv_time_s.median(),
+                s_abs_max_rad=np.abs(tr["s"]).max(),
+                s_conv_time_s_median=paper.s_conv_time_s.median(),
+                heading_err_rms_deg_mean=paper.heading_err_rms_deg.mean(),
             )
         ]
     )
-    facts.round(3).to_csv(out / "facts.csv", index=False)
+    facts.to_csv(out / "facts.csv", index=False, float_format="%.4g")
     sens = sensitivity_a1(runs, duration)
     sens.to_csv(out / "sensitivity_a1.csv")
     (out / "sensitivity_a1.md").write_text(

@@ -32,6 +32,10 @@ def cell(args):
     ctrl, Hs, rate, start, unc, runs, duration, truth = args
     over = [
         "scenario=paper",  # the study of the paper's setting (results/robustness/)
+        # not the preset's 0.25 s: on the 2.3 deg/s gear, where the paper-style controllers ride the
+        # rate limit, 0.25 s moves cell means by up to 16 % and a failure count, 0.1 s keeps the
+        # means within 1.5 % of dt = 0.01 s and every count (bench --accuracy, robustness/ cases)
+        "sim.dt=0.1",
         *truth,
         f"controller={ctrl}",
         f"waves.Hs={Hs}",

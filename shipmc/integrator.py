@@ -11,9 +11,9 @@ and ``sim.scheme``:
 ``ETDRK4`` (continuous, ``scheme=etdrk4``, the default)
     the same closed loop; the ESO's stiff linear part is integrated exactly (Cox-Matthews ETD-RK4
     in observer-error coordinates, classical RK4 on every other row), so the step is set by the
-    plant and controller alone.  At w0 = 100 rad/s and dt = 0.1 s (w0 dt = 10) the scheme runs in
-    its stiff, order-reduced regime: it converges, but not at fourth order (``pipelines.bench``
-    measures its accuracy against a fine reference).
+    plant and controller alone.  At w0 = 100 rad/s and the paper preset's dt = 0.25 s (w0 dt = 25)
+    the scheme runs in its stiff, order-reduced regime: it converges, but not at fourth order
+    (``python -m pipelines.bench --accuracy`` measures it against a fine reference).
 ``Sampled`` (``mode=sampled``)
     a digital autopilot at sample time Ts (a whole multiple of dt): position, heading, yaw rate
     and rudder angle are sampled, the command is held (zero-order hold) between samples, the ESO

@@ -28,7 +28,7 @@ def reversals(delta, db):
 def test_online_metrics_equal_the_trace(mode):
     """ "physical": the truth behind sensors and wave filter (scenario=physical)."""
     c = make_cfg(
-        *(("scenario=physical",) if mode == "physical" else ("scenario=paper", f"sim.mode={mode}")),
+        *(("scenario=physical",) if mode == "physical" else ("scenario=paper", f"sim.mode={mode}", "sim.dt=0.1")),
         "sim.duration=400",
         "ship.rate_max_deg_s=3",
         "mc.runs=2",

@@ -9,5 +9,8 @@ defaults:
   - override /wave_filter: none
 sim:
   mode: continuous
+  # the largest step within 1 % of a dt = 0.01 s reference on every metric and replicate
+  # (python -m pipelines.bench --accuracy: worst 0.4 % at 0.25 s, 1.6 % at 0.4 s)
+  dt: 0.25
 ship:
   rate_max_deg_s: 10.0
