@@ -226,13 +226,14 @@ def fk_box_yaw_moment_rao(omega, chi, ship: Ship):
     k = omega**2 / G
     kx, ky = k * np.cos(chi), k * np.sin(chi)
     depth = -np.expm1(-k * ship.d) / k
+    hx, hy = kx * (ship.L / 2), ky * (ship.B / 2)
+    sx, sy = np.sin(hx), np.sin(hy)  # each sine serves both terms
 
-    def gfun(q, l):
+    def gfun(q, l, ql, s, c):
         # sin(q l)/q^2 - l cos(q l)/q, with its series q l^3/3 where q l is small
-        ql = q * l
         small = np.abs(ql) < 1e-3
         qs = np.where(small, 1.0, q)
-        exact = np.sin(ql) / qs**2 - l * np.cos(ql) / qs
+        exact = s / qs**2 - l * c / qs
         return np.where(small, q * l**3 / 3 * (1 - ql**2 / 10), exact)
 
     return (
@@ -240,7 +241,7 @@ def fk_box_yaw_moment_rao(omega, chi, ship: Ship):
         * RHO_WATER
         * G
         * depth
-        * (np.sin(ky * ship.B / 2) * gfun(kx, ship.L / 2) - np.sin(kx * ship.L / 2) * gfun(ky, ship.B / 2))
+        * (sy * gfun(kx, ship.L / 2, hx, sx, np.cos(hx)) - sx * gfun(ky, ship.B / 2, hy, sy, np.cos(hy)))
     )
 
 
