@@ -2,7 +2,7 @@
 
 Throughput in simulated ship-seconds per wall-clock second, for three presets: ``paper``
 (``scenario=paper``: ESO-BFTSM, paper gains, continuous-time control, w0 = 100 rad/s, ETD-RK4 at
-dt = 0.1 s), ``robust`` (the robust preset as a 10 Hz sampled autopilot on the paper's calibrated
+dt = 0.25 s), ``robust`` (the robust preset as a 10 Hz sampled autopilot on the paper's calibrated
 sea) and ``physical`` (``scenario=physical``, the default: the physical sea, marine sensors, the
 Kalman wave filter and the robust ESO-BFTSM at 10 Hz).  Rows:
 
@@ -16,7 +16,11 @@ Kalman wave filter and the robust ESO-BFTSM at 10 Hz).  Rows:
 - memory: peak traced allocation per replicate (numpy reports its buffers to tracemalloc);
 - the cost of each part of the physical sea (sea, sensors, wave filter) and of the 3-DOF truth
   plants (Clarke, MMG), batch 4096, one core;
-- the 10,000-replicate study of the robust preset over the full duration in one job.
+- the 10,000-replicate study of the robust preset over the full duration in one job;
+- with numba installed, the compiled probe (``pipelines.fused``) on the paper preset's 4096
+  replicates, against the numpy row at the same step.
+
+``--accuracy``, ``--batches``, ``--grid`` and ``--fused`` run one study each (their docstrings).
 """
 
 from __future__ import annotations
@@ -32,7 +36,7 @@ import numpy as np
 import pandas as pd
 from scipy.integrate import solve_ivp
 
-from pipelines import common
+from pipelines import common, fused
 from shipmc import montecarlo
 
 PRESETS = {
@@ -167,6 +171,33 @@ def solve_ivp_baseline(cfg, indices):
     return len(indices) * cfg.sim.duration / wall, worst
 
 
+def time_fused(cfg, ref):
+    """(ship-s/s, wall [s], metrics' largest relative difference from ``ref``) of the compiled
+    probe (pipelines.fused) on the replicates of the shipmc run ``ref``, setup included as in
+    :func:`timed`, fastest of three; numba compiles in an untimed first call."""
+    fused.run(cfg_of("paper", "sim.duration=1", "mc.runs=1"), [0])
+    walls = []
+    for _ in range(3):
+        t = time.perf_counter()
+        m, _ = fused.run(cfg, range(len(ref)))
+        walls.append(time.perf_counter() - t)
+    diff = max(float(np.max(np.abs(m[k] - ref[k].to_numpy()) / np.abs(ref[k].to_numpy()))) for k in fused.METRICS)
+    return len(ref) * cfg.sim.duration / min(walls), min(walls), diff
+
+
+def row_of(rows, preset, what, batch=4096):
+    return next(r for r in rows if (r["preset"], r["what"], r["batch"]) == (preset, what, batch))
+
+
+def fused_row(add, rows, ref, cfg):
+    """The probe's row: its speed-up over the numpy path's batch-4096 row (same replicates, step)."""
+    thr, wall, diff = time_fused(cfg, ref)
+    ratio = thr / row_of(rows, "paper", "vectorised, one process")["ship_s_per_s"]
+    add("paper", "fused numba kernel (probe)", len(ref), 1, thr, wall, vs_numpy_same_step=round(ratio, 2))
+    rows[-1]["metrics_vs_shipmc_rel"] = diff
+    print(f"        {ratio:.2f} times the numpy path at the same step; metrics within {diff:.1e}")
+
+
 def peak_bytes_per_replicate(cfg):
     peaks = {}
     for n in (256, 2048):
@@ -191,24 +222,57 @@ def accuracy(cfg, preset, n):
 #: settling time jump by whole units with any change and are left out)
 ACCURACY_METRICS = ("xte_rms_m", "xte_max_m", "heading_err_rms_deg", "rudder_max_deg", "rudder_travel_deg")
 TOLERANCE = 0.01  # worst-replicate relative difference allowed against the fine reference
-#: candidate steps [s] per preset: continuous control (paper) any step the ETD-RK4 takes; a 10 Hz
-#: autopilot (robust, physical) a step that divides its sample time Ts = 0.1 s
-STEPS = {"paper": (0.05, 0.1, 0.2, 0.25, 0.4, 0.5), "robust": (0.025, 0.05, 0.1), "physical": (0.025, 0.05, 0.1)}
+#: the accuracy study's cases: name -> (overrides, candidate steps [s], replicates, duration [s]).
+#: Continuous control (the paper preset with each of its controllers) any step the scheme takes;
+#: a 10 Hz autopilot (robust, physical) a step that divides its sample time Ts = 0.1 s; and the
+#: robustness study's hardest cells (pipelines.robustness: the paper preset on a 2.3 deg/s gear,
+#: where the paper-style controllers ride the rate limit), with its replicates and duration
+_PAPER_STEPS = (0.05, 0.1, 0.2, 0.25, 0.4, 0.5)
+_SLOW = ["ship.rate_max_deg_s=2.3", "metrics.steady_after=400"]
+_UNC = ["mc.perturb.K_pct=20", "mc.perturb.T_pct=20", "mc.perturb.alpha_pct=20"]
+STUDY = {
+    "paper": (PRESETS["paper"], _PAPER_STEPS, 32, 600.0),
+    **{
+        f"paper/{c}": ([*PRESETS["paper"], f"controller={c}"], (0.1, 0.25, 0.4), 32, 600.0)
+        for c in ("eso_bntsm", "backstepping", "pid")
+    },
+    "robust": (PRESETS["robust"], (0.025, 0.05, 0.1), 32, 600.0),
+    "physical": (PRESETS["physical"], (0.025, 0.05, 0.1), 32, 600.0),
+    **{
+        f"robustness/{c}, 2.3 deg/s, +-20 %": (
+            [*PRESETS["paper"], f"controller={c}", *_SLOW, *_UNC],
+            (0.05, 0.1, 0.25),
+            16,
+            800.0,
+        )
+        for c in ("eso_bntsm", "backstepping")
+    },
+    "robustness/backstepping, 2.3 deg/s, offset, Hs 5 m": (
+        [*PRESETS["paper"], "controller=backstepping", *_SLOW, "start=offset", "waves.Hs=5"],
+        (0.05, 0.1, 0.25),
+        16,
+        800.0,
+    ),
+}
 REFERENCE_DT = 0.01  # s, checked against dt = 0.005 s below
 
 
-def accuracy_study(preset, runs=32, duration=600.0, steps=None) -> pd.DataFrame:
-    """For each candidate step, the worst and median relative difference of each metric across
-    ``runs`` replicates against the reference step; the reference itself against half its step."""
+def accuracy_study(case, quick=False, steps=None) -> pd.DataFrame:
+    """For each candidate step of a case of :data:`STUDY`, the worst and median relative difference
+    of each metric across the replicates against the reference step, and that of the mean over
+    the replicates (what a table reports); the reference itself against half its step."""
+    over, candidates, runs, duration = STUDY[case]
+    runs, duration = (4, 60.0) if quick else (runs, duration)
 
     def at(dt):
         return montecarlo.run(
-            cfg_of(preset, f"sim.dt={dt}", f"mc.runs={runs}", f"sim.duration={duration}"), workers=os.cpu_count() or 1
+            common.cfg_of(*over, f"sim.dt={dt}", f"mc.runs={runs}", f"sim.duration={duration}"),
+            workers=os.cpu_count() or 1,
         )
 
     ref = at(REFERENCE_DT)
     rows = []
-    for dt in (*(steps or STEPS[preset]), REFERENCE_DT / 2):
+    for dt in (*(steps or candidates), REFERENCE_DT / 2):
         t = time.perf_counter()
         run = at(dt)
         wall = time.perf_counter() - t
@@ -217,11 +281,12 @@ def accuracy_study(preset, runs=32, duration=600.0, steps=None) -> pd.DataFrame:
             rel = np.abs(run[m][both] - ref[m][both]) / np.abs(ref[m][both])
             rows.append(
                 dict(
-                    preset=preset,
+                    preset=case,
                     dt=dt,
                     metric=m,
                     worst_rel=float(rel.max()),
                     median_rel=float(rel.median()),
+                    mean_rel=float(abs(run[m][both].mean() - ref[m][both].mean()) / abs(ref[m][both].mean())),
                     n=int(both.sum()),
                     n_diverged_diff=int((run.status == "diverged").sum() - (ref.status == "diverged").sum()),
                     wall_s=round(wall, 2),
@@ -245,21 +310,23 @@ def largest_step(acc: pd.DataFrame) -> float:
 
 
 def accuracy_main(args) -> None:
+    """The whole study, or the cases ``--case`` names (their rows replace theirs in the CSV)."""
     frames = []
-    for preset in PRESETS:
-        acc = accuracy_study(preset, runs=4 if args.quick else 32, duration=60.0 if args.quick else 600.0)
+    for case in args.case or STUDY:
+        acc = accuracy_study(case, quick=args.quick)
         frames.append(acc)
         worst = acc.pivot_table(index="dt", columns="metric", values="worst_rel")
-        print(f"\n{preset}: worst-replicate relative difference against dt = {REFERENCE_DT} s")
+        print(f"\n{case}: worst-replicate relative difference against dt = {REFERENCE_DT} s")
         print(worst.to_string(float_format=lambda v: f"{v:.2e}"))
-        print(
-            f"{preset}: largest step within {TOLERANCE:.0%} on every metric: dt = {largest_step(acc):g} s", flush=True
-        )
+        print(f"{case}: largest step within {TOLERANCE:.0%} on every metric: dt = {largest_step(acc):g} s", flush=True)
     df = pd.concat(frames, ignore_index=True)
     OUT.mkdir(parents=True, exist_ok=True)
-    name = "accuracy_quick.csv" if args.quick else "accuracy.csv"
-    df.to_csv(OUT / name, index=False)
-    print(f"\nwritten {OUT / name}")
+    path = OUT / ("accuracy_quick.csv" if args.quick else "accuracy.csv")
+    if args.case and path.exists():
+        old = pd.read_csv(path)
+        df = pd.concat([old[~old.preset.isin(args.case)], df], ignore_index=True)
+    df.to_csv(path, index=False)
+    print(f"\nwritten {path}")
 
 
 BATCHES = (256, 512, 1024, 2048, 4096, 8192, 16384)
@@ -320,6 +387,37 @@ def grid_main(args) -> None:
     print(f"written {OUT / name}")
 
 
+def fused_main(args) -> None:
+    """The compiled probe against the numpy path at equal steps (equal accuracy: the same scheme),
+    4096 replicates on one core, fastest of three each (results/bench/fused.csv)."""
+    if not fused.COMPILED:
+        raise SystemExit("pipelines.bench --fused needs numba: pip install numba")
+    dur = 20.0 if args.quick else 120.0
+    rows = []
+    for dt in (0.1, 0.25):
+        cfg = cfg_of("paper", f"sim.duration={dur}", f"sim.dt={dt}", "mc.runs=4096", "mc.batch=4096")
+        ref, _, thr = timed(cfg, 4096, repeat=3)
+        fthr, _, diff = time_fused(cfg, ref)
+        rows.append(
+            dict(
+                dt=dt,
+                numpy_ship_s_per_s=round(thr),
+                fused_ship_s_per_s=round(fthr),
+                speedup=round(fthr / thr, 2),
+                metrics_rel=diff,
+            )
+        )
+        print(
+            f"dt = {dt} s: numpy {thr:,.0f}, fused numba {fthr:,.0f} ship-s/s: {fthr / thr:.2f}x; "
+            f"metrics within {diff:.1e}",
+            flush=True,
+        )
+    OUT.mkdir(parents=True, exist_ok=True)
+    name = "fused_quick.csv" if args.quick else "fused.csv"
+    pd.DataFrame(rows).to_csv(OUT / name, index=False)
+    print(f"written {OUT / name}")
+
+
 SLURM_STARTUP_S = 3.7  # s per task: Python, Hydra and the package (README, Running on a cluster)
 
 
@@ -327,13 +425,19 @@ def main(argv=None):
     p = argparse.ArgumentParser(description="shipmc benchmark")
     p.add_argument("--quick", action="store_true", help="short runs (for tests)")
     p.add_argument("--accuracy", action="store_true", help="the step accuracy study only (results/bench/accuracy.csv)")
+    p.add_argument("--case", action="append", choices=list(STUDY), help="with --accuracy: only this case (repeatable)")
     p.add_argument(
         "--batches", action="store_true", help="throughput against mc.batch only (results/bench/batches.csv)"
     )
     p.add_argument("--grid", action="store_true", help="the grid sweep's projected wall time (results/bench/grid.csv)")
+    p.add_argument(
+        "--fused", action="store_true", help="the compiled probe against numpy at equal steps (results/bench/fused.csv)"
+    )
     args = p.parse_args(argv)
     if args.grid:
         return grid_main(args)
+    if args.fused:
+        return fused_main(args)
     if args.accuracy:
         return accuracy_main(args)
     if args.batches:
@@ -363,8 +467,10 @@ def main(argv=None):
         for n in (1, 16, 256, 4096):
             d = dur if n >= 16 else dur / 4
             cfg = cfg_of(preset, f"sim.duration={d}", f"mc.runs={n}", "mc.batch=4096")
-            _, wall, thr = timed(cfg, n, repeat=3 if n == 4096 else 1)
+            df, wall, thr = timed(cfg, n, repeat=3 if n == 4096 else 1)
             add(preset, "vectorised, one process", n, 1, thr, wall)
+        if preset == "paper" and fused.COMPILED:
+            fused_row(add, rows, df, cfg)
         n = 4096 * cores
         cfg = cfg_of(preset, f"sim.duration={dur}", f"mc.runs={n}", "mc.batch=4096")
         _, wall, thr = timed(cfg, n, workers=cores)
@@ -372,8 +478,9 @@ def main(argv=None):
         if preset == "paper":  # the baseline integrates the continuous-time closed loop
             base, diff = solve_ivp_baseline(cfg_of(preset, f"sim.duration={dur}"), range(3))
             add(preset, "plain scalar loop, solve_ivp RK45", 1, 1, base, 3 * dur / base)
-            rows[-1]["speedup_one_core"] = round(rows[-3]["ship_s_per_s"] / base, 1)
-            rows[-1]["speedup_whole_machine"] = round(rows[-2]["ship_s_per_s"] / base, 1)
+            one, both = (row_of(rows, preset, w)["ship_s_per_s"] for w in ("vectorised, one process", "whole machine"))
+            rows[-1]["speedup_one_core"] = round(one / base, 1)
+            rows[-1]["speedup_whole_machine"] = round(both / base, 1)
             rows[-1]["metrics_vs_shipmc_rel"] = diff
             print(f"        its metrics differ from shipmc's by at most {diff:.1e} (relative)", flush=True)
         acc = accuracy(cfg_of(preset, f"sim.duration={dur}", "mc.runs=32"), preset, 32)
@@ -408,9 +515,9 @@ def main(argv=None):
         _, wall, thr = timed(cfg, 4096, repeat=3)
         add(preset, what, 4096, 1, thr, wall)
     if not args.quick:
-        cfg = cfg_of("robust", "mc.runs=10000", "mc.batch=2048")
+        cfg = cfg_of("robust", "mc.runs=10000")  # the default mc.batch (4096): chunks of 2500, two rounds
         _, wall, thr = timed(cfg, 10000, workers=cores)
-        add("robust", "10000 replicates x 600 s", 2048, cores, thr, wall)
+        add("robust", "10000 replicates x 600 s", cfg.mc.batch, cores, thr, wall)
     df = pd.DataFrame(rows)
     OUT.mkdir(parents=True, exist_ok=True)
     df.to_csv(OUT / ("bench_quick.csv" if args.quick else "bench.csv"), index=False)

@@ -5,6 +5,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 import pytest
 
@@ -129,12 +130,12 @@ def test_plant_study_pipeline(tmp_path):
 
 def test_the_benchmarks_scalar_baseline_is_the_same_closed_loop():
     """pipelines.bench's solve_ivp baseline is written without shipmc's code (plain floats): its
-    metrics must be shipmc's to within the step error of shipmc's dt = 0.1 s (0.2 %, the accuracy
-    study), else it would time a different problem."""
+    metrics must be shipmc's to within the step error of shipmc at dt = 0.1 s (0.2 %, the accuracy
+    study; the preset's 0.25 s allows 1 %), else it would time a different problem."""
     from pipelines import bench
     from shipmc import montecarlo
 
-    cfg = bench.cfg_of("paper", "sim.duration=120", "mc.runs=2")
+    cfg = bench.cfg_of("paper", "sim.duration=120", "mc.runs=2", "sim.dt=0.1")
     ref = montecarlo.run_batch(cfg, [0, 1])
     for i in (0, 1):
         m, _ = bench.scalar_closed_loop(cfg, i)
@@ -156,3 +157,17 @@ def test_the_accuracy_study_picks_the_largest_step_within_tolerance():
         for m in ("a", "b")
     ] + [dict(dt=REFERENCE_DT / 2, metric="a", worst_rel=0.0, n_diverged_diff=0)]
     assert largest_step(pd.DataFrame(rows)) == 0.2  # 0.25 changes a replicate's fate, 0.4 is off by 3 %
+
+
+def test_the_fused_probe_is_the_same_closed_loop():
+    """pipelines.fused (the compiled probe behind the README's decision on a compiled backend),
+    run as plain Python: the same scheme on the same replicates gives shipmc's metrics to
+    rounding (a different loop or scheme would differ by the step error, 1e-3)."""
+    from pipelines import bench, fused
+    from shipmc import montecarlo
+
+    cfg = bench.cfg_of("paper", "sim.duration=30", "mc.runs=3", "mc.perturb.K_pct=20", "mc.perturb.T_pct=20")
+    got, _ = fused.run(cfg, [0, 1, 2], compiled=False)
+    ref = montecarlo.run_batch(cfg, [0, 1, 2])
+    for k in fused.METRICS:
+        np.testing.assert_allclose(got[k], ref[k].to_numpy(), rtol=1e-9)
