@@ -418,7 +418,9 @@ def fused_main(args) -> None:
     print(f"written {OUT / name}")
 
 
-SLURM_STARTUP_S = 3.7  # s per task: Python, Hydra and the package (README, Running on a cluster)
+SLURM_STARTUP_S = (
+    3.1  # s per task beyond its simulation: Python, Hydra, the package, scheduling (README, Running on a cluster)
+)
 
 
 def main(argv=None):
