@@ -23,6 +23,7 @@ import time
 import numpy as np
 
 from shipmc import montecarlo
+from shipmc.controllers import EsoBftsm
 from shipmc.integrator import ETDRK4
 from shipmc.tracks import Sinusoid
 
@@ -33,19 +34,19 @@ try:
 except ImportError:  # the same code as plain Python
     COMPILED = False
 
-    def njit(*a, **k):
-        return (lambda f: f) if not a or not callable(a[0]) else a[0]
+    def njit(f):
+        return f
 
 
 METRICS = ("xte_rms_m", "xte_max_m", "heading_err_rms_deg", "rudder_max_deg", "rudder_travel_deg")
 
 
-@njit(cache=False)
+@njit
 def _spow(v, a):
     return math.copysign(abs(v) ** a, v)
 
 
-@njit(cache=False)
+@njit
 def _rhs(X, w, sig, P, out):
     """Derivatives of one replicate's 11 rows (x, y, psi, r, delta, dpsi_d, eps1..3, r_d, E) into
     out; the warm-started projection sig[0] is updated.  Returns (dy, e1, delta) for the metrics."""
@@ -85,7 +86,7 @@ def _rhs(X, w, sig, P, out):
     return dy, e1, delta
 
 
-@njit(cache=False)
+@njit
 def _kernel(X0, sigma0, P, mean, c, phi, om, ramp, dt, n_steps, C, out):
     N, n = X0.shape[1], c.shape[1]
     half = 0.5 * dt
@@ -187,7 +188,7 @@ def inputs(cfg, indices):
     """The kernel's arguments for replicates ``indices`` of a ``scenario=paper`` config, from
     shipmc's own builders (so that both compute the same replicates)."""
     loop = montecarlo.build_loop(cfg, indices)
-    if not (isinstance(loop.track, Sinusoid) and type(loop.controller).__name__ == "EsoBftsm"):
+    if not (isinstance(loop.track, Sinusoid) and isinstance(loop.controller, EsoBftsm)):
         raise ValueError("the fused kernel covers scenario=paper only: track=sinusoid, controller=eso_bftsm")
     if loop.controller.anti_windup or loop.controller.use_r_hat or loop.ship.T_E <= 0:
         raise ValueError("the fused kernel covers the paper's ESO-BFTSM without anti-windup, r_hat or ideal servo")

@@ -52,7 +52,7 @@ STREAM_WAVES, STREAM_PLANT, STREAM_INIT, STREAM_WIND, STREAM_SENSORS = 0, 1, 2, 
 
 def rngs(seed: int, indices, stream: int):
     """One Generator per replicate: the same streams as np.random.default_rng([seed, i, stream]),
-    built directly (default_rng's argument checks cost 40 % of the setup)."""
+    built directly (10 us each instead of default_rng's 16 us, its argument checks)."""
     ss, gen, pcg = np.random.SeedSequence, np.random.Generator, np.random.PCG64
     return [gen(pcg(ss([seed, int(i), stream]))) for i in indices]
 

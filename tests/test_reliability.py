@@ -212,8 +212,7 @@ def test_resume_refuses_a_different_config(tmp_path):
     ],
 )
 def test_numbers_that_would_change_the_physics_silently_are_refused(override, says):
-    with pytest.raises(ConfigError, match=re.escape(says)):
-        shipmc.compose(override.split())
+    refused(override, says)
 
 
 def test_an_unbounded_track_is_allowed():
@@ -437,6 +436,11 @@ def test_every_numeric_setting_declares_its_range():
     ],
 )
 def test_declared_ranges_refuse_with_the_range(override, says):
+    refused(override, says)
+
+
+def refused(override, says):
+    """The composed overrides are refused with a message that contains ``says``."""
     with pytest.raises(ConfigError, match=re.escape(says)):
         shipmc.compose(override.split())
 
