@@ -34,9 +34,10 @@ hydra:
   job:
     chdir: false
   callbacks:
+    # shipmc/callbacks.py; the Slurm one imports the [slurm] extra only on hydra/launcher=slurm
     slurm:
-      _target_: shipmc.slurm.SlurmCallback
+      _target_: shipmc.callbacks.SlurmCallback
     aggregate:
-      _target_: shipmc.aggregation.AggregateCallback
+      _target_: shipmc.callbacks.AggregateCallback
     progress:
-      _target_: shipmc.progress.ProgressCallback
+      _target_: shipmc.callbacks.ProgressCallback

@@ -15,8 +15,7 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
-from hydra.experimental.callback import Callback
-from omegaconf import DictConfig, OmegaConf
+from omegaconf import OmegaConf
 
 from . import manifest
 
@@ -383,18 +382,3 @@ def write_atomic(path: Path, write) -> None:
 
 def write_csv(df: pd.DataFrame, path: Path) -> None:
     write_atomic(path, lambda tmp: df.to_csv(tmp, index=False))
-
-
-class AggregateCallback(Callback):
-    """Hydra callback: aggregate the sweep folder when a multirun ends."""
-
-    def on_multirun_end(self, config: DictConfig, **kwargs) -> None:
-        out = aggregate(config.hydra.sweep.dir)
-        n_jobs = out["replicates"]["job"].nunique()
-        log.info("aggregated %d jobs into %s", n_jobs, config.hydra.sweep.dir)
-        rc = config.get("record")
-        if rc is not None and rc.get("compare") and rc.replicates:
-            from .recording import compare_sweep
-
-            for path in compare_sweep(config.hydra.sweep.dir, rc.replicates[0]):
-                log.info("comparison recording: rerun %s", path)

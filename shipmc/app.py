@@ -31,11 +31,11 @@ from hydra.core.hydra_config import HydraConfig
 from hydra.errors import InstantiationException
 from omegaconf import DictConfig, OmegaConf
 
-from . import aggregation, config, manifest, montecarlo
+from . import aggregation, callbacks, config, manifest, montecarlo
 from .errors import ConfigError, Interrupted
 from .loop import ClosedLoop
 from .progress import JobProgress, job_label
-from .validation import refuse_renamed, validate
+from .validation import keys_of, no_such_key, refuse_renamed, validate
 
 log = logging.getLogger("shipmc")
 config.register()
@@ -291,6 +291,8 @@ def precheck(args) -> None:
 
     if any(a.startswith("-") and a not in ("-m", "--multirun") for a in args):
         return
+    if "hydra/launcher=slurm" in (a.lstrip("+~") for a in args) and not callbacks.slurm_installed():
+        raise ConfigError(callbacks.SLURM_EXTRA_MISSING)
     try:
         parsed = OverridesParser.create().parse_overrides([a for a in args if not a.startswith("-")])
         keys, choices = [], []
@@ -309,7 +311,7 @@ def precheck(args) -> None:
         for over in variants:
             validate(_compose(over))
     except (HydraException, OmegaConfBaseException) as e:
-        raise ConfigError(_one_line(e)) from None
+        raise ConfigError(_one_line(e, [a for a in args if not a.startswith("-")])) from None
     given = dict(a.split("=", 1) for a in args if a.startswith(("hydra.run.dir=", "hydra.sweep.dir=")))
     multirun = "-m" in args or "--multirun" in args or any(a.startswith("+sweep=") for a in args)
     out = given.get("hydra.sweep.dir" if multirun else "hydra.run.dir")
@@ -370,14 +372,32 @@ def _compose(overrides, with_hydra: bool = False):
         return compose(config_name="config", overrides=list(overrides), return_hydra_config=with_hydra)
 
 
-def _one_line(e: Exception) -> str:
-    """Hydra's composition error as one line: its message and the options it lists; for a key that
-    does not exist, which keys do (instead of Hydra's hint to add it with +, unchecked)."""
+#: OmegaConf's names of the types a value could not be converted to, as an error says them
+EXPECTED = {"Integer": "an integer", "Float": "a number", "Boolean": "true or false", "String": "a string"}
+
+
+def _one_line(e: Exception, overrides=()) -> str:
+    """Hydra's composition error as one line: its message and the options it lists; for a value
+    of the wrong type, the type expected; for a key that does not exist, the nearest keys that do
+    (instead of Hydra's hint to add it with +, unchecked)."""
+    cause = str(e.__cause__ or "")
+    key = re.search(r"full_key: (\S+)", cause)
+    given = {o.split("=", 1)[0].lstrip("+~"): o.split("=", 1)[1] for o in overrides if "=" in o}
+    conv = re.match(r"Value '(.*)' of type '\w+' could not be converted to (\w+)", cause)
+    if key and (conv or "is not a ListConfig" in cause):
+        k = key.group(1)
+        value = given.get(k, conv.group(1) if conv else "")
+        return f"{k}={value}: expected {EXPECTED.get(conv.group(2), conv.group(2)) if conv else 'a list, e.g. [0,5]'}"
     text = str(e).split("Config search path")[0]
     lines = [ln.strip() for ln in text.splitlines() if ln.strip()]
     bad = re.search(r"Could not override '([^']+)'", text)
     if bad and "To append to your config" in text:
-        return f"{bad.group(1)}: no such key (`shipmc --cfg job` prints the config with every key)"
+        rest = [o for o in overrides if o.split("=", 1)[0].lstrip("+~") != bad.group(1)]
+        try:
+            keys = keys_of(_compose(rest))
+        except Exception:  # the other overrides fail too: suggest from the defaults
+            keys = keys_of(_compose([]))
+        return no_such_key(bad.group(1), keys)
     if any(ln.startswith("Available options") for ln in lines):
         i = next(i for i, ln in enumerate(lines) if ln.startswith("Available options"))
         lines = lines[:i] + [f"{lines[i].rstrip(':').lower()}: {', '.join(lines[i + 1 :])}"]

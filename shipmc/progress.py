@@ -17,8 +17,6 @@ import threading
 import time
 from pathlib import Path
 
-from hydra.experimental.callback import Callback
-
 log = logging.getLogger("shipmc")
 
 
@@ -114,31 +112,3 @@ def job_label(num: int, task_overrides) -> str:
     swept = [k for k in os.environ.get(SWEPT_ENV, "").split(",") if k]
     values = [o.lstrip("+~") for o in task_overrides if o.split("=", 1)[0].lstrip("+~") in swept]
     return f"job {num}" + (f" ({', '.join(values)})" if values else "") + ": "
-
-
-class ProgressCallback(Callback):
-    """A multirun's overall progress: the swept keys for the jobs' labels, and a
-    :class:`SweepWatcher` (not under the Slurm launcher, which reports the array's states itself)."""
-
-    def on_multirun_start(self, config, **kwargs) -> None:
-        hc = config.hydra
-        params = dict(hc.sweeper.get("params") or {})
-        task = list(hc.overrides.task)
-        swept = [
-            line.split("=", 1)[0].lstrip("+~")
-            for line in [f"{k}={v}" for k, v in params.items()] + task
-            if "," in line.split("=", 1)[1] or "(" in line.split("=", 1)[1]
-        ]
-        os.environ[SWEPT_ENV] = ",".join(dict.fromkeys(swept))
-        if "slurm" not in str(hc.launcher.get("_target_", "")).lower():
-            _WATCHERS.append(SweepWatcher(hc.sweep.dir, n_jobs(params, task)))
-            _WATCHERS[-1].start()
-
-    def on_multirun_end(self, config, **kwargs) -> None:
-        while _WATCHERS:
-            _WATCHERS.pop().stop()
-
-
-#: the running watcher, kept out of the callback: Hydra pickles its callbacks into the launcher's
-#: workers, and a thread cannot be pickled
-_WATCHERS: list[SweepWatcher] = []

@@ -2,11 +2,13 @@
 
 ``hydra/launcher=slurm`` (conf/hydra/launcher/slurm.yaml) selects
 ``hydra_plugins.shipmc_slurm.launcher.SlurmLauncher`` (Hydra takes launchers only from the
-``hydra_plugins`` package; :class:`SlurmCallback` registers it, since Hydra's plugin scan does not
-see editable installs), which is :class:`SlurmLauncher` here.  It submits the sweep as one Slurm
+``hydra_plugins`` package; :func:`prepare`, called by ``shipmc.callbacks.SlurmCallback``,
+registers it, since Hydra's plugin scan does not see editable installs), which is
+:class:`SlurmLauncher` here.  This module needs Hydra's submitit launcher (the ``[slurm]`` extra)
+and is imported only when ``hydra/launcher=slurm`` is chosen.  It submits the sweep as one Slurm
 job array like hydra-submitit-launcher's, and in addition:
 
-- before submitting (:class:`SlurmCallback`), checks that some node of the partition can meet the request
+- before submitting (:func:`prepare`), checks that some node of the partition can meet the request
   (``hydra.launcher.cpus_per_task``, ``mem_gb``): a request no node can meet pends forever, so
   it is refused with one line naming the setting (exit 2);
 - while the array runs, prints one line whenever the count of pending, running, finished and
@@ -33,7 +35,6 @@ from pathlib import Path
 import pandas as pd
 from hydra.core.singleton import Singleton
 from hydra.core.utils import filter_overrides
-from hydra.experimental.callback import Callback
 from hydra_plugins.hydra_submitit_launcher.config import BaseQueueConf
 from hydra_plugins.hydra_submitit_launcher.submitit_launcher import SlurmLauncher as _SubmititSlurm
 from omegaconf import OmegaConf
@@ -222,21 +223,16 @@ class SlurmLauncher(_SubmititSlurm):
         raise SystemExit(3)
 
 
-class SlurmCallback(Callback):
-    """Before a multirun on ``hydra/launcher=slurm``: register the launcher with Hydra and refuse
-    a resource request that no node can meet (one line, exit 2), before anything is submitted."""
+def prepare(config) -> None:
+    """Before a multirun on this launcher: register it with Hydra and refuse a resource request
+    that no node can meet (one line, exit 2), before anything is submitted."""
+    from hydra.core.plugins import Plugins
 
-    def on_multirun_start(self, config, **kwargs) -> None:
-        target = str(config.hydra.launcher.get("_target_", ""))
-        if not target.startswith("hydra_plugins.shipmc_slurm."):
-            return
-        from hydra.core.plugins import Plugins
+    from hydra_plugins.shipmc_slurm.launcher import SlurmLauncher as Registered
 
-        from hydra_plugins.shipmc_slurm.launcher import SlurmLauncher as Registered
-
-        Plugins.instance().register(Registered)
-        try:
-            check_request(OmegaConf.to_container(config.hydra.launcher, resolve=False))
-        except ConfigError as e:
-            print(f"error: {e}", file=sys.stderr)
-            raise SystemExit(2) from None
+    Plugins.instance().register(Registered)
+    try:
+        check_request(OmegaConf.to_container(config.hydra.launcher, resolve=False))
+    except ConfigError as e:
+        print(f"error: {e}", file=sys.stderr)
+        raise SystemExit(2) from None

@@ -8,6 +8,7 @@ as one line with exit code 2, the Python API raises it as :class:`~shipmc.errors
 from __future__ import annotations
 
 import dataclasses
+import difflib
 import math
 import re
 import typing
@@ -53,6 +54,38 @@ def _numbers(node, prefix=""):
         yield prefix[:-1], node
 
 
+def no_such_key(key: str, keys) -> str:
+    """``waves.chi: no such key; did you mean waves.chi_deg?``: the nearest of ``keys`` (full dotted
+    names) in the same group (a key the typo begins or ends, then by similarity of the last part),
+    else over all keys; where none is near, the group's keys."""
+    group, _, leaf = key.rpartition(".")
+    siblings = [k for k in keys if k.rpartition(".")[0] == group]
+
+    def score(k: str) -> tuple[bool, float]:
+        other = k.rpartition(".")[2].lower()
+        return other.startswith(leaf.lower()) or leaf.lower().startswith(other), difflib.SequenceMatcher(
+            None, leaf.lower(), other
+        ).ratio()
+
+    near = [k for k in sorted(siblings, key=score, reverse=True) if score(k)[0] or score(k)[1] >= 0.6][:3]
+    near = near or difflib.get_close_matches(key, list(keys), n=3, cutoff=0.8)
+    if near:
+        return f"{key}: no such key; did you mean {' or '.join(near)}?"
+    leaves = sorted(k.rpartition(".")[2] for k in siblings)
+    return f"{key}: no such key in {group or 'the config'} (its keys: {', '.join(leaves)})"
+
+
+def keys_of(node, prefix: str = "") -> list[str]:
+    """Every key of a config, dotted (``waves.chi_deg``), groups included."""
+    out = []
+    for k in node.keys():
+        out.append(f"{prefix}{k}")
+        child = node._get_node(k)
+        if isinstance(child, DictConfig) and not child._is_none() and not child._is_missing():
+            out += keys_of(child, f"{prefix}{k}.")
+    return out
+
+
 def refuse_unknown_keys(node: DictConfig, path: str = "") -> None:
     """A key the schema does not declare (a typo added with Hydra's ``+key=``, which Hydra itself
     suggests) would be ignored silently: refuse it, naming the keys that exist."""
@@ -61,8 +94,7 @@ def refuse_unknown_keys(node: DictConfig, path: str = "") -> None:
         allowed = {f.name for f in dataclasses.fields(t)}
         for k in node.keys():
             if k not in allowed:
-                where = path[:-1] or "the config"
-                raise ConfigError(f"{path}{k}: no such key in {where} (its keys: {', '.join(sorted(allowed))})")
+                raise ConfigError(no_such_key(f"{path}{k}", [f"{path}{a}" for a in allowed]))
     for k in node.keys():
         child = node._get_node(k)
         if isinstance(child, DictConfig) and not child._is_none() and not child._is_missing():
