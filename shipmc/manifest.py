@@ -15,7 +15,8 @@ manifest is written last, atomically, and holds:
 
 Resume and the aggregate read the manifest: a metrics.csv without one, truncated, or edited is a
 damaged job, reported by name and rerun by ``resume=true``.  While a job runs it holds an exclusive
-lock (``.lock``, ``flock``) on its folder, so a second writer into the same folder is refused.
+lock (``.lock``, ``flock``) on its folder, so a second writer into the same folder is refused; the
+lock file goes when the job ends (:func:`lock`).
 """
 
 from __future__ import annotations
@@ -92,24 +93,39 @@ def config_sha256(config_text: str) -> str:
 @contextlib.contextmanager
 def lock(folder: Path):
     """An exclusive lock on ``folder`` for the duration (released if the process dies); a second
-    holder is refused with one line naming the holder."""
+    holder is refused with one line naming the holder.
+
+    The lock file ``.lock`` is removed when the holder is done, so a finished job folder holds no
+    lock file.  Removing it is safe: the holder unlinks it while still holding the lock, and a
+    process that locked the file just before it was unlinked sees that the path no longer names the
+    file it locked and takes the lock again on the new one."""
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
-    f = open(folder / ".lock", "a+")
-    try:
+    path = folder / ".lock"
+    while True:
+        f = open(path, "a+")
         try:
             fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except BlockingIOError:
             f.seek(0)
             holder = f.read().strip() or "another process"
+            f.close()
             raise ConfigError(
                 f"{folder}: another shipmc is writing there ({holder}); allowed: one writer per folder "
                 "(wait for it, or choose another hydra.run.dir / hydra.sweep.dir)"
             ) from None
+        try:
+            if os.stat(path).st_ino == os.fstat(f.fileno()).st_ino:
+                break
+        except FileNotFoundError:
+            pass
+        f.close()  # the previous holder removed the file between our open and our lock
+    try:
         f.seek(0)
         f.truncate()
         f.write(f"pid {os.getpid()}\n")
         f.flush()
         yield
     finally:
+        path.unlink(missing_ok=True)
         f.close()

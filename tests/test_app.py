@@ -32,6 +32,7 @@ def test_run_job_writes_metrics_summary_config(cfg, tmp_path):
     assert len(m) == 3 and {"xte_rms_m", "rudder_travel_deg", "status"} <= set(m.columns)
     assert {"metric", "mean", "std", "p5", "p50", "p95", "n_ok", "n_diverged"} <= set(s.columns)
     assert (tmp_path / "config.yaml").read_text().startswith("ship:")
+    assert not (tmp_path / ".lock").exists()  # a finished job folder keeps no lock file
 
 
 @pytest.mark.parametrize(

@@ -391,6 +391,19 @@ def test_a_second_writer_into_a_job_folder_is_refused(tmp_path):
     assert not (tmp_path / "job" / "metrics.csv").exists()
 
 
+def test_the_folder_lock_refuses_a_second_holder_and_goes_with_the_first(tmp_path):
+    from shipmc import manifest
+
+    with manifest.lock(tmp_path / "job"):
+        assert (tmp_path / "job" / ".lock").read_text() == f"pid {os.getpid()}\n"
+        with pytest.raises(ConfigError, match=f"another shipmc is writing there \\(pid {os.getpid()}\\)"):
+            with manifest.lock(tmp_path / "job"):
+                pass
+    assert not (tmp_path / "job" / ".lock").exists()
+    with manifest.lock(tmp_path / "job"):  # and it can be taken again
+        pass
+
+
 def test_every_numeric_setting_declares_its_range():
     """A numeric field of any schema (the groups' dataclasses and the plug-ins' constructors)
     without a declared range would take any value: this fails for a new one added without."""
