@@ -111,13 +111,13 @@ def test_ideal_servo_step_response():
     np.testing.assert_allclose(rec["r"][:, 0], ship.K * np.deg2rad(2) * (1 - np.exp(-t / ship.T)), rtol=1e-8)
 
 
-# one mode in the fast tier, all three in the full suite
+# one mode in the fast tier would cost it 7 s: test_workers_and_chunking_do_not_change_the_numbers is
+# the fast tier's check of the same property
 SLOW = pytest.mark.slow
 
 
-@pytest.mark.parametrize(
-    "mode", ["continuous", pytest.param("sampled", marks=SLOW), pytest.param("physical", marks=SLOW)]
-)
+@SLOW
+@pytest.mark.parametrize("mode", ["continuous", "sampled", "physical"])
 def test_batch_equals_single_runs(cfg, mode):
     """Bit for bit; "physical": the physical sea with noisy sensors and the Kalman wave filter."""
     c = cfg(

@@ -15,7 +15,7 @@ import pytest
 from conftest import make_cfg
 
 import shipmc
-from shipmc import montecarlo
+from shipmc import app, montecarlo
 from shipmc.errors import ConfigError
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -71,17 +71,46 @@ def test_bad_input_is_one_line_on_the_cli(tmp_path, override, field):
     assert not (tmp_path / "run" / "metrics.csv").exists()
 
 
-@pytest.mark.slow
+COMPOSITION_ERRORS = [
+    ("controller=foo", "available options in 'controller': backstepping, backstepping_noeso, eso_bftsm"),
+    ("waves.wave_height=3", "waves.wave_height: no such key in waves (its keys: Hs, chi_deg,"),
+    ("+waves.wave_height=3", "waves.wave_height: no such key in waves (its keys: Hs, chi_deg,"),
+    ("mc.runs=many", "mc.runs=many: expected an integer"),
+    ("+sweep=nosuch", "available options in 'sweep':"),
+]
+
+
+def _slow(*cases):
+    return [pytest.param(*c, marks=pytest.mark.slow) for c in cases]
+
+
 @pytest.mark.parametrize(
     "override, says",
     [
-        ("controller=foo", "available options in 'controller': backstepping, backstepping_noeso, eso_bftsm"),
-        ("waves.wave_height=3", "waves.wave_height: no such key"),
-        ("+waves.wave_height=3", "waves.wave_height: no such key in waves (its keys: Hs, chi_deg,"),
-        ("mc.runs=many", "mc.runs"),
-        ("+sweep=nosuch", "available options in 'sweep':"),
-    ],
+        ("mc.runs=2.5", "mc.runs=2.5: expected an integer"),
+        ("waves.chi=45", "waves.chi: no such key; did you mean waves.chi_deg?"),
+        ("+waves.chi=45", "waves.chi: no such key; did you mean waves.chi_deg?"),
+    ]
+    + _slow(
+        *COMPOSITION_ERRORS,
+        ("mc.runs=true", "mc.runs=true: expected an integer"),
+        ("waves.Hs=abc", "waves.Hs=abc: expected a number"),
+        ("record.replicates=3", "record.replicates=3: expected a list"),
+        ("mc.rnus=3", "mc.rnus: no such key; did you mean mc.runs?"),
+        ("controller.w=3", "controller.w: no such key; did you mean controller.w0?"),
+        ("wave.Hs=3", "wave.Hs: no such key; did you mean waves.Hs"),
+    ),
 )
+def test_composition_errors_teach(tmp_path, override, says):
+    """What the CLI prints after ``error:`` (one line): the type expected, the nearest keys, the
+    options; checked in process (the next test runs some of them through the command line)."""
+    with pytest.raises(ConfigError) as e:
+        app.precheck([override, f"hydra.run.dir={tmp_path}/run"])
+    assert says in str(e.value) and "\n" not in str(e.value), str(e.value)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("override, says", COMPOSITION_ERRORS)
 def test_composition_errors_are_one_line_exit_2_and_write_nothing(tmp_path, override, says):
     """Hydra's composition errors as the project's own: one line, exit 2, no run folder; a misspelt
     key added with Hydra's suggested + is refused too, not silently ignored."""

@@ -57,6 +57,7 @@ def test_wf_yaw_of_a_regular_wave_solves_the_equation_of_motion():
     np.testing.assert_allclose(code[:, 1], ref[:, 1], atol=1e-3 * np.abs(code[:, 1]).max())
 
 
+@pytest.mark.slow  # 3 s, too long for the fast tier
 def test_encounter_frequency_on_a_circle_follows_the_heading():
     """Sailing a circle through a regular wave, the phase rate at the ship equals
     omega - k U cos(beta) at every heading."""

@@ -32,7 +32,10 @@ def test_pm_moment_and_peak(Hs):
     assert pm_peak_frequency(Hs) == pytest.approx(1.2559 / np.sqrt(Hs), rel=1e-4)
 
 
-@pytest.mark.parametrize("Hs", [1.0, 3.0, 6.0])
+# the other heights in the full suite: 2 s each
+@pytest.mark.parametrize(
+    "Hs", [pytest.param(1.0, marks=pytest.mark.slow), 3.0, pytest.param(6.0, marks=pytest.mark.slow)]
+)
 def test_realisation_statistics(Hs):
     """Time-domain elevation of seeded realisations: 4 std = Hs within sampling error,
     and the periodogram peaks at the PM peak frequency."""
