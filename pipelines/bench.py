@@ -37,7 +37,7 @@ import pandas as pd
 from scipy.integrate import solve_ivp
 
 from pipelines import common, fused
-from shipmc import montecarlo
+from shipmc import build, montecarlo
 
 PRESETS = {
     "paper": ["scenario=paper"],
@@ -70,7 +70,7 @@ def scalar_closed_loop(cfg, i):
     rtol 1e-6, atol 1e-9), the metrics from its dense output at the sample instants.  Only the data
     come from shipmc (the ship's coefficients, the sea's draw, the start), so that its metrics can
     be checked against shipmc's.  Returns (metrics, wall seconds)."""
-    loop = montecarlo.build_loop(cfg, [i])
+    loop = build.build_loop(cfg, [i])
     sh, g, c, f, tr = loop.ship, loop.guidance, loop.controller, loop.forcing, loop.track
     a1, a2, b = float(loop.plant.a1[0]), float(loop.plant.a2[0]), float(loop.plant.b[0])
     A, k = float(tr.A[0, 0]), float(tr.k[0, 0])

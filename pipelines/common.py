@@ -36,14 +36,14 @@ import pandas as pd  # noqa: E402
 from hydra import compose, initialize_config_module  # noqa: E402
 from scipy.stats import norm  # noqa: E402
 
-from shipmc import aggregation, config, montecarlo  # noqa: E402
+from shipmc import aggregation, config, labels, montecarlo  # noqa: E402
 from shipmc.progress import eta  # noqa: E402
 from shipmc.trace import Trace  # noqa: E402
 
 config.register()
 CORES = os.cpu_count() or 1
-LABELS = aggregation.LABELS  # one source for tables, figures and findings
-COLOURS = aggregation.COLOURS  # colour = controller, in figures and comparison recordings
+LABELS = labels.LABELS  # one source for tables, figures and findings
+COLOURS = labels.COLOURS  # colour = controller, in figures and comparison recordings
 COLUMN, PAGE = 3.5, 7.16  # IEEE single-column and full-page figure widths [in]
 
 
@@ -55,17 +55,17 @@ def cfg_of(*overrides):
 def monte_carlo(cells: dict, workers: int = CORES) -> pd.DataFrame:
     """{label columns (dict) : overrides (list)} -> tidy replicates with the label columns."""
     frames, start = [], time.perf_counter()
-    for i, (labels, over) in enumerate(cells.items(), 1):
+    for i, (columns, over) in enumerate(cells.items(), 1):
         t0 = time.perf_counter()
         df = montecarlo.run(cfg_of(*over), workers=workers)
-        cell = ", ".join(f"{k}={v}" for k, v in dict(labels).items())
+        cell = ", ".join(f"{k}={v}" for k, v in dict(columns).items())
         elapsed = time.perf_counter() - start
         print(
             f"  cell {i}/{len(cells)} ({cell}): {len(df)} replicates in {time.perf_counter() - t0:.1f} s; "
             f"ETA {eta(i / len(cells), elapsed)}",
             flush=True,
         )
-        for k, v in reversed(dict(labels).items()):
+        for k, v in reversed(dict(columns).items()):
             df.insert(0, k, v)
         frames.append(df)
     return pd.concat(frames, ignore_index=True)

@@ -21,7 +21,7 @@ import numpy as np
 import pandas as pd
 
 from pipelines.common import COLUMN, LABELS, figure, save
-from shipmc import aggregation
+from shipmc import aggregation, labels
 
 STYLES = ("-", "--", ":", "-.")
 MARKERS = ("o", "s", "^", "D")
@@ -47,7 +47,7 @@ def _label(key, value) -> str:
     """``ESO-BFTSM`` for a controller, ``Hs = 3 m`` for a key with a unit, ``track = circle`` else."""
     if key == "controller":
         return LABELS.get(value, value)
-    name = aggregation.KEY_LABELS.get(key, key)
+    name = labels.KEY_LABELS.get(key, key)
     unit = re.fullmatch(r"(.*) \[(.*)\]", name)
     return f"{unit[1]} = {value:g} {unit[2]}" if unit and isinstance(value, float | int) else f"{name} = {value}"
 
@@ -69,7 +69,7 @@ def _plot(ax, s, x, hue, style):
         g = s[keep]
         if g.empty:
             continue
-        colour = aggregation.colour(h, i) if hue else "C0"
+        colour = labels.colour(h, i) if hue else "C0"
         name = ", ".join(_label(k, v) for k, v in ((hue, h), (style, st)) if k)
         if numeric:
             g = g.sort_values(x)
@@ -79,7 +79,7 @@ def _plot(ax, s, x, hue, style):
             pos = np.array([ticks.index(v) for v in g[x]]) if ticks else np.zeros(len(g))
             pos = pos + (i * len(styles) + j - (len(hues) * len(styles) - 1) / 2) * width
             # on a controller axis each point in its controller's colour
-            colours = [aggregation.colour(v, 0) for v in g[x]] if x == "controller" else [colour] * len(g)
+            colours = [labels.colour(v, 0) for v in g[x]] if x == "controller" else [colour] * len(g)
             for k, (p, m, lo, hi) in enumerate(zip(pos, g["mean"], g.ci_lo, g.ci_hi, strict=True)):
                 ax.errorbar(
                     [p],
@@ -92,7 +92,7 @@ def _plot(ax, s, x, hue, style):
                 )
     if ticks is not None:
         ax.set_xticks(range(len(ticks)), [_label(x, t) if x == "controller" else t for t in ticks], rotation=30)
-    ax.set_xlabel("" if x in (None, "controller") else aggregation.KEY_LABELS.get(x, x))
+    ax.set_xlabel("" if x in (None, "controller") else labels.KEY_LABELS.get(x, x))
 
 
 def figures(sweep_dir) -> list[Path]:
@@ -132,7 +132,7 @@ def figures(sweep_dir) -> list[Path]:
             g.rudder_travel_deg,
             s=6,
             alpha=0.6,
-            color=aggregation.colour(name, i) if name else "C0",
+            color=labels.colour(name, i) if name else "C0",
             label=LABELS.get(name, name) if name else None,
         )
     ax.set(xscale="log", xlabel="cross-track RMS [m]", ylabel="rudder travel [deg]", title="one point per replicate")

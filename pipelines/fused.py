@@ -22,7 +22,7 @@ import time
 
 import numpy as np
 
-from shipmc import montecarlo
+from shipmc import build
 from shipmc.controllers import EsoBftsm
 from shipmc.integrator import ETDRK4
 from shipmc.tracks import Sinusoid
@@ -187,12 +187,12 @@ def _kernel(X0, sigma0, P, mean, c, phi, om, ramp, dt, n_steps, C, out):
 def inputs(cfg, indices):
     """The kernel's arguments for replicates ``indices`` of a ``scenario=paper`` config, from
     shipmc's own builders (so that both compute the same replicates)."""
-    loop = montecarlo.build_loop(cfg, indices)
+    loop = build.build_loop(cfg, indices)
     if not (isinstance(loop.track, Sinusoid) and isinstance(loop.controller, EsoBftsm)):
         raise ValueError("the fused kernel covers scenario=paper only: track=sinusoid, controller=eso_bftsm")
     if loop.controller.anti_windup or loop.controller.use_r_hat or loop.ship.T_E <= 0:
         raise ValueError("the fused kernel covers the paper's ESO-BFTSM without anti-windup, r_hat or ideal servo")
-    st = montecarlo.settings(cfg)
+    st = build.settings(cfg)
     sch = ETDRK4(loop, st)
     X0 = sch.start()  # x, y, psi, r, delta, dpsi_d, eps (z - (psi, r, 0)), r_d, E
     sh, g, ct, pl, N = loop.ship, loop.guidance, loop.controller, loop.plant, loop.N

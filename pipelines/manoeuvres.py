@@ -23,7 +23,7 @@ import pandas as pd
 
 from pipelines.common import COLUMN, PAGE, cfg_of, figure, save
 from shipmc import manoeuvres as mv
-from shipmc.montecarlo import make_truth
+from shipmc.build import make_truth
 
 #: (ship, truth plant) pairs: every ship on its design model and on its 3-DOF truth
 PLANTS = [

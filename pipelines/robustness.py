@@ -208,7 +208,7 @@ def main(argv=None):
         f"{p:.0%} [{lo:.0%}, {hi:.0%}]" for p, (lo, hi) in zip(cells.failure_rate, wil, strict=True)
     ]
     cells["travel_cell"] = [
-        aggregation._fmt(m, lo, hi)
+        aggregation.cell(m, lo, hi)
         for m, lo, hi in zip(cells.rudder_travel_deg, cells.rudder_travel_ci_lo, cells.rudder_travel_ci_hi, strict=True)
     ]
     for name, value, fmt in (

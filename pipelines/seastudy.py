@@ -24,7 +24,7 @@ import numpy as np
 import pandas as pd
 
 from pipelines.common import COLOURS, CORES, LABELS, PAGE, cell_table, cfg_of, figure, run_cells, save
-from shipmc import aggregation, montecarlo
+from shipmc import aggregation, build, montecarlo
 
 CONTROLLERS = ("eso_bftsm_robust", "pid", "backstepping", "eso_bntsm", "eso_bftsm")
 FILTERS = ("kalman", "none")
@@ -43,7 +43,7 @@ def loads_table() -> pd.DataFrame:
     rows = []
     for Hs in HS:
         cfg = cfg_of("scenario=physical", f"waves.Hs={Hs}")
-        ship, sea = montecarlo.make_ship(cfg.ship), montecarlo.make_sea(cfg.waves)
+        ship, sea = build.make_ship(cfg.ship), build.make_sea(cfg.waves)
         e = expected_loads(sea, ship, np.deg2rad(cfg.waves.chi_deg))
         rows.append(
             dict(

@@ -1,11 +1,12 @@
 """shipmc: batch Monte-Carlo simulation of ship trajectory-tracking control.
 
-The Python API (``shipmc.api``): :func:`simulate`, :func:`trace`, :func:`sweep`, :func:`compose`;
+The Python API (``shipmc.api``): :func:`simulate`, :func:`trace`, :func:`sweep`, :func:`compare`,
+:func:`compose`;
 input errors raise :class:`ConfigError`.  The command line: ``shipmc`` or ``python -m shipmc``.
 """
 
-from .api import compose, simulate, sweep, trace
+from .api import compare, compose, simulate, sweep, trace
 from .errors import ConfigError
 
 __version__ = "0.2.0"
-__all__ = ["ConfigError", "compose", "simulate", "sweep", "trace"]
+__all__ = ["ConfigError", "compare", "compose", "simulate", "sweep", "trace"]

@@ -10,7 +10,6 @@ common random numbers: replicate i of controller A against replicate i of contro
 from __future__ import annotations
 
 import logging
-import os
 from pathlib import Path
 
 import numpy as np
@@ -18,6 +17,8 @@ import pandas as pd
 from omegaconf import OmegaConf
 
 from . import manifest
+from .files import write_csv
+from .labels import KEY_LABELS, LABELS
 
 log = logging.getLogger("shipmc")
 
@@ -187,47 +188,7 @@ def cell_summary(rep: pd.DataFrame, swept) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-#: readable names of the controllers (tables here, figures and findings in pipelines/)
-LABELS = {
-    "eso_bftsm": "ESO-BFTSM",
-    "eso_bntsm": "ESO-BNTSM",
-    "backstepping": "ESO-backstepping",
-    "eso_bftsm_robust": "ESO-BFTSM (robust)",
-    "backstepping_noeso": "backstepping",
-    "pid": "PID",
-}
-#: one colour per controller (matplotlib's tab10, as hex), for figures and comparison recordings
-COLOURS = {
-    "eso_bftsm": "#1f77b4",
-    "eso_bftsm_robust": "#ff7f0e",
-    "eso_bntsm": "#2ca02c",
-    "backstepping": "#d62728",
-    "backstepping_noeso": "#9467bd",
-    "pid": "#8c564b",
-}
-#: colours for anything else compared (other controllers, other factors), in turn
-OTHER_COLOURS = ("#e377c2", "#7f7f7f", "#bcbd22", "#17becf")
-
-
-def colour(key: str, i: int = 0) -> str:
-    """The colour of controller ``key``, or the i-th of the others."""
-    return COLOURS.get(key, OTHER_COLOURS[i % len(OTHER_COLOURS)])
-
-
-#: readable headers, with units, of the usual swept keys
-KEY_LABELS = {
-    "waves.Hs": "Hs [m]",
-    "waves.chi_deg": "wave direction [deg]",
-    "ship.speed": "speed [m/s]",
-    "ship.rate_max_deg_s": "rudder rate limit [deg/s]",
-    "ship.model": "truth plant",
-    "sim.dt": "dt [s]",
-    "sim.Ts": "Ts [s]",
-    "mc.runs": "replicates",
-}
-
-
-def _fmt(mean, lo, hi, n_div=0, n=0, n_undef=0) -> str:
+def cell(mean, lo, hi, n_div=0, n=0, n_undef=0) -> str:
     """A table cell, mean [lo, hi], rounded to the CI's precision (two significant digits of its
     width), with the failures (diverged) and the replicates without a value (e.g. never settled)
     when there are any: a skewed CI stays asymmetric and no digit claims more than the CI supports."""
@@ -257,7 +218,7 @@ def paper_tables(summary: pd.DataFrame, swept, label: str = "controller") -> dic
             continue
         numeric = s[[*swept, "mean", "ci_lo", "ci_hi", "p50", "n", "n_diverged", "n_undefined"]]
         numeric = numeric.rename(columns={"p50": "median"}).reset_index(drop=True)
-        s["cell"] = [_fmt(*a) for a in zip(s["mean"], s.ci_lo, s.ci_hi, s.n_diverged, s.n, s.n_undefined)]
+        s["cell"] = [cell(*a) for a in zip(s["mean"], s.ci_lo, s.ci_hi, s.n_diverged, s.n, s.n_undefined)]
         if cols:
             s[cols] = s[cols].map(lambda c: LABELS.get(c, c))
         if cols and rows:
@@ -366,19 +327,3 @@ def aggregate(sweep_dir) -> dict:
     for m in missing.itertuples():
         log.warning("job #%d is missing: Slurm %s ended %s (%s)", m.job, m.slurm_job, m.state, m.reason)
     return {"replicates": rep, "summary": summary, "tables": tables, "paired": paired, "missing": missing}
-
-
-def write_atomic(path: Path, write) -> None:
-    """``write(tmp)`` then rename onto ``path``: a reader never sees half a file, and a failed write
-    (a full disk) leaves neither a partial file nor a temp file behind."""
-    path = Path(path)
-    tmp = path.with_name(path.name + ".tmp" + path.suffix)
-    try:
-        write(tmp)
-        os.replace(tmp, path)
-    finally:
-        tmp.unlink(missing_ok=True)
-
-
-def write_csv(df: pd.DataFrame, path: Path) -> None:
-    write_atomic(path, lambda tmp: df.to_csv(tmp, index=False))

@@ -24,13 +24,14 @@ from __future__ import annotations
 
 import itertools
 from collections.abc import Mapping, Sequence
+from pathlib import Path
 
 import pandas as pd
 from hydra import compose as hydra_compose
 from hydra import initialize_config_module
 from omegaconf import DictConfig
 
-from . import app, config, montecarlo
+from . import app, comparison, config, montecarlo
 from .trace import Trace
 from .validation import refuse_renamed
 
@@ -91,3 +92,10 @@ def sweep(params: Mapping[str, Sequence], overrides: Sequence[str] = (), workers
     out = pd.concat(frames, ignore_index=True)
     out.attrs["swept"] = keys
     return out
+
+
+def compare(runs: Mapping[str, Sequence[str]], path, replicate: int = 0) -> Path:
+    """One Rerun recording of replicate ``replicate`` of each run (``{key: overrides}``, e.g. one
+    per controller, otherwise alike: common random numbers), written to ``path``
+    (``shipmc.comparison``); returns the path."""
+    return comparison.compare({k: compose(v) for k, v in runs.items()}, path, replicate=replicate)

@@ -31,7 +31,7 @@ from hydra.core.hydra_config import HydraConfig
 from hydra.errors import InstantiationException
 from omegaconf import DictConfig, OmegaConf
 
-from . import aggregation, callbacks, config, manifest, montecarlo
+from . import aggregation, build, callbacks, config, files, manifest, montecarlo
 from .errors import ConfigError, Interrupted
 from .loop import ClosedLoop
 from .progress import JobProgress, job_label
@@ -63,7 +63,7 @@ def preflight(cfg: DictConfig) -> None:
     one replicate's construction and initial state (a bad route file, a plug-in that breaks its
     contract)."""
     validate(cfg)
-    ClosedLoop(montecarlo.build_loop(cfg, [0])).initial_state()
+    ClosedLoop(build.build_loop(cfg, [0])).initial_state()
     check_viewer(cfg)
 
 
@@ -116,13 +116,13 @@ def run_job(cfg: DictConfig, out: Path, label: str = "", overrides=()) -> pd.Dat
             df = montecarlo.run(cfg, workers=workers(cfg), progress=progress, out=out)
         finally:
             progress.close()
-        aggregation.write_atomic(out / "config.yaml", lambda tmp: tmp.write_text(text))
+        files.write_atomic(out / "config.yaml", lambda tmp: tmp.write_text(text))
         # the replicates first, then the manifest that says they are complete: a kill during the
         # summary costs only the summary (resume writes it)
-        aggregation.write_csv(df, out / "metrics.csv")
+        files.write_csv(df, out / "metrics.csv")
         manifest.write(out, text, overrides, len(df))
         summary = aggregation.summarise(df)
-        aggregation.write_csv(summary, out / "summary.csv")
+        files.write_csv(summary, out / "summary.csv")
     elapsed = time.perf_counter() - t0
     show = summary[summary.metric.isin(aggregation.HEADLINE)].set_index("metric")
     n_ok, n_div = int(show.n_ok.iloc[0]), int(show.n_diverged.iloc[0])
@@ -154,7 +154,7 @@ def _resumed(cfg: DictConfig, out: Path, text: str) -> pd.DataFrame | None:
     log.info("resume: %s is complete, skipped", out)
     df = pd.read_csv(out / "metrics.csv")
     if not (out / "summary.csv").exists():  # killed between the manifest and the summary
-        aggregation.write_csv(aggregation.summarise(df), out / "summary.csv")
+        files.write_csv(aggregation.summarise(df), out / "summary.csv")
     return df
 
 

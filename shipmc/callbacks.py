@@ -19,8 +19,8 @@ from hydra.experimental.callback import Callback
 from omegaconf import DictConfig
 
 from . import aggregation
+from .comparison import compare_sweep
 from .progress import SWEPT_ENV, SweepWatcher, n_jobs
-from .recording import compare_sweep
 
 log = logging.getLogger("shipmc")
 

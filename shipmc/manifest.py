@@ -30,6 +30,7 @@ from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 
 from .errors import ConfigError
+from .files import write_atomic
 
 NAME = "manifest.json"
 
@@ -51,8 +52,6 @@ def _version() -> str:
 
 def write(job_dir: Path, config_text: str, overrides, rows: int) -> dict:
     """The manifest of a job whose metrics.csv and config.yaml are written (atomically)."""
-    from .aggregation import write_atomic
-
     job_dir = Path(job_dir)
     m = {
         "config_sha256": config_sha256(config_text),

@@ -26,26 +26,21 @@ Entities (units in the names):
 ``meta/config``, ``meta/metrics``      the run's config (YAML) and final metrics (Markdown)
 =====================================  ==================================================
 
-Comparison recordings (:func:`compare`, :func:`compare_sweep`, ``record.compare=true`` in a sweep):
-the same replicate of several runs (one per controller) in one recording, under ``map/<key>/``,
-``follow/<key>/`` (relative to the first run's ship) and ``plots/<quantity>/<key>``, coloured by
-``shipmc.aggregation.COLOURS``.
+Comparison recordings (several runs of one replicate in one recording) are ``shipmc.comparison``'s;
+they draw with this module's primitives and share its :func:`layout`.
 """
 
 from __future__ import annotations
 
 import hashlib
 import logging
-import re
 from pathlib import Path
 
 import numpy as np
-import pandas as pd
 import rerun as rr
 import rerun.blueprint as rrb
 from omegaconf import OmegaConf
 
-from .batchmath import wrap
 from .trace import Trace
 
 log = logging.getLogger("shipmc")
@@ -87,7 +82,7 @@ def blueprint(ship_length: float = 100.0):
             ("waves", "wave elevation [m]"),
         )
     ]
-    return _layout(
+    return layout(
         ship_length,
         ("track and path so far (east right, north up) [m]", ["/map/track", "/map/ship/position"]),
         "following the ship (ship-centred, north up) [m]",
@@ -100,7 +95,7 @@ def blueprint(ship_length: float = 100.0):
     )
 
 
-def _layout(ship_length, track_map, follow_name, tabs, plots):
+def layout(ship_length, track_map, follow_name, tabs, plots):
     """The layout both kinds of recording share: on the left the map of the whole track with the
     paths up to the time cursor (``track_map``: name, contents) and a view 5 ship lengths wide
     around ``/follow``'s origin, tabs below them; on the right the grid of time series."""
@@ -193,6 +188,14 @@ def log_divergence(rec, row, prefix: str = "", suffix: str = "", colour=None) ->
     rec.log("events", rr.TextLog(text, level="ERROR", color=colour))
 
 
+def log_track(rec, track, extent: float) -> None:
+    """The desired track (static, grey), up to ``extent`` [m] of its parameter where it is unbounded."""
+    hi = track.sigma_end if np.isfinite(track.sigma_end) else None
+    s = np.linspace(track.sigma_start, hi if hi is not None else track.sigma_start + extent, 4000)
+    x, y = track.curve(s)[:2]
+    rec.log("map/track", rr.LineStrips2D([to_map(x, y)], colors=[(120, 120, 120)], radii=[2.0]), static=True)
+
+
 class Recorder:
     """Streams the replicates at batch positions ``positions`` (global numbers ``replicates``)."""
 
@@ -228,7 +231,7 @@ class Recorder:
             rec.log("meta/config", rr.TextDocument(config_yaml, media_type="text/plain"), static=True)
             for entity, (_, _, label) in SERIES.items():
                 rec.log(entity, rr.SeriesLines(names=label), static=True)
-            self._log_track(rec, track, extent)
+            log_track(rec, track, extent)
             # colours that tell the overlays apart: track grey, desired heading green, cross-track red
             for entity, colour in (
                 ("follow/track_tangent", (120, 120, 120)),
@@ -240,13 +243,6 @@ class Recorder:
                 rec.log(entity, rr.Arrows2D.from_fields(colors=[(60, 200, 90)]), static=True)
             self.streams.append(rec)
         self.trace = Trace(positions, every=every, chunk=chunk, on_chunk=self._send)
-
-    @staticmethod
-    def _log_track(rec, track, extent):
-        hi = track.sigma_end if np.isfinite(track.sigma_end) else None
-        s = np.linspace(track.sigma_start, hi if hi is not None else track.sigma_start + extent, 4000)
-        x, y = track.curve(s)[:2]
-        rec.log("map/track", rr.LineStrips2D([to_map(x, y)], colors=[(120, 120, 120)], radii=[2.0]), static=True)
 
     def _guard(self, what, fn):
         """Run a recording step; a failure (a full disk, a viewer gone) ends the recording with one
@@ -317,163 +313,33 @@ class Recorder:
             rec.disconnect()
 
 
-#: comparison plot group -> (trace signal or a function of the arrays, scale, unit, view name)
-COMPARED = {
-    "cross_track": ("dy", 1.0, "m", "cross-track error dy [m]"),
-    "heading_error": (lambda a: wrap(a["psi"] - a["psi_d"]), DEG, "deg", "heading error psi - psi_d [deg]"),
-    "rudder": ("delta", DEG, "deg", "rudder delta [deg]"),
-    "rudder_rate": ("delta_dot", DEG, "deg/s", "rudder rate [deg/s]"),
-    "sliding": ("s", 1.0, "rad", "sliding variable s [rad]"),
-    "eso": ("h_hat", 1.0, "rad/s^2", "ESO estimate z3 [rad/s^2]"),
-}
-
-
-def entity_name(key: str) -> str:
-    """A compared run's key (``eso_bftsm``, ``waves.Hs=3``) as one entity-path part."""
-    return re.sub(r"[^A-Za-z0-9_]+", "_", key).strip("_") or "run"
-
-
-def comparison_blueprint(ship_length: float, names, first_label: str):
-    """The map with every compared ship's path so far, a view centred on the first ship with every
-    hull and cross-track segment relative to it, the metrics side by side and events, and one time
-    series view per quantity with a line per compared run."""
-    return _layout(
-        ship_length,
-        ("track and paths so far (east right, north up) [m]", ["/map/track"] + [f"/map/{n}/position" for n in names]),
-        f"centred on {first_label}: every hull and cross-track segment [m]",
-        [
-            rrb.TextDocumentView(origin="/meta/metrics", name="metrics side by side"),
-            rrb.TextLogView(origin="/events", name="events"),
-            rrb.TextDocumentView(origin="/meta/config", name="config"),
-        ],
-        [rrb.TimeSeriesView(origin=f"/plots/{g}", name=v[3]) for g, v in COMPARED.items()],
+def for_batch(cfg, loop, indices, out) -> Recorder | None:
+    """A Rerun recorder for the replicates of ``cfg.record.replicates`` in this batch, or None
+    (no sink, none of them here, or ``save`` without a job folder)."""
+    rc = cfg.get("record")
+    if rc is None or rc.sink == "none" or (rc.sink == "save" and out is None):
+        return None
+    indices = list(np.asarray(indices))
+    wanted = [r for r in rc.replicates if r in indices]
+    if not wanted:
+        return None
+    text = OmegaConf.to_yaml(cfg, resolve=True)
+    # the job's folder and config: the same in every worker of a job, different between jobs
+    run_id = hashlib.sha1(f"{Path(out).resolve() if out else ''}\n{text}".encode()).hexdigest()[:12]
+    return Recorder(
+        [indices.index(r) for r in wanted],
+        wanted,
+        loop.ship,
+        loop.track,
+        text,
+        sink=rc.sink,
+        out=out,
+        url=rc.url,
+        every=rc.every,
+        chunk=rc.chunk,
+        extent=1.2 * loop.ship.U * cfg.sim.duration,
+        run_id=run_id,
     )
-
-
-def write_comparison(path, runs, ship, track, extent: float = 10000.0, config_yaml: str = "") -> Path:
-    """One recording of several runs of the same replicate (common random numbers: the same sea and
-    start) on one map and one set of time-series views, each run its own colour.
-
-    ``runs``: dicts with ``key`` (e.g. the controller option), ``label`` (legend), ``colour`` (hex),
-    ``arrays`` (a one-replicate :class:`~shipmc.trace.Trace`'s arrays) and ``row`` (its metrics).
-    A run that diverged is drawn up to its divergence, with an error event saying when and why."""
-    path = Path(path)
-    names = [entity_name(r["key"]) for r in runs]
-    if len(set(names)) != len(names):
-        raise ValueError(f"compared runs need distinct keys, got {[r['key'] for r in runs]}")
-    rid = hashlib.sha1(f"{path.resolve()}\n{config_yaml}\n{names}".encode()).hexdigest()[:12]
-    rec = rr.RecordingStream("shipmc", recording_id=f"{rid}-compare")
-    rec.save(path, default_blueprint=comparison_blueprint(ship.L, names, runs[0]["label"]))
-    Recorder._log_track(rec, track, extent)
-    rec.log("meta/config", rr.TextDocument(config_yaml, media_type="text/plain"), static=True)
-    ref = None
-    for r, n in zip(runs, names, strict=True):
-        rgb = [int(r["colour"][k : k + 2], 16) for k in (1, 3, 5)]
-        a = {k: v if k == "t" else v[:, 0] for k, v in r["arrays"].items()}
-        keep = a["live"] > 0
-        a = {k: v[keep] for k, v in a.items()}
-        rec.log(f"map/{n}/position", rr.Points2D.from_fields(colors=[rgb], radii=[1.5]), static=True)
-        for e in ("hull", "cross_track"):
-            rec.log(f"follow/{n}/{e}", rr.LineStrips2D.from_fields(colors=[rgb]), static=True)
-        times = [rr.TimeColumn("time", duration=a["t"])]
-        pos = to_map(a["x"], a["y"])  # the map shows paths; the hulls are in the follow view
-        rec.send_columns(f"map/{n}/position", indexes=times, columns=rr.Points2D.columns(positions=pos))
-        if ref is None:  # the first run's ship is the centre of the follow view
-            ref = dict(zip(a["t"], pos))
-            send_tangent(rec, times, "follow/track_tangent", a, ship.L, origin=pos)
-        # relative to the first ship at the same instant (absolute where it has stopped)
-        origin = np.array([ref.get(t, p) for t, p in zip(a["t"], pos)])
-        send_ship(rec, times, f"follow/{n}", a, ship, origin=origin, arrow=False)
-        for g, (sig, scale, unit, _) in COMPARED.items():
-            v = (sig(a) if callable(sig) else a[sig]) * scale
-            if not np.isfinite(v).any():
-                continue  # not this controller's (no ESO estimate for PID, no s for backstepping)
-            rec.log(f"plots/{g}/{n}", rr.SeriesLines(colors=[rgb], names=f"{r['label']} [{unit}]"), static=True)
-            rec.send_columns(f"plots/{g}/{n}", indexes=times, columns=rr.Scalars.columns(scalars=v))
-        row = r["row"]
-        if row["status"] == "diverged":
-            log_divergence(rec, row, prefix=f"{r['label']} ", colour=rgb)
-    rec.log("follow/track_tangent", rr.LineStrips2D.from_fields(colors=[(120, 120, 120)]), static=True)
-    keys = list(runs[0]["row"])
-    table = "\n".join(
-        ["| metric | " + " | ".join(r["label"] for r in runs) + " |", "|---" * (len(runs) + 1) + "|"]
-        + [f"| {k} | " + " | ".join(_cell(r["row"].get(k)) for r in runs) + " |" for k in keys]
-    )
-    rec.log("meta/metrics", rr.TextDocument(table, media_type="text/markdown"), static=True)
-    rec.flush()
-    rec.disconnect()
-    return path
-
-
-def _cell(v) -> str:
-    return f"{v:.4g}" if isinstance(v, float) else str(v)
-
-
-def _run(key, label, i, arrays, row) -> dict:
-    from .aggregation import LABELS, colour
-
-    return dict(key=key, label=label or LABELS.get(key, key), colour=colour(key, i), arrays=arrays, row=row)
-
-
-def _write(path, runs, cfg, replicate) -> Path:
-    from hydra.utils import instantiate
-
-    from .montecarlo import make_ship
-
-    ship = make_ship(cfg.ship)
-    text = f"# comparison of replicate {replicate}: {', '.join(r['key'] for r in runs)}; the first's config:\n"
-    return write_comparison(
-        path,
-        runs,
-        ship,
-        instantiate(cfg.track),
-        extent=1.2 * ship.U * cfg.sim.duration,
-        config_yaml=text + OmegaConf.to_yaml(cfg, resolve=True),
-    )
-
-
-def compare(cfgs, path, replicate: int = 0, labels=None) -> Path:
-    """Simulate replicate ``replicate`` of each config in ``cfgs`` ({key: config}, e.g. one per
-    controller, otherwise alike) and write their comparison recording to ``path``."""
-    from .montecarlo import run_batch
-
-    runs = []
-    for i, (key, cfg) in enumerate(cfgs.items()):
-        tr = Trace([0], every=cfg.record.every)
-        df = run_batch(cfg, [replicate], trace=tr)
-        runs.append(_run(key, (labels or {}).get(key), i, tr.arrays(), df.iloc[0].to_dict()))
-    return _write(path, runs, next(iter(cfgs.values())), replicate)
-
-
-def compare_sweep(sweep_dir, replicate: int) -> list[Path]:
-    """The comparison recordings of a sweep run with ``record.compare=true``, from the traces its
-    jobs kept (``compare_NNN.npz``): one recording per combination of the swept keys other than
-    the controller, comparing the controllers (or, if the controller is not swept, every job)."""
-    from .aggregation import job_overrides
-
-    d = Path(sweep_dir)
-    jobs = sorted(p.parent for p in d.glob(f"*/compare_{replicate:03d}.npz") if (p.parent / "metrics.csv").exists())
-    over = {j: job_overrides(j) for j in jobs}
-    keys = sorted({k for o in over.values() for k in o} - {"sweep", "resume"})
-    swept = [k for k in keys if len({o.get(k) for o in over.values()}) > 1]
-    by = [k for k in swept if k != "controller"] if "controller" in swept else []
-    groups: dict = {}
-    for j in jobs:
-        o = over[j]
-        key = o["controller"] if by or "controller" in swept else ", ".join(f"{k}={o.get(k)}" for k in swept)
-        groups.setdefault(tuple(o.get(k) for k in by), []).append((key or j.name, j))
-    written = []
-    for values, members in groups.items():
-        runs = []
-        for i, (key, j) in enumerate(members):
-            with np.load(j / f"compare_{replicate:03d}.npz") as z:
-                arrays = dict(z)
-            metrics = pd.read_csv(j / "metrics.csv")
-            row = metrics[metrics.replicate == replicate].iloc[0].to_dict()
-            runs.append(_run(key, None, i, arrays, row))
-        name = "compare" + "".join(f"_{entity_name(k)}-{entity_name(str(v))}" for k, v in zip(by, values, strict=True))
-        written.append(_write(d / f"{name}.rrd", runs, OmegaConf.load(members[0][1] / "config.yaml"), replicate))
-    return written
 
 
 def read_back(path) -> dict:

@@ -39,7 +39,7 @@ from hydra_plugins.hydra_submitit_launcher.config import BaseQueueConf
 from hydra_plugins.hydra_submitit_launcher.submitit_launcher import SlurmLauncher as _SubmititSlurm
 from omegaconf import OmegaConf
 
-from . import aggregation
+from . import aggregation, files
 from .errors import ConfigError
 
 log = logging.getLogger(__name__)
@@ -205,7 +205,7 @@ class SlurmLauncher(_SubmititSlurm):
         if not missing:
             path.unlink(missing_ok=True)
             return
-        aggregation.write_csv(pd.DataFrame(missing), path)
+        files.write_csv(pd.DataFrame(missing), path)
         for m in missing:
             log.error(
                 "job #%d (Slurm %s) ended %s (%s) without results", m["job"], m["slurm_job"], m["state"], m["reason"]

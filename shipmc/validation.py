@@ -15,9 +15,9 @@ import typing
 
 from omegaconf import DictConfig, ListConfig, OmegaConf
 
+from .build import sensor_spec
 from .config import RENAMED
 from .errors import ConfigError
-from .montecarlo import sensor_spec
 from .observer import RK4_STABILITY
 from .ranges import range_of
 

@@ -7,7 +7,7 @@ from conftest import make_cfg
 from scipy.integrate import solve_ivp
 from tests_support import SERVO, metric_settings, sim_settings, yulong
 
-from shipmc import montecarlo
+from shipmc import build, montecarlo
 from shipmc.controllers import EsoBftsm
 from shipmc.guidance import TanhGuidance
 from shipmc.integrator import simulate
@@ -254,11 +254,11 @@ def _final_state(dt, scheme):
         f"sim.scheme={scheme}",
         "record=none",
     )
-    loop = montecarlo.build_loop(c, [0])
+    loop = build.build_loop(c, [0])
     tr = Trace([0])
     simulate(
         loop,
-        montecarlo.settings(c),
+        build.settings(c),
         Metrics(1, loop.ship, loop.track, metric_settings(c, diverge_xte=1e9), True),
         trace=tr,
     )
@@ -304,7 +304,7 @@ def test_wrap_lands_in_one_turn_and_keeps_small_angles_exact():
 
 
 def test_replicate_generators_are_numpys_default_streams():
-    from shipmc.montecarlo import rngs
+    from shipmc.build import rngs
 
     for g, i in zip(rngs(7, [0, 5, 123456], 2), [0, 5, 123456]):
         np.testing.assert_array_equal(g.random(4), np.random.default_rng([7, i, 2]).random(4))

@@ -60,16 +60,16 @@ def _steady_rudder(*over):
     from test_dynamics import Recorder
     from tests_support import metric_settings
 
-    from shipmc import montecarlo
+    from shipmc import build
     from shipmc.integrator import simulate
     from shipmc.metrics import Metrics
 
     c = _cfg("waves.yaw_model={_target_:mylab.SteadyMoment,w:2e-4}", "sim.duration=300", "track=straight", *over)
-    loop = montecarlo.build_loop(c, [0])
+    loop = build.build_loop(c, [0])
     rec = Recorder(["delta"])
     simulate(
         loop,
-        montecarlo.settings(c),
+        build.settings(c),
         Metrics(1, loop.ship, loop.track, metric_settings(c, diverge_xte=1e9, diverge_r=1.0), True),
         trace=rec,
     )

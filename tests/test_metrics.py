@@ -77,10 +77,10 @@ def test_the_ci_of_a_million_replicates_is_the_normal_interval_and_agrees_with_t
 
 
 def test_a_table_cell_keeps_the_ci_asymmetric_its_digits_honest_and_counts_the_rest():
-    from shipmc.aggregation import _fmt
+    from shipmc.aggregation import cell
 
-    assert _fmt(4.0512, 1.2, 9.7) == "4.1 [1.2, 9.7]"  # skewed: not "4.05 ± 4.2"
-    assert _fmt(0.0054491, 0.0054485, 0.0054497) == "0.0054491 [0.0054485, 0.0054497]"
-    assert _fmt(12.3, 11.0, 13.9, n_div=2, n=14) == "12.3 [11.0, 13.9] (2/16 failed)"
-    assert _fmt(300.0, 250.0, 350.0, n=887, n_undef=39) == "300 [250, 350] (39/926 never reached)"
-    assert _fmt(float("nan"), float("nan"), float("nan"), n_div=16) == "n/a (16/16 failed)"
+    assert cell(4.0512, 1.2, 9.7) == "4.1 [1.2, 9.7]"  # skewed: not "4.05 ± 4.2"
+    assert cell(0.0054491, 0.0054485, 0.0054497) == "0.0054491 [0.0054485, 0.0054497]"
+    assert cell(12.3, 11.0, 13.9, n_div=2, n=14) == "12.3 [11.0, 13.9] (2/16 failed)"
+    assert cell(300.0, 250.0, 350.0, n=887, n_undef=39) == "300 [250, 350] (39/926 never reached)"
+    assert cell(float("nan"), float("nan"), float("nan"), n_div=16) == "n/a (16/16 failed)"

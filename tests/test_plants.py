@@ -4,14 +4,14 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from shipmc import api, manoeuvres, montecarlo
+from shipmc import api, build, manoeuvres, montecarlo
 from shipmc.clarke import ClarkeLinear
 from shipmc.errors import ConfigError
 from shipmc.vessel import RHO_WATER
 
 
 def _truth(*overrides, N=1):
-    return montecarlo.make_truth(api.compose(list(overrides)).ship, N)
+    return build.make_truth(api.compose(list(overrides)).ship, N)
 
 
 def _shipmmg_run(truth, t, delta):
@@ -104,7 +104,7 @@ def _mss_clarke83(U, L, B, T, Cb, R66):
 def test_clarke_matrices_equal_the_mss_formulas(ship):
     """Our dimensional sway-yaw matrices against MSS's route through the nondimensional ones; we add
     the rigid-body centripetal term m U r that MSS leaves out of N."""
-    s = montecarlo.make_ship(api.compose([f"ship={ship}"]).ship)
+    s = build.make_ship(api.compose([f"ship={ship}"]).ship)
     M, D, b = ClarkeLinear().matrices(s)
     M_mss, N_mss = _mss_clarke83(s.U, s.L, s.B, s.d, s.Cb, 0.25 * s.L)
     np.testing.assert_allclose(M, M_mss, rtol=1e-12)

@@ -131,8 +131,8 @@ def test_the_follow_view_is_ship_centred_and_the_path_is_not_drawn_ahead(recorde
 @pytest.mark.slow  # fast tier under a minute; runs in the full suite
 def test_a_comparison_recording_puts_each_controller_on_one_map_and_one_set_of_plots(tmp_path):
     import shipmc
-    from shipmc.aggregation import COLOURS
-    from shipmc.recording import compare
+    from shipmc.comparison import compare
+    from shipmc.labels import COLOURS
 
     over = ["sim.duration=30", "mc.runs=2"]
     # the paper's gains with a 30 deg heading error diverge on the paper's sea: an error event

@@ -15,7 +15,7 @@ import pytest
 from conftest import make_cfg
 
 import shipmc
-from shipmc import app, montecarlo
+from shipmc import app, build, montecarlo
 from shipmc.errors import ConfigError
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -154,7 +154,7 @@ def test_nonfinite_state_cannot_poison_the_batch():
     """A replicate whose state turns NaN mid-run is flagged 'nonfinite'; the others are exactly
     what they are when run alone."""
     c = make_cfg("sim.duration=60", "mc.runs=3", "controller.w0=20")
-    loop = montecarlo.build_loop(c, [0, 1, 2])
+    loop = build.build_loop(c, [0, 1, 2])
     orig = loop.controller.__class__.__call__
 
     def poisoned(self, sig, states):
@@ -168,8 +168,8 @@ def test_nonfinite_state_cannot_poison_the_batch():
     from shipmc.metrics import Metrics
 
     loop.controller.__class__ = type("Poisoned", (loop.controller.__class__,), {"__call__": poisoned})
-    st = montecarlo.settings(c)
-    m = Metrics(3, loop.ship, loop.track, montecarlo.metric_settings(c), True)
+    st = build.settings(c)
+    m = Metrics(3, loop.ship, loop.track, build.metric_settings(c), True)
     simulate(loop, st, m)
     r = pd.DataFrame(m.result())
     assert list(r.status) == ["ok", "diverged", "ok"] and r.diverged_reason[1] == "nonfinite"
@@ -340,7 +340,7 @@ def test_a_failing_recording_never_costs_the_metrics(tmp_path, monkeypatch, capl
 
 
 def test_an_atomic_write_that_fails_leaves_nothing_behind(tmp_path):
-    from shipmc.aggregation import write_atomic
+    from shipmc.files import write_atomic
 
     def half(tmp):
         tmp.write_text("half a file")

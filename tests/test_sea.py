@@ -7,7 +7,7 @@ from scipy.stats import chi2
 from tests_support import yulong
 
 import shipmc
-from shipmc import montecarlo
+from shipmc import build
 from shipmc.sea import PhysicalSea, drift_geometry, ursell_reflection, waterline
 from shipmc.sensors import Sensors, SensorSpec
 from shipmc.vessel import RHO_WATER
@@ -215,7 +215,7 @@ def test_wave_filter_removes_the_wave_motion_from_the_feedback():
 
 def test_the_physical_sea_moves_the_heading_by_a_fraction_of_a_degree_at_wave_frequency():
     c = shipmc.compose(["scenario=physical", "mc.runs=8"])
-    loop = montecarlo.build_loop(c, list(range(8)))
+    loop = build.build_loop(c, list(range(8)))
     ps = []
     for t in np.arange(0, 2000, 0.5):
         loop.sea.update(straight(t).repeat(8, axis=1), t, 1.0)

@@ -7,7 +7,7 @@ from hydra.utils import instantiate
 from scipy.integrate import solve_ivp
 from scipy.optimize import minimize_scalar
 
-from shipmc import montecarlo
+from shipmc import build, montecarlo
 from shipmc.tracks import Circle, FigureEight, Multisine, WaypointRoute
 
 TRACKS = ["sinusoid", "multisine", "straight", "circle", "figure_eight", "route", "route_csv"]
@@ -216,7 +216,7 @@ def test_ship_step_response(name, speed):
     T r' + r + n3 r^3 = K delta with the ship's published (or interpolated) K, T, n3."""
     over = [f"ship={name}"] + ([f"ship.speed={speed}"] if speed else [])
     c = make_cfg(*over)
-    ship = montecarlo.make_ship(c.ship)
+    ship = build.make_ship(c.ship)
     sh = c.ship
     if sh.table_U:
         K, T, n3 = (np.interp(speed or sh.U, sh.table_U, sh[f"table_{k}"]) for k in ("K", "T", "n3"))
@@ -283,8 +283,8 @@ def test_current_is_held_with_the_crab_angle():
         "sim.dt=0.1",
         "sim.duration=2000",
     )
-    loop = montecarlo.build_loop(c, [0])
-    st = montecarlo.settings(c)
+    loop = build.build_loop(c, [0])
+    st = build.settings(c)
     rec = Recorder(["t", "psi", "dy"])
     simulate(
         loop, st, Metrics(1, loop.ship, loop.track, metric_settings(c, diverge_xte=1e9, diverge_r=1.0), True), trace=rec

@@ -134,10 +134,10 @@ def test_ittc_moments_and_peak():
 def test_every_spectrum_realises_its_variance(name):
     from tests_support import cfg_waves
 
-    from shipmc import montecarlo
+    from shipmc import build
 
     c = cfg_waves(name)
-    sea = montecarlo.make_sea(c.waves)
+    sea = build.make_sea(c.waves)
     real = realise(sea, 7.2, [np.random.default_rng([2, i]) for i in range(64)])
     m0 = np.sum(real.a**2, axis=1) / 2  # exact variance of each random-phase realisation
     wp = sea.omega_p

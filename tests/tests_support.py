@@ -6,7 +6,7 @@ import dataclasses
 import numpy as np
 from conftest import make_cfg
 
-from shipmc import montecarlo
+from shipmc import build
 from shipmc.integrator import Settings
 from shipmc.metrics import MetricSettings
 from shipmc.vessel import Ship
@@ -27,7 +27,7 @@ def sim_settings(duration, dt, **kw) -> Settings:
 
 def metric_settings(cfg=None, **kw) -> MetricSettings:
     """The metric settings of ``cfg`` (default config if None), with fields replaced by ``kw``."""
-    return dataclasses.replace(montecarlo.metric_settings(cfg if cfg is not None else make_cfg()), **kw)
+    return dataclasses.replace(build.metric_settings(cfg if cfg is not None else make_cfg()), **kw)
 
 
 def cfg_waves(spectrum: str):

@@ -1,0 +1,226 @@
+"""Building a batch of replicates from a config: the ship, its truth plant, the sea, the track,
+guidance, controller, sensors and wave filter, and the initial states.
+
+Common random numbers: replicate i draws from its own generators seeded by
+SeedSequence([seed, i, stream]) with one stream per purpose (waves, model perturbation, initial
+offsets, wind, sensors).  Replicate i therefore sees the same sea, the same perturbed ship and the
+same start whatever the controller, the number of runs, the chunking or the number of workers, and
+adding a new random feature (a new stream) changes none of the existing draws.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from hydra.utils import instantiate
+from omegaconf import DictConfig, OmegaConf
+
+from . import contracts
+from .batchmath import wrap
+from .clarke import ClarkeLinear
+from .errors import ConfigError
+from .integrator import Settings
+from .loop import Loop
+from .metrics import MetricSettings
+from .mmg import MMG, MMGParams
+from .sea import PhysicalSea, expected_loads
+from .sensors import Sensors, SensorSpec
+from .vessel import Ship, Truth, ship_from_table
+from .wavefilter import KalmanWaveFilter, NotchWaveFilter
+from .waves import (
+    ITTC,
+    Jonswap,
+    PiersonMoskowitz,
+    Realisation,
+    SeaState,
+    YawForcing,
+    encounter_frequency,
+    realise,
+    yaw_forcing,
+)
+from .wind import Wind, combine, wind_forcing
+
+SPECTRA = {"pm": PiersonMoskowitz, "jonswap": Jonswap, "ittc": ITTC}
+
+STREAM_WAVES, STREAM_PLANT, STREAM_INIT, STREAM_WIND, STREAM_SENSORS = 0, 1, 2, 3, 4
+
+
+def rngs(seed: int, indices, stream: int):
+    """One Generator per replicate: the same streams as np.random.default_rng([seed, i, stream]),
+    built directly (10 us each instead of default_rng's 16 us, its argument checks)."""
+    ss, gen, pcg = np.random.SeedSequence, np.random.Generator, np.random.PCG64
+    return [gen(pcg(ss([seed, int(i), stream]))) for i in indices]
+
+
+def make_ship(c) -> Ship:
+    servo = dict(
+        K_E=c.K_E,
+        T_E=c.T_E,
+        delta_max=np.deg2rad(c.delta_max_deg),
+        rate_max=np.deg2rad(c.rate_max_deg_s),
+        beta=c.norrbin_beta,
+    )
+    hull = dict(L=c.L, B=c.B, d=c.d, Cb=c.Cb)
+    speed = c.U if c.speed is None else c.speed
+    if c.table_U:
+        return ship_from_table(c.name, speed, c.table_U, c.table_K, c.table_T, c.table_n3, **hull, **servo)
+    return Ship(name=c.name, U=c.U, K=c.K, T=c.T, alpha=c.alpha, **hull, **servo).at_speed(speed)
+
+
+PLANTS = ("norrbin", "clarke", "mmg")
+
+
+def make_plant(c, batch):
+    """The truth plant ``ship.model`` names, bound to the per-replicate Norrbin data ``batch``
+    (``norrbin``: the batch itself, the controllers' design model with ``mc.perturb`` applied)."""
+    m = c.model
+    if m is None or m == "norrbin":
+        return batch
+    if m == "clarke":
+        plant = ClarkeLinear()
+    elif m == "mmg":
+        plant = MMG(None if c.mmg is None else MMGParams(**OmegaConf.to_container(c.mmg)))
+    elif isinstance(m, str):
+        raise ConfigError(f"ship.model={m!r}: allowed {', '.join(PLANTS)} or a node with a _target_")
+    else:
+        plant = instantiate(m)
+    return contracts.check(plant, "ship.model").bind(batch)
+
+
+def make_truth(c, N: int = 1) -> Truth:
+    """The truth plant of the ship config ``c`` (servo, dynamics, kinematics) for N replicates,
+    unperturbed and without current: what ``pipelines.manoeuvres`` trials."""
+    ship = make_ship(c)
+    ones = np.ones(N)
+    return Truth(ship, make_plant(c, ship.perturbed(ones, ones, ones)))
+
+
+def sways(loop) -> bool:
+    """Whether the loop's truth plant has a sway state (a 3-DOF plant)."""
+    return getattr(loop.plant, "n_states", 0) > 0
+
+
+def make_spectrum(c):
+    """waves.spectrum: a name (pm, jonswap, ittc: that spectrum with its defaults) or a node with
+    a _target_ (the waves/spectrum group, or a user's own class)."""
+    if isinstance(c.spectrum, str):
+        if c.spectrum not in SPECTRA:
+            raise ConfigError(f"waves.spectrum={c.spectrum!r}: allowed {', '.join(SPECTRA)} or a node with a _target_")
+        return SPECTRA[c.spectrum](c.Hs)
+    return contracts.check(instantiate(c.spectrum), "waves.spectrum")
+
+
+def make_sea(c) -> SeaState:
+    return SeaState(
+        spectrum=make_spectrum(c), chi=np.deg2rad(c.chi_deg), n_components=c.n_components, f_lo=c.f_lo, f_hi=c.f_hi
+    )
+
+
+def settings(cfg) -> Settings:
+    s = cfg.sim
+    return Settings(duration=s.duration, dt=s.dt, mode=s.mode, scheme=s.scheme, Ts=s.Ts, ramp=cfg.waves.ramp)
+
+
+def metric_settings(cfg) -> MetricSettings:
+    m, s = cfg.metrics, cfg.sim
+    return MetricSettings(
+        xte_band=m.xte_band,
+        s_band=m.s_band,
+        steady_after=m.steady_after,
+        reversal_deadband=np.deg2rad(m.reversal_deadband_deg),
+        diverge_xte=s.diverge_xte,
+        diverge_r=np.deg2rad(s.diverge_r_deg_s),
+    )
+
+
+def build_loop(cfg: DictConfig, indices) -> Loop:
+    """The closed loop of the replicates ``indices`` (global replicate numbers)."""
+    indices = np.asarray(indices)
+    N, seed = len(indices), cfg.mc.seed
+    ship = make_ship(cfg.ship)
+    track = instantiate(cfg.track)
+    guidance = instantiate(cfg.guidance)
+    controller = instantiate(cfg.controller)
+    # model uncertainty: uniform factors, fixed draw order within the stream
+    p = cfg.mc.perturb
+    u = np.stack([g.uniform(-1, 1, 3) for g in rngs(seed, indices, STREAM_PLANT)]).T
+    plant = ship.perturbed(1 + p.K_pct / 100 * u[0], 1 + p.T_pct / 100 * u[1], 1 + p.alpha_pct / 100 * u[2])
+    sea = make_sea(cfg.waves)
+    real = realise(sea, ship.U, rngs(seed, indices, STREAM_WAVES))
+    ym = cfg.waves.yaw_model
+    ym = ym if isinstance(ym, str) else contracts.check(instantiate(ym), "waves.yaw_model")
+    physical = ym == "physical"
+    if physical:  # the sea acts through the hull (PhysicalSea, below), not as a calibrated yaw forcing
+        empty = np.zeros((N, 0))
+        forcing = YawForcing(np.zeros(N), empty, Realisation(empty, empty, empty, empty))
+    else:
+        forcing = yaw_forcing(ym, real, sea, ship, plant.b, cfg.waves.rudder_deg_per_m)
+    plant = make_plant(cfg.ship, plant)
+    wc = cfg.wind
+    if wc.speed > 0:
+        wind = Wind(
+            speed=wc.speed, gamma=np.deg2rad(wc.gamma_deg), gusts=wc.gusts, n_components=wc.n_components, c_N=wc.c_N
+        )
+        A_L = cfg.ship.A_L if cfg.ship.A_L is not None else 0.1 * ship.L**2
+        forcing = combine(forcing, wind_forcing(wind, ship, A_L, rngs(seed, indices, STREAM_WIND)))
+    cur = cfg.current
+    current = (cur.speed * np.cos(np.deg2rad(cur.direction_deg)), cur.speed * np.sin(np.deg2rad(cur.direction_deg)))
+    # initial pose: offset from the track point sigma0 along its normal, heading off its tangent
+    ini = cfg.sim.init
+    z = np.stack([g.standard_normal(2) for g in rngs(seed, indices, STREAM_INIT)]).T
+    dy = ini.dy + cfg.mc.init_dy_std * z[0]
+    dpsi = np.deg2rad(ini.dpsi_deg + cfg.mc.init_dpsi_std_deg * z[1])
+    px, py, dxs, dys = (float(v[0]) for v in track.curve(np.array([float(ini.sigma0)]))[:4])
+    psi_p = np.arctan2(dys, dxs)
+    x0 = np.zeros((5, N))
+    x0[0] = px - dy * np.sin(psi_p)
+    x0[1] = py + dy * np.cos(psi_p)
+    x0[2] = psi_p + dpsi
+    x0[3] = np.deg2rad(ini.r_deg_s)
+    ocean = None
+    if physical:
+        every = max(1, round(cfg.waves.transfer_update / cfg.sim.dt))
+        ocean = PhysicalSea(real, ship, np.deg2rad(cfg.waves.chi_deg), every)
+    sensors, wave_filter = autopilot_inputs(cfg, ship, sea, physical, psi_p, rngs(seed, indices, STREAM_SENSORS))
+    return Loop(
+        ship=ship,
+        plant=plant,
+        track=track,
+        guidance=guidance,
+        controller=controller,
+        forcing=forcing,
+        x0=x0,
+        current=current,
+        sea=ocean,
+        sensors=sensors,
+        wave_filter=wave_filter,
+    )
+
+
+def sensor_spec(c) -> SensorSpec:
+    s = c.sensors
+    every = max(1, round(s.position_period / c.sim.Ts)) if s.position_period > 0 else 1
+    return SensorSpec(
+        heading_std=np.deg2rad(s.heading_std_deg),
+        rate_std=np.deg2rad(s.rate_std_deg_s),
+        position_std=s.position_std,
+        heading_bias_std=np.deg2rad(s.heading_bias_std_deg),
+        position_every=every,
+    )
+
+
+def autopilot_inputs(cfg, ship, sea: SeaState, physical: bool, psi_course, gens):
+    """(Sensors or None, wave filter or None) of the ``sensors`` and ``wave_filter`` groups.  The
+    wave filter is tuned to the sea on the course psi_course [rad] (the track's start tangent):
+    its peak encounter frequency and, on a physical sea, its WF yaw variance."""
+    spec = sensor_spec(cfg)
+    sensors = Sensors(spec, gens) if spec.noisy else None
+    kind = cfg.wave_filter.kind
+    if kind == "none":
+        return sensors, None
+    beta = float(wrap(np.deg2rad(cfg.waves.chi_deg) - psi_course))
+    wp = sea.omega_p if sea.omega_p > 0 else 1.0
+    w0 = max(abs(float(encounter_frequency(wp, ship.U, beta))), 0.1)
+    if kind == "notch":
+        return sensors, NotchWaveFilter(w0, cfg.sim.Ts)
+    psi_w_std = expected_loads(sea, ship, beta)["psi_w_std"] if physical else 0.0
+    return sensors, KalmanWaveFilter(ship.K, ship.T, w0, psi_w_std, cfg.sim.Ts, spec.heading_std, spec.rate_std)

@@ -1,0 +1,179 @@
+"""Comparison recordings: the same replicate of several runs (one per controller, on common random
+numbers: the same sea and start) in one Rerun recording.
+
+:func:`compare` simulates them (``shipmc.compare`` in the API); :func:`compare_sweep` reads the
+traces the jobs of a sweep with ``record.compare=true`` kept (``compare_NNN.npz``), so nothing is
+simulated twice.  Entities: ``map/<key>/`` (every path so far), ``follow/<key>/`` (relative to the
+first run's ship), ``plots/<quantity>/<key>``, coloured by ``shipmc.labels.COLOURS``; the drawing
+primitives and the layout are ``shipmc.recording``'s.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import re
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import rerun as rr
+import rerun.blueprint as rrb
+from hydra.utils import instantiate
+from omegaconf import OmegaConf
+
+from . import recording
+from .aggregation import job_overrides
+from .batchmath import wrap
+from .build import make_ship
+from .labels import LABELS, colour
+from .montecarlo import run_batch
+from .recording import DEG
+from .trace import Trace
+
+#: comparison plot group -> (trace signal or a function of the arrays, scale, unit, view name)
+COMPARED = {
+    "cross_track": ("dy", 1.0, "m", "cross-track error dy [m]"),
+    "heading_error": (lambda a: wrap(a["psi"] - a["psi_d"]), DEG, "deg", "heading error psi - psi_d [deg]"),
+    "rudder": ("delta", DEG, "deg", "rudder delta [deg]"),
+    "rudder_rate": ("delta_dot", DEG, "deg/s", "rudder rate [deg/s]"),
+    "sliding": ("s", 1.0, "rad", "sliding variable s [rad]"),
+    "eso": ("h_hat", 1.0, "rad/s^2", "ESO estimate z3 [rad/s^2]"),
+}
+
+
+def entity_name(key: str) -> str:
+    """A compared run's key (``eso_bftsm``, ``waves.Hs=3``) as one entity-path part."""
+    return re.sub(r"[^A-Za-z0-9_]+", "_", key).strip("_") or "run"
+
+
+def comparison_blueprint(ship_length: float, names, first_label: str):
+    """The map with every compared ship's path so far, a view centred on the first ship with every
+    hull and cross-track segment relative to it, the metrics side by side and events, and one time
+    series view per quantity with a line per compared run."""
+    return recording.layout(
+        ship_length,
+        ("track and paths so far (east right, north up) [m]", ["/map/track"] + [f"/map/{n}/position" for n in names]),
+        f"centred on {first_label}: every hull and cross-track segment [m]",
+        [
+            rrb.TextDocumentView(origin="/meta/metrics", name="metrics side by side"),
+            rrb.TextLogView(origin="/events", name="events"),
+            rrb.TextDocumentView(origin="/meta/config", name="config"),
+        ],
+        [rrb.TimeSeriesView(origin=f"/plots/{g}", name=v[3]) for g, v in COMPARED.items()],
+    )
+
+
+def write_comparison(path, runs, ship, track, extent: float = 10000.0, config_yaml: str = "") -> Path:
+    """One recording of several runs of the same replicate (common random numbers: the same sea and
+    start) on one map and one set of time-series views, each run its own colour.
+
+    ``runs``: dicts with ``key`` (e.g. the controller option), ``label`` (legend), ``colour`` (hex),
+    ``arrays`` (a one-replicate :class:`~shipmc.trace.Trace`'s arrays) and ``row`` (its metrics).
+    A run that diverged is drawn up to its divergence, with an error event saying when and why."""
+    path = Path(path)
+    names = [entity_name(r["key"]) for r in runs]
+    if len(set(names)) != len(names):
+        raise ValueError(f"compared runs need distinct keys, got {[r['key'] for r in runs]}")
+    rid = hashlib.sha1(f"{path.resolve()}\n{config_yaml}\n{names}".encode()).hexdigest()[:12]
+    rec = rr.RecordingStream("shipmc", recording_id=f"{rid}-compare")
+    rec.save(path, default_blueprint=comparison_blueprint(ship.L, names, runs[0]["label"]))
+    recording.log_track(rec, track, extent)
+    rec.log("meta/config", rr.TextDocument(config_yaml, media_type="text/plain"), static=True)
+    ref = None
+    for r, n in zip(runs, names, strict=True):
+        rgb = [int(r["colour"][k : k + 2], 16) for k in (1, 3, 5)]
+        a = {k: v if k == "t" else v[:, 0] for k, v in r["arrays"].items()}
+        keep = a["live"] > 0
+        a = {k: v[keep] for k, v in a.items()}
+        rec.log(f"map/{n}/position", rr.Points2D.from_fields(colors=[rgb], radii=[1.5]), static=True)
+        for e in ("hull", "cross_track"):
+            rec.log(f"follow/{n}/{e}", rr.LineStrips2D.from_fields(colors=[rgb]), static=True)
+        times = [rr.TimeColumn("time", duration=a["t"])]
+        pos = recording.to_map(a["x"], a["y"])  # the map shows paths; the hulls are in the follow view
+        rec.send_columns(f"map/{n}/position", indexes=times, columns=rr.Points2D.columns(positions=pos))
+        if ref is None:  # the first run's ship is the centre of the follow view
+            ref = dict(zip(a["t"], pos))
+            recording.send_tangent(rec, times, "follow/track_tangent", a, ship.L, origin=pos)
+        # relative to the first ship at the same instant (absolute where it has stopped)
+        origin = np.array([ref.get(t, p) for t, p in zip(a["t"], pos)])
+        recording.send_ship(rec, times, f"follow/{n}", a, ship, origin=origin, arrow=False)
+        for g, (sig, scale, unit, _) in COMPARED.items():
+            v = (sig(a) if callable(sig) else a[sig]) * scale
+            if not np.isfinite(v).any():
+                continue  # not this controller's (no ESO estimate for PID, no s for backstepping)
+            rec.log(f"plots/{g}/{n}", rr.SeriesLines(colors=[rgb], names=f"{r['label']} [{unit}]"), static=True)
+            rec.send_columns(f"plots/{g}/{n}", indexes=times, columns=rr.Scalars.columns(scalars=v))
+        row = r["row"]
+        if row["status"] == "diverged":
+            recording.log_divergence(rec, row, prefix=f"{r['label']} ", colour=rgb)
+    rec.log("follow/track_tangent", rr.LineStrips2D.from_fields(colors=[(120, 120, 120)]), static=True)
+    keys = list(runs[0]["row"])
+    table = "\n".join(
+        ["| metric | " + " | ".join(r["label"] for r in runs) + " |", "|---" * (len(runs) + 1) + "|"]
+        + [f"| {k} | " + " | ".join(_cell(r["row"].get(k)) for r in runs) + " |" for k in keys]
+    )
+    rec.log("meta/metrics", rr.TextDocument(table, media_type="text/markdown"), static=True)
+    rec.flush()
+    rec.disconnect()
+    return path
+
+
+def _cell(v) -> str:
+    return f"{v:.4g}" if isinstance(v, float) else str(v)
+
+
+def _run(key, label, i, arrays, row) -> dict:
+    return dict(key=key, label=label or LABELS.get(key, key), colour=colour(key, i), arrays=arrays, row=row)
+
+
+def _write(path, runs, cfg, replicate) -> Path:
+    ship = make_ship(cfg.ship)
+    text = f"# comparison of replicate {replicate}: {', '.join(r['key'] for r in runs)}; the first's config:\n"
+    return write_comparison(
+        path,
+        runs,
+        ship,
+        instantiate(cfg.track),
+        extent=1.2 * ship.U * cfg.sim.duration,
+        config_yaml=text + OmegaConf.to_yaml(cfg, resolve=True),
+    )
+
+
+def compare(cfgs, path, replicate: int = 0, labels=None) -> Path:
+    """Simulate replicate ``replicate`` of each config in ``cfgs`` ({key: config}, e.g. one per
+    controller, otherwise alike) and write their comparison recording to ``path``."""
+    runs = []
+    for i, (key, cfg) in enumerate(cfgs.items()):
+        tr = Trace([0], every=cfg.record.every)
+        df = run_batch(cfg, [replicate], trace=tr)
+        runs.append(_run(key, (labels or {}).get(key), i, tr.arrays(), df.iloc[0].to_dict()))
+    return _write(path, runs, next(iter(cfgs.values())), replicate)
+
+
+def compare_sweep(sweep_dir, replicate: int) -> list[Path]:
+    """The comparison recordings of a sweep run with ``record.compare=true``, from the traces its
+    jobs kept (``compare_NNN.npz``): one recording per combination of the swept keys other than
+    the controller, comparing the controllers (or, if the controller is not swept, every job)."""
+    d = Path(sweep_dir)
+    jobs = sorted(p.parent for p in d.glob(f"*/compare_{replicate:03d}.npz") if (p.parent / "metrics.csv").exists())
+    over = {j: job_overrides(j) for j in jobs}
+    keys = sorted({k for o in over.values() for k in o} - {"sweep", "resume"})
+    swept = [k for k in keys if len({o.get(k) for o in over.values()}) > 1]
+    by = [k for k in swept if k != "controller"] if "controller" in swept else []
+    groups: dict = {}
+    for j in jobs:
+        o = over[j]
+        key = o["controller"] if by or "controller" in swept else ", ".join(f"{k}={o.get(k)}" for k in swept)
+        groups.setdefault(tuple(o.get(k) for k in by), []).append((key or j.name, j))
+    written = []
+    for values, members in groups.items():
+        runs = []
+        for i, (key, j) in enumerate(members):
+            with np.load(j / f"compare_{replicate:03d}.npz") as z:
+                arrays = dict(z)
+            metrics = pd.read_csv(j / "metrics.csv")
+            row = metrics[metrics.replicate == replicate].iloc[0].to_dict()
+            runs.append(_run(key, None, i, arrays, row))
+        name = "compare" + "".join(f"_{entity_name(k)}-{entity_name(str(v))}" for k, v in zip(by, values, strict=True))
+        written.append(_write(d / f"{name}.rrd", runs, OmegaConf.load(members[0][1] / "config.yaml"), replicate))
+    return written
