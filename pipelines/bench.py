@@ -355,10 +355,10 @@ def batches_main(args) -> None:
 def grid_main(args) -> None:
     """The grid sweep's projected wall time: a sample of its jobs timed in one process, scaled
     to all of them on this machine's cores (joblib), and per Slurm task with the start-up measured
-    in the Slurm section of the README (3.7 s)."""
-    from shipmc import app
+    in docs/cluster.md."""
+    from shipmc import cli
 
-    jobs = app.sweep_jobs(["+sweep=grid", *(["sim.duration=60"] if args.quick else [])])
+    jobs = cli.sweep_jobs(["+sweep=grid", *(["sim.duration=60"] if args.quick else [])])
     k = 4 if args.quick else 24
     sample = [jobs[i] for i in np.linspace(0, len(jobs) - 1, k).astype(int)]  # spread over every factor
     walls = []
@@ -418,9 +418,7 @@ def fused_main(args) -> None:
     print(f"written {OUT / name}")
 
 
-SLURM_STARTUP_S = (
-    3.1  # s per task beyond its simulation: Python, Hydra, the package, scheduling (README, Running on a cluster)
-)
+SLURM_STARTUP_S = 3.1  # s per task beyond its simulation: Python, Hydra, the package, scheduling (docs/cluster.md)
 
 
 def main(argv=None):

@@ -29,6 +29,8 @@ import os
 from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 
+from omegaconf import OmegaConf
+
 from .errors import ConfigError
 from .files import write_atomic
 
@@ -87,6 +89,25 @@ def state(job_dir: Path) -> str:
 
 def config_sha256(config_text: str) -> str:
     return hashlib.sha256(config_text.encode()).hexdigest()
+
+
+def config_text(cfg) -> str:
+    """The resolved config as ``config.yaml`` holds it and the manifest hashes it (without
+    ``resume``, which says how to run, not what)."""
+    c = OmegaConf.to_container(cfg, resolve=True)
+    c.pop("resume", None)
+    return OmegaConf.to_yaml(c)
+
+
+def refuse_other_config(job_dir: Path, text: str) -> dict | None:
+    """The manifest of the finished job in ``job_dir`` (None if it has none), refusing one that
+    holds the results of a config other than ``text``: resume never writes into it."""
+    m = read(job_dir)
+    if m is not None and m["config_sha256"] != config_sha256(text):
+        raise ConfigError(
+            f"resume=true: {job_dir} holds results of a different config; allowed: the same config, or a new folder"
+        )
+    return m
 
 
 @contextlib.contextmanager

@@ -156,7 +156,7 @@ def test_the_wheel_carries_its_configs_and_runs_outside_the_repository(tmp_path)
         "shipmc/conf/track/example_route.csv",
     } <= names
     ep = next(n for n in names if n.endswith("entry_points.txt"))
-    assert "shipmc = shipmc.app:cli" in z.read(ep).decode()
+    assert "shipmc = shipmc.cli:cli" in z.read(ep).decode()
     site = tmp_path / "site"
     z.extractall(site)
     work = tmp_path / "elsewhere"

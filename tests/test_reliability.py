@@ -15,7 +15,8 @@ import pytest
 from conftest import make_cfg
 
 import shipmc
-from shipmc import app, build, montecarlo
+from shipmc import build, montecarlo
+from shipmc.cli import precheck
 from shipmc.errors import ConfigError
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -105,7 +106,7 @@ def test_composition_errors_teach(tmp_path, override, says):
     """What the CLI prints after ``error:`` (one line): the type expected, the nearest keys, the
     options; checked in process (the next test runs some of them through the command line)."""
     with pytest.raises(ConfigError) as e:
-        app.precheck([override, f"hydra.run.dir={tmp_path}/run"])
+        precheck([override, f"hydra.run.dir={tmp_path}/run"])
     assert says in str(e.value) and "\n" not in str(e.value), str(e.value)
 
 
