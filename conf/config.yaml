@@ -1,26 +1,34 @@
-# The paper scenario (Ning et al. 2021, IEEE Access 9): YULONG at 7.2 m/s, PM waves Hs = 3 m,
-# y_d = 300 sin(0.0004 pi x), ESO-BFTSM with the paper's gains, 64 Monte-Carlo replicates.
-# The paper's gains only survive as a continuous-time controller, a fast servo and a start on the
-# path (docs/model.md): the servo rate limit is 10 deg/s here and the run starts on the track.
+# What runs by default (docs/model.md, Two seas): YULONG at 7.2 m/s on the paper's track
+# y_d = 300 sin(0.0004 pi x) in a Pierson-Moskowitz sea of Hs = 3 m acting through the hull (wave
+# loads, an encounter that follows the ship), marine sensors and a Kalman wave filter, and the
+# robust ESO-BFTSM as a 10 Hz autopilot on a 3 deg/s steering gear; 64 Monte-Carlo replicates of
+# 600 s. scenario=paper (conf/scenario/paper.yaml) is the paper's idealisation instead.
 defaults:
   - config_schema
   - ship: yulong
   - track: sinusoid
   - guidance: tanh
-  - controller: eso_bftsm
-  - waves: equivalent_rudder
+  - controller: eso_bftsm_robust
+  - waves: physical
   - wind: none
   - current: none
-  - sensors: ideal
-  - wave_filter: none
+  - sensors: marine
+  - wave_filter: kalman
   - record: save
   - _self_
   # after _self_, so that these presets can change what this file sets
   - start: on_track
-  - scenario: physical   # the sea acting through the hull, sensors, wave filter; scenario=paper: the paper
+  - scenario: null     # scenario=paper: the paper's idealisation
   - experiment: null   # experiment=robust_10hz: a whole run preset (conf/experiment)
   - debug: null        # debug=default: a tiny run
   - override hydra/launcher: joblib   # multiruns in parallel, one job per core (n_jobs -1)
+
+sim:
+  mode: sampled   # a 10 Hz digital autopilot (zero-order hold); the step is its sample time
+  Ts: 0.1
+  dt: 0.1
+ship:
+  rate_max_deg_s: 3.0   # every ship's gear at YULONG's 3 deg/s (the ship configs' own rates: ship.rate_max_deg_s=...)
 
 # name of a multirun's folder under results/sweeps/ (the sweep presets set it)
 sweep_name: adhoc

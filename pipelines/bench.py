@@ -3,7 +3,7 @@
 Throughput in simulated ship-seconds per wall-clock second, for three presets: ``paper``
 (``scenario=paper``: ESO-BFTSM, paper gains, continuous-time control, w0 = 100 rad/s, ETD-RK4 at
 dt = 0.25 s), ``robust`` (the robust preset as a 10 Hz sampled autopilot on the paper's calibrated
-sea) and ``physical`` (``scenario=physical``, the default: the physical sea, marine sensors, the
+sea) and ``physical`` (the default config: the physical sea, marine sensors, the
 Kalman wave filter and the robust ESO-BFTSM at 10 Hz).  Rows:
 
 - batch sizes 1, 16, 256, 4096 in one process (4096: the fastest of three runs), and the whole
@@ -42,7 +42,7 @@ from shipmc import build, montecarlo
 PRESETS = {
     "paper": ["scenario=paper"],
     "robust": ["scenario=paper", "experiment=robust_10hz"],
-    "physical": ["scenario=physical"],
+    "physical": [],  # the default config
 }
 HEADLINE = ("xte_rms_m", "rudder_travel_deg", "rudder_max_deg")
 OUT = Path("results/bench")

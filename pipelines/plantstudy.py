@@ -1,7 +1,7 @@
 """The controllers on 3-DOF truth plants: python -m pipelines.plantstudy [--quick] [--out DIR].
 
 Every controller, designed on the Nomoto model, tracks the default curved track in the default
-physical sea (``scenario=physical``: 10 Hz autopilot, hull wave loads, marine sensors, Kalman wave
+physical sea (the default config: 10 Hz autopilot, hull wave loads, marine sensors, Kalman wave
 filter) on four truths: YULONG on its design model (Norrbin) and on Clarke's linear sway-yaw model
 from its main dimensions, KVLCC2 on its design model (the Nomoto fit of conf/ship/kvlcc2.yaml) and
 on the MMG standard model.  Common random numbers: replicate i sees the same sea, sensor noise and

@@ -1,6 +1,6 @@
 """Rudder wear in a physical sea: python -m pipelines.seastudy [--quick] [--out DIR].
 
-Every controller as a 10 Hz autopilot on the physical sea (``scenario=physical``: hull wave loads,
+Every controller as a 10 Hz autopilot on the physical sea (the default config: hull wave loads,
 marine sensors), with and without the Kalman wave filter, over the paper's Table 1 wave heights
 (waves at 135 deg, bow-quartering on the track's mean course) and over the wave direction at
 Hs = 3 m; common random numbers (replicate i sees the same sea and the same sensor noise in every
@@ -42,7 +42,7 @@ def loads_table() -> pd.DataFrame:
 
     rows = []
     for Hs in HS:
-        cfg = cfg_of("scenario=physical", f"waves.Hs={Hs}")
+        cfg = cfg_of(f"waves.Hs={Hs}")
         ship, sea = build.make_ship(cfg.ship), build.make_sea(cfg.waves)
         e = expected_loads(sea, ship, np.deg2rad(cfg.waves.chi_deg))
         rows.append(
@@ -60,7 +60,6 @@ def loads_table() -> pd.DataFrame:
 def run_cell(args):
     ctrl, filt, Hs, chi, runs, duration = args
     cfg = cfg_of(
-        "scenario=physical",
         f"controller={ctrl}",
         f"wave_filter={filt}",
         f"waves.Hs={Hs}",

@@ -31,9 +31,16 @@ def _finite(v) -> bool:
     return isinstance(v, (int, float)) and math.isfinite(v)
 
 
+#: options that are gone, and what says the same now
+REMOVED_OPTIONS = {"scenario=physical": "the physical sea is the default (conf/config.yaml): leave scenario out"}
+
+
 def refuse_renamed(overrides) -> None:
-    """Refuse an override of a key renamed by the unit rule, naming the new key."""
+    """Refuse an override of a key renamed by the unit rule, naming the new key, and an option
+    that is gone, saying what replaces it."""
     for o in overrides:
+        if str(o).lstrip("+~") in REMOVED_OPTIONS:
+            raise ConfigError(f"{str(o).lstrip('+~')}: no such option; {REMOVED_OPTIONS[str(o).lstrip('+~')]}")
         key = re.split(r"[=]", str(o), maxsplit=1)[0].lstrip("+~")
         if key in RENAMED:
             raise ConfigError(

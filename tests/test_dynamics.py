@@ -121,7 +121,7 @@ SLOW = pytest.mark.slow
 def test_batch_equals_single_runs(cfg, mode):
     """Bit for bit; "physical": the physical sea with noisy sensors and the Kalman wave filter."""
     c = cfg(
-        "scenario=physical" if mode == "physical" else f"sim.mode={mode}",
+        *(() if mode == "physical" else (f"sim.mode={mode}",)),
         "sim.duration=40",
         "mc.perturb.K_pct=10",
         "mc.perturb.T_pct=10",

@@ -26,9 +26,9 @@ def reversals(delta, db):
 @pytest.mark.slow
 @pytest.mark.parametrize("mode", ["continuous", "sampled", "physical"])
 def test_online_metrics_equal_the_trace(mode):
-    """ "physical": the truth behind sensors and wave filter (scenario=physical)."""
+    """ "physical": the truth behind sensors and wave filter (the default config)."""
     c = make_cfg(
-        *(("scenario=physical",) if mode == "physical" else ("scenario=paper", f"sim.mode={mode}", "sim.dt=0.1")),
+        *(() if mode == "physical" else ("scenario=paper", f"sim.mode={mode}", "sim.dt=0.1")),
         "sim.duration=400",
         "ship.rate_max_deg_s=3",
         "mc.runs=2",

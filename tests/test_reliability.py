@@ -18,6 +18,7 @@ import shipmc
 from shipmc import build, montecarlo
 from shipmc.cli import precheck
 from shipmc.errors import ConfigError
+from shipmc.validation import refuse_renamed
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -91,6 +92,7 @@ def _slow(*cases):
         ("mc.runs=2.5", "mc.runs=2.5: expected an integer"),
         ("waves.chi=45", "waves.chi: no such key; did you mean waves.chi_deg?"),
         ("+waves.chi=45", "waves.chi: no such key; did you mean waves.chi_deg?"),
+        ("scenario=physical", "scenario=physical: no such option; the physical sea is the default"),
     ]
     + _slow(
         *COMPOSITION_ERRORS,
@@ -104,8 +106,10 @@ def _slow(*cases):
 )
 def test_composition_errors_teach(tmp_path, override, says):
     """What the CLI prints after ``error:`` (one line): the type expected, the nearest keys, the
-    options; checked in process (the next test runs some of them through the command line)."""
+    options; checked in process as shipmc.cli.cli does (the next test runs some of them through the
+    command line)."""
     with pytest.raises(ConfigError) as e:
+        refuse_renamed([override])
         precheck([override, f"hydra.run.dir={tmp_path}/run"])
     assert says in str(e.value) and "\n" not in str(e.value), str(e.value)
 

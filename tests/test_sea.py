@@ -206,7 +206,7 @@ def test_kalman_wave_filter_is_consistent_on_its_own_model():
 def test_wave_filter_removes_the_wave_motion_from_the_feedback():
     """Physical sea, ideal sensors: with the Kalman filter the rudder moves several times less
     than without it, at a comparable tracking error (the controller no longer fights the waves)."""
-    over = ["scenario=physical", "sensors=ideal", "mc.runs=4", "sim.duration=300"]
+    over = ["sensors=ideal", "mc.runs=4", "sim.duration=300"]
     kf, raw = shipmc.simulate(over), shipmc.simulate([*over, "wave_filter=none"])
     assert (kf.status == "ok").all() and (raw.status == "ok").all()
     assert kf.rudder_travel_deg.mean() < 0.6 * raw.rudder_travel_deg.mean()
@@ -214,7 +214,7 @@ def test_wave_filter_removes_the_wave_motion_from_the_feedback():
 
 
 def test_the_physical_sea_moves_the_heading_by_a_fraction_of_a_degree_at_wave_frequency():
-    c = shipmc.compose(["scenario=physical", "mc.runs=8"])
+    c = shipmc.compose(["mc.runs=8"])
     loop = build.build_loop(c, list(range(8)))
     ps = []
     for t in np.arange(0, 2000, 0.5):

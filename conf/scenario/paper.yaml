@@ -1,9 +1,10 @@
 # @package _global_
 # The paper's idealisation (Ning et al. 2021): the calibrated sea (an equivalent rudder of 6 deg
 # per m of elevation at a fixed encounter angle), true-state feedback, continuous-time control,
-# a 10 deg/s steering gear (the paper's gains diverge at 3 deg/s). docs/paper.md reproduces the
-# paper with it.
+# a 10 deg/s steering gear (the paper's gains diverge at 3 deg/s), ESO-BFTSM with the paper's
+# gains. docs/paper.md reproduces the paper with it. Everything else is conf/config.yaml's.
 defaults:
+  - override /controller: eso_bftsm   # the paper's gains (conf/controller/eso_bftsm.yaml)
   - override /waves: equivalent_rudder
   - override /sensors: ideal
   - override /wave_filter: none
