@@ -33,14 +33,13 @@ matplotlib.rcParams.update(
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
-from hydra import compose, initialize_config_module  # noqa: E402
 from scipy.stats import norm  # noqa: E402
 
-from shipmc import aggregation, config, labels, montecarlo  # noqa: E402
+import shipmc  # noqa: E402
+from shipmc import aggregation, labels, montecarlo  # noqa: E402
 from shipmc.progress import eta  # noqa: E402
 from shipmc.trace import Trace  # noqa: E402
 
-config.register()
 CORES = os.cpu_count() or 1
 LABELS = labels.LABELS  # one source for tables, figures and findings
 COLOURS = labels.COLOURS  # colour = controller, in figures and comparison recordings
@@ -48,8 +47,8 @@ COLUMN, PAGE = 3.5, 7.16  # IEEE single-column and full-page figure widths [in]
 
 
 def cfg_of(*overrides):
-    with initialize_config_module(config_module=config.CONF_MODULE, version_base="1.3"):
-        return compose("config", overrides=["record=none", *overrides])
+    """The composed and validated config (``shipmc.compose``: the CLI's checks), recording off."""
+    return shipmc.compose(["record=none", *overrides])
 
 
 def monte_carlo(cells: dict, workers: int = CORES) -> pd.DataFrame:

@@ -24,7 +24,7 @@ import numpy as np
 import pandas as pd
 
 from pipelines.common import COLOURS, CORES, LABELS, PAGE, cell_table, cfg_of, figure, run_cells, save
-from shipmc import aggregation, build, montecarlo
+from shipmc import aggregation, build, metrics, montecarlo
 
 CONTROLLERS = ("eso_bftsm_robust", "pid", "backstepping", "eso_bntsm", "eso_bftsm")
 FILTERS = ("kalman", "none")
@@ -106,8 +106,8 @@ def wear_figure(c: pd.DataFrame, x: str, xlabel: str, path: Path):
     for ax, (m, label) in zip(
         axes,
         (
-            ("rudder_travel_deg", "rudder travel [deg]"),
-            ("xte_rms_m", "cross-track RMS [m]"),
+            ("rudder_travel_deg", metrics.label("rudder_travel_deg")),
+            ("xte_rms_m", metrics.label("xte_rms_m")),
             ("failure_rate", "failure rate [-]"),
         ),
         strict=True,

@@ -19,22 +19,14 @@ from omegaconf import OmegaConf
 from . import manifest
 from .files import write_csv
 from .labels import KEY_LABELS, LABELS
+from .metrics import CATALOGUE, label
 
 log = logging.getLogger("shipmc")
 
 STATUS_COLUMNS = ("replicate", "status", "diverged_reason", "t_diverged_s", "duration_s")
 
-HEADLINE = (
-    "xte_rms_m",
-    "xte_max_m",
-    "xte_rms_steady_m",
-    "settling_time_s",
-    "heading_err_rms_deg",
-    "rudder_max_deg",
-    "rudder_travel_deg",
-    "rudder_reversals",
-    "s_conv_time_s",
-)
+#: the metrics a job's printed summary shows (``metrics.CATALOGUE``)
+HEADLINE = tuple(m for m, (_, headline) in CATALOGUE.items() if headline)
 
 
 def metric_columns(df: pd.DataFrame):
@@ -52,13 +44,16 @@ def summarise(df: pd.DataFrame) -> pd.DataFrame:
 # -- sweeps -------------------------------------------------------------------------------------
 #: headline metrics of the paper tables, with the label and unit of their columns
 TABLE_METRICS = {
-    "xte_rms_m": "cross-track RMS [m]",
-    "xte_rms_steady_m": "steady cross-track RMS [m]",
-    "settling_time_s": "settling time [s]",
-    "s_conv_time_s": "sliding-surface convergence [s]",
-    "rudder_max_deg": "max rudder [deg]",
-    "rudder_travel_deg": "rudder travel [deg]",
-    "rudder_reversals": "rudder reversals [-]",
+    m: label(m)
+    for m in (
+        "xte_rms_m",
+        "xte_rms_steady_m",
+        "settling_time_s",
+        "s_conv_time_s",
+        "rudder_max_deg",
+        "rudder_travel_deg",
+        "rudder_reversals",
+    )
 }
 CONFIDENCE = 0.95
 BOOTSTRAP = 2000

@@ -42,6 +42,37 @@ from .batchmath import wrap
 
 REASONS = ("", "nonfinite", "xte", "yaw_rate", "circling")
 
+#: every metric of :meth:`Metrics.result`, in its column order: name (unit in it) -> (label with
+#: the unit, for tables and figures; whether a job's printed summary shows it).  The one list of
+#: metric names: tables, figures and the summary take their labels and selections from here.
+CATALOGUE = {
+    "xte_rms_m": ("cross-track RMS [m]", True),
+    "xte_max_m": ("max cross-track error [m]", True),
+    "xte_iae_m_s": ("cross-track IAE [m s]", False),
+    "xte_rms_steady_m": ("steady cross-track RMS [m]", True),
+    "xte_max_steady_m": ("steady max cross-track error [m]", False),
+    "settling_time_s": ("settling time [s]", True),
+    "heading_err_rms_deg": ("heading-error RMS [deg]", True),
+    "rudder_max_deg": ("max rudder [deg]", True),
+    "rudder_rms_deg": ("rudder RMS [deg]", False),
+    "rudder_cmd_max_deg": ("max rudder command [deg]", False),
+    "rudder_travel_deg": ("rudder travel [deg]", True),
+    "rudder_reversals": ("rudder reversals [-]", True),
+    "frac_angle_limit": ("time at the angle limit [-]", False),
+    "frac_rate_limit": ("time at the rate limit [-]", False),
+    "s_conv_time_s": ("sliding-surface convergence [s]", True),  # controllers with a sliding variable
+    "eso_err_rms": ("ESO error RMS [rad/s^2]", False),  # controllers with an ESO
+    "drift_rms_deg": ("drift angle RMS [deg]", False),  # 3-DOF plants only
+    "drift_max_deg": ("max drift angle [deg]", False),
+    "speed_loss_max_pct": ("max speed loss [%]", False),
+    "progress_m": ("progress along the track [m]", False),
+}
+
+
+def label(metric: str) -> str:
+    """The metric's label with its unit (the name itself for a column not in the catalogue)."""
+    return CATALOGUE[metric][0] if metric in CATALOGUE else metric
+
 
 def _max_into(acc, v, a):
     """acc = max(acc, v) where a (a mask, or True for all), in place."""

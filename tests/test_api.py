@@ -86,7 +86,7 @@ class WrongShape(NoInit):
     ],
 )
 def test_a_plugin_that_breaks_its_contract_is_named(cls, says):
-    sys.path.insert(0, str(Path(__file__).parent))
+    # test_api is importable as pytest imports it: its folder is on sys.path (rootdir, no package)
     with pytest.raises(ConfigError, match=says):
         shipmc.simulate(["~controller", f"+controller={{_target_:test_api.{cls}}}", "mc.runs=3"])
 

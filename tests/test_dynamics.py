@@ -5,79 +5,14 @@ import pandas as pd
 import pytest
 from conftest import make_cfg
 from scipy.integrate import solve_ivp
-from tests_support import SERVO, metric_settings, sim_settings, yulong
+from tests_support import SERVO, Constant, Recorder, calm_loop, metric_settings, run, sim_settings, yulong
 
 from shipmc import build, montecarlo
 from shipmc.controllers import EsoBftsm
-from shipmc.guidance import TanhGuidance
 from shipmc.integrator import simulate
-from shipmc.loop import Loop
 from shipmc.metrics import Metrics
 from shipmc.observer import LESO
-from shipmc.tracks import Sinusoid
 from shipmc.vessel import Ship
-from shipmc.waves import PiersonMoskowitz, SeaState, realise, yaw_forcing
-
-
-class Constant:
-    """A controller that holds delta_E (tests only)."""
-
-    n_states, uses_eso = 0, False
-
-    def __init__(self, delta_E):
-        self.delta_E = delta_E
-
-    def bind(self, ship):
-        return self
-
-    def init(self, sig):
-        return np.zeros((0, sig.e1.shape[0]))
-
-    def __call__(self, sig, states):
-        return np.full_like(sig.e1, self.delta_E), states, {}
-
-
-class Recorder:
-    """Keeps every signal named in ``keys`` (extras included)."""
-
-    def __init__(self, keys):
-        self.keys, self.rows = keys, {k: [] for k in keys}
-
-    def update(self, sig):
-        for k in self.keys:
-            v = sig.extras[k] if k in getattr(sig, "extras", {}) else getattr(sig, k)
-            self.rows[k].append(np.array(v, float).copy())
-
-    def flush(self):
-        pass
-
-    def __getitem__(self, k):
-        return np.array(self.rows[k])
-
-
-def calm_loop(ship, controller, N=1, dpsi=0.0):
-    calm = SeaState(PiersonMoskowitz(0.0), chi=0.0)
-    real = realise(calm, ship.U, [np.random.default_rng(i) for i in range(N)])
-    forcing = yaw_forcing("none", real, calm, ship, ship.b)
-    x0 = np.zeros((5, N))
-    x0[2] = np.arctan(300 * 2 * np.pi / 5000) + dpsi
-    one = np.ones(N)
-    return Loop(
-        ship=ship,
-        plant=ship.perturbed(one, one, one),
-        track=Sinusoid(),
-        guidance=TanhGuidance(),
-        controller=controller,
-        forcing=forcing,
-        x0=x0,
-    )
-
-
-def run(loop, st, rec):
-    """Simulate with divergence detection off."""
-    m = Metrics(loop.N, loop.ship, loop.track, metric_settings(diverge_xte=1e9), loop.observer is not None)
-    simulate(loop, st, m, trace=rec)
-    return m
 
 
 def nomoto_psi(t, K, T, T_E, dE):

@@ -57,8 +57,7 @@ def _cfg(*over):
 
 def _steady_rudder(*over):
     """Mean rudder [rad] over the last 50 s, straight leg, a steady yaw moment of 2e-4 rad/s^2."""
-    from test_dynamics import Recorder
-    from tests_support import metric_settings
+    from tests_support import Recorder, metric_settings
 
     from shipmc import build
     from shipmc.integrator import simulate

@@ -84,3 +84,18 @@ def test_a_table_cell_keeps_the_ci_asymmetric_its_digits_honest_and_counts_the_r
     assert cell(12.3, 11.0, 13.9, n_div=2, n=14) == "12.3 [11.0, 13.9] (2/16 failed)"
     assert cell(300.0, 250.0, 350.0, n=887, n_undef=39) == "300 [250, 350] (39/926 never reached)"
     assert cell(float("nan"), float("nan"), float("nan"), n_div=16) == "n/a (16/16 failed)"
+
+
+def test_the_catalogue_names_every_metric_a_job_writes():
+    """metrics.CATALOGUE is the one list of metric names: every numeric column of a job's rows is
+    in it, in the rows' order, and nothing else is (a 3-DOF plant adds the drift metrics)."""
+    from shipmc.aggregation import STATUS_COLUMNS
+    from shipmc.metrics import CATALOGUE
+
+    yaw = montecarlo.run_batch(make_cfg("debug=default", "sim.duration=5"), [0])
+    sway = montecarlo.run_batch(make_cfg("debug=default", "sim.duration=5", "ship.model=clarke"), [0])
+    cols = [c for c in sway.columns if c not in STATUS_COLUMNS]
+    assert cols == list(CATALOGUE)
+    assert [c for c in yaw.columns if c not in STATUS_COLUMNS] == [
+        c for c in cols if not c.startswith(("drift", "speed"))
+    ]

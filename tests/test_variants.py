@@ -228,8 +228,7 @@ def test_ship_step_response(name, speed):
     # the simulator's plant, open loop, ideal servo
     import dataclasses
 
-    from test_dynamics import Constant, Recorder, calm_loop, run
-    from tests_support import sim_settings
+    from tests_support import Constant, Recorder, calm_loop, run, sim_settings
 
     ideal = dataclasses.replace(ship, T_E=0.0)
     d = np.deg2rad(2.0)
@@ -268,8 +267,7 @@ def test_wind_moment_vanishes_along_the_ship_and_is_odd_across():
 @pytest.mark.slow
 def test_current_is_held_with_the_crab_angle():
     """Across-track current on a straight leg: the track is held with heading -asin(Vc/U)."""
-    from test_dynamics import Recorder
-    from tests_support import metric_settings
+    from tests_support import Recorder, metric_settings
 
     from shipmc.integrator import simulate
     from shipmc.metrics import Metrics
