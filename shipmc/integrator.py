@@ -75,11 +75,18 @@ class Scheme:
         self.loop, self.h = loop, st.dt
         self.sample_dt = st.dt
         self.k = None
+        self.sigma_init = None
 
     def start(self):
         X = self.cl.initial_state()
         self.k = [np.empty((self.cl.nx, self.loop.N)) for _ in range(4)]
+        self.sigma_init = self.cl.sigma.copy()
         return X
+
+    def reset_warm_starts(self, stop):
+        """The track-projection warm starts of the frozen replicates ``stop`` back to their start
+        (the scheme owns every warm start; a frozen replicate's state is its initial one)."""
+        self.cl.sigma = np.where(stop, self.sigma_init, self.cl.sigma)
 
     def sample(self, X, w, n):
         return self.cl.rhs(X, w, self.k[0])
@@ -163,12 +170,16 @@ class Sampled(Scheme):
         self.Xa = np.empty((self.rows, loop.N))
         self.delta_E = None
         self.measured = loop.sensors is not None or loop.sea is not None or loop.wave_filter is not None
-        self.sigma_true = None
+        self.sigma_true = None  #: the warm start of the true pose's projection (the autopilot's is cl.sigma)
 
     def start(self):
         X = super().start()
         self.sigma_true = self.cl.sigma.copy()
         return X
+
+    def reset_warm_starts(self, stop):
+        super().reset_warm_starts(stop)
+        self.sigma_true = np.where(stop, self.sigma_init, self.sigma_true)
 
     def _autopilot_view(self, X):
         """X with the pose rows replaced by what the autopilot estimates; the true total heading
@@ -184,9 +195,8 @@ class Sampled(Scheme):
 
     def _truth(self, sig, X, psi, r):
         cl = self.cl
-        ap_sigma, cl.sigma = cl.sigma, self.sigma_true
-        true = cl.geometry(X[0], X[1], psi, r, sig.w, cl.truth.states(X))
-        self.sigma_true, cl.sigma = cl.sigma, ap_sigma
+        true = cl.geometry(X[0], X[1], psi, r, sig.w, self.sigma_true, cl.truth.states(X))
+        self.sigma_true = true.frame.sigma
         for f in ("psi_d", "psi_d_dot", "dg", "r_hat", "h_hat", "delta_E", "dc", "extras", "delta"):
             setattr(true, f, getattr(sig, f))
         true.e1 = wrap(psi - sig.psi_d)
@@ -243,13 +253,16 @@ def scheme(loop: Loop, st: Settings) -> Scheme:
     return ETDRK4(loop, st) if st.scheme == "etdrk4" and loop.observer is not None else RK4(loop, st)
 
 
-def simulate(loop: Loop, st: Settings, metrics, trace=None, progress: Callable[[float, float], None] | None = None):
-    """Integrate a batch. ``metrics.update(sig, dt)`` sees the signals at every sample instant
-    (every step in continuous mode) and returns the replicates to freeze (diverged or done);
-    ``trace.update(sig)``, if given, records selected replicates."""
+def simulate(
+    loop: Loop, st: Settings, metrics, monitor, trace=None, progress: Callable[[float, float], None] | None = None
+):
+    """Integrate a batch. At every sample instant (every step in continuous mode) ``monitor``
+    (``shipmc.monitor.Monitor``) says which replicates diverged or are done (they are frozen) and
+    which the metrics count, then ``metrics.update(sig, dt, counted)`` measures; ``trace.update(sig)``,
+    if given, records selected replicates."""
     sch = scheme(loop, st)
     X = sch.start()
-    X_init, sigma_init = X.copy(), sch.cl.sigma.copy()
+    X_init = X.copy()
     F = Forcing(loop.forcing, st.dt, ramp=st.ramp, with_elevation=trace is not None)
     live = np.ones(loop.N)
     n_steps = st.n_steps
@@ -260,7 +273,8 @@ def simulate(loop: Loop, st: Settings, metrics, trace=None, progress: Callable[[
         if sea is not None:
             # the sea at the ship now; its drift loads are held over the step
             sea.update(X, n * st.dt, F.gain())
-            F.extra, sch.cl.truth.v_drift, sch.cl.truth.Y_drift = sea.w, sea.v_drift, sea.Y_drift
+            F.extra = sea.w
+            sch.cl.truth.hold_drift(sea.v_drift, sea.Y_drift)
         sig = sch.sample(X, F.value(), n)
         if sig is not None:
             sig.t = n * st.dt
@@ -268,12 +282,14 @@ def simulate(loop: Loop, st: Settings, metrics, trace=None, progress: Callable[[
                 sig.eta = sea.eta if sea is not None else F.elevation()
                 sig.live = live
                 trace.update(sig)
-            stop = metrics.update(sig, sch.sample_dt)
-            if stop is not None and stop.any():
+            verdict = monitor.update(sig)
+            metrics.update(sig, sch.sample_dt, verdict.counted)
+            stop = verdict.freeze
+            if stop.any():
                 # frozen at their initial state: finite, and their increments are zeroed
                 live[stop] = 0.0
                 X[:, stop] = X_init[:, stop]
-                sch.cl.sigma = np.where(stop, sigma_init, sch.cl.sigma)
+                sch.reset_warm_starts(stop)
             sch.hold(X, sig, live)
         if n == n_steps or not live.any():
             break

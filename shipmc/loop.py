@@ -94,12 +94,12 @@ class ClosedLoop:
         X[self.ic] = contracts.check_states(L.controller, "controller", L.controller.init(sig), L.N)
         return X
 
-    def geometry(self, x, y, psi, r, w, q=None) -> Signals:
-        """The track frame and kinematics at a pose (warm-started projection); q: a 3-DOF plant's
-        states (u, v first), whose body velocities set the ground velocity."""
+    def geometry(self, x, y, psi, r, w, sigma, q=None) -> Signals:
+        """The track frame and kinematics at a pose, the projection warm-started at ``sigma`` (the
+        caller keeps ``frame.sigma`` as its next warm start); q: a 3-DOF plant's states (u, v
+        first), whose body velocities set the ground velocity."""
         L = self.L
-        fr = L.track.project(x, y, self.sigma)
-        self.sigma = fr.sigma
+        fr = L.track.project(x, y, sigma)
         tx, ty = fr.tx, fr.ty
         vx, vy = self.truth.velocity(psi, q)
         s_dot = (vx * tx + vy * ty) / (1 - fr.kappa * fr.dy)
@@ -127,7 +127,8 @@ class ClosedLoop:
         """Everything the autopilot computes from the state, without the derivatives.
         ``init``: before the guidance and controller states exist (psi_d = psi_p)."""
         psi, r = X[2], X[3]
-        sig = self.geometry(X[0], X[1], psi, r, w, self.truth.states(X))
+        sig = self.geometry(X[0], X[1], psi, r, w, self.sigma, self.truth.states(X))
+        self.sigma = sig.frame.sigma
         if init:
             sig.psi_d, sig.psi_d_dot = sig.psi_p, sig.psi_p_dot
             sig.e1 = wrap(psi - sig.psi_d)

@@ -38,10 +38,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .batchmath import wrap
-
-REASONS = ("", "nonfinite", "xte", "yaw_rate", "circling")
-
 #: every metric of :meth:`Metrics.result`, in its column order: name (unit in it) -> (label with
 #: the unit, for tables and figures; whether a job's printed summary shows it).  The one list of
 #: metric names: tables, figures and the summary take their labels and selections from here.
@@ -95,162 +91,129 @@ class MetricSettings:
 
 
 class Metrics:
-    """Running metrics of a batch of N replicates."""
+    """Running metrics of a batch of N replicates: accumulators only (``shipmc.monitor`` decides
+    which replicates are counted at each instant)."""
 
     def __init__(self, N, ship, track, ms: MetricSettings, uses_eso: bool, sway: bool = False):
-        self.N, self.ship, self.track, self.ms, self.sway = N, ship, track, ms, sway
-        self.diverge_xte, self.diverge_r, self.uses_eso = ms.diverge_xte, ms.diverge_r, uses_eso
+        self.N, self.ship, self.track, self.ms, self.sway, self.uses_eso = N, ship, track, ms, sway, uses_eso
         z = lambda: np.zeros(N)  # noqa: E731
-        self.alive = np.ones(N, bool)
-        self.reason = np.zeros(N, int)
-        self.done = np.zeros(N, bool)
-        self.t_done = np.full(N, np.nan)
-        self.t_div = np.full(N, np.nan)
-        self.T, self.T_st = z(), z()
-        self.dy2, self.dymax, self.iae, self.dy2_st, self.dymax_st = z(), z(), z(), z(), z()
-        self.t_out, self.last_out = z(), np.zeros(N, bool)
-        self.e12, self.dmax, self.d2, self.cmax, self.travel = z(), z(), z(), z(), z()
-        self.rev, self.dir, self.ext = z(), z(), None
-        self.t_angle, self.t_rate = z(), z()
-        self.s_out, self.s_last_out, self.has_s = z(), np.zeros(N, bool), False
-        self.eso2 = z()
-        self.beta2, self.beta_max, self.loss_max = z(), z(), z()
-        self.prev_delta, self.prev_dpsi, self.turns = None, None, z()
-        self.sigma = np.zeros(N)
+        self.t_counted, self.t_counted_steady = z(), z()  #: time counted, all and in the steady window [s]
+        self.sum_dy2, self.sum_dy2_steady, self.sum_abs_dy = z(), z(), z()  #: integrals of dy^2, |dy| dt
+        self.dy_max, self.dy_max_steady = z(), z()
+        self.t_outside, self.last_outside = z(), np.zeros(N, bool)  #: settling: last time |dy| > band
+        self.sum_e1_sq, self.sum_delta_sq = z(), z()
+        self.delta_max, self.delta_E_max, self.travel = z(), z(), z()
+        self.reversals, self.direction, self.extremum = z(), z(), None  #: rudder reversals, deadband
+        self.t_at_angle_limit, self.t_at_rate_limit = z(), z()
+        self.s_outside, self.s_last_outside, self.has_s = z(), np.zeros(N, bool), False
+        self.sum_eso_err_sq = z()
+        self.sum_beta_sq, self.beta_max, self.speed_loss_max = z(), z(), z()
+        self.prev_delta = None
+        self.sigma = np.zeros(N)  #: track parameter reached
         self.t = 0.0
 
-    def update(self, sig, dt):
-        """Add the instant t = sig.t; returns the replicates to freeze (newly diverged or done)."""
-        a = self.alive
-        t = sig.t
-        self.t = t
+    def update(self, sig, dt, counted):
+        """Add the instant t = sig.t over the replicates ``counted`` (a mask, or True for all)."""
+        a = counted
+        t = self.t = sig.t
         dy, delta, e1 = sig.dy, sig.delta, sig.e1
-        dpsi = sig.psi - sig.psi_p
-        # -- divergence -------------------------------------------------------------------
-        if self.prev_dpsi is None:
-            self.prev_dpsi, self.prev_delta, self.ext = dpsi, delta.copy(), delta.copy()
-        self.turns += wrap(dpsi - self.prev_dpsi)
-        ady, ar = np.abs(dy), np.abs(sig.r)
-        bad = ~np.isfinite(sig.psi + sig.r + dy + delta + sig.delta_E + sig.frame.sigma)
-        bad |= (ady > self.diverge_xte) | (ar > self.diverge_r) | (np.abs(self.turns) > 2 * np.pi)
-        new = a & bad
-        if new.any():
-            reason = np.select(
-                [~np.isfinite(sig.psi + sig.r + dy + delta + sig.delta_E), ady > self.diverge_xte, ar > self.diverge_r],
-                [1, 2, 3],
-                4,
-            )
-            self.reason[new] = reason[new]
-            self.t_div[new] = t
-            self.alive = a & ~new
-        if self.alive.all():
-            a, wgt = True, dt  # the common case: a scalar mask and weight
-        else:
-            a = self.alive
-            wgt = np.where(a, dt, 0.0)
-        self.T += wgt
+        if self.prev_delta is None:
+            self.prev_delta, self.extremum = delta.copy(), delta.copy()
+        wgt = dt if a is True else np.where(a, dt, 0.0)
+        self.t_counted += wgt
         # -- tracking ---------------------------------------------------------------------
+        ady = np.abs(dy)
         dy2 = dy * dy
-        self.dy2 += wgt * dy2
-        self.iae += wgt * ady
-        _max_into(self.dymax, ady, a)
+        self.sum_dy2 += wgt * dy2
+        self.sum_abs_dy += wgt * ady
+        _max_into(self.dy_max, ady, a)
         if t >= self.ms.steady_after:
-            self.T_st += wgt
-            self.dy2_st += wgt * dy2
-            _max_into(self.dymax_st, ady, a)
+            self.t_counted_steady += wgt
+            self.sum_dy2_steady += wgt * dy2
+            _max_into(self.dy_max_steady, ady, a)
         out = a & (ady > self.ms.xte_band)
-        np.copyto(self.t_out, t, where=out)
-        np.copyto(self.last_out, out, where=a)
-        self.e12 += wgt * e1 * e1
+        np.copyto(self.t_outside, t, where=out)
+        np.copyto(self.last_outside, out, where=a)
+        self.sum_e1_sq += wgt * e1 * e1
         # -- rudder -----------------------------------------------------------------------
         sh = self.ship
         ad = np.abs(delta)
-        _max_into(self.dmax, ad, a)
-        _max_into(self.cmax, np.abs(sig.delta_E), a)
-        self.d2 += wgt * delta * delta
+        _max_into(self.delta_max, ad, a)
+        _max_into(self.delta_E_max, np.abs(sig.delta_E), a)
+        self.sum_delta_sq += wgt * delta * delta
         step = np.abs(delta - self.prev_delta)
         self.travel += step if a is True else step * a
-        self.t_angle += wgt * (ad >= 0.99 * sh.delta_max)
+        self.t_at_angle_limit += wgt * (ad >= 0.99 * sh.delta_max)
         if sh.T_E > 0:
-            self.t_rate += wgt * (np.abs(sig.delta_dot) >= 0.99 * sh.rate_max)
+            self.t_at_rate_limit += wgt * (np.abs(sig.delta_dot) >= 0.99 * sh.rate_max)
         db = self.ms.reversal_deadband
-        up = delta > self.ext + db
-        down = delta < self.ext - db
-        flip = a & (((self.dir > 0) & down) | ((self.dir < 0) & up))
-        self.rev += flip
-        newdir = np.where(a & up & (self.dir <= 0), 1.0, np.where(a & down & (self.dir >= 0), -1.0, self.dir))
-        extend = ((newdir > 0) & (delta > self.ext)) | ((newdir < 0) & (delta < self.ext))
-        self.ext = np.where(a & ((newdir != self.dir) | extend), delta, self.ext)
-        self.dir = newdir
+        up = delta > self.extremum + db
+        down = delta < self.extremum - db
+        flip = a & (((self.direction > 0) & down) | ((self.direction < 0) & up))
+        self.reversals += flip
+        newdir = np.where(
+            a & up & (self.direction <= 0), 1.0, np.where(a & down & (self.direction >= 0), -1.0, self.direction)
+        )
+        extend = ((newdir > 0) & (delta > self.extremum)) | ((newdir < 0) & (delta < self.extremum))
+        self.extremum = np.where(a & ((newdir != self.direction) | extend), delta, self.extremum)
+        self.direction = newdir
         # -- sliding variable and observer ------------------------------------------------
         s = sig.extras.get("s")
         if s is not None:
             self.has_s = True
             sout = a & (np.abs(s) > self.ms.s_band)
-            np.copyto(self.s_out, t, where=sout)
-            np.copyto(self.s_last_out, sout, where=a)
+            np.copyto(self.s_outside, t, where=sout)
+            np.copyto(self.s_last_outside, sout, where=a)
         if self.uses_eso:
             err = sig.h_hat - (sig.r_dot - self.ship.b * delta)
-            self.eso2 += wgt * err * err
+            self.sum_eso_err_sq += wgt * err * err
         if self.sway:
             beta = np.arctan2(-sig.v, sig.u)
-            self.beta2 += wgt * beta * beta
+            self.sum_beta_sq += wgt * beta * beta
             _max_into(self.beta_max, np.abs(beta), a)
-            _max_into(self.loss_max, 1 - np.hypot(sig.u, sig.v) / self.ship.U, a)
+            _max_into(self.speed_loss_max, 1 - np.hypot(sig.u, sig.v) / self.ship.U, a)
         np.copyto(self.prev_delta, delta)
-        self.prev_dpsi = dpsi
         np.copyto(self.sigma, sig.frame.sigma, where=a)
-        # -- track completed ----------------------------------------------------------------
-        freeze = new
-        if np.isfinite(self.track.sigma_end):
-            done = a & (sig.frame.sigma >= self.track.sigma_end)
-            if done.any():
-                self.done |= done
-                self.t_done[done] = t
-                self.alive = self.alive & ~done
-                freeze = freeze | done
-        return freeze
 
-    def result(self) -> dict:
-        """Per-replicate metrics (arrays (N,)), units in the names."""
-        T = np.where(self.T > 0, self.T, np.nan)
-        Tst = np.where(self.T_st > 0, self.T_st, np.nan)
+    def result(self, monitor) -> dict:
+        """Per-replicate metrics (arrays (N,)), units in the names, with the status columns of
+        ``monitor`` (``shipmc.monitor.Monitor``); a diverged replicate's metrics are NaN."""
+        T = np.where(self.t_counted > 0, self.t_counted, np.nan)
+        Tst = np.where(self.t_counted_steady > 0, self.t_counted_steady, np.nan)
         deg = np.rad2deg
         nan = np.full(self.N, np.nan)
+        mon = monitor
         r = {
-            "xte_rms_m": np.sqrt(self.dy2 / T),
-            "xte_max_m": self.dymax,
-            "xte_iae_m_s": self.iae,
-            "xte_rms_steady_m": np.sqrt(self.dy2_st / Tst),
-            "xte_max_steady_m": np.where(self.T_st > 0, self.dymax_st, np.nan),
-            "settling_time_s": np.where(self.last_out, np.nan, self.t_out),
-            "heading_err_rms_deg": deg(np.sqrt(self.e12 / T)),
-            "rudder_max_deg": deg(self.dmax),
-            "rudder_rms_deg": deg(np.sqrt(self.d2 / T)),
-            "rudder_cmd_max_deg": deg(self.cmax),
+            "xte_rms_m": np.sqrt(self.sum_dy2 / T),
+            "xte_max_m": self.dy_max,
+            "xte_iae_m_s": self.sum_abs_dy,
+            "xte_rms_steady_m": np.sqrt(self.sum_dy2_steady / Tst),
+            "xte_max_steady_m": np.where(self.t_counted_steady > 0, self.dy_max_steady, np.nan),
+            "settling_time_s": np.where(self.last_outside, np.nan, self.t_outside),
+            "heading_err_rms_deg": deg(np.sqrt(self.sum_e1_sq / T)),
+            "rudder_max_deg": deg(self.delta_max),
+            "rudder_rms_deg": deg(np.sqrt(self.sum_delta_sq / T)),
+            "rudder_cmd_max_deg": deg(self.delta_E_max),
             "rudder_travel_deg": deg(self.travel),
-            "rudder_reversals": self.rev.copy(),
-            "frac_angle_limit": self.t_angle / T,
-            "frac_rate_limit": self.t_rate / T if self.ship.T_E > 0 else nan,
-            "s_conv_time_s": np.where(self.s_last_out, np.nan, self.s_out) if self.has_s else nan,
-            "eso_err_rms": np.sqrt(self.eso2 / T) if self.uses_eso else nan,
+            "rudder_reversals": self.reversals.copy(),
+            "frac_angle_limit": self.t_at_angle_limit / T,
+            "frac_rate_limit": self.t_at_rate_limit / T if self.ship.T_E > 0 else nan,
+            "s_conv_time_s": np.where(self.s_last_outside, np.nan, self.s_outside) if self.has_s else nan,
+            "eso_err_rms": np.sqrt(self.sum_eso_err_sq / T) if self.uses_eso else nan,
             **(
                 {
-                    "drift_rms_deg": deg(np.sqrt(self.beta2 / T)),
+                    "drift_rms_deg": deg(np.sqrt(self.sum_beta_sq / T)),
                     "drift_max_deg": deg(self.beta_max),
-                    "speed_loss_max_pct": 100 * self.loss_max,
+                    "speed_loss_max_pct": 100 * self.speed_loss_max,
                 }
                 if self.sway
                 else {}
             ),
             "progress_m": self.track.arclength(self.sigma),
-            "duration_s": np.where(self.reason > 0, self.t_div, np.where(self.done, self.t_done, self.t)),
+            "duration_s": np.where(mon.reason > 0, mon.t_diverged, np.where(mon.done, mon.t_done, mon.t)),
         }
-        div = self.reason > 0
+        div = mon.reason > 0
         for key, v in r.items():
             if key != "duration_s":
                 r[key] = np.where(div, np.nan, v)
-        r["status"] = np.where(div, "diverged", np.where(self.done, "done", "ok"))
-        r["diverged_reason"] = np.array(REASONS, dtype=object)[self.reason]
-        r["t_diverged_s"] = self.t_div.copy()
-        return r
+        return {**r, **mon.result()}

@@ -22,6 +22,7 @@ from .errors import Interrupted
 from .files import write_atomic
 from .integrator import simulate
 from .metrics import Metrics
+from .monitor import Monitor
 from .trace import Tee, Trace
 
 
@@ -30,7 +31,9 @@ def run_batch(cfg: DictConfig, indices, trace=None, progress=None, out=None) -> 
     folder ``out`` the replicates of ``record.replicates`` are streamed to Rerun."""
     loop = build_loop(cfg, indices)
     st = settings(cfg)
-    m = Metrics(loop.N, loop.ship, loop.track, metric_settings(cfg), loop.observer is not None, sway=sways(loop))
+    ms = metric_settings(cfg)
+    m = Metrics(loop.N, loop.ship, loop.track, ms, loop.observer is not None, sway=sways(loop))
+    monitor = Monitor(loop.N, loop.track, ms.diverge_xte, ms.diverge_r)
     rec = recording.for_batch(cfg, loop, indices, out) if trace is None else None
     kept = comparison_trace(cfg, indices, out) if trace is None else None
     traces = [t for t in (trace, rec.trace if rec else None, kept) if t is not None]
@@ -40,7 +43,7 @@ def run_batch(cfg: DictConfig, indices, trace=None, progress=None, out=None) -> 
     global _IN_BATCH
     _IN_BATCH = True
     try:
-        simulate(loop, st, m, trace=trace, progress=progress)
+        simulate(loop, st, m, monitor, trace=trace, progress=progress)
     except KeyboardInterrupt as e:
         if rec:
             rec.interrupted(str(e) or "SIGINT")
@@ -49,7 +52,7 @@ def run_batch(cfg: DictConfig, indices, trace=None, progress=None, out=None) -> 
         raise
     finally:
         _IN_BATCH = False
-    df = pd.DataFrame(m.result())
+    df = pd.DataFrame(m.result(monitor))
     df.insert(0, "replicate", np.asarray(indices))
     if rec:
         rec.finish([df.iloc[p].to_dict() for p in rec.trace.idx])

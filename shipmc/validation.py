@@ -66,7 +66,8 @@ def no_such_key(key: str, keys) -> str:
     names) in the same group (a key the typo begins or ends, then by similarity of the last part),
     else over all keys; where none is near, the group's keys."""
     group, _, leaf = key.rpartition(".")
-    siblings = [k for k in keys if k.rpartition(".")[0] == group]
+    # Hydra's own keys (_target_, _convert_) are not settings a user would mean
+    siblings = [k for k in keys if k.rpartition(".")[0] == group and not k.rpartition(".")[2].startswith("_")]
 
     def score(k: str) -> tuple[bool, float]:
         other = k.rpartition(".")[2].lower()

@@ -203,6 +203,11 @@ class Truth:
         self.v_drift = None  #: sway drift velocity across the heading [m/s] (yaw-only plants)
         self.Y_drift = None  #: sway drift force [N] (3-DOF plants)
 
+    def hold_drift(self, v_drift, Y_drift) -> None:
+        """The physical sea's drift loads, held over the next step (``integrator.simulate``):
+        v_drift [m/s] (yaw-only plants) and Y_drift [N] (3-DOF plants), arrays (N,)."""
+        self.v_drift, self.Y_drift = v_drift, Y_drift
+
     def states(self, X):
         """A 3-DOF plant's rows of X (u, v, ...), or None."""
         return X[self.ip] if self.ip else None

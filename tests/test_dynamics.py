@@ -5,12 +5,11 @@ import pandas as pd
 import pytest
 from conftest import make_cfg
 from scipy.integrate import solve_ivp
-from tests_support import SERVO, Constant, Recorder, calm_loop, metric_settings, run, sim_settings, yulong
+from tests_support import SERVO, Constant, Recorder, calm_loop, measured, metric_settings, run, sim_settings, yulong
 
 from shipmc import build, montecarlo
 from shipmc.controllers import EsoBftsm
 from shipmc.integrator import simulate
-from shipmc.metrics import Metrics
 from shipmc.observer import LESO
 from shipmc.vessel import Ship
 
@@ -194,7 +193,7 @@ def _final_state(dt, scheme):
     simulate(
         loop,
         build.settings(c),
-        Metrics(1, loop.ship, loop.track, metric_settings(c, diverge_xte=1e9), True),
+        *measured(loop, metric_settings(c, diverge_xte=1e9)),
         trace=tr,
     )
     a = tr.arrays()

@@ -57,11 +57,10 @@ def _cfg(*over):
 
 def _steady_rudder(*over):
     """Mean rudder [rad] over the last 50 s, straight leg, a steady yaw moment of 2e-4 rad/s^2."""
-    from tests_support import Recorder, metric_settings
+    from tests_support import Recorder, measured, metric_settings
 
     from shipmc import build
     from shipmc.integrator import simulate
-    from shipmc.metrics import Metrics
 
     c = _cfg("waves.yaw_model={_target_:mylab.SteadyMoment,w:2e-4}", "sim.duration=300", "track=straight", *over)
     loop = build.build_loop(c, [0])
@@ -69,7 +68,7 @@ def _steady_rudder(*over):
     simulate(
         loop,
         build.settings(c),
-        Metrics(1, loop.ship, loop.track, metric_settings(c, diverge_xte=1e9, diverge_r=1.0), True),
+        *measured(loop, metric_settings(c, diverge_xte=1e9, diverge_r=1.0)),
         trace=rec,
     )
     return rec["delta"][-500:, 0].mean(), loop.ship.b

@@ -169,14 +169,15 @@ def test_nonfinite_state_cannot_poison_the_batch():
             d[1] = np.nan
         return d, ds, ex
 
+    from tests_support import measured
+
     from shipmc.integrator import simulate
-    from shipmc.metrics import Metrics
 
     loop.controller.__class__ = type("Poisoned", (loop.controller.__class__,), {"__call__": poisoned})
     st = build.settings(c)
-    m = Metrics(3, loop.ship, loop.track, build.metric_settings(c), True)
-    simulate(loop, st, m)
-    r = pd.DataFrame(m.result())
+    m, mon = measured(loop, build.metric_settings(c))
+    simulate(loop, st, m, mon)
+    r = pd.DataFrame(m.result(mon))
     assert list(r.status) == ["ok", "diverged", "ok"] and r.diverged_reason[1] == "nonfinite"
     alone = montecarlo.run_batch(c, [0, 2])
     for col in ("xte_rms_m", "rudder_travel_deg", "rudder_max_deg"):

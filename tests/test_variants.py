@@ -267,10 +267,9 @@ def test_wind_moment_vanishes_along_the_ship_and_is_odd_across():
 @pytest.mark.slow
 def test_current_is_held_with_the_crab_angle():
     """Across-track current on a straight leg: the track is held with heading -asin(Vc/U)."""
-    from tests_support import Recorder, metric_settings
+    from tests_support import Recorder, measured, metric_settings
 
     from shipmc.integrator import simulate
-    from shipmc.metrics import Metrics
 
     c = make_cfg(
         "track=straight",
@@ -284,9 +283,7 @@ def test_current_is_held_with_the_crab_angle():
     loop = build.build_loop(c, [0])
     st = build.settings(c)
     rec = Recorder(["t", "psi", "dy"])
-    simulate(
-        loop, st, Metrics(1, loop.ship, loop.track, metric_settings(c, diverge_xte=1e9, diverge_r=1.0), True), trace=rec
-    )
+    simulate(loop, st, *measured(loop, metric_settings(c, diverge_xte=1e9, diverge_r=1.0)), trace=rec)
     assert rec["psi"][-1, 0] == pytest.approx(-np.arcsin(0.5 / 7.2), abs=2e-3)
     assert abs(rec["dy"][-1, 0]) < 0.5
 

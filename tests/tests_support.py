@@ -11,6 +11,7 @@ from shipmc.guidance import TanhGuidance
 from shipmc.integrator import Settings, simulate
 from shipmc.loop import Loop
 from shipmc.metrics import Metrics, MetricSettings
+from shipmc.monitor import Monitor
 from shipmc.tracks import Sinusoid
 from shipmc.vessel import Ship
 from shipmc.waves import PiersonMoskowitz, SeaState, realise, yaw_forcing
@@ -92,8 +93,16 @@ def calm_loop(ship, controller, N=1, dpsi=0.0):
     )
 
 
+def measured(loop, ms: MetricSettings, uses_eso: bool = True):
+    """(the metric accumulators, the monitor) of ``loop`` with the settings ``ms``, as
+    ``simulate`` takes them."""
+    return Metrics(loop.N, loop.ship, loop.track, ms, uses_eso), Monitor(
+        loop.N, loop.track, ms.diverge_xte, ms.diverge_r
+    )
+
+
 def run(loop, st, rec):
     """Simulate with divergence detection off."""
-    m = Metrics(loop.N, loop.ship, loop.track, metric_settings(diverge_xte=1e9), loop.observer is not None)
-    simulate(loop, st, m, trace=rec)
+    m, mon = measured(loop, metric_settings(diverge_xte=1e9), loop.observer is not None)
+    simulate(loop, st, m, mon, trace=rec)
     return m
