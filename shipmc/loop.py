@@ -66,7 +66,7 @@ class ClosedLoop:
     their input (for the exponential integrator, ``integrator.ETDRK4``)."""
 
     def __init__(self, loop: Loop, error_coordinates: bool = False):
-        self.L = loop
+        self.loop = loop
         g, c = loop.guidance.n_states, loop.controller.n_states
         self.truth = Truth(loop.ship, loop.plant, loop.current)
         self.ip, p = self.truth.ip, self.truth.rows
@@ -80,26 +80,26 @@ class ClosedLoop:
 
     def initial_state(self):
         """X at t = 0 (z coordinates in the observer rows, whatever ``error_coordinates``)."""
-        L = self.L
-        X = np.zeros((self.nx, L.N))
-        X[:5] = L.x0
+        lp = self.loop
+        X = np.zeros((self.nx, lp.N))
+        X[:5] = lp.x0
         if self.ip:
-            X[self.ip] = L.plant.init(L.N)
-        self.sigma = L.track.initial_sigma(X[0], X[1])
+            X[self.ip] = lp.plant.init(lp.N)
+        self.sigma = lp.track.initial_sigma(X[0], X[1])
         sig = self.signals(X, 0.0, init=True)
-        X[self.ig] = contracts.check_states(L.guidance, "guidance", L.guidance.init(sig), L.N)
-        if L.observer:
-            X[self.iz] = L.observer.init(X[2], X[3])
+        X[self.ig] = contracts.check_states(lp.guidance, "guidance", lp.guidance.init(sig), lp.N)
+        if lp.observer:
+            X[self.iz] = lp.observer.init(X[2], X[3])
         sig = self.signals(X, 0.0, init=True)
-        X[self.ic] = contracts.check_states(L.controller, "controller", L.controller.init(sig), L.N)
+        X[self.ic] = contracts.check_states(lp.controller, "controller", lp.controller.init(sig), lp.N)
         return X
 
     def geometry(self, x, y, psi, r, w, sigma, q=None) -> Signals:
         """The track frame and kinematics at a pose, the projection warm-started at ``sigma`` (the
         caller keeps ``frame.sigma`` as its next warm start); q: a 3-DOF plant's states (u, v
         first), whose body velocities set the ground velocity."""
-        L = self.L
-        fr = L.track.project(x, y, sigma)
+        lp = self.loop
+        fr = lp.track.project(x, y, sigma)
         tx, ty = fr.tx, fr.ty
         vx, vy = self.truth.velocity(psi, q)
         s_dot = (vx * tx + vy * ty) / (1 - fr.kappa * fr.dy)
@@ -110,7 +110,7 @@ class ClosedLoop:
             psi=psi,
             r=r,
             w=w,
-            b0=L.ship.b,
+            b0=lp.ship.b,
             vx=vx,
             vy=vy,
             dy=fr.dy,
@@ -140,20 +140,20 @@ class ClosedLoop:
         return sig
 
     def _autopilot(self, sig, X, with_controller=True):
-        L = self.L
-        sig.psi_d, sig.psi_d_dot, sig.dg = L.guidance(sig, X[self.ig])
+        lp = self.loop
+        sig.psi_d, sig.psi_d_dot, sig.dg = lp.guidance(sig, X[self.ig])
         sig.e1 = wrap(sig.psi - sig.psi_d)
-        if L.observer:
+        if lp.observer:
             z = X[self.iz]
             sig.r_hat = z[1] + sig.r if self.error_coordinates else z[1]
             sig.h_hat = z[2]
         else:
             sig.r_hat = sig.r
-            sig.h_hat = -L.ship.a1 * sig.r - L.ship.a2 * sig.r**3
+            sig.h_hat = -lp.ship.a1 * sig.r - lp.ship.a2 * sig.r**3
         if not with_controller:
             return
-        sig.delta_E, sig.dc, sig.extras = L.controller(sig, X[self.ic])
-        sig.delta = ideal_rudder(sig.delta_E, L.ship) if self.ideal_servo else X[4]
+        sig.delta_E, sig.dc, sig.extras = lp.controller(sig, X[self.ic])
+        sig.delta = ideal_rudder(sig.delta_E, lp.ship) if self.ideal_servo else X[4]
 
     def rhs(self, X, w, out) -> Signals:
         """Full continuous-mode derivative into ``out``; returns the signals."""
@@ -163,8 +163,8 @@ class ClosedLoop:
         sig.r_dot = out[3]
         sig.delta_dot = None if self.ideal_servo else out[4]
         out[self.ig] = sig.dg
-        if self.L.observer:
-            obs = self.L.observer
+        if self.loop.observer:
+            obs = self.loop.observer
             out[self.iz] = (
                 obs.error_inputs(sig.delta, sig.r_dot)
                 if self.error_coordinates

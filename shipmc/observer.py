@@ -47,11 +47,10 @@ class LESO:
         self.w0, self.b0 = float(w0), float(b0)
         self.l1, self.l2, self.l3 = 3 * w0, 3 * w0**2, w0**3
 
-    def init(self, psi, r, h=None):
+    def init(self, psi, r):
+        """The initial estimate (z1, z2, z3) = (psi, r, 0): no disturbance known at the start."""
         z = np.zeros((3, np.shape(psi)[0]))
         z[0], z[1] = psi, r
-        if h is not None:
-            z[2] = h
         return z
 
     def derivative(self, z, psi, delta):

@@ -57,11 +57,12 @@ class Track:
         """(x, y, x', y', x'', y'') at sigma; derivatives with respect to sigma."""
         raise NotImplementedError
 
-    def initial_sigma(self, x, y, window=None, n=2001):
-        """Global nearest-point search on a grid (first call only), refined by Newton."""
+    def initial_sigma(self, x, y):
+        """Global nearest-point search on a grid of 2001 points (first call only; over the first
+        10 km of parameter on an unbounded track), refined by Newton."""
         lo = self.sigma_start
-        hi = self.sigma_end if np.isfinite(self.sigma_end) else lo + (window or 1e4)
-        grid = np.linspace(lo, hi, n)
+        hi = self.sigma_end if np.isfinite(self.sigma_end) else lo + 1e4
+        grid = np.linspace(lo, hi, 2001)
         gx, gy = self.curve(grid)[:2]
         x, y = np.asarray(x, float), np.asarray(y, float)
         sigma = np.empty_like(x)
@@ -370,7 +371,7 @@ class WaypointRoute(Track):
             best_d = np.where(better, d, best_d)
         return best_s
 
-    def initial_sigma(self, x, y, window=None, n=None):
+    def initial_sigma(self, x, y):
         return self._project_sigma(np.asarray(x, float), np.asarray(y, float), None)
 
     def project(self, x, y, sigma0) -> Frame:

@@ -77,8 +77,8 @@ class KalmanWaveFilter:
         P = solve_discrete_are(self.Phi.T, self.C.T, self.Qd, self.R)  # a-priori covariance
         self.P_prior = P
         self.S = self.C @ P @ self.C.T + self.R  # innovation covariance
-        self.L = P @ self.C.T @ np.linalg.inv(self.S)
-        self.P_post = (np.eye(5) - self.L @ self.C) @ P
+        self.gain = P @ self.C.T @ np.linalg.inv(self.S)
+        self.P_post = (np.eye(5) - self.gain @ self.C) @ P
         self.x = None
         self.innovation = None
 
@@ -89,7 +89,7 @@ class KalmanWaveFilter:
             self.x = np.zeros((5, psi_m.shape[0]))
             self.x[2], self.x[3] = psi_m, r_m
         self.innovation = y - matvec(self.C, self.x)
-        self.x = self.x + matvec(self.L, self.innovation)
+        self.x = self.x + matvec(self.gain, self.innovation)
         return self.x[2], self.x[3]
 
     def predict(self, delta):
