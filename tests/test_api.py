@@ -23,12 +23,14 @@ def test_the_api_docstring_examples_run():
     assert r.attempted >= 6 and r.failed == 0
 
 
+@pytest.mark.slow  # 3 s: the fast tier stays under a minute
 def test_api_metrics_equal_the_job_metrics(cfg):
     df = shipmc.simulate(["mc.runs=3", "sim.duration=50"])
     ref = montecarlo.run(cfg("mc.runs=3", "sim.duration=50", "record=none"))
     assert df.equals(ref)
 
 
+@pytest.mark.slow  # 2 s: the fast tier stays under a minute
 def test_trace_is_the_simulated_path():
     tr = shipmc.trace(["sim.duration=30"], replicates=[2])
     m = shipmc.simulate(["sim.duration=30", "mc.runs=3"])

@@ -155,6 +155,7 @@ def test_a_diverging_replicate_is_flagged_frozen_and_excluded():
     assert s.loc["xte_rms_m", "mean"] == pytest.approx(ok.xte_rms_m.mean())
 
 
+@pytest.mark.slow  # 2.5 s: the fast tier stays under a minute
 def test_nonfinite_state_cannot_poison_the_batch():
     """A replicate whose state turns NaN mid-run is flagged 'nonfinite'; the others are exactly
     what they are when run alone."""
@@ -329,6 +330,7 @@ def test_a_read_only_folder_is_refused_in_one_line(tmpfs):
         assert "read-only or not writable" in p.stderr
 
 
+@pytest.mark.slow  # 2.5 s: the fast tier stays under a minute
 def test_a_failing_recording_never_costs_the_metrics(tmp_path, monkeypatch, caplog):
     from shipmc import recording
 
