@@ -261,9 +261,12 @@ def test_a_signal_stops_a_job_at_once_and_cleanly(tmp_path, sig, workers):
     """SIGTERM (a scheduler) to the job, SIGINT (Ctrl-C) to its process group: exit 128 + signal
     within seconds, one line and no traceback, no process left, no results, a valid recording."""
     out = tmp_path / "job"
+    # a terminal's job takes SIGINT; one started in the background of a script without job control
+    # inherits SIGINT ignored (and rightly keeps ignoring it), so the test restores the default
     p = subprocess.Popen(
         [sys.executable, "-m", "shipmc", "mc.runs=4000", f"mc.workers={workers}", f"hydra.run.dir={out}"],
         cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
     )  # fmt: skip
     deadline = time.time() + 60
     while not (out / "replicate_000.rrd").exists() and time.time() < deadline:
