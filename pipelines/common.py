@@ -48,7 +48,7 @@ COLUMN, PAGE = 3.5, 7.16  # IEEE single-column and full-page figure widths [in]
 
 def cfg_of(*overrides):
     """The composed and validated config (``shipmc.compose``: the CLI's checks), recording off."""
-    return shipmc.compose(["record=none", *overrides])
+    return shipmc.compose(list(overrides))
 
 
 def monte_carlo(cells: dict, workers: int = CORES) -> pd.DataFrame:

@@ -27,11 +27,9 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 import pandas as pd
-from hydra import compose as hydra_compose
-from hydra import initialize_config_module
 from omegaconf import DictConfig
 
-from . import app, comparison, config, montecarlo
+from . import app, cli, comparison, montecarlo
 from .trace import Trace
 from .validation import refuse_renamed
 
@@ -43,9 +41,7 @@ def compose(overrides: Sequence[str] = ()) -> DictConfig:
     refuse_renamed(overrides)
     if not any(o.startswith("record=") for o in overrides):
         overrides.insert(0, "record=none")
-    config.register()
-    with initialize_config_module(config_module=config.CONF_MODULE, version_base="1.3"):
-        cfg = hydra_compose(config_name="config", overrides=overrides)
+    cfg = cli.compose(overrides)
     try:
         app.preflight(cfg)
     except Exception as e:

@@ -168,7 +168,7 @@ def _one_line(e: Exception, overrides=()) -> str:
         rest = [o for o in overrides if o.split("=", 1)[0].lstrip("+~") != bad.group(1)]
         try:
             keys = keys_of(compose(rest))
-        except Exception:  # the other overrides fail too: suggest from the defaults
+        except (HydraException, OmegaConfBaseException):  # the others fail too: suggest from the defaults
             keys = keys_of(compose([]))
         return no_such_key(bad.group(1), keys)
     if any(ln.startswith("Available options") for ln in lines):

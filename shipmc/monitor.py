@@ -29,11 +29,7 @@ class Verdict:
     diverged: np.ndarray  #: diverged at this instant
     done: np.ndarray  #: completed the track at this instant
     counted: np.ndarray | bool  #: counted by the metrics at this instant (True: every replicate)
-
-    @property
-    def freeze(self) -> np.ndarray:
-        """The replicates to freeze now."""
-        return self.diverged | self.done
+    freeze: np.ndarray  #: to freeze now: diverged or done
 
 
 class Monitor:
@@ -50,6 +46,7 @@ class Monitor:
         self.turns = np.zeros(N)  #: heading relative to the path, unwrapped since the start [rad]
         self.prev_dpsi = None
         self.t = 0.0  #: the last instant seen [s]
+        self.none = np.zeros(N, bool)  #: nobody (read only)
 
     def update(self, sig) -> Verdict:
         t = self.t = sig.t
@@ -74,14 +71,14 @@ class Monitor:
             self.t_diverged[new] = t
             self.alive = a & ~new
         counted = True if self.alive.all() else self.alive  # the common case: a scalar mask
-        done = np.zeros_like(new)
         if np.isfinite(self.track.sigma_end):
             done = counted & (sig.frame.sigma >= self.track.sigma_end)
             if done.any():
                 self.done |= done
                 self.t_done[done] = t
                 self.alive = self.alive & ~done
-        return Verdict(diverged=new, done=done, counted=counted)
+                return Verdict(diverged=new, done=done, counted=counted, freeze=new | done)
+        return Verdict(diverged=new, done=self.none, counted=counted, freeze=new)
 
     def result(self) -> dict:
         """The status columns of each replicate (arrays (N,)), and which have diverged."""

@@ -39,8 +39,9 @@ def refuse_renamed(overrides) -> None:
     """Refuse an override of a key renamed by the unit rule, naming the new key, and an option
     that is gone, saying what replaces it."""
     for o in overrides:
-        if str(o).lstrip("+~") in REMOVED_OPTIONS:
-            raise ConfigError(f"{str(o).lstrip('+~')}: no such option; {REMOVED_OPTIONS[str(o).lstrip('+~')]}")
+        line = str(o).lstrip("+~")
+        if line in REMOVED_OPTIONS:
+            raise ConfigError(f"{line}: no such option; {REMOVED_OPTIONS[line]}")
         key = re.split(r"[=]", str(o), maxsplit=1)[0].lstrip("+~")
         if key in RENAMED:
             raise ConfigError(
