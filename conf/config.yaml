@@ -8,7 +8,9 @@ defaults:
   - ship: yulong
   - track: sinusoid
   - guidance: tanh
-  - controller: eso_bftsm_robust
+  - controller: eso_bftsm
+  - tuning: physical   # tuning=none: the controller's own gains (conf/tuning)
+  - optional tuned@controller: ${tuning}/${controller}   # conf/tuned/<tuning>/<controller>.yaml
   - waves: physical
   - wind: none
   - current: none

@@ -23,13 +23,18 @@ shipmc.errors.ConfigError: waves.Hs=-2.0 is out of range: allowed a finite value
 from __future__ import annotations
 
 import itertools
+import typing
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
-from omegaconf import DictConfig
+from hydra.utils import get_class
+from omegaconf import DictConfig, OmegaConf
 
 from . import app, cli, comparison, montecarlo
+from .errors import ConfigError
+from .ranges import range_of
 from .trace import Trace
 from .validation import refuse_renamed
 
@@ -55,6 +60,40 @@ def compose(overrides: Sequence[str] = ()) -> DictConfig:
 def simulate(overrides: Sequence[str] = (), workers: int = 1) -> pd.DataFrame:
     """Per-replicate metrics of one configuration (the rows of a job's metrics.csv)."""
     return montecarlo.run(compose(overrides), workers=workers)
+
+
+def candidates(gains: Sequence[Mapping[str, float]], overrides: Sequence[str] = ()) -> pd.DataFrame:
+    """Per-replicate metrics of the configured controller with each gain set of ``gains``
+    (``{parameter: value}``, replacing the config's values), all on the same ``mc.runs`` replicates
+    of ``mc.seed`` (common random numbers) and integrated together: each replicate of the batch
+    carries its candidate's gains, so that P candidates cost about one batch of P x runs, not P
+    jobs.  A replicate's numbers are those of ``simulate`` with the candidate's overrides.  The rows
+    are ``simulate``'s with a ``candidate`` column (the index into ``gains``) in front.  Different
+    ESO bandwidths ``w0`` need ``sim.mode=sampled`` (the discrete ESO)."""
+    cfg = compose(overrides)
+    params = OmegaConf.to_container(cfg.controller, resolve=True)
+    cls = get_class(params.pop("_target_"))
+    params.pop("_convert_", None)
+    hints = typing.get_type_hints(cls.__init__, include_extras=True)
+    for g in gains:
+        for k, v in g.items():
+            if k not in params:
+                raise ConfigError(f"controller.{k}: not a parameter of {cls.__name__} (allowed {', '.join(params)})")
+            r = range_of(hints.get(k))
+            if r is not None and not r.allows(v):
+                raise ConfigError(f"controller.{k}={v!r} is out of range: allowed {r.text()}")
+    if cfg.sim.mode != "sampled" and len({g.get("w0", params.get("w0")) for g in gains}) > 1:
+        raise ConfigError("candidates with different controller.w0 need sim.mode=sampled (one ESO matrix otherwise)")
+    R = cfg.mc.runs
+    per_batch = max(1, cfg.mc.batch // R)  # candidates integrated together
+    frames = []
+    for c0 in range(0, len(gains), per_batch):
+        part = gains[c0 : c0 + per_batch]
+        arrays = {k: np.repeat([float(g.get(k, params[k])) for g in part], R) for k in set().union(*part)}
+        df = montecarlo.run_batch(cfg, np.tile(np.arange(R), len(part)), controller=cls(**{**params, **arrays}))
+        df.insert(0, "candidate", np.repeat(np.arange(c0, c0 + len(part)), R))
+        frames.append(df)
+    return pd.concat(frames, ignore_index=True)
 
 
 def trace(overrides: Sequence[str] = (), replicates: Sequence[int] = (0,), every: int = 1) -> pd.DataFrame:

@@ -132,14 +132,15 @@ def metric_settings(cfg) -> MetricSettings:
     )
 
 
-def build_loop(cfg: DictConfig, indices) -> Loop:
-    """The closed loop of the replicates ``indices`` (global replicate numbers)."""
+def build_loop(cfg: DictConfig, indices, controller=None) -> Loop:
+    """The closed loop of the replicates ``indices`` (global replicate numbers); ``controller``
+    replaces the configured one (candidate gains, one per replicate: ``shipmc.api.candidates``)."""
     indices = np.asarray(indices)
     N, seed = len(indices), cfg.mc.seed
     ship = make_ship(cfg.ship)
     track = instantiate(cfg.track)
     guidance = instantiate(cfg.guidance)
-    controller = instantiate(cfg.controller)
+    controller = instantiate(cfg.controller) if controller is None else controller
     # model uncertainty: uniform factors, fixed draw order within the stream
     p = cfg.mc.perturb
     u = np.stack([g.uniform(-1, 1, 3) for g in rngs(seed, indices, STREAM_PLANT)]).T

@@ -203,6 +203,10 @@ def _members(proto) -> set:
     return set(proto.__annotations__) | methods
 
 
+def _is_real_array(v) -> bool:
+    return isinstance(v, np.ndarray) and v.ndim == 1 and np.issubdtype(v.dtype, np.floating)
+
+
 def check(obj, kind: str):
     """Refuse ``obj`` as a plug-in of ``kind`` (a key of :data:`KINDS`) unless it has every
     member of the Protocol, with one line naming both; returns obj."""
@@ -214,7 +218,8 @@ def check(obj, kind: str):
         raise ConfigError(
             f"{kind} {_name(obj)}: missing {', '.join(missing)} (the {proto.__name__} contract in shipmc.contracts)"
         )
-    if kind == "controller" and obj.uses_eso and not isinstance(getattr(obj, "w0", None), (int, float)):
+    w0 = getattr(obj, "w0", None)  # a number, or one per replicate (candidate gains)
+    if kind == "controller" and obj.uses_eso and not (isinstance(w0, int | float) or _is_real_array(w0)):
         raise ConfigError(
             f"controller {_name(obj)}: uses_eso is set but there is no numeric w0, the ESO bandwidth [rad/s]"
         )

@@ -37,11 +37,28 @@ w0         rad/s                        ESO bandwidth (paper 100)
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Annotated as A
 
 import numpy as np
 
 from .ranges import between, nonneg, positive
+
+
+@dataclass(frozen=True)
+class Tune:
+    """A gain's search range for ``pipelines.tune`` (inside the parameter's declared range, in its
+    unit); sampled log-uniformly unless ``log`` is False."""
+
+    lo: float
+    hi: float
+    log: bool = True
+
+
+#: the ranges every ESO controller's shared gains are searched over: c1 from a 300 s to a 5 s
+#: heading loop, the DSC filter from 0.5 to 20 s, the ESO bandwidth from 0.2 to 20 rad/s (the 10 Hz
+#: autopilot's Nyquist frequency is 31 rad/s; the paper's 100 rad/s is continuous-time)
+_DSC_SEARCH = {"c1": Tune(0.003, 0.2), "tau": Tune(0.5, 20.0), "w0": Tune(0.2, 20.0)}
 
 
 def spow(x, a):
@@ -83,7 +100,13 @@ class _SlidingDSC(_DSC):
 
 
 class EsoBftsm(_SlidingDSC):
-    """ESO-based backstepping fast terminal sliding mode (the paper's controller)."""
+    """ESO-based backstepping fast terminal sliding mode (the paper's controller).
+
+    Tuned (``pipelines.tune``) over ``SEARCH`` with ``TUNING_FIXED``; the exponents gamma, lam and
+    m/n and alpha keep the paper's values (they shape the surface, the gains set its speed)."""
+
+    SEARCH = {**_DSC_SEARCH, "beta": Tune(1.0, 1000.0), "mu": Tune(1e-7, 1e-1), "eta": Tune(1e-7, 1e-1)}
+    TUNING_FIXED = {"anti_windup": True}  # E frozen while the rudder saturates, for every sliding mode
 
     def __init__(
         self,
@@ -127,8 +150,11 @@ class EsoBntsm(_SlidingDSC):
         delta_E = -(1/b) [ h_hat - r_d' + beta (q/p) sig(e2)^(2-p/q) + k sat(s / phi) ]
 
     The switching term k sgn(s) of Feng et al. is smoothed by a boundary layer phi [rad];
-    k [rad/s^2].
+    k [rad/s^2].  Tuned over ``SEARCH`` (p/q keeps the paper's 9/7) with ``TUNING_FIXED``.
     """
+
+    SEARCH = {**_DSC_SEARCH, "beta": Tune(1e-4, 1.0), "k": Tune(1e-7, 1e-1), "phi": Tune(1e-4, 1e-1)}
+    TUNING_FIXED = {"anti_windup": True}
 
     def __init__(
         self,
@@ -166,8 +192,11 @@ class Backstepping(_DSC):
     lambda^2 + (c1 + c2) lambda + c1 c2 + k1 = 0.  The textbook form has k1 = 1 [1/s^2], which puts
     the poles at |lambda| >= 1 rad/s whatever c1, c2: far faster than YULONG's 2.5 s servo can
     follow.  h_hat = z3 with ``use_eso`` (ESO-backstepping), else the model term -a1 r - a2 r^3.
-    c1, c2 [1/s], k1 [1/s^2].
+    c1, c2 [1/s], k1 [1/s^2].  Tuned over ``SEARCH`` (w0 only with the ESO).
     """
+
+    SEARCH = {**_DSC_SEARCH, "c2": Tune(0.01, 2.0), "k1": Tune(1e-6, 0.1)}
+    TUNING_FIXED: dict = {}
 
     n_states = 1  # r_d
 
@@ -200,8 +229,12 @@ class PID:
 
     Gains by pole placement on the nominal Nomoto model (Fossen 2011, §15.2):
     Kp = T wn^2 / K, Kd = (2 zeta wn T - 1) / K, Ki = wn Kp / 10; wn [rad/s].
-    The integral is frozen while the command exceeds the rudder limit.
+    The integral is frozen while the command exceeds the rudder limit.  Tuned over ``SEARCH``:
+    the natural frequency from a 600 s to a 20 s loop, the damping from 0.3 to 3.
     """
+
+    SEARCH = {"wn": Tune(0.01, 0.3), "zeta": Tune(0.3, 3.0)}
+    TUNING_FIXED: dict = {}
 
     n_states = 1  # integral of e1
     uses_eso = False
@@ -224,3 +257,9 @@ class PID:
         delta_E = -(self.Kp * sig.e1 + self.Ki * states[0] + self.Kd * (sig.r - sig.psi_d_dot))
         d = np.where(np.abs(delta_E) > self.delta_max, 0.0, sig.e1)
         return delta_E, d[None], {}
+
+
+def search_space(cls, params: dict) -> dict:
+    """The gains ``pipelines.tune`` searches for controller class ``cls`` configured with
+    ``params``: its ``SEARCH``, without the ESO bandwidth where no ESO is used."""
+    return {k: t for k, t in cls.SEARCH.items() if k != "w0" or params.get("use_eso", True)}

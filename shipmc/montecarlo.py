@@ -26,10 +26,11 @@ from .monitor import Monitor
 from .trace import Tee, Trace
 
 
-def run_batch(cfg: DictConfig, indices, trace=None, progress=None, out=None) -> pd.DataFrame:
+def run_batch(cfg: DictConfig, indices, trace=None, progress=None, out=None, controller=None) -> pd.DataFrame:
     """Simulate replicates ``indices`` together; one row of metrics per replicate.  With a job
-    folder ``out`` the replicates of ``record.replicates`` are streamed to Rerun."""
-    loop = build_loop(cfg, indices)
+    folder ``out`` the replicates of ``record.replicates`` are streamed to Rerun; ``controller``
+    replaces the configured one (``build.build_loop``)."""
+    loop = build_loop(cfg, indices, controller)
     st = settings(cfg)
     ms = metric_settings(cfg)
     m = Metrics(loop.N, loop.ship, loop.track, ms, loop.observer is not None, sway=sways(loop))

@@ -41,10 +41,12 @@ RK4_STABILITY = 2.78  # RK4's stability bound on the negative real axis, |lambda
 
 
 class LESO:
-    """Third-order linear ESO with bandwidth w0 [rad/s] and input gain b0 [1/s^2]."""
+    """Third-order linear ESO with bandwidth w0 [rad/s] and input gain b0 [1/s^2].  w0 may be one
+    value per replicate (an array over the batch: candidates tuned together, ``shipmc.api.candidates``)
+    in the discrete form only; the continuous forms need one w0 (one matrix)."""
 
-    def __init__(self, w0: float, b0: float):
-        self.w0, self.b0 = float(w0), float(b0)
+    def __init__(self, w0, b0: float):
+        self.w0, self.b0 = (float(w0) if np.ndim(w0) == 0 else np.asarray(w0, float)), float(b0)
         self.l1, self.l2, self.l3 = 3 * w0, 3 * w0**2, w0**3
 
     def init(self, psi, r):

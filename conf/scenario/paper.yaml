@@ -5,6 +5,7 @@
 # gains. docs/paper.md reproduces the paper with it. Everything else is conf/config.yaml's.
 defaults:
   - override /controller: eso_bftsm   # the paper's gains (conf/controller/eso_bftsm.yaml)
+  - override /tuning: none            # every controller with its own (the paper's) gains
   - override /waves: equivalent_rudder
   - override /sensors: ideal
   - override /wave_filter: none

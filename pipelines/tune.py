@@ -1,0 +1,357 @@
+"""Tune every controller alike: python -m pipelines.tune [--quick] [--out DIR] [--presets DIR].
+
+The same problem and the same effort for every controller (docs/compare.md):
+
+- **Problem**: the default job's sea, ship and autopilot (``python -m shipmc``'s defaults, each
+  controller's own gains replaced), ``--runs`` replicates of ``--train-seed`` (common random
+  numbers: every candidate of every controller meets the same seas, sensor noise and starts).
+- **Search**: each controller's ``SEARCH`` ranges (declared beside its parameters in
+  ``shipmc/controllers.py``) with its ``TUNING_FIXED`` settings; Optuna's NSGA-II, ``--population``
+  candidates per generation, ``--generations`` generations: the same number of trials for every
+  controller.
+- **Objectives**, both minimised over the training replicates: the mean cross-track RMS [m] and
+  the mean rudder travel [deg per run]; a candidate with any diverged replicate is infeasible (a
+  hard failure, NSGA-II's constraint), never averaged.
+- **Held out**: each controller's feasible Pareto front is re-run on ``--heldout-runs`` replicates
+  of ``--heldout-seed`` (seeds the search never saw), with 95 % CIs.  The tuned point is the
+  front point with the least held-out cross-track RMS among those that never diverged and whose
+  held-out mean rudder travel is within ``--budget`` [deg per run], the same budget for every
+  controller; it is written as ``<presets>/<controller>.yaml`` with its provenance
+  (``controller=<c> tuning=physical``, the default).
+
+Deterministic with ``--seed``: each generation's sampler is seeded from (seed, controller,
+generation), so an interrupted study resumes (Optuna journal storage in ``<out>/optuna.journal``;
+trials cut off are marked failed and their generation re-asked) to the numbers of an
+uninterrupted one.  Controllers' studies run in parallel on the local cores (``--workers``).
+
+Writes ``trials.csv``, ``fronts.csv`` (training and held-out metrics of every front point),
+``selected.csv``, ``fig_fronts.png`` and ``tuning.md`` into ``--out`` (results/tune/).
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime
+import subprocess
+import time
+import zlib
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+from hydra.utils import get_class
+from omegaconf import OmegaConf
+
+from pipelines.common import COLOURS, CORES, LABELS, PAGE, cell_table, figure, save
+from shipmc import api, controllers
+from shipmc.progress import eta
+
+CONTROLLERS = ("eso_bftsm", "eso_bntsm", "backstepping", "backstepping_noeso", "pid")
+OBJECTIVES = ("xte_rms_m", "rudder_travel_deg")
+REPORTED = ("xte_rms_m", "rudder_travel_deg", "rudder_reversals", "frac_rate_limit", "heading_err_rms_deg")
+ROOT = Path(__file__).resolve().parents[1]
+PRESETS = ROOT / "conf" / "tuned" / "physical"
+#: settings of one tuning (stored with each study: a resumed study must have the same)
+SETTINGS = ("population", "generations", "runs", "train_seed", "seed", "overrides")
+
+
+def problem(name: str, extra=()):
+    """(class, configured parameters, search space, fixed overrides) of controller option ``name``
+    on the tuning problem: the default job with the controller's own gains (``tuning=none``)."""
+    cfg = api.compose([f"controller={name}", "tuning=none", *extra])
+    params = OmegaConf.to_container(cfg.controller, resolve=True)
+    cls = get_class(params["_target_"])
+    fixed = [f"controller.{k}={str(v).lower()}" for k, v in cls.TUNING_FIXED.items()]
+    return cls, params, controllers.search_space(cls, params), fixed
+
+
+def distributions(space: dict):
+    import optuna
+
+    return {k: optuna.distributions.FloatDistribution(t.lo, t.hi, log=t.log) for k, t in space.items()}
+
+
+def base_overrides(name: str, args, fixed) -> list[str]:
+    return [f"controller={name}", "tuning=none", *fixed, *args.overrides]
+
+
+def objectives(df: pd.DataFrame) -> pd.DataFrame:
+    """Per candidate: diverged count and the objectives' means over the replicates that did not
+    diverge (NaN where all did)."""
+    ok = df[df.status != "diverged"]
+    out = ok.groupby("candidate")[list(OBJECTIVES)].mean()
+    out["n_diverged"] = df.groupby("candidate").status.apply(lambda s: int((s == "diverged").sum()))
+    return out.reindex(sorted(df.candidate.unique()))
+
+
+def sampler(args, name: str, generation: int):
+    """NSGA-II seeded from (seed, controller, generation): a resumed study asks what an
+    uninterrupted one would."""
+    import optuna
+
+    seed = int(np.random.SeedSequence([args.seed, zlib.crc32(name.encode()), generation]).generate_state(1)[0])
+    return optuna.samplers.NSGAIISampler(population_size=args.population, seed=seed)
+
+
+def storage(out: Path):
+    from optuna.storages import JournalStorage
+    from optuna.storages.journal import JournalFileBackend
+
+    return JournalStorage(JournalFileBackend(str(out / "optuna.journal")))
+
+
+def settings_of(args) -> dict:
+    return {k: (list(v) if isinstance(v, list | tuple) else v) for k, v in vars(args).items() if k in SETTINGS}
+
+
+def study(name: str, args) -> pd.DataFrame:
+    """Run (or resume) controller ``name``'s study to ``args.generations`` generations; its trials."""
+    import optuna
+    from optuna.trial import TrialState
+
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    _, _, space, fixed = problem(name, args.overrides)
+    dists = distributions(space)
+    st = optuna.create_study(
+        study_name=name,
+        storage=storage(args.out),
+        directions=["minimize", "minimize"],
+        sampler=sampler(args, name, 0),
+        load_if_exists=True,
+    )
+    want = settings_of(args)
+    have = st.user_attrs.get("settings")
+    if have is None:
+        st.set_user_attr("settings", want)
+    elif have != want:
+        diff = ", ".join(f"{k} {have.get(k)!r} -> {want.get(k)!r}" for k in want if have.get(k) != want.get(k))
+        raise SystemExit(f"{args.out}/optuna.journal holds a {name} study with other settings ({diff}): another --out")
+    for t in st.get_trials(deepcopy=False, states=(TrialState.RUNNING, TrialState.WAITING)):
+        st.tell(t.number, state=TrialState.FAIL)  # cut off by an interruption: its generation is re-asked
+    base = base_overrides(name, args, fixed)
+    t0, done0 = time.perf_counter(), None
+    total = args.population * args.generations
+    while (n_done := len(st.get_trials(deepcopy=False, states=(TrialState.COMPLETE,)))) < total:
+        g = n_done // args.population
+        done0 = n_done if done0 is None else done0
+        st.sampler = sampler(args, name, g)
+        trials = [st.ask(dists) for _ in range(args.population - n_done % args.population)]
+        res = objectives(api.candidates([t.params for t in trials], base))
+        for t, (_, row) in zip(trials, res.iterrows(), strict=True):
+            t.set_user_attr("n_diverged", int(row.n_diverged))
+            t.set_constraint("diverged", float(row.n_diverged))  # feasible: none diverged
+            # values of an all-diverged candidate: a finite placeholder (infeasible, ranked by NSGA-II's constraint)
+            st.tell(t, [float(np.nan_to_num(row[m], nan=1e6)) for m in OBJECTIVES])
+        frac = (n_done + len(trials) - done0) / (total - done0)
+        elapsed = time.perf_counter() - t0
+        print(
+            f"  {name}: generation {g + 1}/{args.generations} ({n_done + len(trials)}/{total} trials) "
+            f"{elapsed:.0f} s; ETA {eta(frac, elapsed)}",
+            flush=True,
+        )
+    rows = []
+    for t in st.get_trials(deepcopy=False, states=(TrialState.COMPLETE,)):
+        rows.append(
+            {
+                "controller": name,
+                "trial": t.number,
+                "generation": t.system_attrs["NSGAIISampler:generation"],
+                **{m: v for m, v in zip(OBJECTIVES, t.values, strict=True)},
+                "n_diverged": t.user_attrs["n_diverged"],
+                **{f"gain.{k}": v for k, v in t.params.items()},
+            }
+        )
+    return pd.DataFrame(rows)
+
+
+def pareto(df: pd.DataFrame) -> pd.DataFrame:
+    """The feasible (no diverged replicate) trials no other feasible trial beats in both objectives."""
+    f = df[df.n_diverged == 0]
+    v = f[list(OBJECTIVES)].to_numpy()
+    keep = [not np.any(np.all(v <= p, axis=1) & np.any(v < p, axis=1)) for p in v]
+    return f[keep].sort_values("rudder_travel_deg")
+
+
+def gains_of(row) -> dict:
+    return {k.removeprefix("gain."): float(v) for k, v in row.items() if k.startswith("gain.") and pd.notna(v)}
+
+
+def held_out(name: str, front: pd.DataFrame, args) -> pd.DataFrame:
+    """The front's points on the held-out replicates: one row per point, CIs and failure rates."""
+    _, _, _, fixed = problem(name, args.overrides)
+    over = [*base_overrides(name, args, fixed), f"mc.runs={args.heldout_runs}", f"mc.seed={args.heldout_seed}"]
+    rep = api.candidates([gains_of(r) for _, r in front.iterrows()], over)
+    tab = cell_table(rep, ["candidate"], REPORTED)
+    tab.insert(0, "trial", front.trial.to_numpy()[tab.candidate.to_numpy()])
+    tab.insert(0, "controller", name)
+    return tab.drop(columns="candidate")
+
+
+def select(heldout: pd.DataFrame, budget: float) -> pd.DataFrame:
+    """Per controller, the tuned point: least held-out cross-track RMS among the front points with
+    no held-out divergence and mean rudder travel <= budget; ``within_budget`` False where none is
+    (then the least travel among those that never diverged)."""
+    rows = []
+    for _, g in heldout.groupby("controller", sort=False):
+        ok = g[g.n_diverged == 0]
+        if ok.empty:
+            continue
+        within = ok[ok.rudder_travel_deg <= budget]
+        pick = within.nsmallest(1, "xte_rms_m") if len(within) else ok.nsmallest(1, "rudder_travel_deg")
+        rows.append(pick.assign(within_budget=bool(len(within))))
+    return pd.concat(rows, ignore_index=True) if rows else pd.DataFrame()
+
+
+def commit() -> str:
+    try:
+        return subprocess.run(
+            ["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"], capture_output=True, text=True, check=True
+        ).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
+
+
+def write_preset(path: Path, name: str, row, trials: pd.DataFrame, args) -> None:
+    """The tuned point of ``name`` as a controller preset with its provenance."""
+    cls, _, space, _ = problem(name, args.overrides)
+    t = trials[(trials.controller == name) & (trials.trial == row.trial)].iloc[0]
+    gains = gains_of(t)
+    lines = [
+        f"# {LABELS.get(name, name)} tuned on the default sea by `python -m pipelines.tune` (generated: do not edit).",
+        f"# Objective: mean cross-track RMS and rudder travel, {args.runs} replicates of mc.seed={args.train_seed},"
+        "# any divergence infeasible; NSGA-II, "
+        f"{args.population} x {args.generations} trials, seed {args.seed}; search ranges {cls.__name__}.SEARCH.",
+        f"# Chosen: least held-out cross-track RMS with rudder travel <= {args.budget:g} deg per run on "
+        f"{args.heldout_runs} replicates of mc.seed={args.heldout_seed}"
+        + ("" if row.within_budget else " (no front point within the budget: the least travel)"),
+        f"# Held out: cross-track RMS {row.xte_rms_m:.3g} m, rudder travel {row.rudder_travel_deg:.4g} deg, "
+        f"{row.n_diverged}/{row.n} diverged. Trial {int(row.trial)}; commit {commit()}, "
+        f"{datetime.date.today().isoformat()}.",
+        *(f"# Extra overrides: {' '.join(args.overrides)}" for _ in [0] if args.overrides),
+        *(f"{k}: {str(v).lower() if isinstance(v, bool) else v}" for k, v in cls.TUNING_FIXED.items()),
+        *(f"{k}: {float(gains[k])!r}" for k in space),
+    ]
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text("\n".join(lines) + "\n")
+
+
+def figure_fronts(heldout: pd.DataFrame, selected: pd.DataFrame, budget: float, path: Path) -> None:
+    fig, ax = figure(PAGE, 0.45 * PAGE)
+    for name, g in heldout[heldout.n_diverged == 0].groupby("controller", sort=False):
+        g = g.sort_values("rudder_travel_deg")
+        ax.errorbar(
+            g.rudder_travel_deg,
+            g.xte_rms_m,
+            yerr=[g.xte_rms_m - g.xte_rms_m_ci_lo, g.xte_rms_m_ci_hi - g.xte_rms_m],
+            xerr=[g.rudder_travel_deg - g.rudder_travel_deg_ci_lo, g.rudder_travel_deg_ci_hi - g.rudder_travel_deg],
+            marker="o",
+            ms=2.5,
+            lw=0.8,
+            capsize=1.5,
+            color=COLOURS.get(name),
+            label=LABELS.get(name, name),
+        )
+    for _, r in selected.iterrows():
+        ax.plot(r.rudder_travel_deg, r.xte_rms_m, "*", ms=9, mfc="none", color=COLOURS.get(r.controller))
+    ax.axvline(budget, color="0.4", ls="--", lw=0.8, label=f"budget {budget:g} deg")
+    ax.set(xlabel="rudder travel [deg per run]", ylabel="cross-track RMS [m]", yscale="log")
+    ax.set_title("Pareto fronts, held-out replicates (95 % CI; star: the tuned point)")
+    ax.legend(ncol=3)
+    save(fig, path)
+
+
+def report(trials, heldout, selected, args) -> str:
+    lines = [
+        "# Controllers tuned alike (generated by `python -m pipelines.tune`)",
+        "",
+        f"Every controller: NSGA-II, {args.population} x {args.generations} = {args.population * args.generations} "
+        f"trials on the default sea, {args.runs} training replicates of mc.seed={args.train_seed}; the front's "
+        f"points re-run on {args.heldout_runs} replicates of mc.seed={args.heldout_seed}; the tuned point: least "
+        f"held-out cross-track RMS with rudder travel <= {args.budget:g} deg per run and no divergence. "
+        "Mean [95 % CI] on the held-out replicates; failures with their count.",
+        "",
+        "| controller | front points | feasible trials | tuned: cross-track RMS [m] | rudder travel [deg] "
+        "| reversals | time at rate limit | diverged |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for _, r in selected.iterrows():
+        t = trials[trials.controller == r.controller]
+        nf = int((heldout.controller == r.controller).sum())
+
+        def ci(m, fmt):
+            return f"{r[m]:{fmt}} [{r[m + '_ci_lo']:{fmt}}, {r[m + '_ci_hi']:{fmt}}]"
+
+        lines.append(
+            f"| {LABELS.get(r.controller, r.controller)} | {nf} | {int((t.n_diverged == 0).sum())}/{len(t)} | "
+            f"{ci('xte_rms_m', '.2f')} | {ci('rudder_travel_deg', '.0f')}"
+            f"{'' if r.within_budget else ' (over budget)'} | "
+            f"{ci('rudder_reversals', '.0f')} | {ci('frac_rate_limit', '.3f')} | {int(r.n_diverged)}/{int(r.n)} |"
+        )
+    missing = [c for c in args.controllers if c not in set(selected.controller)]
+    if missing:
+        lines += ["", f"No feasible tuned point: {', '.join(LABELS.get(c, c) for c in missing)}."]
+    return "\n".join(lines) + "\n"
+
+
+def _tune(job):
+    """One controller's study, its feasible front and the front on the held-out replicates."""
+    name, args = job
+    trials = study(name, args)
+    front = pareto(trials)
+    print(f"  {name}: {len(front)} front points on the held-out replicates", flush=True)
+    return trials, held_out(name, front, args) if len(front) else None
+
+
+def main(argv=None) -> None:
+    ap = argparse.ArgumentParser(prog="python -m pipelines.tune", description=__doc__.split("\n")[0])
+    ap.add_argument("--controllers", nargs="+", default=list(CONTROLLERS))
+    ap.add_argument("--population", type=int, default=16, help="candidates per NSGA-II generation")
+    ap.add_argument("--generations", type=int, default=8)
+    ap.add_argument("--runs", type=int, default=16, help="training replicates")
+    ap.add_argument("--train-seed", type=int, default=1000)
+    ap.add_argument("--heldout-runs", type=int, default=128)
+    ap.add_argument("--heldout-seed", type=int, default=2000)
+    ap.add_argument("--budget", type=float, default=400.0, help="rudder travel budget [deg per run]")
+    ap.add_argument("--seed", type=int, default=0, help="the samplers' seed")
+    ap.add_argument("--workers", type=int, default=CORES, help="controllers' studies in parallel")
+    ap.add_argument("--out", type=Path, default=ROOT / "results" / "tune")
+    ap.add_argument("--presets", type=Path, default=PRESETS, help="where the tuned presets go")
+    ap.add_argument("--quick", action="store_true", help="a tiny tuning (60 s runs, 4 x 2 trials): a check")
+    ap.add_argument("overrides", nargs="*", help="shipmc overrides applied to every run (e.g. waves.Hs=5)")
+    args = ap.parse_args(argv)
+    if args.quick:
+        args.population, args.generations, args.runs, args.heldout_runs = 4, 2, 2, 4
+        args.overrides = ["sim.duration=60", *args.overrides]
+    args.out.mkdir(parents=True, exist_ok=True)
+    for name in args.controllers:
+        problem(name, args.overrides)  # a bad controller or override fails here, before any work
+    print(
+        f"tuning {len(args.controllers)} controllers: {args.population} x {args.generations} trials each, "
+        f"{args.runs} replicates per trial, into {args.out}",
+        flush=True,
+    )
+    jobs = [(c, args) for c in args.controllers]
+    if args.workers > 1 and len(jobs) > 1:
+        import multiprocessing as mp
+        from concurrent.futures import ProcessPoolExecutor
+
+        with ProcessPoolExecutor(min(args.workers, len(jobs)), mp_context=mp.get_context("fork")) as pool:
+            results = list(pool.map(_tune, jobs))
+    else:
+        results = [_tune(j) for j in jobs]
+    trials = pd.concat([t for t, _ in results], ignore_index=True)
+    trials.to_csv(args.out / "trials.csv", index=False)
+    heldout = pd.concat([h for _, h in results if h is not None], ignore_index=True)
+    train = trials.set_index(["controller", "trial"])[list(OBJECTIVES)].add_prefix("train_")
+    heldout.join(train, on=["controller", "trial"]).to_csv(args.out / "fronts.csv", index=False)
+    selected = select(heldout, args.budget)
+    selected.to_csv(args.out / "selected.csv", index=False)
+    for _, r in selected.iterrows():
+        write_preset(args.presets / f"{r.controller}.yaml", r.controller, r, trials, args)
+    figure_fronts(heldout, selected, args.budget, args.out / "fig_fronts")
+    (args.out / "tuning.md").write_text(report(trials, heldout, selected, args))
+    print((args.out / "tuning.md").read_text())
+
+
+if __name__ == "__main__":
+    main()
