@@ -1,8 +1,9 @@
 # What runs by default (docs/model.md, Two seas): YULONG at 7.2 m/s on the paper's track
 # y_d = 300 sin(0.0004 pi x) in a Pierson-Moskowitz sea of Hs = 3 m acting through the hull (wave
 # loads, an encounter that follows the ship), marine sensors and a Kalman wave filter, and the
-# robust ESO-BFTSM as a 10 Hz autopilot on a 3 deg/s steering gear; 64 Monte-Carlo replicates of
-# 600 s. scenario=paper (conf/scenario/paper.yaml) is the paper's idealisation instead.
+# paper's ESO-BFTSM with the gains pipelines.tune gave it on this sea (every controller tuned
+# alike, docs/compare.md) as a 10 Hz autopilot on a 3 deg/s steering gear; 64 Monte-Carlo
+# replicates of 600 s. scenario=paper (conf/scenario/paper.yaml) is the paper's idealisation instead.
 defaults:
   - config_schema
   - ship: yulong

@@ -24,9 +24,12 @@ import numpy as np
 import pandas as pd
 
 from pipelines.common import CORES, LABELS, cell_table, cfg_of, run_cells
+
+# every controller with the gains pipelines.tune gave it on the default sea (the same tuning effort,
+# docs/compare.md); the hand-tuned eso_bftsm_robust and the paper's gains are not ranked here
+from pipelines.tune import CONTROLLERS
 from shipmc import aggregation, montecarlo
 
-CONTROLLERS = ("eso_bftsm_robust", "eso_bftsm", "eso_bntsm", "backstepping", "pid")
 PLANTS = (("yulong", "norrbin"), ("yulong", "clarke"), ("kvlcc2", "norrbin"), ("kvlcc2", "mmg"))
 KEYS = ("controller", "ship", "plant")
 METRICS = ("xte_rms_m", "xte_rms_steady_m", "drift_rms_deg", "drift_max_deg", "heading_err_rms_deg")
@@ -37,6 +40,7 @@ def run_cell(args):
     ctrl, ship, plant, runs, duration = args
     cfg = cfg_of(
         f"controller={ctrl}",
+        "tuning=physical",
         f"ship={ship}",
         f"ship.model={plant}",
         f"mc.runs={runs}",

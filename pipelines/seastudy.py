@@ -24,9 +24,12 @@ import numpy as np
 import pandas as pd
 
 from pipelines.common import COLOURS, CORES, LABELS, PAGE, cell_table, cfg_of, figure, run_cells, save
+
+# every controller with the gains pipelines.tune gave it on the default sea (the same tuning effort,
+# docs/compare.md); the hand-tuned eso_bftsm_robust and the paper's gains are not ranked here
+from pipelines.tune import CONTROLLERS
 from shipmc import aggregation, build, metrics, montecarlo
 
-CONTROLLERS = ("eso_bftsm_robust", "pid", "backstepping", "eso_bntsm", "eso_bftsm")
 FILTERS = ("kalman", "none")
 HS = (1.0, 2.0, 3.0, 4.0, 5.0, 6.0)
 DIRECTIONS = (45.0, 90.0, 135.0, 180.0)  # deg, the direction the waves travel towards (0 following)
@@ -61,6 +64,7 @@ def run_cell(args):
     ctrl, filt, Hs, chi, runs, duration = args
     cfg = cfg_of(
         f"controller={ctrl}",
+        "tuning=physical",
         f"wave_filter={filt}",
         f"waves.Hs={Hs}",
         f"waves.chi_deg={chi}",

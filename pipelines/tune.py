@@ -22,7 +22,8 @@ The same problem and the same effort for every controller (docs/compare.md):
 Deterministic with ``--seed``: each generation's sampler is seeded from (seed, controller,
 generation), so an interrupted study resumes (Optuna journal storage in ``<out>/optuna.journal``;
 trials cut off are marked failed and their generation re-asked) to the numbers of an
-uninterrupted one.  Controllers' studies run in parallel on the local cores (``--workers``).
+uninterrupted one.  Controllers' studies run in parallel on the local cores (``--workers``) or as
+the tasks of one Slurm array (``--launcher slurm``, the ``[slurm]`` extra) sharing that storage.
 
 Writes ``trials.csv``, ``fronts.csv`` (training and held-out metrics of every front point),
 ``selected.csv``, ``fig_fronts.png`` and ``tuning.md`` into ``--out`` (results/tune/).
@@ -78,10 +79,9 @@ def base_overrides(name: str, args, fixed) -> list[str]:
 def objectives(df: pd.DataFrame) -> pd.DataFrame:
     """Per candidate: diverged count and the objectives' means over the replicates that did not
     diverge (NaN where all did)."""
-    ok = df[df.status != "diverged"]
-    out = ok.groupby("candidate")[list(OBJECTIVES)].mean()
-    out["n_diverged"] = df.groupby("candidate").status.apply(lambda s: int((s == "diverged").sum()))
-    return out.reindex(sorted(df.candidate.unique()))
+    out = df.groupby("candidate").status.apply(lambda s: int((s == "diverged").sum())).to_frame("n_diverged")
+    means = df[df.status != "diverged"].groupby("candidate")[list(OBJECTIVES)].mean()
+    return out.join(means)  # a candidate all of whose replicates diverged: NaN objectives
 
 
 def sampler(args, name: str, generation: int):
@@ -135,7 +135,10 @@ def study(name: str, args) -> pd.DataFrame:
         g = n_done // args.population
         done0 = n_done if done0 is None else done0
         st.sampler = sampler(args, name, g)
-        trials = [st.ask(dists) for _ in range(args.population - n_done % args.population)]
+        trials = [st.ask(dists) for _ in range(args.population)]
+        for t in trials[: n_done % args.population]:  # asked before the interruption and told: the same again
+            st.tell(t, state=TrialState.FAIL)
+        trials = trials[n_done % args.population :]
         res = objectives(api.candidates([t.params for t in trials], base))
         for t, (_, row) in zip(trials, res.iterrows(), strict=True):
             t.set_user_attr("n_diverged", int(row.n_diverged))
@@ -150,11 +153,12 @@ def study(name: str, args) -> pd.DataFrame:
             flush=True,
         )
     rows = []
-    for t in st.get_trials(deepcopy=False, states=(TrialState.COMPLETE,)):
+    # numbered among the complete trials: the trials an interruption cut off (failed) do not count
+    for i, t in enumerate(st.get_trials(deepcopy=False, states=(TrialState.COMPLETE,))):
         rows.append(
             {
                 "controller": name,
-                "trial": t.number,
+                "trial": i,
                 "generation": t.system_attrs["NSGAIISampler:generation"],
                 **{m: v for m, v in zip(OBJECTIVES, t.values, strict=True)},
                 "n_diverged": t.user_attrs["n_diverged"],
@@ -165,11 +169,12 @@ def study(name: str, args) -> pd.DataFrame:
 
 
 def pareto(df: pd.DataFrame) -> pd.DataFrame:
-    """The feasible (no diverged replicate) trials no other feasible trial beats in both objectives."""
+    """The feasible (no diverged replicate) trials no other feasible trial beats in both objectives;
+    of trials with the same objectives (NSGA-II repeats a candidate) the first."""
     f = df[df.n_diverged == 0]
     v = f[list(OBJECTIVES)].to_numpy()
     keep = [not np.any(np.all(v <= p, axis=1) & np.any(v < p, axis=1)) for p in v]
-    return f[keep].sort_values("rudder_travel_deg")
+    return f[keep].drop_duplicates(list(OBJECTIVES)).sort_values("rudder_travel_deg")
 
 
 def gains_of(row) -> dict:
@@ -218,7 +223,7 @@ def write_preset(path: Path, name: str, row, trials: pd.DataFrame, args) -> None
     gains = gains_of(t)
     lines = [
         f"# {LABELS.get(name, name)} tuned on the default sea by `python -m pipelines.tune` (generated: do not edit).",
-        f"# Objective: mean cross-track RMS and rudder travel, {args.runs} replicates of mc.seed={args.train_seed},"
+        f"# Objective: mean cross-track RMS and rudder travel, {args.runs} replicates of mc.seed={args.train_seed};",
         "# any divergence infeasible; NSGA-II, "
         f"{args.population} x {args.generations} trials, seed {args.seed}; search ranges {cls.__name__}.SEARCH.",
         f"# Chosen: least held-out cross-track RMS with rudder travel <= {args.budget:g} deg per run on "
@@ -235,28 +240,41 @@ def write_preset(path: Path, name: str, row, trials: pd.DataFrame, args) -> None
     path.write_text("\n".join(lines) + "\n")
 
 
-def figure_fronts(heldout: pd.DataFrame, selected: pd.DataFrame, budget: float, path: Path) -> None:
-    fig, ax = figure(PAGE, 0.45 * PAGE)
-    for name, g in heldout[heldout.n_diverged == 0].groupby("controller", sort=False):
-        g = g.sort_values("rudder_travel_deg")
-        ax.errorbar(
-            g.rudder_travel_deg,
-            g.xte_rms_m,
-            yerr=[g.xte_rms_m - g.xte_rms_m_ci_lo, g.xte_rms_m_ci_hi - g.xte_rms_m],
-            xerr=[g.rudder_travel_deg - g.rudder_travel_deg_ci_lo, g.rudder_travel_deg_ci_hi - g.rudder_travel_deg],
-            marker="o",
-            ms=2.5,
-            lw=0.8,
-            capsize=1.5,
-            color=COLOURS.get(name),
-            label=LABELS.get(name, name),
-        )
-    for _, r in selected.iterrows():
-        ax.plot(r.rudder_travel_deg, r.xte_rms_m, "*", ms=9, mfc="none", color=COLOURS.get(r.controller))
-    ax.axvline(budget, color="0.4", ls="--", lw=0.8, label=f"budget {budget:g} deg")
-    ax.set(xlabel="rudder travel [deg per run]", ylabel="cross-track RMS [m]", yscale="log")
-    ax.set_title("Pareto fronts, held-out replicates (95 % CI; star: the tuned point)")
-    ax.legend(ncol=3)
+def figure_fronts(fronts: pd.DataFrame, stars: pd.DataFrame, path: Path, title: str, budget=None) -> None:
+    """Each controller's front (held-out means with 95 % CIs, no diverged replicate) as a line, and
+    a point per controller in ``stars`` (``controller``, ``rudder_travel_deg``, ``xte_rms_m``):
+    the whole fronts (log scale) and, beside them, the region of the stars."""
+    fig, axes = figure(PAGE, 0.42 * PAGE, ncols=2)
+    ok = fronts[fronts.n_diverged == 0]
+    for ax in axes:
+        for name, g in ok.groupby("controller", sort=False):
+            g = g.sort_values("rudder_travel_deg")
+            ax.errorbar(
+                g.rudder_travel_deg,
+                g.xte_rms_m,
+                yerr=[g.xte_rms_m - g.xte_rms_m_ci_lo, g.xte_rms_m_ci_hi - g.xte_rms_m],
+                xerr=[g.rudder_travel_deg - g.rudder_travel_deg_ci_lo, g.rudder_travel_deg_ci_hi - g.rudder_travel_deg],
+                marker="o",
+                ms=2.5,
+                lw=0.8,
+                capsize=1.5,
+                color=COLOURS.get(name),
+                label=LABELS.get(name, name),
+            )
+        for _, r in stars.iterrows():
+            ax.plot(r.rudder_travel_deg, r.xte_rms_m, "*", ms=9, mfc="none", color=COLOURS.get(r.controller))
+        if budget is not None:
+            ax.axvline(budget, color="0.4", ls="--", lw=0.8, label=f"budget {budget:g} deg")
+        ax.set(xlabel="rudder travel [deg per 600 s run]", ylabel="cross-track RMS [m]")
+    axes[0].set_yscale("log")
+    if len(stars):  # the zoom: around the stars, every front point there
+        x0, x1 = 0.6 * stars.rudder_travel_deg.min(), 1.3 * max(stars.rudder_travel_deg.max(), budget or 0)
+        near = ok[ok.rudder_travel_deg.between(x0, x1)]
+        y0 = min(near.xte_rms_m_ci_lo.min(), stars.xte_rms_m.min()) if len(near) else stars.xte_rms_m.min()
+        axes[1].set(xlim=(x0, x1), ylim=(0.95 * y0, 2.0 * y0), title="near the tuned points")
+    axes[0].set_title("whole fronts")
+    axes[0].legend(ncol=2)
+    fig.suptitle(title, fontsize=8)
     save(fig, path)
 
 
@@ -287,6 +305,13 @@ def report(trials, heldout, selected, args) -> str:
             f"{'' if r.within_budget else ' (over budget)'} | "
             f"{ci('rudder_reversals', '.0f')} | {ci('frac_rate_limit', '.3f')} | {int(r.n_diverged)}/{int(r.n)} |"
         )
+    lines += ["", "Search ranges (log-uniform; `SEARCH` in shipmc/controllers.py) and fixed settings:", ""]
+    for name in args.controllers:
+        cls, _, space, fixed = problem(name, args.overrides)
+        ranges = ", ".join(f"{k} [{t.lo:g}, {t.hi:g}]" for k, t in space.items())
+        lines.append(
+            f"- {LABELS.get(name, name)} ({cls.__name__}): {ranges}" + (f"; {', '.join(fixed)}" if fixed else "")
+        )
     missing = [c for c in args.controllers if c not in set(selected.controller)]
     if missing:
         lines += ["", f"No feasible tuned point: {', '.join(LABELS.get(c, c) for c in missing)}."]
@@ -302,6 +327,24 @@ def _tune(job):
     return trials, held_out(name, front, args) if len(front) else None
 
 
+def on_slurm(jobs, args):
+    """Each controller's study as a task of one Slurm array (submitit), sharing the journal storage
+    in ``--out`` (which must be on a filesystem the nodes share); the tasks' results come back here."""
+    try:
+        import submitit
+    except ImportError:
+        raise SystemExit('--launcher slurm needs the [slurm] extra: pip install "shipmc[slurm]"') from None
+    ex = submitit.AutoExecutor(folder=args.out / ".submitit" / "%j", cluster="slurm")
+    ex.update_parameters(
+        timeout_min=args.slurm_timeout, cpus_per_task=1, mem_gb=2, slurm_array_parallelism=len(jobs), name="shipmc-tune"
+    )
+    if args.partition:
+        ex.update_parameters(slurm_partition=args.partition)
+    tasks = ex.map_array(_tune, jobs)
+    print(f"submitted Slurm array {tasks[0].job_id.split('_')[0]} ({len(tasks)} studies)", flush=True)
+    return [t.result() for t in tasks]
+
+
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(prog="python -m pipelines.tune", description=__doc__.split("\n")[0])
     ap.add_argument("--controllers", nargs="+", default=list(CONTROLLERS))
@@ -313,7 +356,10 @@ def main(argv=None) -> None:
     ap.add_argument("--heldout-seed", type=int, default=2000)
     ap.add_argument("--budget", type=float, default=400.0, help="rudder travel budget [deg per run]")
     ap.add_argument("--seed", type=int, default=0, help="the samplers' seed")
-    ap.add_argument("--workers", type=int, default=CORES, help="controllers' studies in parallel")
+    ap.add_argument("--workers", type=int, default=CORES, help="controllers' studies in parallel (local)")
+    ap.add_argument("--launcher", choices=("local", "slurm"), default="local", help="slurm: one array task a study")
+    ap.add_argument("--partition", default=None, help="Slurm partition (default: the cluster's)")
+    ap.add_argument("--slurm-timeout", type=int, default=240, help="minutes per Slurm task")
     ap.add_argument("--out", type=Path, default=ROOT / "results" / "tune")
     ap.add_argument("--presets", type=Path, default=PRESETS, help="where the tuned presets go")
     ap.add_argument("--quick", action="store_true", help="a tiny tuning (60 s runs, 4 x 2 trials): a check")
@@ -331,7 +377,9 @@ def main(argv=None) -> None:
         flush=True,
     )
     jobs = [(c, args) for c in args.controllers]
-    if args.workers > 1 and len(jobs) > 1:
+    if args.launcher == "slurm":
+        results = on_slurm(jobs, args)
+    elif args.workers > 1 and len(jobs) > 1:
         import multiprocessing as mp
         from concurrent.futures import ProcessPoolExecutor
 
@@ -348,7 +396,8 @@ def main(argv=None) -> None:
     selected.to_csv(args.out / "selected.csv", index=False)
     for _, r in selected.iterrows():
         write_preset(args.presets / f"{r.controller}.yaml", r.controller, r, trials, args)
-    figure_fronts(heldout, selected, args.budget, args.out / "fig_fronts")
+    title = "Pareto fronts, held-out replicates (95 % CI; star: the tuned point)"
+    figure_fronts(heldout, selected, args.out / "fig_fronts", title, budget=args.budget)
     (args.out / "tuning.md").write_text(report(trials, heldout, selected, args))
     print((args.out / "tuning.md").read_text())
 

@@ -129,6 +129,12 @@ def run_job(cfg: DictConfig, out: Path, label: str = "", overrides=()) -> pd.Dat
         f"in {elapsed:.1f} s"
     )
     print(show[["mean", "std", "p5", "p50", "p95", "n"]].to_string(float_format=lambda v: f"{v:.4g}"))
+    if 2 * n_div > len(df):
+        reasons = df.loc[df.status == "diverged", "diverged_reason"].value_counts()
+        print(
+            f"WARNING: {n_div} of {len(df)} replicates diverged ({', '.join(f'{k} {v}' for k, v in reasons.items())}): "
+            f"the means above are over the {n_ok} that did not"
+        )
     rrds = sorted(out.glob("*.rrd"))
     if rrds:
         print(f"recordings: rerun {rrds[0]}" + (f" (and {len(rrds) - 1} more)" if len(rrds) > 1 else ""))

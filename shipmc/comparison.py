@@ -127,6 +127,8 @@ def _run(key, label, i, arrays, row) -> dict:
 
 
 def _write(path, runs, cfg, replicate) -> Path:
+    # the follow view centres on the first run: one that did not diverge, where there is one
+    runs = sorted(runs, key=lambda r: r["row"]["status"] == "diverged")
     ship = make_ship(cfg.ship)
     text = f"# comparison of replicate {replicate}: {', '.join(r['key'] for r in runs)}; the first's config:\n"
     return write_comparison(

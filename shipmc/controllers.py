@@ -56,9 +56,11 @@ class Tune:
 
 
 #: the ranges every ESO controller's shared gains are searched over: c1 from a 300 s to a 5 s
-#: heading loop, the DSC filter from 0.5 to 20 s, the ESO bandwidth from 0.2 to 20 rad/s (the 10 Hz
-#: autopilot's Nyquist frequency is 31 rad/s; the paper's 100 rad/s is continuous-time)
-_DSC_SEARCH = {"c1": Tune(0.003, 0.2), "tau": Tune(0.5, 20.0), "w0": Tune(0.2, 20.0)}
+#: heading loop, the DSC filter from 0.5 to 20 s, the ESO bandwidth from 0.05 rad/s (below the
+#: wave band: the ESO then estimates only the slow disturbance) to 20 rad/s (the 10 Hz autopilot's
+#: Nyquist frequency is 31 rad/s; the paper's 100 rad/s is continuous-time).  A first tuning with
+#: w0 >= 0.2 put the tuned ESO-BFTSM and ESO-backstepping on that bound: hence 0.05.
+_DSC_SEARCH = {"c1": Tune(0.003, 0.2), "tau": Tune(0.5, 20.0), "w0": Tune(0.05, 20.0)}
 
 
 def spow(x, a):
@@ -195,7 +197,9 @@ class Backstepping(_DSC):
     c1, c2 [1/s], k1 [1/s^2].  Tuned over ``SEARCH`` (w0 only with the ESO).
     """
 
-    SEARCH = {**_DSC_SEARCH, "c2": Tune(0.01, 2.0), "k1": Tune(1e-6, 0.1)}
+    # c2 down to 1e-3 1/s and k1 to 1e-9 1/s^2: a first tuning put both backsteppings near the
+    # bounds 0.01 and 1e-6
+    SEARCH = {**_DSC_SEARCH, "c2": Tune(1e-3, 2.0), "k1": Tune(1e-9, 0.1)}
     TUNING_FIXED: dict = {}
 
     n_states = 1  # r_d

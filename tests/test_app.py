@@ -6,6 +6,7 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
+import yaml
 
 from shipmc.app import ConfigError, run_job
 
@@ -17,7 +18,9 @@ def test_the_default_is_the_physical_sea_and_scenario_paper_the_paper(cfg):
     assert (c.ship.name, c.ship.U, c.ship.K, c.ship.T) == ("yulong", 7.2, 0.478, 216.0)
     assert c.waves.Hs == 3.0 and c.mc.runs == 64
     assert c.waves.yaw_model == "physical" and c.wave_filter.kind == "kalman" and c.sensors.heading_std_deg > 0
-    assert c.sim.mode == "sampled" and c.controller.c1 == 0.02 and c.ship.rate_max_deg_s == 3.0
+    assert c.sim.mode == "sampled" and c.ship.rate_max_deg_s == 3.0
+    tuned = yaml.safe_load((ROOT / "conf/tuned/physical/eso_bftsm.yaml").read_text())
+    assert c.controller._target_.endswith("EsoBftsm") and c.controller.c1 == tuned["c1"]  # tuned alike
     p = cfg("scenario=paper")
     assert p.waves.yaw_model == "equivalent_rudder" and p.wave_filter.kind == "none" and p.sensors.heading_std_deg == 0
     assert p.sim.mode == "continuous" and p.ship.rate_max_deg_s == 10.0
@@ -33,6 +36,14 @@ def test_run_job_writes_metrics_summary_config(cfg, tmp_path):
     assert {"metric", "mean", "std", "p5", "p50", "p95", "n_ok", "n_diverged"} <= set(s.columns)
     assert (tmp_path / "config.yaml").read_text().startswith("ship:")
     assert not (tmp_path / ".lock").exists()  # a finished job folder keeps no lock file
+
+
+def test_a_job_most_of_whose_replicates_diverge_says_so_in_one_line(cfg, tmp_path, capsys):
+    run_job(cfg("mc.runs=3", "sim.duration=20", "sim.init.dy=5", "sim.diverge_xte=1"), tmp_path)
+    warn = [ln for ln in capsys.readouterr().out.splitlines() if ln.startswith("WARNING")]
+    assert warn == ["WARNING: 3 of 3 replicates diverged (xte 3): the means above are over the 0 that did not"]
+    run_job(cfg("mc.runs=3", "sim.duration=20"), tmp_path / "ok")
+    assert "WARNING" not in capsys.readouterr().out
 
 
 @pytest.mark.parametrize(

@@ -128,6 +128,25 @@ def test_plant_study_pipeline(tmp_path):
     assert len(pd.read_csv(tmp_path / "plant_effect.csv")) == 2
 
 
+def test_compare_pipeline(tmp_path):
+    from pipelines import tune
+
+    run("pipelines.compare", "--quick", "--out", str(tmp_path))
+    cells = pd.read_csv(tmp_path / "cells.csv")
+    assert set(cells.controller) == set(tune.CONTROLLERS) and (cells.n == 6).all()
+    assert cells.cell.nunique() == 3 and cells.failure_ci_hi.between(0, 1).all()
+    paired = pd.read_csv(tmp_path / "paired.csv")
+    # every controller pair in every cell, per metric, with the FDR-adjusted p-value beside the raw one
+    n_pairs = len(tune.CONTROLLERS) * (len(tune.CONTROLLERS) - 1) // 2
+    assert len(paired[paired.metric == "xte_rms_m"]) == 3 * n_pairs
+    ok = paired.wilcoxon_p.notna()
+    assert (paired.p_fdr_bh[ok] >= paired.wilcoxon_p[ok] - 1e-12).all()
+    text = (tmp_path / "finding.md").read_text()
+    assert "Does the paper's ESO-BFTSM beat the others" in text and "against PID" in text
+    for f in ("table.md", "fig_fronts.png", "fig_vs_hs.png"):
+        assert (tmp_path / f).exists()
+
+
 def test_the_benchmarks_scalar_baseline_is_the_same_closed_loop():
     """pipelines.bench's solve_ivp baseline is written without shipmc's code (plain floats): its
     metrics must be shipmc's to within the step error of shipmc at dt = 0.1 s (0.2 %, the accuracy

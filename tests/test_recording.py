@@ -160,8 +160,9 @@ def test_a_comparison_recording_puts_each_controller_on_one_map_and_one_set_of_p
     assert "ESO-BFTSM diverged" in text[0][0]
     t_bftsm, _ = data["/plots/cross_track/eso_bftsm"]["Scalars:scalars"]
     assert t_bftsm.max() == pytest.approx(te[0]) and t_bftsm.max() < 400
-    # the follow view is centred on the first ship: its hull within half a length of the origin
-    _, hulls = data["/follow/eso_bftsm/hull"]["LineStrips2D:strips"]
-    assert np.abs(np.array(hulls[0][0], float)).max() < 126.0
+    # the follow view is centred on a ship that did not diverge (PID, though ESO-BFTSM is listed
+    # first): its hull within a length of the origin from the start to the end
+    _, hulls = data["/follow/pid/hull"]["LineStrips2D:strips"]
+    assert max(np.abs(np.array(h[0], float)).max() for h in (hulls[0], hulls[-1])) < 126.0
     (entry,) = __import__("rerun.chunk", fromlist=["RrdReader"]).RrdReader(str(path)).recordings()
     assert entry.recording_id.endswith("-compare")

@@ -153,3 +153,24 @@ def test_a_job_over_its_time_limit_is_reported(tmp_path):
     assert list(missing.job) == [1] and list(missing.state) == ["TIMEOUT"]
     assert "mc.runs=6000" in missing.overrides[0]
     assert list(pd.read_csv(out / "replicates.csv").job.unique()) == [0]
+
+
+def test_a_tuning_on_slurm_gives_the_local_tuning_trial_for_trial(tmp_path):
+    # two studies as the tasks of one array sharing one journal storage, against the same tuning run locally
+    tiny = ["--controllers", "pid", "backstepping_noeso", "--population", "3", "--generations", "2"]
+    tiny += ["--runs", "2", "--heldout-runs", "2", "sim.duration=20"]
+    for launcher in ("local", "slurm"):
+        out = tmp_path / launcher
+        p = subprocess.run(
+            [sys.executable, "-m", "pipelines.tune", *tiny, "--launcher", launcher, "--workers", "1"]
+            + ["--out", str(out), "--presets", str(out / "presets")],
+            cwd=ROOT,
+            capture_output=True,
+            text=True,
+            timeout=600,
+        )
+        assert p.returncode == 0, p.stderr[-3000:]
+    cols = ["controller", "trial", "xte_rms_m", "rudder_travel_deg", "n_diverged"]
+    local, slurm = (pd.read_csv(tmp_path / k / "trials.csv") for k in ("local", "slurm"))
+    pd.testing.assert_frame_equal(local[cols], slurm[cols], check_exact=True)
+    assert (tmp_path / "slurm" / ".submitit").is_dir()

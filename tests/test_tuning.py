@@ -1,0 +1,149 @@
+"""Tuning alike (pipelines.tune) and the fair comparison's configs: search ranges, candidates in one
+batch, Pareto fronts, the selection rule, presets, determinism and resumption."""
+
+import typing
+
+import numpy as np
+import optuna
+import pandas as pd
+import pytest
+import yaml
+from conftest import CONF
+
+import shipmc
+from pipelines import tune
+from shipmc import api, controllers
+from shipmc.errors import ConfigError
+from shipmc.ranges import range_of
+
+LAWS = (controllers.EsoBftsm, controllers.EsoBntsm, controllers.Backstepping, controllers.PID)
+
+
+@pytest.mark.parametrize("cls", LAWS, ids=lambda c: c.__name__)
+def test_every_search_range_is_a_parameter_inside_its_declared_range(cls):
+    hints = typing.get_type_hints(cls.__init__, include_extras=True)
+    assert cls.SEARCH, "a controller without tunable gains cannot be tuned alike"
+    for k, t in cls.SEARCH.items():
+        r = range_of(hints[k])
+        assert r is not None and r.allows(t.lo) and r.allows(t.hi) and t.lo < t.hi, k
+    assert set(cls.TUNING_FIXED) <= set(hints)
+
+
+def test_the_eso_bandwidth_is_searched_only_where_an_eso_is_used():
+    assert "w0" in controllers.search_space(controllers.Backstepping, {"use_eso": True})
+    assert "w0" not in controllers.search_space(controllers.Backstepping, {"use_eso": False})
+
+
+def test_candidates_in_one_batch_are_the_separate_runs_bit_for_bit():
+    base = ["controller=eso_bntsm", "tuning=none", "controller.anti_windup=true", "mc.runs=2", "sim.duration=30"]
+    gains = [dict(c1=0.03, w0=1.0, k=1e-4), dict(c1=0.1, w0=4.0, tau=6.0, beta=0.05)]
+    df = api.candidates(gains, base)
+    assert df.candidate.tolist() == [0, 0, 1, 1]
+    for i, g in enumerate(gains):
+        ref = shipmc.simulate(base + [f"controller.{k}={v}" for k, v in g.items()])
+        got = df[df.candidate == i].drop(columns="candidate").reset_index(drop=True)
+        pd.testing.assert_frame_equal(got, ref, check_exact=True)
+
+
+def test_candidates_refuse_a_gain_out_of_range_or_unknown_in_one_line():
+    with pytest.raises(ConfigError, match=r"controller.w0=-1.0 is out of range: allowed a finite value > 0"):
+        api.candidates([dict(w0=-1.0)], ["mc.runs=1", "sim.duration=5"])
+    with pytest.raises(ConfigError, match=r"controller.wn: not a parameter of EsoBftsm"):
+        api.candidates([dict(wn=0.1)], ["mc.runs=1", "sim.duration=5"])
+
+
+def test_objectives_count_failures_and_never_average_them():
+    df = pd.DataFrame(
+        dict(
+            candidate=[0, 0, 1, 1],
+            status=["ok", "diverged", "diverged", "diverged"],
+            xte_rms_m=[1.0, np.nan, np.nan, np.nan],
+            rudder_travel_deg=[5.0, np.nan, np.nan, np.nan],
+        )
+    )
+    o = tune.objectives(df)
+    assert o.n_diverged.tolist() == [1, 2]
+    assert o.loc[0, "xte_rms_m"] == 1.0 and np.isnan(o.loc[1, "xte_rms_m"])
+
+
+def test_the_front_is_the_feasible_trials_no_other_beats():
+    rng = np.random.default_rng(3)
+    df = pd.DataFrame(dict(xte_rms_m=rng.uniform(1, 5, 60), rudder_travel_deg=rng.uniform(100, 900, 60)))
+    df["n_diverged"] = (rng.uniform(size=60) < 0.2).astype(int)
+    df["trial"] = range(60)
+    front0 = tune.pareto(df)
+    df = pd.concat([df, front0.iloc[:1].assign(trial=60)], ignore_index=True)  # NSGA-II repeats a candidate
+    front = tune.pareto(df)
+    assert front.trial.tolist() == front0.trial.tolist()  # the repeat is not a second front point
+    feas = df[df.n_diverged == 0]
+    v = feas[["xte_rms_m", "rudder_travel_deg"]].to_numpy()
+
+    def dominated(p):
+        return np.any(np.all(v <= p, axis=1) & np.any(v < p, axis=1))
+
+    assert (front.n_diverged == 0).all()
+    assert not any(dominated(p) for p in front[["xte_rms_m", "rudder_travel_deg"]].to_numpy())
+    rest = feas[~feas.trial.isin(front.trial) & (feas.trial != 60)]
+    assert all(dominated(p) for p in rest[["xte_rms_m", "rudder_travel_deg"]].to_numpy())
+
+
+def test_the_tuned_point_is_the_best_tracker_within_the_budget_that_never_failed():
+    h = pd.DataFrame(
+        dict(
+            controller=["a"] * 4 + ["b"] * 2,
+            trial=[0, 1, 2, 3, 0, 1],
+            xte_rms_m=[1.0, 2.0, 3.0, 0.5, 2.0, 3.0],
+            rudder_travel_deg=[500.0, 300.0, 100.0, 200.0, 600.0, 450.0],
+            n_diverged=[0, 0, 0, 1, 0, 0],
+        )
+    )
+    s = tune.select(h, budget=400.0).set_index("controller")
+    assert s.loc["a", "trial"] == 1 and s.loc["a", "within_budget"]  # trial 3 is better but failed once
+    assert s.loc["b", "trial"] == 1 and not s.loc["b", "within_budget"]  # none within: the least travel
+
+
+def test_the_default_takes_the_tuned_preset_and_the_paper_its_own_gains(cfg):
+    for name in tune.CONTROLLERS:
+        preset = yaml.safe_load((tune.PRESETS / f"{name}.yaml").read_text())
+        c = cfg(f"controller={name}")
+        assert {k: c.controller[k] for k in preset} == preset
+        own, paper = cfg(f"controller={name}", "tuning=none").controller, cfg(f"controller={name}", "scenario=paper")
+        assert all(paper.controller[k] == own[k] for k in preset)  # the paper keeps its gains
+        assert any(preset[k] != own[k] for k in preset)  # and the preset is not a no-op
+    sweep = yaml.safe_load(open(f"{CONF}/sweep/controllers.yaml"))
+    assert sweep["hydra"]["sweeper"]["params"]["controller"].split(",") == list(tune.CONTROLLERS)
+
+
+def _trials(out, name):
+    st = optuna.load_study(study_name=name, storage=tune.storage(out))
+    done = [t for t in st.trials if t.state == optuna.trial.TrialState.COMPLETE]
+    return [(t.params, t.values) for t in done]
+
+
+TINY = ["--controllers", "pid", "--population", "4", "--generations", "2", "--runs", "2", "--heldout-runs", "2"]
+TINY += ["--workers", "1", "sim.duration=20"]
+
+
+@pytest.mark.slow
+def test_tuning_is_deterministic_and_an_interrupted_study_resumes_to_the_same_trials(tmp_path, monkeypatch):
+    a, b = tmp_path / "a", tmp_path / "b"
+    tune.main([*TINY, "--out", str(a), "--presets", str(a / "presets")])
+    tells = {"n": 0}
+    real = optuna.study.Study.tell
+
+    def cut(self, *args, **kw):  # the process dies in the middle of the second generation's tells
+        tells["n"] += 1
+        if tells["n"] == 6:
+            raise KeyboardInterrupt
+        return real(self, *args, **kw)
+
+    monkeypatch.setattr(optuna.study.Study, "tell", cut)
+    with pytest.raises(KeyboardInterrupt):
+        tune.main([*TINY, "--out", str(b), "--presets", str(b / "presets")])
+    monkeypatch.setattr(optuna.study.Study, "tell", real)
+    assert len(_trials(b, "pid")) == 5
+    tune.main([*TINY, "--out", str(b), "--presets", str(b / "presets")])
+    assert _trials(b, "pid") == _trials(a, "pid")
+    assert (a / "presets" / "pid.yaml").read_text() == (b / "presets" / "pid.yaml").read_text()
+    with pytest.raises(SystemExit, match="other settings"):
+        tune.main([*TINY[:-1], "sim.duration=30", "--out", str(b), "--presets", str(b / "presets")])
