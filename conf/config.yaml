@@ -10,8 +10,7 @@ defaults:
   - track: sinusoid
   - guidance: tanh
   - controller: eso_bftsm
-  - tuning: physical   # tuning=none: the controller's own gains (conf/tuning)
-  - optional tuned@controller: ${tuning}/${controller}   # conf/tuned/<tuning>/<controller>.yaml
+  - tuning: physical   # tuning=none: the controller's own gains (conf/tuning, conf/tuned)
   - waves: physical
   - wind: none
   - current: none

@@ -208,10 +208,13 @@ def select(heldout: pd.DataFrame, budget: float) -> pd.DataFrame:
 
 
 def commit() -> str:
+    """The checkout's commit, marked ``+changes`` where tracked files differ from it."""
+
+    def git(*a):
+        return subprocess.run(["git", "-C", str(ROOT), *a], capture_output=True, text=True, check=True).stdout.strip()
+
     try:
-        return subprocess.run(
-            ["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"], capture_output=True, text=True, check=True
-        ).stdout.strip()
+        return git("rev-parse", "--short", "HEAD") + ("+changes" if git("status", "--porcelain", "-uno") else "")
     except (OSError, subprocess.CalledProcessError):
         return "unknown"
 

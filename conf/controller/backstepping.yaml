@@ -5,3 +5,4 @@
 defaults:
   - /schema/controller/backstepping_schema@_here_
   - _self_
+  - optional /tuned@_here_: ${tuning}/backstepping   # the tuning's gains (conf/tuning)

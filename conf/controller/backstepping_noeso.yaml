@@ -2,4 +2,5 @@
 defaults:
   - /schema/controller/backstepping_schema@_here_
   - _self_
+  - optional /tuned@_here_: ${tuning}/backstepping_noeso   # the tuning's gains (conf/tuning)
 use_eso: false

@@ -3,3 +3,4 @@
 defaults:
   - /schema/controller/eso_bftsm_schema@_here_
   - _self_
+  - optional /tuned@_here_: ${tuning}/eso_bftsm   # the tuning's gains (conf/tuning)

@@ -5,3 +5,4 @@
 defaults:
   - /schema/controller/eso_bntsm_schema@_here_
   - _self_
+  - optional /tuned@_here_: ${tuning}/eso_bntsm   # the tuning's gains (conf/tuning)

@@ -4,3 +4,4 @@
 defaults:
   - /schema/controller/pid_schema@_here_
   - _self_
+  - optional /tuned@_here_: ${tuning}/pid   # the tuning's gains (conf/tuning)
