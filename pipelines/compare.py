@@ -83,7 +83,7 @@ def hs_figure(table: pd.DataFrame, path: Path) -> None:
             ax.errorbar(
                 x,
                 g[m],
-                yerr=[g[m] - lo, hi - g[m]],
+                yerr=np.clip([g[m] - lo, hi - g[m]], 0, None),  # a CI's end can round past a mean on it
                 marker="o",
                 ms=2.5,
                 capsize=1.5,

@@ -255,8 +255,12 @@ def figure_fronts(fronts: pd.DataFrame, stars: pd.DataFrame, path: Path, title: 
             ax.errorbar(
                 g.rudder_travel_deg,
                 g.xte_rms_m,
-                yerr=[g.xte_rms_m - g.xte_rms_m_ci_lo, g.xte_rms_m_ci_hi - g.xte_rms_m],
-                xerr=[g.rudder_travel_deg - g.rudder_travel_deg_ci_lo, g.rudder_travel_deg_ci_hi - g.rudder_travel_deg],
+                yerr=np.clip([g.xte_rms_m - g.xte_rms_m_ci_lo, g.xte_rms_m_ci_hi - g.xte_rms_m], 0, None),
+                xerr=np.clip(
+                    [g.rudder_travel_deg - g.rudder_travel_deg_ci_lo, g.rudder_travel_deg_ci_hi - g.rudder_travel_deg],
+                    0,
+                    None,
+                ),
                 marker="o",
                 ms=2.5,
                 lw=0.8,
