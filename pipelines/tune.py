@@ -208,13 +208,15 @@ def select(heldout: pd.DataFrame, budget: float) -> pd.DataFrame:
 
 
 def commit() -> str:
-    """The checkout's commit, marked ``+changes`` where tracked files differ from it."""
+    """The checkout's commit, marked ``+changes`` where tracked files other than the outputs
+    (results/, conf/tuned/) differ from it."""
 
     def git(*a):
         return subprocess.run(["git", "-C", str(ROOT), *a], capture_output=True, text=True, check=True).stdout.strip()
 
     try:
-        return git("rev-parse", "--short", "HEAD") + ("+changes" if git("status", "--porcelain", "-uno") else "")
+        dirty = git("status", "--porcelain", "-uno", "--", ".", ":!results", ":!conf/tuned")
+        return git("rev-parse", "--short", "HEAD") + ("+changes" if dirty else "")
     except (OSError, subprocess.CalledProcessError):
         return "unknown"
 
