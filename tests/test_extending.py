@@ -62,7 +62,15 @@ def _steady_rudder(*over):
     from shipmc import build
     from shipmc.integrator import simulate
 
-    c = _cfg("waves.yaw_model={_target_:mylab.SteadyMoment,w:2e-4}", "sim.duration=300", "track=straight", *over)
+    # the hand-tuned ESO-BFTSM (w0 = 1 rad/s) settles within the window; the tuned default's slower
+    # loop (docs/compare.md) does not in 300 s
+    c = _cfg(
+        "waves.yaw_model={_target_:mylab.SteadyMoment,w:2e-4}",
+        "sim.duration=300",
+        "track=straight",
+        "controller=eso_bftsm_robust",
+        *over,
+    )
     loop = build.build_loop(c, [0])
     rec = Recorder(["delta"])
     simulate(

@@ -40,7 +40,7 @@ def sweep(tmp, name, *over, launcher="joblib"):
 
 
 @pytest.mark.parametrize(
-    "name, n", [("waves", 6), ("speeds", 5), ("tracks", 6), ("controllers", 6), ("paper", 18), ("grid", 1080)]
+    "name, n", [("waves", 6), ("speeds", 5), ("tracks", 6), ("controllers", 5), ("paper", 18), ("grid", 1080)]
 )
 def test_sweep_presets_compose_as_multiruns(name, n):
     from hydra import compose, initialize_config_dir
