@@ -2,7 +2,7 @@
 # Objective: mean cross-track RMS and rudder travel, 16 replicates of mc.seed=1000;
 # any divergence infeasible; NSGA-II, 16 x 8 trials, seed 0; search ranges Backstepping.SEARCH.
 # Chosen: least held-out cross-track RMS with rudder travel <= 400 deg per run on 128 replicates of mc.seed=2000
-# Held out: cross-track RMS 1.66 m, rudder travel 383.5 deg, 0/128 diverged. Trial 119; commit 55aa482, 2026-12-17.
+# Held out: cross-track RMS 1.66 m, rudder travel 383.5 deg, 0/128 diverged. Trial 119; commit 167b941, 2026-12-17.
 c1: 0.030094170872179606
 tau: 6.862955482239985
 w0: 0.40238582569159953
