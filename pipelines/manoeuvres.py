@@ -16,6 +16,7 @@ fig_spiral.png and manoeuvres.md (all generated: rewritten by every run) into re
 from __future__ import annotations
 
 import argparse
+import functools
 from pathlib import Path
 
 import numpy as np
@@ -39,12 +40,19 @@ PLANTS = [
 LINEAR_DRIFT_MAX = 20.0  # deg: beyond it the Clarke model's trial is not reported
 
 
+@functools.cache
+def ship_of(ship, model):
+    """The composed ship config (composed once: a composition takes seconds)."""
+    return cfg_of(f"ship={ship}", f"ship.model={model}").ship
+
+
 def truth_of(ship, model, N=1):
-    return make_truth(cfg_of(f"ship={ship}", f"ship.model={model}").ship, N)
+    return make_truth(ship_of(ship, model), N)
 
 
-def trials(ship, model) -> dict:
-    """One row of manoeuvres.csv: turning circle, zig-zags, IMO criteria."""
+def trials(ship, model, zigzag_dt=0.1) -> dict:
+    """One row of manoeuvres.csv: turning circle, zig-zags (steps of ``zigzag_dt`` [s]: the heading
+    switch is found to a step, 0.1 s puts an overshoot within about 0.03 deg), IMO criteria."""
     tr = truth_of(ship, model)
     s = tr.ship
     row = {"ship": ship, "plant": model, "L_m": s.L, "U_m_s": s.U, "L_over_U_s": s.L / s.U}
@@ -55,7 +63,7 @@ def trials(ship, model) -> dict:
     for k in ("steady_speed_ratio", "steady_drift_deg", "time_90_s"):
         row[k] = tc.get(k, np.nan) if ok_turn else np.nan
     for a in (10, 20):
-        zz = mv.zigzag(tr, np.deg2rad(a), np.deg2rad(a))
+        zz = mv.zigzag(tr, np.deg2rad(a), np.deg2rad(a), dt=zigzag_dt)
         ok = model != "clarke" or mv.max_drift_deg(zz["trace"]) <= LINEAR_DRIFT_MAX
         o = zz["overshoots_deg"] + [np.nan] * 2
         row[f"zz{a}_overshoot1_deg"], row[f"zz{a}_overshoot2_deg"] = (o[0], o[1]) if ok else (np.nan, np.nan)
@@ -165,12 +173,12 @@ def fig_spiral(sp, out):
 def main(argv=None):
     p = argparse.ArgumentParser(description="standard manoeuvres of every ship and truth plant")
     p.add_argument("--out", default="results/manoeuvres")
-    p.add_argument("--quick", action="store_true", help="KVLCC2 only (tests)")
+    p.add_argument("--quick", action="store_true", help="KVLCC2 only, zig-zags in steps of 0.5 s (tests)")
     args = p.parse_args(argv)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     plants = [pm for pm in PLANTS if pm[0] == "kvlcc2"] if args.quick else PLANTS
-    man = pd.DataFrame([trials(s, m) for s, m in plants])
+    man = pd.DataFrame([trials(s, m, zigzag_dt=0.5 if args.quick else 0.1) for s, m in plants])
     fit = pd.DataFrame([nomoto_row(s, m) for s, m in plants])
     deltas = [-20, -10, -5, -2, -1, 1, 2, 5, 10, 20]
     sp = pd.DataFrame([row for s, m in plants for row in spiral_rows(s, m, deltas)])

@@ -8,6 +8,8 @@ from shipmc import montecarlo
 from shipmc.recording import SERIES, read_back
 from shipmc.trace import Trace
 
+pytestmark = pytest.mark.xdist_group("recording")  # one worker: the module fixture runs once
+
 
 @pytest.fixture(scope="module")
 def recorded(tmp_path_factory):

@@ -30,7 +30,13 @@ def _cluster() -> str | None:
 
 
 WHY = _cluster()
-pytestmark = [pytest.mark.slurm, pytest.mark.slow, pytest.mark.skipif(WHY is not None, reason=WHY or "")]
+# one at a time on one worker: the cluster's two CPUs and the time-limit test's timing
+pytestmark = [
+    pytest.mark.slurm,
+    pytest.mark.slow,
+    pytest.mark.xdist_group("slurm"),
+    pytest.mark.skipif(WHY is not None, reason=WHY or ""),
+]
 TINY = ["mc.runs=3", "sim.duration=10"]
 
 
@@ -97,7 +103,7 @@ def test_a_request_no_node_can_meet_is_refused_before_submitting(tmp_path, setti
 
 def test_a_cancelled_task_is_reported_and_resume_runs_only_it(tmp_path):
     out = tmp_path / "s"
-    over = ["mc.runs=16", "sim.duration=200"]
+    over = ["mc.runs=4", "sim.duration=60"]  # a task takes seconds: the sixth is still pending when cancelled
     p = start(out, *over)
     array = wait_for_array(out)
     subprocess.run(["scancel", f"{array}_5"], check=True)  # still pending: two tasks run at a time
@@ -118,12 +124,12 @@ def test_a_cancelled_task_is_reported_and_resume_runs_only_it(tmp_path):
     logs = {int(f.name.split("_")[1]): f.read_text() for f in (out / ".submitit").glob("*_*/*_log.out")
             if f.parent.name.split("_")[0] != array}  # fmt: skip
     assert all("complete, skipped" in logs[j] for j in range(5)) and "complete, skipped" not in logs[5]
-    assert len(pd.read_csv(out / "replicates.csv")) == 6 * 16
+    assert len(pd.read_csv(out / "replicates.csv")) == 6 * 4
 
 
 def test_a_requeued_task_is_waited_for(tmp_path):
     out = tmp_path / "s"
-    p = start(out, "mc.runs=16", "sim.duration=200")
+    p = start(out, "mc.runs=4", "sim.duration=60")
     array = wait_for_array(out)
     t0 = time.time()
     while time.time() - t0 < 60:
@@ -140,18 +146,21 @@ def test_a_requeued_task_is_waited_for(tmp_path):
     _, err = p.communicate(timeout=600)
     assert p.returncode == 0, err[-3000:]
     rep = pd.read_csv(out / "replicates.csv")
-    assert sorted(rep.job.unique()) == list(range(6)) and len(rep) == 6 * 16
+    assert sorted(rep.job.unique()) == list(range(6)) and len(rep) == 6 * 4
 
 
 def test_a_job_over_its_time_limit_is_reported(tmp_path):
     out = tmp_path / "s"
-    # two jobs: 2 replicates (seconds) and 6000 (minutes, over the 1-minute limit)
-    # submitit's warning signal 15 s before the limit (its default, 120 s, would reach both at once)
-    p = run(out, "waves.Hs=3", "mc.runs=2,6000", "hydra.launcher.timeout_min=1", "hydra.launcher.signal_delay_s=15")
+    # two jobs: 20 s simulated (seconds of wall time) and 1e5 s (hours, over the 2-minute limit).
+    # submitit's warning signal 15 s before the limit (its default, 120 s, would reach both at once);
+    # Slurm may send it up to a minute early (its timer's resolution), so the limit is 2 minutes,
+    # not 1: with 1 the short job was signalled 18 s after it started, on a loaded machine before it ended
+    over = ["waves.Hs=3", "mc.runs=2", "record=none", "sim.duration=20,100000"]
+    p = run(out, *over, "hydra.launcher.timeout_min=2", "hydra.launcher.signal_delay_s=15")
     assert p.returncode == 3, p.stderr[-3000:]
     missing = pd.read_csv(out / "missing.csv")
     assert list(missing.job) == [1] and list(missing.state) == ["TIMEOUT"]
-    assert "mc.runs=6000" in missing.overrides[0]
+    assert "sim.duration=100000" in missing.overrides[0]
     assert list(pd.read_csv(out / "replicates.csv").job.unique()) == [0]
 
 

@@ -11,7 +11,8 @@ import pytest
 
 from shipmc import aggregation
 
-pytestmark = pytest.mark.slow  # end-to-end: subprocesses and whole pipelines
+# end-to-end: subprocesses and whole pipelines; on one worker, which runs the module fixture once
+pytestmark = [pytest.mark.slow, pytest.mark.xdist_group("sweeps")]
 
 ROOT = Path(__file__).resolve().parents[1]
 TINY = ["mc.runs=3", "sim.duration=10"]

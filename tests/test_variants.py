@@ -278,7 +278,7 @@ def test_current_is_held_with_the_crab_angle():
         "controller=eso_bftsm_robust",
         "sim.mode=sampled",
         "sim.dt=0.1",
-        "sim.duration=2000",
+        "sim.duration=600",  # settled by 300 s (heading within 5e-4 rad, offset 0.02 m)
     )
     loop = build.build_loop(c, [0])
     st = build.settings(c)
