@@ -202,9 +202,10 @@ def _final_state(dt, scheme):
 
 @pytest.mark.slow
 def test_etdrk4_converges_at_its_order():
-    """ETD-RK4 against an RK4 reference at dt = 0.02 s (its error under 0.1 % of ETD-RK4's at 0.15 s): the observed order between dt = 0.3 and
-    0.15 s is about 3 (Cox-Matthews' stiff order at w0 dt = 0.3-0.6); a wrong stage combination
-    (e.g. stage c with P2 N_b instead of P2 (2 N_b - N_u)) drops it below 2."""
+    """ETD-RK4 against an RK4 reference at dt = 0.02 s (within 0.03 % of one at 0.005 s, relative
+    to ETD-RK4's error at 0.15 s): the observed order between dt = 0.3 and 0.15 s is about 3
+    (Cox-Matthews' stiff order at w0 dt = 0.3-0.6); a wrong stage combination (e.g. stage c with
+    P2 N_b instead of P2 (2 N_b - N_u)) drops it below 2."""
     ref = _final_state(0.02, "rk4")
     e1, e2 = (np.abs(_final_state(h, "etdrk4") - ref) for h in (0.3, 0.15))
     order = np.log2(e1 / e2)
