@@ -30,7 +30,7 @@ from hydra.errors import InstantiationException
 from omegaconf import DictConfig
 
 from . import aggregation, build, config, files, manifest, montecarlo
-from .errors import ConfigError, Interrupted
+from .errors import ConfigError, raise_interrupted
 from .loop import ClosedLoop
 from .progress import JobProgress, job_label
 from .validation import validate
@@ -106,6 +106,8 @@ def run_job(cfg: DictConfig, out: Path, label: str = "", overrides=()) -> pd.Dat
             df = _resumed(cfg, out, text)
             if df is not None:
                 return df
+        else:  # finished results of another config (a repeated timestamped folder) are never replaced
+            manifest.refuse_other_config(out, text, resume=False)
         check_space(cfg, out)
         t0 = time.perf_counter()
         progress = JobProgress(label, bar=not label)  # a sweep's jobs (labelled) share the terminal
@@ -183,10 +185,6 @@ def check_space(cfg: DictConfig, out: Path) -> None:
         )
 
 
-def _raise_interrupted(signum, _frame):
-    raise Interrupted(signum)
-
-
 def input_error(e: BaseException) -> ConfigError | None:
     """The ConfigError behind ``e`` (Hydra wraps errors raised while instantiating), or None."""
     while e is not None:
@@ -203,7 +201,7 @@ def main(cfg: DictConfig) -> None:
     out = Path(HydraConfig.get().runtime.output_dir)
     # SIGTERM (a scheduler's stop) as an exception: workers and recordings are closed on the way out
     if threading.current_thread() is threading.main_thread():  # a launcher may run jobs in threads
-        signal.signal(signal.SIGTERM, _raise_interrupted)
+        signal.signal(signal.SIGTERM, raise_interrupted)
     if multiprocessing.parent_process() is not None:
         # a launcher's worker process (joblib's loky): it stops when the sweep's parent is killed
         # (SIGKILL leaves the parent no chance to stop it) instead of running its job to the end

@@ -11,15 +11,23 @@
 
 from __future__ import annotations
 
+import atexit
+import contextlib
 import importlib.util
 import logging
 import os
+import signal
+import sys
+import threading
+import traceback
+from pathlib import Path
 
 from hydra.experimental.callback import Callback
 from omegaconf import DictConfig
 
-from . import aggregation
+from . import aggregation, manifest
 from .comparison import compare_sweep
+from .errors import ConfigError, raise_interrupted
 from .progress import SWEPT_ENV, SweepWatcher, n_jobs
 
 log = logging.getLogger("shipmc")
@@ -54,16 +62,64 @@ class SlurmCallback(Callback):
 
 
 class AggregateCallback(Callback):
-    """Aggregate the sweep folder when a multirun ends (and write its comparison recordings)."""
+    """Hold the sweep folder's lock for the whole multirun, and aggregate the folder when the
+    multirun ends (and write its comparison recordings).
+
+    The lock (``shipmc.manifest.lock``, as a job holds on its own folder) refuses a second sweep
+    into a folder while a first one writes there, in one line and exit 2, before Hydra writes
+    anything into it. Hydra turns a callback's exception into a warning and exits 0: a failed aggregate is reported
+    here instead, in one line with the command that finishes it, and exits 1 (130 or 143 when
+    interrupted). The jobs' results are kept either way."""
+
+    def on_multirun_start(self, config: DictConfig, **kwargs) -> None:
+        held = contextlib.ExitStack()
+        try:
+            held.enter_context(manifest.lock(Path(config.hydra.sweep.dir)))
+        except ConfigError as e:
+            print(f"error: {e}", file=sys.stderr)
+            raise SystemExit(2) from None
+        atexit.register(held.close)  # also when the launcher ends the multirun with SystemExit
+        _LOCKS.append(held)
 
     def on_multirun_end(self, config: DictConfig, **kwargs) -> None:
-        out = aggregation.aggregate(config.hydra.sweep.dir)
-        n = out["replicates"]["job"].nunique()
-        log.info("aggregated %d jobs into %s", n, config.hydra.sweep.dir)
-        rc = config.get("record")
-        if rc is not None and rc.get("compare") and rc.replicates:
-            for path in compare_sweep(config.hydra.sweep.dir, rc.replicates[0]):
-                log.info("comparison recording: rerun %s", path)
+        try:
+            self._aggregate(config)
+        finally:
+            while _LOCKS:
+                _LOCKS.pop().close()
+
+    def _aggregate(self, config: DictConfig) -> None:
+        sweep_dir = config.hydra.sweep.dir
+        finish = f"the jobs' results are kept; finish with: python -m pipelines.aggregate {sweep_dir}"
+        if threading.current_thread() is threading.main_thread():
+            signal.signal(signal.SIGTERM, raise_interrupted)  # a scheduler's stop, as during a job
+        try:
+            out = aggregation.aggregate(sweep_dir)
+            log.info("aggregated %d jobs into %s", out["replicates"]["job"].nunique(), sweep_dir)
+            rc = config.get("record")
+            if rc is not None and rc.get("compare") and rc.replicates:
+                for path in compare_sweep(sweep_dir, rc.replicates[0]):
+                    log.info("comparison recording: rerun %s", path)
+        except KeyboardInterrupt as e:
+            signum = getattr(e, "signum", signal.SIGINT)
+            print(
+                f"interrupted ({signal.Signals(signum).name}) while aggregating {sweep_dir}: {finish}", file=sys.stderr
+            )
+            raise SystemExit(128 + signum) from None
+        except FileNotFoundError as e:  # no job finished: each failed job said why
+            print(f"error: {e}", file=sys.stderr)
+            raise SystemExit(1) from None
+        except OSError as e:
+            where = e.filename or sweep_dir
+            print(
+                f"error: cannot write the sweep's tables into {sweep_dir}: {e.strerror or e} ({where}); {finish}",
+                file=sys.stderr,
+            )
+            raise SystemExit(1) from None
+        except Exception:
+            traceback.print_exc()  # a bug: the whole traceback helps
+            print(f"error: the aggregate of {sweep_dir} failed (traceback above); {finish}", file=sys.stderr)
+            raise SystemExit(1) from None
 
 
 class ProgressCallback(Callback):
@@ -90,6 +146,7 @@ class ProgressCallback(Callback):
             _WATCHERS.pop().stop()
 
 
-#: the running watcher, kept out of the callback: Hydra pickles its callbacks into the launcher's
-#: workers, and a thread cannot be pickled
+#: the sweep folder's lock and the running watcher, kept out of the callbacks: Hydra pickles its
+#: callbacks into the launcher's workers, and neither an open file nor a thread can be pickled
+_LOCKS: list[contextlib.ExitStack] = []
 _WATCHERS: list[SweepWatcher] = []

@@ -19,6 +19,7 @@ from hydra import initialize_config_module
 from hydra._internal.core_plugins.basic_sweeper import BasicSweeper
 from hydra.core.override_parser.overrides_parser import OverridesParser
 from hydra.errors import HydraException
+from omegaconf import OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 
 from . import app, callbacks, config, manifest
@@ -87,32 +88,41 @@ def precheck(args) -> None:
             keys.append((key, o.input_line))
             choices.append(values)
         base = [line if v[0] is None else f"{k}={v[0]}" for (k, line), v in zip(keys, choices)]
-        variants = [base] + [
-            base[:i] + [f"{k}={v}"] + base[i + 1 :] for i, ((k, _), vs) in enumerate(zip(keys, choices)) for v in vs[1:]
-        ]
-        for over in variants:
-            validate(compose(over))
+        first = compose(base)
+        validate(first)
+        for i, ((k, line), vs) in enumerate(zip(keys, choices)):
+            seen = [(vs[0], OmegaConf.select(first, k.lstrip("+~")))]
+            for v in vs[1:]:
+                c = compose(base[:i] + [f"{k}={v}"] + base[i + 1 :])
+                validate(c)
+                value = OmegaConf.select(c, k.lstrip("+~"))
+                same = next((w for w, x in seen if x is not None and x == value), None)
+                if same is not None:
+                    # the same job twice: its replicates would be counted twice, narrowing the CI
+                    raise ConfigError(f"{line}: {same} and {v} are the same value; allowed: distinct values")
+                seen.append((v, value))
     except (HydraException, OmegaConfBaseException) as e:
         raise ConfigError(_one_line(e, [a for a in args if not a.startswith("-")])) from None
     given = dict(a.split("=", 1) for a in args if a.startswith(("hydra.run.dir=", "hydra.sweep.dir=")))
     multirun = asks_multirun(args)
     out = given.get("hydra.sweep.dir" if multirun else "hydra.run.dir")
     check_writable(Path(out or "results"))
-    if out and any(a.lower() == "resume=true" for a in args):
-        check_resume(Path(out), [a for a in args if not a.startswith("-")], multirun)
+    if out and Path(out).is_dir():
+        resume = any(a.lower() == "resume=true" for a in args)
+        check_finished(Path(out), [a for a in args if not a.startswith("-")], multirun, resume)
 
 
-def check_resume(out: Path, args, multirun: bool) -> None:
-    """A resume into a folder whose finished jobs hold another config is refused here, before
-    Hydra starts and rewrites their ``.hydra/`` files: each finished job's config, composed as the
-    new command would compose it (Hydra's own job list for a sweep), against its manifest."""
+def check_finished(out: Path, args, multirun: bool, resume: bool) -> None:
+    """A run or resume into a folder whose finished jobs hold another config is refused here,
+    before Hydra starts and rewrites their ``.hydra/`` files: each finished job's config, composed
+    as the new command would compose it (Hydra's own job list for a sweep), against its manifest."""
     if multirun:
         folders = [(out / str(i), over) for i, over in enumerate(sweep_jobs(args))]
     else:
         folders = [(out, [a for a in args if not a.startswith("hydra.")])]
     for folder, over in folders:
         if manifest.read(folder) is not None:  # finished: composed only then (unfinished jobs run)
-            manifest.refuse_other_config(folder, manifest.config_text(compose(over)))
+            manifest.refuse_other_config(folder, manifest.config_text(compose(over)), resume)
 
 
 def check_writable(folder: Path) -> None:

@@ -18,3 +18,9 @@ class Interrupted(KeyboardInterrupt):
 
     def __reduce__(self):  # it crosses from a worker process to its parent
         return Interrupted, (self.signum,)
+
+
+def raise_interrupted(signum, _frame):
+    """A signal handler: SIGTERM as :class:`Interrupted`, so that the code it stops closes what it
+    holds on the way out."""
+    raise Interrupted(signum)

@@ -4,7 +4,9 @@ A job is finished when its ``manifest.json`` exists and agrees with its ``metric
 manifest is written last, atomically, and holds:
 
 =====================  =========================================================================
-``config_sha256``      SHA-256 of the resolved config (``config.yaml``, without ``resume``)
+``config_sha256``      SHA-256 of the resolved config (``config.yaml``, without ``resume`` and the
+                       settings that change no number, ``mc.workers`` and ``mc.batch``) and of
+                       the content of the data files it names (route CSVs)
 ``overrides``          the job's command-line overrides (``waves.Hs=3``, ...): what the sweep's
                        aggregate labels it with (Hydra's ``.hydra/`` files are rewritten by a
                        later run into the same folder, so they are not read)
@@ -67,15 +69,26 @@ def write(job_dir: Path, config_text: str, overrides, rows: int) -> dict:
 
 
 def read(job_dir: Path) -> dict | None:
-    """The manifest of a finished, intact job, or None (never finished, damaged or edited)."""
+    """The manifest of a finished, intact job, or None (never finished, damaged or edited): its
+    metrics.csv has the hash and the number of rows the manifest says, and its config.yaml (with
+    the data files it names, as they are now) the config hash."""
     job_dir = Path(job_dir)
     try:
         m = json.loads((job_dir / NAME).read_text())
-        if sha256(job_dir / "metrics.csv") != m["metrics_sha256"]:
+        metrics = job_dir / "metrics.csv"
+        if sha256(metrics) != m["metrics_sha256"] or _rows(metrics) != m["rows"]:
+            return None
+        if config_sha256((job_dir / "config.yaml").read_text()) != m["config_sha256"]:
             return None
         return m
     except (OSError, ValueError, KeyError):
         return None
+
+
+def _rows(csv: Path) -> int:
+    """Data rows of a CSV written by shipmc (a header line, one line per row, no quoted newlines)."""
+    with open(csv, "rb") as f:
+        return sum(block.count(b"\n") for block in iter(lambda: f.read(1 << 20), b"")) - 1
 
 
 def state(job_dir: Path) -> str:
@@ -87,8 +100,32 @@ def state(job_dir: Path) -> str:
     return "damaged" if (job_dir / "metrics.csv").exists() or (job_dir / NAME).exists() else "missing"
 
 
+#: settings that change how fast a job runs, never its numbers (same seed, same numbers whatever
+#: the batch or the number of workers): a resume that changes only these is the same job
+PERFORMANCE_ONLY = (("mc", "workers"), ("mc", "batch"))
+
+
 def config_sha256(config_text: str) -> str:
-    return hashlib.sha256(config_text.encode()).hexdigest()
+    """SHA-256 of the config without the :data:`PERFORMANCE_ONLY` settings, and of the content of
+    every data file it names (a route CSV, a plug-in's table): an edited file is another config."""
+    c = OmegaConf.create(config_text)
+    for group, key in PERFORMANCE_ONLY:
+        if key in c.get(group, {}):
+            del c[group][key]
+    text = OmegaConf.to_yaml(c)
+    files = sorted({v for v in _strings(OmegaConf.to_container(c)) if os.path.isfile(v)})
+    text += "".join(f"# data {f} {sha256(Path(f))}\n" for f in files)
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+def _strings(node):
+    if isinstance(node, dict):
+        node = list(node.values())
+    if isinstance(node, list):
+        for v in node:
+            yield from _strings(v)
+    elif isinstance(node, str):
+        yield node
 
 
 def config_text(cfg) -> str:
@@ -99,13 +136,16 @@ def config_text(cfg) -> str:
     return OmegaConf.to_yaml(c)
 
 
-def refuse_other_config(job_dir: Path, text: str) -> dict | None:
+def refuse_other_config(job_dir: Path, text: str, resume: bool = True) -> dict | None:
     """The manifest of the finished job in ``job_dir`` (None if it has none), refusing one that
-    holds the results of a config other than ``text``: resume never writes into it."""
+    holds the results of a config other than ``text``: neither a resume nor a new run writes into
+    it (a new run of the same config rewrites the same numbers)."""
     m = read(job_dir)
     if m is not None and m["config_sha256"] != config_sha256(text):
+        held = " ".join(m["overrides"]) or "the defaults"
         raise ConfigError(
-            f"resume=true: {job_dir} holds results of a different config; allowed: the same config, or a new folder"
+            f"{'resume=true: ' if resume else ''}{job_dir} holds the finished results of a different config "
+            f"({held}); allowed: the same config, or a new folder (hydra.run.dir / hydra.sweep.dir)"
         )
     return m
 

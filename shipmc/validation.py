@@ -171,6 +171,16 @@ def validate(cfg: DictConfig) -> None:
         _check(_finite(s.Ts) and s.Ts >= s.dt, "sim.Ts", s.Ts, f">= sim.dt = {s.dt} s")
         ratio = s.Ts / s.dt
         _check(abs(ratio - round(ratio)) < 1e-9, "sim.Ts", s.Ts, f"a whole multiple of sim.dt = {s.dt} s")
+        # the autopilot's samples cover the run: a Ts beyond the duration computes no metric, and
+        # a duration that is not a whole number of samples would end between two of them
+        _check(s.Ts <= s.duration, "sim.Ts", s.Ts, f"<= sim.duration = {s.duration} s")
+        samples = s.duration / s.Ts
+        _check(
+            abs(samples - round(samples)) < 1e-9 * max(1.0, samples),
+            "sim.duration",
+            s.duration,
+            f"a whole number of autopilot samples sim.Ts = {s.Ts} s",
+        )
     _check(s.scheme in ("rk4", "etdrk4"), "sim.scheme", s.scheme, "rk4, etdrk4")
     w0 = cfg.controller.get("w0")
     if s.mode == "continuous" and s.scheme == "rk4" and w0 is not None:

@@ -245,6 +245,9 @@ def test_resume_refuses_a_different_config(tmp_path):
         ("current=uniform current.speed=-1", "current.speed=-1.0"),
         ("mc.perturb.K_pct=150", "mc.perturb.K_pct=150.0"),
         ("metrics.xte_band=0", "metrics.xte_band=0.0"),
+        # metrics over no autopilot sample, or a tail dropped between two
+        ("sim.mode=sampled sim.Ts=20 sim.duration=10", "sim.Ts=20.0 is out of range: allowed <= sim.duration"),
+        ("sim.mode=sampled sim.Ts=0.3 sim.duration=10", "a whole number of autopilot samples sim.Ts = 0.3 s"),
     ],
 )
 def test_numbers_that_would_change_the_physics_silently_are_refused(override, says):
@@ -535,3 +538,126 @@ def test_a_killed_sweep_parent_leaves_no_job_running(tmp_path):
             os.kill(int(pid), signal.SIGKILL)
     assert not busy, f"still computing after the parent was killed: {busy}"
     assert not list(out.glob("*/metrics.csv"))  # the killed jobs left no results to be mistaken for done
+
+
+def test_a_swept_value_given_twice_is_refused():
+    """waves.Hs=2,2.0 would run the same job twice and count its replicates twice (n doubled, the
+    confidence interval narrowed)."""
+    with pytest.raises(ConfigError, match=re.escape("waves.Hs=2,2.0,3: 2 and 2.0 are the same value")):
+        precheck(["-m", "waves.Hs=2,2.0,3", "mc.runs=2"])
+    with pytest.raises(ConfigError, match="pid and pid are the same value"):
+        precheck(["-m", "controller=pid,eso_bftsm,pid", "mc.runs=2"])
+    precheck(["-m", "waves.Hs=2,3", "mc.runs=2"])  # distinct values pass
+
+
+def test_finished_results_of_another_config_are_never_replaced(tmp_path):
+    from shipmc.app import run_job
+
+    tiny = ("mc.runs=2", "sim.duration=5", "record=none")
+    run_job(make_cfg(*tiny), tmp_path, overrides=["mc.runs=2"])
+    files = {f: f.read_bytes() for f in tmp_path.rglob("*") if f.is_file()}
+    with pytest.raises(ConfigError) as e:  # a repeated timestamped folder, another config
+        run_job(make_cfg(*tiny, "waves.Hs=4"), tmp_path)
+    assert str(e.value).startswith(f"{tmp_path} holds the finished results of a different config (mc.runs=2)")
+    assert {f: f.read_bytes() for f in tmp_path.rglob("*") if f.is_file()} == files
+    run_job(make_cfg(*tiny), tmp_path, overrides=["mc.runs=2"])  # the same config may run again
+    assert {f: f.read_bytes() for f in tmp_path.rglob("*") if f.is_file()} == files  # the same numbers
+    # settings that change no number are the same job: a resume that changes them skips it
+    run_job(make_cfg(*tiny, "mc.workers=1", "mc.batch=1", "resume=true"), tmp_path)
+    assert {f: f.read_bytes() for f in tmp_path.rglob("*") if f.is_file()} == files
+
+
+def test_an_edited_data_file_makes_its_results_stale(tmp_path):
+    from shipmc import manifest
+    from shipmc.app import run_job
+
+    route = tmp_path / "route.csv"
+    route.write_text("x_m,y_m\n0,0\n2000,0\n2000,2000\n")
+    over = ("track=route_csv", f"track.path={route}", "mc.runs=2", "sim.duration=5", "record=none")
+    run_job(make_cfg(*over), tmp_path / "job")
+    assert manifest.state(tmp_path / "job") == "finished"
+    route.write_text("x_m,y_m\n0,0\n2000,0\n2000,-2000\n")  # the route turns the other way now
+    assert manifest.state(tmp_path / "job") == "damaged"  # resume reruns it, the aggregate leaves it out
+
+
+def test_a_manifest_checks_its_rows_and_config(tmp_path):
+    from shipmc import manifest
+    from shipmc.app import run_job
+
+    run_job(make_cfg("mc.runs=3", "sim.duration=5", "record=none"), tmp_path)
+    m = (tmp_path / "manifest.json").read_text()
+    (tmp_path / "manifest.json").write_text(m.replace('"rows": 3', '"rows": 4'))
+    assert manifest.state(tmp_path) == "damaged"
+    (tmp_path / "manifest.json").write_text(m)
+    assert manifest.state(tmp_path) == "finished"
+    cfg = (tmp_path / "config.yaml").read_text()
+    (tmp_path / "config.yaml").write_text(cfg.replace("runs: 3", "runs: 30"))
+    assert manifest.state(tmp_path) == "damaged"
+
+
+@pytest.mark.slow
+def test_a_sweep_into_a_folder_another_sweep_writes_is_refused_before_hydra_writes(tmp_path):
+    from shipmc import manifest
+
+    out = tmp_path / "sweep"
+    with manifest.lock(out):  # a first sweep, still running
+        p = _sweep(out, "mc.runs=2")
+    assert p.returncode == 2 and p.stderr.count("\n") == 1, p.stderr[-2000:]
+    assert f"another shipmc is writing there (pid {os.getpid()})" in p.stderr
+    assert sorted(f.name for f in out.iterdir()) == []  # no multirun.yaml, no job folder
+
+
+@pytest.mark.slow
+def test_a_sweep_into_finished_jobs_of_another_config_is_refused_before_hydra_writes(tmp_path):
+    out = tmp_path / "sweep"
+    assert _sweep(out, "mc.runs=3").returncode == 0
+    stamps = {f: f.stat().st_mtime_ns for f in out.rglob("*") if f.is_file()}
+    r = _sweep(out, "mc.runs=4")
+    assert r.returncode == 2 and r.stderr.count("\n") == 1 and "finished results of a different config" in r.stderr
+    assert {f: f.stat().st_mtime_ns for f in out.rglob("*") if f.is_file()} == stamps
+
+
+@pytest.mark.slow
+def test_a_failed_aggregate_is_one_line_exit_1_with_the_command_that_finishes_it(tmp_path):
+    out = tmp_path / "sweep"
+    out.mkdir()
+    (out / "tables").write_text("in the way")  # the aggregate cannot make its tables folder
+    p = _sweep(out, "mc.runs=2")
+    assert p.returncode == 1, p.stderr[-2000:]
+    last = p.stderr.strip().splitlines()[-1]
+    assert last.startswith(f"error: cannot write the sweep's tables into {out}") and "UserWarning" not in p.stderr
+    assert last.endswith(f"finish with: python -m pipelines.aggregate {out}")
+    assert all((out / str(j) / "metrics.csv").exists() for j in (0, 1))  # the jobs' results are kept
+    (out / "tables").unlink()
+    fin = subprocess.run(
+        [sys.executable, "-m", "pipelines.aggregate", str(out)], cwd=ROOT, capture_output=True, text=True
+    )
+    assert fin.returncode == 0 and len(pd.read_csv(out / "replicates.csv")) == 4
+
+
+@pytest.mark.parametrize(
+    "fault, code, says",
+    [
+        (lambda: shipmc.errors.Interrupted(signal.SIGTERM), 143, "interrupted (SIGTERM) while aggregating"),
+        (lambda: OSError(28, "No space left on device"), 1, "error: cannot write the sweep's tables"),
+        (lambda: RuntimeError("a bug"), 1, "error: the aggregate of"),
+    ],
+)
+def test_every_failure_of_the_aggregate_exits_non_zero(tmp_path, monkeypatch, capsys, fault, code, says):
+    from omegaconf import OmegaConf
+
+    from shipmc import aggregation, callbacks
+
+    def fail(_dir):
+        raise fault()
+
+    monkeypatch.setattr(aggregation, "aggregate", fail)
+    cb = callbacks.AggregateCallback()
+    config = OmegaConf.create({"hydra": {"sweep": {"dir": str(tmp_path)}}})
+    cb.on_multirun_start(config)
+    with pytest.raises(SystemExit) as e:
+        cb.on_multirun_end(config)
+    assert e.value.code == code
+    last = capsys.readouterr().err.strip().splitlines()[-1]
+    assert says in last and last.endswith(f"finish with: python -m pipelines.aggregate {tmp_path}")
+    assert not (tmp_path / ".lock").exists()  # the sweep's lock goes with it
