@@ -69,7 +69,8 @@ class ShipConf:
     L: A[float, positive("m")] = MISSING  # length between perpendiculars
     B: A[float, positive("m")] = MISSING  # beam
     d: A[float, positive("m")] = MISSING  # draught
-    Cb: A[float, between(0, 1, lo_open=True)] = MISSING  # block coefficient
+    # block coefficient: displacement hulls (the sea's waterplane coefficient (1 + 2 Cb)/3 needs Cb < 1)
+    Cb: A[float, between(0.3, 0.95)] = MISSING
     U: A[float, positive("m/s")] = MISSING  # speed of the K, T data
     K: A[float, positive("1/s")] = MISSING  # Nomoto gain
     T: A[float, positive("s")] = MISSING  # Nomoto time constant

@@ -156,6 +156,7 @@ def validate(cfg: DictConfig) -> None:
         s.duration,
         f"a whole number of steps sim.dt = {s.dt} s (it would simulate {round(steps) * s.dt:g} s)",
     )
+    _check_consistency(cfg)
     for k in ("K_pct", "T_pct", "alpha_pct"):
         v = mc.perturb[k]
         _check(
@@ -203,3 +204,39 @@ def validate(cfg: DictConfig) -> None:
         cfg.wave_filter.kind,
         "none, kalman, notch",
     )
+
+
+def _check_consistency(cfg: DictConfig) -> None:
+    """Values each inside its range whose combination means nothing: a ship wider than long, speed
+    tables that cannot be interpolated, MMG coefficients of another hull, a start already beyond the
+    divergence limits (every replicate would count as a controller failure at t = 0), a recorded
+    replicate twice or one the job does not run."""
+    sh, s, rc = cfg.ship, cfg.sim, cfg.record
+    _check(sh.B < sh.L, "ship.B", sh.B, f"< ship.L = {sh.L} m")
+    _check(sh.d < sh.B, "ship.d", sh.d, f"< ship.B = {sh.B} m")
+    if sh.table_U is not None:
+        U = list(sh.table_U)
+        _check(all(a < b for a, b in zip(U, U[1:])), "ship.table_U", U, "increasing speeds")
+        for k in ("table_K", "table_T", "table_n3"):
+            t = sh.get(k)
+            _check(t is None or len(t) == len(U), f"ship.{k}", t, f"one value per ship.table_U speed ({len(U)})")
+    if sh.get("mmg") is not None:
+        hull = sh.Cb * sh.L * sh.B * sh.d
+        _check(
+            abs(sh.mmg.nabla / hull - 1) <= 0.1,
+            "ship.mmg.nabla",
+            sh.mmg.nabla,
+            f"within 10 % of the ship's Cb L B d = {hull:.6g} m^3 (MMG coefficients belong to one hull)",
+        )
+    init = s.init
+    _check(abs(init.dy) < s.diverge_xte, "sim.init.dy", init.dy, f"|dy| < sim.diverge_xte = {s.diverge_xte} m")
+    _check(
+        abs(init.r_deg_s) < s.diverge_r_deg_s,
+        "sim.init.r_deg_s",
+        init.r_deg_s,
+        f"|r| < sim.diverge_r_deg_s = {s.diverge_r_deg_s} deg/s",
+    )
+    if rc.sink != "none":
+        reps = list(rc.replicates)
+        _check(len(set(reps)) == len(reps), "record.replicates", reps, "distinct replicates")
+        _check(all(r < cfg.mc.runs for r in reps), "record.replicates", reps, f"replicates < mc.runs = {cfg.mc.runs}")

@@ -248,6 +248,17 @@ def test_resume_refuses_a_different_config(tmp_path):
         # metrics over no autopilot sample, or a tail dropped between two
         ("sim.mode=sampled sim.Ts=20 sim.duration=10", "sim.Ts=20.0 is out of range: allowed <= sim.duration"),
         ("sim.mode=sampled sim.Ts=0.3 sim.duration=10", "a whole number of autopilot samples sim.Ts = 0.3 s"),
+        # each inside its range, meaningless together
+        ("ship.Cb=1", "ship.Cb=1.0 is out of range: allowed [0.3, 0.95]"),  # the sea divided by 1 - Cb
+        ("ship.B=200", "ship.B=200.0 is out of range: allowed < ship.L = 126.0 m"),
+        ("ship.d=30", "ship.d=30.0 is out of range: allowed < ship.B = 20.8 m"),
+        ("ship=frigate ship.table_U=[9,6,12]", "ship.table_U=[9.0, 6.0, 12.0] is out of range: allowed increasing"),
+        ("ship=frigate ship.table_K=[0.1,0.2]", "allowed one value per ship.table_U speed (3)"),
+        ("ship=kvlcc2 ship.model=mmg ship.L=10 ship.B=5 ship.d=2", "ship.mmg.nabla=312600.0 is out of range"),
+        ("sim.init.dy=2000", "sim.init.dy=2000.0 is out of range: allowed |dy| < sim.diverge_xte = 1000.0 m"),
+        ("sim.init.r_deg_s=40", "sim.init.r_deg_s=40.0 is out of range: allowed |r| < sim.diverge_r_deg_s"),
+        ("record=save record.replicates=[3,3] mc.runs=5", "record.replicates=[3, 3] is out of range: allowed distinct"),
+        ("record=save record.replicates=[7] mc.runs=5", "allowed replicates < mc.runs = 5"),
     ],
 )
 def test_numbers_that_would_change_the_physics_silently_are_refused(override, says):
