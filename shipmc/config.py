@@ -66,19 +66,21 @@ class ShipConf:
     scaling, or the speed table where one is given)."""
 
     name: str = MISSING
-    L: A[float, positive("m")] = MISSING  # length between perpendiculars
+    # length between perpendiculars: model ships to the longest ever built (458 m)
+    L: A[float, between(1, 500, "m")] = MISSING
     B: A[float, positive("m")] = MISSING  # beam
     d: A[float, positive("m")] = MISSING  # draught
     # block coefficient: displacement hulls (the sea's waterplane coefficient (1 + 2 Cb)/3 needs Cb < 1)
     Cb: A[float, between(0.3, 0.95)] = MISSING
-    U: A[float, positive("m/s")] = MISSING  # speed of the K, T data
+    # speed of the K, T data; 0.1 m/s (below, no steerage: the Nomoto scaling divides by U) to 30 (58 kn)
+    U: A[float, between(0.1, 30, "m/s")] = MISSING
     K: A[float, positive("1/s")] = MISSING  # Nomoto gain
     T: A[float, positive("s")] = MISSING  # Nomoto time constant
     alpha: A[float, nonneg("s^3")] = 0.0  # Norrbin cubic coefficient
     # Norrbin's linear coefficient; None: 1/K, so a1 = 1/T (docs/model.md)
     norrbin_beta: A[float | None, positive(note="or null: 1/K, a1 = 1/T")] = None
-    speed: A[float | None, positive("m/s", "or null: U")] = None
-    table_U: A[list[float] | None, positive("m/s")] = None
+    speed: A[float | None, between(0.1, 30, "m/s", "or null: U")] = None
+    table_U: A[list[float] | None, between(0.1, 30, "m/s")] = None
     table_K: A[list[float] | None, positive("1/s")] = None
     table_T: A[list[float] | None, positive("s")] = None
     table_n3: A[list[float] | None, nonneg("s^2")] = None
@@ -96,10 +98,11 @@ class ShipConf:
 
 @dataclass
 class WavesConf:
-    Hs: A[float, nonneg("m", "0 = calm sea")] = 3.0  # significant wave height
+    # significant wave height; 20 m: beyond the highest measured (about 19 m)
+    Hs: A[float, between(0, 20, "m", "0 = calm sea")] = 3.0
     chi_deg: A[float, finite("deg")] = 45.0  # encounter angle (0 following, 180 head seas)
     spectrum: Any = MISSING  # group waves/spectrum: pm | jonswap | ittc (a _target_ node), or a name
-    n_components: A[int, nonneg()] = 64
+    n_components: A[int, between(0, 4096)] = 64  # 4096: about 100 MB per 1024 replicates
     f_lo: A[float, positive(note="x omega_p")] = 0.5
     f_hi: A[float, positive(note="x omega_p")] = 5.0
     # physical (the sea acting through the hull, shipmc/sea.py) | equivalent_rudder | froude_krylov |

@@ -123,7 +123,7 @@ class EsoBftsm(_SlidingDSC):
         eta: A[float, nonneg("1/s^2")] = 0.01,
         anti_windup: bool = False,
         use_r_hat: bool = False,
-        w0: A[float, positive("rad/s")] = 100.0,
+        w0: A[float, between(0, 1e4, "rad/s", lo_open=True)] = 100.0,
     ):
         self.w0 = w0
         self.c1, self.tau, self.gamma, self.lam = c1, tau, gamma, lam
@@ -168,7 +168,7 @@ class EsoBntsm(_SlidingDSC):
         phi: A[float, positive("rad")] = 1e-3,
         anti_windup: bool = False,
         use_r_hat: bool = False,
-        w0: A[float, positive("rad/s")] = 100.0,
+        w0: A[float, between(0, 1e4, "rad/s", lo_open=True)] = 100.0,
     ):
         self.w0 = w0
         self.c1, self.tau, self.beta, self.pq, self.k, self.phi = c1, tau, beta, p_over_q, k, phi
@@ -212,7 +212,7 @@ class Backstepping(_DSC):
         tau: A[float, positive("s")] = 3.0,
         use_eso: bool = True,
         use_r_hat: bool = False,
-        w0: A[float, positive("rad/s")] = 100.0,
+        w0: A[float, between(0, 1e4, "rad/s", lo_open=True)] = 100.0,
     ):
         self.w0, self.k1 = w0, k1
         self.c1, self.c2, self.tau, self.uses_eso, self.use_r_hat = c1, c2, tau, use_eso, use_r_hat

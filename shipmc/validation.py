@@ -21,6 +21,8 @@ from .errors import ConfigError
 from .observer import RK4_STABILITY
 from .ranges import range_of
 
+MAX_STEPS = 1e8
+
 
 def _check(ok: bool, key: str, value, allowed: str):
     if not ok:
@@ -148,8 +150,17 @@ def validate(cfg: DictConfig) -> None:
         _check(math.isfinite(v), key, v, "a finite number")
     s, mc, w, sh = cfg.sim, cfg.mc, cfg.waves, cfg.ship
     _check(0 < w.f_lo < w.f_hi, "waves.f_lo", w.f_lo, "0 < f_lo < f_hi")
+    # the spectrum's peak frequency goes as Hs^-1/2: a vanishing sea is a calm one (Hs = 0)
+    _check(w.Hs == 0 or w.Hs >= 0.01, "waves.Hs", w.Hs, "0 (calm sea) or >= 0.01 m")
     _check(_finite(s.dt) and 0 < s.dt <= s.duration, "sim.dt", s.dt, "0 < dt <= sim.duration")
     steps = s.duration / s.dt
+    # a bound on cost: 1e8 steps are 116 days of ship time at 0.1 s, hours of computing
+    _check(
+        steps <= MAX_STEPS,
+        "sim.duration",
+        s.duration,
+        f"at most {MAX_STEPS:.0e} steps of sim.dt = {s.dt} s (sim.duration / sim.dt = {steps:.3g})",
+    )
     _check(
         abs(steps - round(steps)) < 1e-9 * max(1.0, steps),
         "sim.duration",

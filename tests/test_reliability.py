@@ -259,6 +259,15 @@ def test_resume_refuses_a_different_config(tmp_path):
         ("sim.init.r_deg_s=40", "sim.init.r_deg_s=40.0 is out of range: allowed |r| < sim.diverge_r_deg_s"),
         ("record=save record.replicates=[3,3] mc.runs=5", "record.replicates=[3, 3] is out of range: allowed distinct"),
         ("record=save record.replicates=[7] mc.runs=5", "allowed replicates < mc.runs = 5"),
+        # finite extremes inside the old ranges: tracebacks, hangs or gigabytes
+        ("waves.Hs=1e300", "waves.Hs=1e+300 is out of range: allowed [0, 20] m"),
+        ("waves.Hs=1e-300", "waves.Hs=1e-300 is out of range: allowed 0 (calm sea) or >= 0.01 m"),
+        ("ship.speed=1e-300", "ship.speed=1e-300 is out of range: allowed [0.1, 30] m/s"),
+        ("ship.L=1e300", "ship.L=1e+300 is out of range: allowed [1, 500] m"),
+        ("controller.w0=1e300", "controller.w0=1e+300 is out of range: allowed (0, 10000] rad/s"),
+        ("sim.dt=1e-300", "at most 1e+08 steps of sim.dt = 1e-300 s"),
+        ("sim.duration=1e300", "at most 1e+08 steps of sim.dt = 0.1 s"),
+        ("waves.n_components=1000000", "waves.n_components=1000000 is out of range: allowed [0, 4096]"),
     ],
 )
 def test_numbers_that_would_change_the_physics_silently_are_refused(override, says):
