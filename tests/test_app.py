@@ -39,7 +39,9 @@ def test_run_job_writes_metrics_summary_config(cfg, tmp_path):
 
 
 def test_a_job_most_of_whose_replicates_diverge_says_so_in_one_line(cfg, tmp_path, capsys):
-    run_job(cfg("mc.runs=3", "sim.duration=20", "sim.init.dy=5", "sim.diverge_xte=1"), tmp_path)
+    # heading 30 deg off the path 5 m from it: past a 6 m limit within seconds (a start beyond the
+    # limit itself is refused)
+    run_job(cfg("mc.runs=3", "sim.duration=20", "sim.init.dy=5", "sim.init.dpsi_deg=30", "sim.diverge_xte=6"), tmp_path)
     warn = [ln for ln in capsys.readouterr().out.splitlines() if ln.startswith("WARNING")]
     assert warn == ["WARNING: 3 of 3 replicates diverged (xte 3): the means above are over the 0 that did not"]
     run_job(cfg("mc.runs=3", "sim.duration=20"), tmp_path / "ok")
