@@ -17,7 +17,7 @@ and nothing is recorded unless asked.
 >>> shipmc.simulate(["waves.Hs=-2"])
 Traceback (most recent call last):
 ...
-shipmc.errors.ConfigError: waves.Hs=-2.0 is out of range: allowed a finite value >= 0 m (0 = calm sea)
+shipmc.errors.ConfigError: waves.Hs=-2.0 is out of range: allowed [0, 20] m (0 = calm sea)
 """
 
 from __future__ import annotations

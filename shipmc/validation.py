@@ -1,7 +1,7 @@
 """Validation: range checks the schema's types cannot express, run once before anything runs.
 
 Every check names the key as the user writes it, the value and the allowed range, e.g.
-``waves.Hs=-2.0 is out of range: allowed a finite value >= 0 m (0 = calm sea)``; the CLI prints it
+``waves.Hs=-2.0 is out of range: allowed [0, 20] m (0 = calm sea)``; the CLI prints it
 as one line with exit code 2, the Python API raises it as :class:`~shipmc.errors.ConfigError`.
 """
 
