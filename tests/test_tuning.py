@@ -1,6 +1,7 @@
 """Tuning alike (pipelines.tune) and the fair comparison's configs: search ranges, candidates in one
 batch, Pareto fronts, the selection rule, presets, determinism and resumption."""
 
+import re
 import typing
 
 import numpy as np
@@ -46,7 +47,7 @@ def test_candidates_in_one_batch_are_the_separate_runs_bit_for_bit():
 
 
 def test_candidates_refuse_a_gain_out_of_range_or_unknown_in_one_line():
-    with pytest.raises(ConfigError, match=r"controller.w0=-1.0 is out of range: allowed a finite value > 0"):
+    with pytest.raises(ConfigError, match=re.escape("controller.w0=-1.0 is out of range: allowed (0, 10000] rad/s")):
         api.candidates([dict(w0=-1.0)], ["mc.runs=1", "sim.duration=5"])
     with pytest.raises(ConfigError, match=r"controller.wn: not a parameter of EsoBftsm"):
         api.candidates([dict(wn=0.1)], ["mc.runs=1", "sim.duration=5"])
