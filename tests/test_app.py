@@ -13,6 +13,7 @@ from shipmc.app import ConfigError, run_job
 ROOT = Path(__file__).resolve().parents[1]
 
 
+@pytest.mark.slow  # over 2 s: the fast tier stays under a minute
 def test_the_default_is_the_physical_sea_and_scenario_paper_the_paper(cfg):
     c = cfg()
     assert (c.ship.name, c.ship.U, c.ship.K, c.ship.T) == ("yulong", 7.2, 0.478, 216.0)
@@ -27,6 +28,7 @@ def test_the_default_is_the_physical_sea_and_scenario_paper_the_paper(cfg):
     assert p.controller._target_.endswith("EsoBftsm") and p.controller.c1 == 1.0 and p.controller.w0 == 100.0
 
 
+@pytest.mark.slow  # over 2 s: the fast tier stays under a minute
 def test_run_job_writes_metrics_summary_config(cfg, tmp_path):
     c = cfg("mc.runs=3", "sim.duration=20")
     run_job(c, tmp_path)
@@ -38,6 +40,7 @@ def test_run_job_writes_metrics_summary_config(cfg, tmp_path):
     assert not (tmp_path / ".lock").exists()  # a finished job folder keeps no lock file
 
 
+@pytest.mark.slow  # over 2 s: the fast tier stays under a minute
 def test_a_job_most_of_whose_replicates_diverge_says_so_in_one_line(cfg, tmp_path, capsys):
     # heading 30 deg off the path 5 m from it: past a 6 m limit within seconds (a start beyond the
     # limit itself is refused)

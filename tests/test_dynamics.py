@@ -19,6 +19,7 @@ def nomoto_psi(t, K, T, T_E, dE):
     return K * dE * (t - (T**2 * (1 - np.exp(-t / T)) - T_E**2 * (1 - np.exp(-t / T_E))) / (T - T_E))
 
 
+@pytest.mark.slow  # over 2 s: the fast tier stays under a minute
 def test_nomoto_step_response_and_rk4_order():
     ship = Ship("lin", 126, 20.8, 8, 0.68, 7.2, 0.478, 216, 0.0, **{**SERVO, "rate_max": np.deg2rad(10)})
     dE = np.deg2rad(5)
@@ -37,6 +38,7 @@ def test_nomoto_step_response_and_rk4_order():
         assert 13 < a / b < 19
 
 
+@pytest.mark.slow  # over 2 s: the fast tier stays under a minute
 def test_ideal_servo_step_response():
     ship = Ship("lin", 126, 20.8, 8, 0.68, 7.2, 0.478, 216, 0.0, **{**SERVO, "T_E": 0.0})
     rec = Recorder(["t", "r"])
@@ -74,6 +76,7 @@ def test_batch_equals_single_runs(cfg, mode):
     )
 
 
+@pytest.mark.slow  # over 2 s: the fast tier stays under a minute
 def test_eso_estimates_an_injected_disturbance():
     """psi'' = h + b0 u with a known h(t): z3 converges to h (continuous and exact-ZOH forms)."""
     w0, b0 = 2.0, 0.01
@@ -154,6 +157,7 @@ def test_etdrk4_matches_rk4_on_the_paper_preset(cfg):
     np.testing.assert_allclose(a.rudder_travel_deg, b.rudder_travel_deg, rtol=1e-7)
 
 
+@pytest.mark.slow  # over 2 s: the fast tier stays under a minute
 def test_workers_and_chunking_do_not_change_the_numbers(cfg):
     c = cfg("sim.duration=30", "mc.runs=7", "mc.batch=3")
     one = montecarlo.run(c, workers=1)

@@ -27,6 +27,7 @@ def _python(code: str, cwd: Path) -> subprocess.CompletedProcess:
     )
 
 
+@pytest.mark.slow  # over 2 s: the fast tier stays under a minute
 def test_default_job_runs_without_the_slurm_extra(tmp_path):
     out = tmp_path / "run"
     p = _python(

@@ -86,6 +86,7 @@ def test_a_table_cell_keeps_the_ci_asymmetric_its_digits_honest_and_counts_the_r
     assert cell(float("nan"), float("nan"), float("nan"), n_div=16) == "n/a (16/16 failed)"
 
 
+@pytest.mark.slow  # over 2 s: the fast tier stays under a minute
 def test_the_catalogue_names_every_metric_a_job_writes():
     """metrics.CATALOGUE is the one list of metric names: every numeric column of a job's rows is
     in it, in the rows' order, and nothing else is (a 3-DOF plant adds the drift metrics)."""

@@ -68,6 +68,7 @@ def test_mmg_zigzag_matches_shipmmg():
     assert np.rad2deg(np.abs(psi - ours["psi"][:, 0]).max()) < 0.01
 
 
+@pytest.mark.slow  # over 2 s: the fast tier stays under a minute
 def test_mmg_goes_straight_at_its_approach_speed():
     """The propeller rate is solved for surge equilibrium: no acceleration at U, rudder amidships."""
     tr = _truth("ship=kvlcc2")
@@ -112,6 +113,7 @@ def test_clarke_matrices_equal_the_mss_formulas(ship):
     assert b[0] < 0 < b[1]  # rudder to starboard: sway force to port, yaw to starboard
 
 
+@pytest.mark.slow  # over 2 s: the fast tier stays under a minute
 def test_clarke_steady_turn_is_the_linear_solution():
     """Small rudder, stable hull (Mariner): the trial's steady (v, r) solves D [v, r] = b sin d cos d."""
     tr = _truth("ship=mariner", "ship.model=clarke", "ship.T_E=0")

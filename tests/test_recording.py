@@ -66,6 +66,7 @@ def _store(path):
     return entry
 
 
+@pytest.mark.slow  # over 2 s: the fast tier stays under a minute
 def test_recording_ids_are_unique_per_job_and_replicate(tmp_path):
     c = make_cfg("sim.duration=5", "mc.runs=2", "record.replicates=[0,1]")
     for job in ("a", "b"):
@@ -97,6 +98,7 @@ def test_series_have_readable_names(recorded):
     assert data["/plots/rudder_rate/delta_dot_deg_s"]["SeriesLines:names"][1][0] == ["rudder rate [deg/s]"]
 
 
+@pytest.mark.slow  # over 2 s: the fast tier stays under a minute
 def test_spawn_without_a_display_and_connect_without_a_viewer_are_refused(monkeypatch):
     import socket
 

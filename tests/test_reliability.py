@@ -560,6 +560,7 @@ def test_a_killed_sweep_parent_leaves_no_job_running(tmp_path):
     assert not list(out.glob("*/metrics.csv"))  # the killed jobs left no results to be mistaken for done
 
 
+@pytest.mark.slow  # over 2 s: the fast tier stays under a minute
 def test_a_swept_value_given_twice_is_refused():
     """waves.Hs=2,2.0 would run the same job twice and count its replicates twice (n doubled, the
     confidence interval narrowed)."""
@@ -570,6 +571,7 @@ def test_a_swept_value_given_twice_is_refused():
     precheck(["-m", "waves.Hs=2,3", "mc.runs=2"])  # distinct values pass
 
 
+@pytest.mark.slow  # over 2 s: the fast tier stays under a minute
 def test_finished_results_of_another_config_are_never_replaced(tmp_path):
     from shipmc.app import run_job
 
@@ -587,6 +589,7 @@ def test_finished_results_of_another_config_are_never_replaced(tmp_path):
     assert {f: f.read_bytes() for f in tmp_path.rglob("*") if f.is_file()} == files
 
 
+@pytest.mark.slow  # over 2 s: the fast tier stays under a minute
 def test_an_edited_data_file_makes_its_results_stale(tmp_path):
     from shipmc import manifest
     from shipmc.app import run_job
@@ -600,6 +603,7 @@ def test_an_edited_data_file_makes_its_results_stale(tmp_path):
     assert manifest.state(tmp_path / "job") == "damaged"  # resume reruns it, the aggregate leaves it out
 
 
+@pytest.mark.slow  # over 2 s: the fast tier stays under a minute
 def test_a_manifest_checks_its_rows_and_config(tmp_path):
     from shipmc import manifest
     from shipmc.app import run_job

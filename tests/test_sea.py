@@ -29,6 +29,7 @@ def straight(t, psi=0.0):
     return X
 
 
+@pytest.mark.slow  # over 2 s: the fast tier stays under a minute
 def test_wf_yaw_of_a_regular_wave_solves_the_equation_of_motion():
     """psi_w, r_w of one component on a straight course, as the initial state of
     I psi'' + (I/T) psi' = a N_FK cos(Theta(t)) integrated independently, stay on its solution."""
@@ -213,6 +214,7 @@ def test_wave_filter_removes_the_wave_motion_from_the_feedback():
     assert kf.xte_rms_m.mean() < 1.5 * raw.xte_rms_m.mean()
 
 
+@pytest.mark.slow  # over 2 s: the fast tier stays under a minute
 def test_the_physical_sea_moves_the_heading_by_a_fraction_of_a_degree_at_wave_frequency():
     c = shipmc.compose(["mc.runs=8"])
     loop = build.build_loop(c, list(range(8)))

@@ -35,6 +35,7 @@ def test_the_eso_bandwidth_is_searched_only_where_an_eso_is_used():
     assert "w0" not in controllers.search_space(controllers.Backstepping, {"use_eso": False})
 
 
+@pytest.mark.slow  # over 2 s: the fast tier stays under a minute
 def test_candidates_in_one_batch_are_the_separate_runs_bit_for_bit():
     base = ["controller=eso_bntsm", "tuning=none", "controller.anti_windup=true", "mc.runs=2", "sim.duration=30"]
     gains = [dict(c1=0.03, w0=1.0, k=1e-4), dict(c1=0.1, w0=4.0, tau=6.0, beta=0.05)]
@@ -46,6 +47,7 @@ def test_candidates_in_one_batch_are_the_separate_runs_bit_for_bit():
         pd.testing.assert_frame_equal(got, ref, check_exact=True)
 
 
+@pytest.mark.slow  # over 2 s: the fast tier stays under a minute
 def test_candidates_refuse_a_gain_out_of_range_or_unknown_in_one_line():
     with pytest.raises(ConfigError, match=re.escape("controller.w0=-1.0 is out of range: allowed (0, 10000] rad/s")):
         api.candidates([dict(w0=-1.0)], ["mc.runs=1", "sim.duration=5"])
@@ -103,6 +105,7 @@ def test_the_tuned_point_is_the_best_tracker_within_the_budget_that_never_failed
     assert s.loc["b", "trial"] == 1 and not s.loc["b", "within_budget"]  # none within: the least travel
 
 
+@pytest.mark.slow  # over 2 s: the fast tier stays under a minute
 def test_the_default_takes_the_tuned_preset_and_the_paper_its_own_gains(cfg):
     for name in tune.CONTROLLERS:
         preset = yaml.safe_load((tune.PRESETS / f"{name}.yaml").read_text())

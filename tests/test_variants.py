@@ -302,6 +302,7 @@ OPTIONS = (
 
 
 @pytest.mark.parametrize("option", OPTIONS)
+@pytest.mark.slow  # over 2 s: the fast tier stays under a minute
 def test_every_option_gives_finite_metrics(option):
     df = montecarlo.run_batch(
         make_cfg(option, "sim.duration=20", "controller.w0=20" if "pid" not in option else "sim.dt=0.05"), [0, 1]

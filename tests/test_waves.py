@@ -36,6 +36,7 @@ def test_pm_moment_and_peak(Hs):
 @pytest.mark.parametrize(
     "Hs", [pytest.param(1.0, marks=pytest.mark.slow), 3.0, pytest.param(6.0, marks=pytest.mark.slow)]
 )
+@pytest.mark.slow  # over 2 s: the fast tier stays under a minute
 def test_realisation_statistics(Hs):
     """Time-domain elevation of seeded realisations: 4 std = Hs within sampling error,
     and the periodogram peaks at the PM peak frequency."""
