@@ -35,7 +35,7 @@ from .errors import ConfigError, raise_interrupted
 from .loop import ClosedLoop
 from .outputs import JobOutputs
 from .progress import JobProgress, job_label
-from .validation import validate
+from .validation import eso_bandwidth_advice, validate
 
 log = logging.getLogger("shipmc")
 config.register()
@@ -62,8 +62,11 @@ def preflight(cfg: DictConfig) -> None:
     one replicate's construction and initial state (a bad route file, a plug-in that breaks its
     contract)."""
     validate(cfg)
-    ClosedLoop(build.build_loop(cfg, [0])).initial_state()
+    loop = build.build_loop(cfg, [0])
+    ClosedLoop(loop).initial_state()
     check_viewer(cfg)
+    if advice := eso_bandwidth_advice(cfg, loop.x0[2][0]):
+        log.warning(advice)
 
 
 def check_viewer(cfg: DictConfig) -> None:

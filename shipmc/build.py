@@ -10,11 +10,13 @@ adding a new random feature (a new stream) changes none of the existing draws.
 
 from __future__ import annotations
 
+from functools import partial
+
 import numpy as np
 from hydra.utils import instantiate
 from omegaconf import DictConfig, OmegaConf
 
-from . import contracts
+from . import contracts, hydro
 from .batchmath import wrap
 from .clarke import ClarkeLinear, DriftSway
 from .errors import ConfigError
@@ -23,7 +25,7 @@ from .loop import Loop
 from .metrics import MetricSettings
 from .mmg import MMG, MMGParams
 from .navigation import PositionFilter
-from .sea import PhysicalSea, expected_loads, wf_yaw_std
+from .sea import BoxHull, PhysicalSea, expected_loads, wf_yaw_std
 from .sensors import Sensors, SensorSpec
 from .vessel import Ship, Truth, ship_from_table
 from .wavefilter import KalmanWaveFilter, NotchWaveFilter
@@ -184,7 +186,7 @@ def build_loop(cfg: DictConfig, indices, controller=None) -> Loop:
     ocean = None
     if physical:
         every = max(1, round(cfg.waves.transfer_update / cfg.sim.dt))
-        ocean = PhysicalSea(real, ship, np.deg2rad(cfg.waves.chi_deg), every)
+        ocean = PhysicalSea(real, ship, np.deg2rad(cfg.waves.chi_deg), every, hull_model(cfg, ship))
     sensors, wave_filter = autopilot_inputs(cfg, ship, sea, physical, psi_p, seed, indices)
     navigation = None
     if cfg.sensors.position_filter_wn > 0:
@@ -206,6 +208,15 @@ def build_loop(cfg: DictConfig, indices, controller=None) -> Loop:
         yaw_deadband=np.deg2rad(cfg.autopilot.yaw_deadband_deg),
         rudder_deadband=np.deg2rad(cfg.autopilot.rudder_deadband_deg),
     )
+
+
+def hull_model(cfg, ship):
+    """The physical sea's hull model of ``waves.hydro``, ``hull(omega, a)``: the database's tables
+    (``hydro.DataHull``) or the closed forms with ``waves.omega_e_min`` (``sea.BoxHull``)."""
+    name = hydro.resolve(cfg.waves.hydro, cfg.ship.hydro)
+    if name == "box":
+        return partial(BoxHull, ship, omega_e_min=cfg.waves.omega_e_min)
+    return partial(hydro.DataHull, hydro.load(name, ship))
 
 
 def sensor_spec(c) -> SensorSpec:
@@ -240,13 +251,14 @@ def autopilot_inputs(cfg, ship, sea: SeaState, physical: bool, psi_course, seed,
     if kind == "notch":
         return sensors, NotchWaveFilter(w0, cfg.sim.Ts)
     noise = (cfg.sim.Ts, spec.heading_std, spec.rate_std)
+    hull = hull_model(cfg, ship) if physical else None
     if cfg.wave_filter.model == "lowpass":
-        psi_w_std = expected_loads(sea, ship, beta)["psi_w_std"] if physical else 0.0
+        psi_w_std = expected_loads(sea, ship, beta, hull=hull)["psi_w_std"] if physical else 0.0
         return sensors, KalmanWaveFilter(ship.K, ship.T, w0, psi_w_std, *noise)
     # gain-scheduled over the relative wave direction, the design nearest to each replicate's
     betas = np.linspace(-np.pi, np.pi, SCHEDULE_POINTS, endpoint=False)
     w0s = np.maximum(np.abs(encounter_frequency(wp, ship.U, betas)), 0.1)
-    stds = wf_yaw_std(sea, ship, betas) if physical else np.zeros_like(betas)
+    stds = wf_yaw_std(sea, ship, betas, hull) if physical else np.zeros_like(betas)
     theta_w = np.deg2rad(cfg.waves.chi_deg)
     kf = KalmanWaveFilter(ship.K, ship.T, w0s, stds, *noise, form="bandpass", beta_grid=betas, theta_w=theta_w)
     return sensors, kf

@@ -124,6 +124,9 @@ class ShipConf:
     # (the ship's mmg parameters), or a node with a _target_ (contracts.PlantModel, ManoeuvringModel)
     model: Any = "norrbin"
     mmg: MMGParams | None = None  # MMG standard-method parameters (shipmc/mmg.py; ship=kvlcc2)
+    # the ship's own hydrodynamic database for the physical sea (s175 or an MSS vessel .mat file);
+    # None: it has none, and waves.hydro=ship takes the Froude-scaled S175 (shipmc/hydro.py)
+    hydro: str | None = None
     source: str = ""  # where the data come from (a citation): provenance kept in every job's config.yaml
 
 
@@ -146,6 +149,12 @@ class WavesConf:
     # physical sea on a yaw-only plant: the drift force drives a sway state with inertia
     # (clarke.DriftSway, T_v = (m - Y_vdot)/|Y_v|); false: the quasi-static v = Y_d/|Y_v|
     sway_inertia: bool = False
+    # physical sea: the hull's first-order yaw response and mean drift: box (closed forms of L, B, d,
+    # Cb) | ship (ship.hydro, else the S175) | s175 (Fossen's MSS ShipX data of the S175,
+    # Froude-scaled) | an MSS vessel .mat file (shipmc/hydro.py)
+    hydro: str = "box"
+    # waves.hydro=box: the floor of |omega_e| in the WF response 1 / (I omega_e^2) (sea.BoxHull)
+    omega_e_min: A[float, positive("rad/s")] = 0.05
 
 
 @dataclass

@@ -48,6 +48,8 @@ precision (relative error about 1e-7 of every load and motion, far below the mod
 
 from __future__ import annotations
 
+from functools import partial
+
 import numpy as np
 from scipy.special import i1, k1
 
@@ -56,7 +58,9 @@ from .clarke import sway_damping
 from .vessel import RHO_WATER, Ship
 from .waves import G, Realisation, SeaState, fk_box_yaw_moment_rao
 
-OMEGA_E_MIN = 0.05  #: rad/s, floor of |omega_e| in the WF response (components almost riding with the ship)
+#: rad/s, the box's default floor of |omega_e| in the WF response (components almost riding with the
+#: ship; ``waves.omega_e_min``)
+OMEGA_E_MIN = 0.05
 
 
 def ursell_reflection(kd):
@@ -99,28 +103,66 @@ def drift_geometry(xs, ys, beta):
     return np.array(out).T
 
 
+class BoxHull:
+    """The closed forms of the ship's L, B, d, Cb (the fallback ``waves.hydro=box``): the WF yaw of
+    the first-order Froude-Krylov moment on the box through the yaw inertia (module doc), |omega_e|
+    floored at OMEGA_E_MIN; the drift of Faltinsen's waterline integrals times Ursell's reflection.
+    Valid: the FK moment is the long- and medium-wave limit of the excitation (within 4-13 % of
+    ShipX's for the S175 at omega <= 0.6 rad/s, docs/model.md), with no diffraction; the response
+    1/omega_e^2 has no restoring, so components riding with the ship (following and
+    stern-quartering seas) depend on the floor; the drift is the short-wave asymptote (no
+    motion-induced drift near wavelength ~ L), 2-3x low against ShipX's at Hs 3-6 m."""
+
+    def __init__(self, ship: Ship, omega: np.ndarray, a: np.ndarray, omega_e_min: float = OMEGA_E_MIN):
+        self.ship, self.omega, self.a, self.floor = ship, omega, a, omega_e_min
+        self.I = ship.yaw_inertia
+        self.aR = a * ursell_reflection(omega**2 / G * ship.d)
+        self.grid = np.linspace(-np.pi, np.pi, 721)
+        _, self.Gy, self.GN = drift_geometry(*waterline(ship), self.grid)
+
+    def yaw(self, beta, we):
+        """(WF yaw [rad], yaw rate [rad/s]) per unit phasor at beta (N,) [rad], omega_e (N, n)."""
+        we = np.where(np.abs(we) < self.floor, np.copysign(self.floor, we), we)
+        moment = self.a * fk_box_yaw_moment_rao(self.omega, beta[:, None], self.ship)
+        H = moment / (self.I * (-we * we + 1j * we / self.ship.T))
+        return H, 1j * we * H
+
+    def drift_rows(self, beta):
+        """Rows of the drift's phasor sums (cosine, sine): a R both."""
+        return (self.aR,), (self.aR,)
+
+    def drift(self, re, im, re_eta, beta, gain):
+        """(sway force [N], yaw moment [N m]): 1/2 rho g |sum a_i R_i e^{i Theta_i}|^2 G(beta)."""
+        q = 0.5 * RHO_WATER * G * gain * gain * (re[:, 0] ** 2 + im[:, 0] ** 2)
+        return q * np.interp(beta, self.grid, self.Gy), q * np.interp(beta, self.grid, self.GN)
+
+    def mean_drift(self, beta):
+        """Time-mean (sway force [N], yaw moment [N m]) at beta (N,)."""
+        q = 0.5 * RHO_WATER * G * np.sum(self.aR**2, axis=-1)
+        return q * np.interp(beta, self.grid, self.Gy), q * np.interp(beta, self.grid, self.GN)
+
+
 class PhysicalSea:
     """The sea of one batch: phasors at the ship, WF yaw motion and second-order drift loads.
 
-    ``theta_w`` [rad]: the direction the waves travel towards (NED, from north); ``update(X, t,
-    gain)`` evaluates everything at the state X (rows x, y, psi) and time t [s]; afterwards
-    ``psi_w``, ``r_w`` [rad, rad/s], ``w`` [rad/s^2], ``v_drift`` [m/s], the sway drift force
-    ``Y_drift`` [N] and the elevation at the ship ``eta`` [m] hold the values (N,)."""
+    ``theta_w`` [rad]: the direction the waves travel towards (NED, from north); ``hull``: the
+    hull model of the components, ``hull(omega, a)`` (``hydro.DataHull`` of tables, or ``BoxHull``
+    of the ship, the default);
+    ``update(X, t, gain)`` evaluates everything at the state X (rows x, y, psi) and time t [s];
+    afterwards ``psi_w``, ``r_w`` [rad, rad/s], ``w`` [rad/s^2], ``v_drift`` [m/s], the sway drift
+    force ``Y_drift`` [N] and the elevation at the ship ``eta`` [m] hold the values (N,)."""
 
-    def __init__(self, real: Realisation, ship: Ship, theta_w: float, transfer_every: int = 1):
+    def __init__(self, real: Realisation, ship: Ship, theta_w: float, transfer_every: int = 1, hull=None):
         self.omega, self.a, self.phi = real.omega, real.a, real.phi
         self.k = self.omega**2 / G
-        self.aR = self.a * ursell_reflection(self.k * ship.d)
+        self.hull = (hull or partial(BoxHull, ship))(self.omega, self.a)
         self.ship, self.theta_w = ship, float(theta_w)
         self.c, self.s = np.cos(self.theta_w), np.sin(self.theta_w)
         self.I = ship.yaw_inertia
         self.Yv = sway_damping(ship)
-        grid = np.linspace(-np.pi, np.pi, 721)
-        _, gy, gn = drift_geometry(*waterline(ship), grid)
-        self.grid, self.Gy, self.GN = grid, gy, gn
         self.every, self.count = max(1, int(transfer_every)), 0
         self.theta = self.t_last = self.p_last = None  # phases at the ship (N, n) [rad]
-        self.Cc = self.Cs = None  # (N, 4, n), (N, 3, n): what multiplies cos and sin of the phases
+        self.Cc = self.Cs = None  # (N, rows, n): what multiplies cos and sin of the phases
         N = self.a.shape[0]
         self.psi_w, self.r_w, self.w, self.v_drift, self.Y_drift, self.eta = (np.zeros(N) for _ in range(6))
         self.active = self.a.size > 0 and bool(np.any(self.a > 0))
@@ -130,14 +172,14 @@ class PhysicalSea:
         return wrap(self.theta_w - psi)
 
     def transfer(self, beta):
-        """(a_i N_i H_i, i omega_e,i a_i N_i H_i) of every component at the relative direction
-        beta (N,): WF yaw [rad] and yaw rate [rad/s] per unit phasor."""
-        b = beta[:, None]
-        we = self.omega - self.k * self.ship.U * np.cos(b)
-        we = np.where(np.abs(we) < OMEGA_E_MIN, np.copysign(OMEGA_E_MIN, we), we)
-        moment = self.a * fk_box_yaw_moment_rao(self.omega, b, self.ship)
-        H = moment / (self.I * (-we * we + 1j * we / self.ship.T))
-        return H, 1j * we * H
+        """(a_i psi_i, i omega_e,i a_i psi_i) of every component at the relative direction beta
+        (N,): WF yaw [rad] and yaw rate [rad/s] per unit phasor."""
+        we = self.omega - self.k * self.ship.U * np.cos(beta[:, None])
+        return self.hull.yaw(beta, we)
+
+    def mean_drift(self, beta):
+        """Time-mean (sway force [N], yaw moment [N m]) of the drift at beta (N,) [rad]."""
+        return self.hull.mean_drift(beta)
 
     def update(self, X, t, gain):
         if not self.active:
@@ -159,8 +201,9 @@ class PhysicalSea:
             # wrapped, so that single precision suffices for the trigonometry
             self.theta = wrap(self.theta)
             Hpsi, Hr = self.transfer(beta)
-            self.Cc = np.stack([self.a, Hpsi.real, Hr.real, self.aR], axis=1).astype(np.float32)
-            self.Cs = np.stack([-Hpsi.imag, -Hr.imag, self.aR], axis=1).astype(np.float32)
+            dc, ds = self.hull.drift_rows(beta)
+            self.Cc = np.stack([self.a, Hpsi.real, Hr.real, *dc], axis=1).astype(np.float32)
+            self.Cs = np.stack([-Hpsi.imag, -Hr.imag, *ds], axis=1).astype(np.float32)
         self.count += 1
         # single-precision cos and sin: 10 times faster than double, errors ~1e-7 of each sum
         th = self.theta.astype(np.float32)
@@ -169,43 +212,41 @@ class PhysicalSea:
         self.eta = gain * re[:, 0]
         self.psi_w = gain * (re[:, 1] + im[:, 0])
         self.r_w = gain * (re[:, 2] + im[:, 1])
-        q = 0.5 * RHO_WATER * G * gain * gain * (re[:, 3] ** 2 + im[:, 2] ** 2)
-        self.w = q * np.interp(beta, self.grid, self.GN) / self.I
-        self.Y_drift = q * np.interp(beta, self.grid, self.Gy)
+        self.Y_drift, N2 = self.hull.drift(re[:, 3:], im[:, 2:], re[:, 0], beta, gain)
+        self.w = N2 / self.I
         self.v_drift = self.Y_drift / self.Yv
 
 
-def _spectral_sea(sea: SeaState, ship: Ship, n: int = 2000) -> PhysicalSea:
+def _spectral_sea(sea: SeaState, ship: Ship, n: int = 2000, hull=None) -> PhysicalSea:
     """The sea state's spectrum on a fine grid of the realised band, as a one-replicate sea."""
     lo, hi = sea.f_lo * sea.omega_p, sea.f_hi * sea.omega_p
     dw = (hi - lo) / n
     omega = (lo + dw * (np.arange(n) + 0.5))[None]
     z = np.zeros_like(omega)
-    return PhysicalSea(Realisation(omega, omega, np.sqrt(2 * sea.density(omega) * dw), z), ship, 0.0)
+    return PhysicalSea(Realisation(omega, omega, np.sqrt(2 * sea.density(omega) * dw), z), ship, 0.0, hull=hull)
 
 
-def wf_yaw_std(sea: SeaState, ship: Ship, betas) -> np.ndarray:
+def wf_yaw_std(sea: SeaState, ship: Ship, betas, hull=None) -> np.ndarray:
     """Standard deviation [rad] of the WF yaw at each relative wave direction of ``betas`` [rad]
     (the ``psi_w_std`` of :func:`expected_loads`, for many directions at once)."""
     betas = np.atleast_1d(np.asarray(betas, float))
     if sea.Hs <= 0:
         return np.zeros_like(betas)
-    grid = _spectral_sea(sea, ship)
+    grid = _spectral_sea(sea, ship, hull=hull)
     Hpsi = np.stack([grid.transfer(np.array([b]))[0][0] for b in betas])
     return np.sqrt(np.sum(np.abs(Hpsi) ** 2, axis=1) / 2)
 
 
-def expected_loads(sea: SeaState, ship: Ship, beta: float, n: int = 2000) -> dict:
+def expected_loads(sea: SeaState, ship: Ship, beta: float, n: int = 2000, hull=None) -> dict:
     """What the sea state does on average at the relative direction beta [rad], from its spectrum
     on a fine grid of the realised band (not a realisation, so the same for every batch):
     ``psi_w_std`` [rad] of the WF yaw, mean yaw drift ``w`` [rad/s^2], mean sway drift ``v`` [m/s]."""
     if sea.Hs <= 0:
         return dict(psi_w_std=0.0, w=0.0, v=0.0)
-    grid = _spectral_sea(sea, ship, n)
-    Hpsi, _ = grid.transfer(np.array([beta]))
-    q = 0.5 * RHO_WATER * G * np.sum(grid.aR**2)  # the drift's time mean: 1/2 rho g sum (a R)^2 times G
+    grid = _spectral_sea(sea, ship, n, hull)
+    b = np.array([beta])
+    Hpsi, _ = grid.transfer(b)
+    Y, N = grid.mean_drift(b)
     return dict(
-        psi_w_std=float(np.sqrt(np.sum(np.abs(Hpsi) ** 2) / 2)),
-        w=float(q * np.interp(beta, grid.grid, grid.GN) / grid.I),
-        v=float(q * np.interp(beta, grid.grid, grid.Gy) / grid.Yv),
+        psi_w_std=float(np.sqrt(np.sum(np.abs(Hpsi) ** 2) / 2)), w=float(N[0] / grid.I), v=float(Y[0] / grid.Yv)
     )

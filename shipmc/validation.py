@@ -13,14 +13,17 @@ import math
 import re
 import typing
 from enum import Enum
+from pathlib import Path
 
 from omegaconf import DictConfig, ListConfig, OmegaConf
 
-from .build import sensor_spec
+from . import hydro
+from .build import make_ship, make_spectrum, sensor_spec
 from .config import RENAMED
 from .errors import ConfigError
 from .observer import RK4_STABILITY
 from .ranges import range_of
+from .waves import encounter_frequency
 
 MAX_STEPS = 1e8
 
@@ -220,6 +223,24 @@ def validate(cfg: DictConfig) -> None:
     )
 
 
+def eso_bandwidth_advice(cfg: DictConfig, psi0: float) -> str | None:
+    """A warning (not a refusal) where the ESO's bandwidth ``controller.w0`` exceeds a third of the
+    sea's peak encounter frequency on the initial course psi0 [rad]: the observer then takes the
+    wave-frequency yaw for a disturbance to cancel, and the rudder answers the waves."""
+    w0, w = cfg.controller.get("w0"), cfg.waves
+    if w0 is None or w.Hs <= 0 or w.yaw_model == "none":
+        return None
+    ship = make_ship(cfg.ship)
+    beta = math.remainder(math.radians(w.chi_deg) - psi0, 2 * math.pi)
+    we = abs(float(encounter_frequency(make_spectrum(w).peak_frequency, ship.U, beta)))
+    if w0 <= we / 3:
+        return None
+    return (
+        f"controller.w0={w0:.3g} rad/s is above a third of the sea's peak encounter frequency on the initial "
+        f"course ({we:.3g} rad/s / 3 = {we / 3:.3g}): the ESO will take wave-frequency yaw for a disturbance"
+    )
+
+
 def _check_consistency(cfg: DictConfig) -> None:
     """Values each inside its range whose combination means nothing: a ship wider than long, speed
     tables that cannot be interpolated, MMG coefficients of another hull, a start already beyond the
@@ -242,6 +263,13 @@ def _check_consistency(cfg: DictConfig) -> None:
             sh.mmg.nabla,
             f"within 10 % of the ship's Cb L B d = {hull:.6g} m^3 (MMG coefficients belong to one hull)",
         )
+    for key, h, names in (("waves.hydro", cfg.waves.hydro, hydro.BUILT_IN), ("ship.hydro", sh.hydro, ("s175",))):
+        if h is not None:
+            ok = h in names or Path(h).expanduser().is_file()
+            _check(ok, key, h, f"{', '.join(names)} or an existing MSS vessel .mat file")
+    name = hydro.resolve(cfg.waves.hydro, sh.hydro)
+    if name != "box" and cfg.waves.yaw_model == "physical":
+        hydro.load(name, make_ship(sh))  # a file that is no vessel, or a ship faster than its data: one line now
     init = s.init
     _check(abs(init.dy) < s.diverge_xte, "sim.init.dy", init.dy, f"|dy| < sim.diverge_xte = {s.diverge_xte} m")
     _check(

@@ -122,7 +122,7 @@ def test_mean_drift_is_the_coefficient_curve_and_grows_with_hs():
     for t in ts:
         sea.update(straight(t), t, 1.0)
         w.append(sea.w[0])
-    gn = np.interp(3 * np.pi / 4, sea.grid, sea.GN)
+    gn = np.interp(3 * np.pi / 4, sea.hull.grid, sea.hull.GN)
     expected = (
         np.sum(0.5 * RHO_WATER * G * gn * ursell_reflection(omega**2 / G * SHIP.d) ** 2 * a**2) / SHIP.yaw_inertia
     )
@@ -145,7 +145,7 @@ def test_slowly_varying_drift_equals_the_double_sum_over_pairs():
     sea = one_sea(omega, a, phi, 2.0)
     k = omega[0] ** 2 / G
     R = ursell_reflection(k * SHIP.d)
-    gy = np.interp(sea.beta(np.zeros(1)), sea.grid, sea.Gy)[0]
+    gy = np.interp(sea.beta(np.zeros(1)), sea.hull.grid, sea.hull.Gy)[0]
     for t in (0.0, 37.0, 512.0):
         X = straight(t)
         sea.update(X, t, 1.0)
