@@ -42,8 +42,8 @@ default job's course: |psi_hat/psi| = 0.013 at w0, 0.074 at 3 rad/s, but 1.72 at
 LF part of the filter, Nomoto plus bias, overshoots; ``python -m pipelines.seacheck``).
 
 ``notch``: a notch at w0 (damping 0.1 of the zeros, 1 of the poles: 20 dB deep and wide, since
-the encounter frequency moves with the heading) in series with a first-order low-pass at w0 / 3
-on heading and rate, discretised by Tustin's rule with prewarping at w0.
+the encounter frequency moves with the heading) in series with a first-order low-pass at 1.2 w0
+(``NOTCH_LOWPASS``) on heading and rate, discretised by Tustin's rule with prewarping at w0.
 
 ``none`` (no filter object): the measurements as they are.
 """
@@ -59,6 +59,10 @@ HEADING_FLOOR = np.deg2rad(0.01)  #: rad
 RATE_FLOOR = np.deg2rad(0.001)  #: rad/s
 BANDPASS_WC = 3.0  #: the band-pass model's roll-off corner, x w0
 BANDPASS_S_B = 2e-4  #: its rudder-bias noise [rad/sqrt(s)]
+#: the notch's low-pass corner, x w0: above the notch, so that it adds little phase lag in the
+#: autopilot's band (at w0 / 3, the old value, PID tracked 2.8x worse with the notch than with the
+#: Kalman filter); issue #26 asks for at least 1.2 w0
+NOTCH_LOWPASS = 1.2
 
 
 def discretise(A, B, Qc, Ts):
@@ -229,11 +233,12 @@ def tustin_lowpass(wc, Ts, w_warp):
 
 
 class NotchWaveFilter:
-    """Notch at w0 [rad/s] and a first-order low-pass at w0 / 3 on heading and rate (module doc)."""
+    """Notch at w0 [rad/s] and a first-order low-pass at NOTCH_LOWPASS w0 on heading and rate
+    (module doc)."""
 
     def __init__(self, w0, Ts):
         notch = ((1.0, 2 * 0.1 * w0, w0 * w0), (1.0, 2 * 1.0 * w0, w0 * w0))
-        self.chains = [[tustin(*notch, Ts, w0), tustin_lowpass(w0 / 3, Ts, w0)] for _ in range(2)]
+        self.chains = [[tustin(*notch, Ts, w0), tustin_lowpass(NOTCH_LOWPASS * w0, Ts, w0)] for _ in range(2)]
 
     def update(self, psi_m, r_m):
         out = []
