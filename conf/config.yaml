@@ -1,6 +1,8 @@
 # What runs by default (docs/model.md, Two seas): YULONG at 7.2 m/s on the paper's track
 # y_d = 300 sin(0.0004 pi x) in a Pierson-Moskowitz sea of Hs = 3 m acting through the hull (wave
-# loads, an encounter that follows the ship), marine sensors and a Kalman wave filter, and the
+# loads from the Froude-scaled S175 data, an encounter that follows the ship, drift with sway
+# inertia), marine sensors with a position filter, Fossen's band-pass Kalman wave filter,
+# autopilot deadbands, and the
 # paper's ESO-BFTSM with the gains pipelines.tune gave it on this sea (every controller tuned
 # alike, docs/compare.md) as a 10 Hz autopilot on a 3 deg/s steering gear; 64 Monte-Carlo
 # replicates of 600 s. scenario=paper (conf/scenario/paper.yaml) is the paper's idealisation instead.
@@ -31,6 +33,12 @@ sim:
   dt: 0.1
 ship:
   rate_max_deg_s: 3.0   # every ship's gear at YULONG's 3 deg/s (the ship configs' own rates: ship.rate_max_deg_s=...)
+# the autopilot's deadbands, for every controller [choice, docs/model.md, Autopilot]: a 0.5 deg yaw
+# (weather) deadband and a 1 deg hysteresis on the rudder order (IMO MSC.64(67) Annex 3: minimum
+# operation of the steering gear); scenario=paper has none
+autopilot:
+  yaw_deadband_deg: 0.5
+  rudder_deadband_deg: 1.0
 
 # name of a multirun's folder under results/sweeps/ (the sweep presets set it)
 sweep_name: adhoc

@@ -16,3 +16,9 @@ sim:
   dt: 0.25
 ship:
   rate_max_deg_s: 10.0
+  # the paper's printed alpha' = 30 as its simulation used it (s^3): docs/paper.md is reproduced with
+  # it; the default reads it as the non-dimensional n3' = 30 (conf/ship/yulong.yaml)
+  alpha: 30.0
+autopilot:   # the paper's autopilot has no deadband
+  yaw_deadband_deg: 0.0
+  rudder_deadband_deg: 0.0

@@ -1,9 +1,15 @@
 # Typical merchant-ship sensors [choice, docs/model.md, Sensors]: gyrocompass 0.1 deg (1 sigma white
-# noise), rate gyro 0.02 deg/s, GNSS 1.5 m per axis at 1 Hz; no compass bias.
+# noise), rate gyro 0.02 deg/s; GNSS at 1 Hz whose error is mostly slow: a Gauss-Markov 1.4 m per
+# axis over 300 s plus 0.3 m white (about 1.5 m in all; shipmc/sensors.py: Soundy et al. 2020,
+# Wilson's measured autocorrelations); no compass bias. The autopilot filters the position before
+# its guidance (position_filter_wn, shipmc/navigation.py) and takes the ground velocity from it.
 defaults:
   - /schema/sensors/sensors_schema@_here_
   - _self_
 heading_std_deg: 0.1
 rate_std_deg_s: 0.02
-position_std: 1.5
+position_std: 0.3
 position_period: 1.0
+position_gm_std: 1.4
+position_gm_tau: 300.0
+position_filter_wn: 0.05
