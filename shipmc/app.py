@@ -35,7 +35,7 @@ from .errors import ConfigError, raise_interrupted
 from .loop import ClosedLoop
 from .outputs import JobOutputs
 from .progress import JobProgress, job_label
-from .validation import eso_bandwidth_advice, validate
+from .validation import advisories, validate
 
 log = logging.getLogger("shipmc")
 config.register()
@@ -57,6 +57,9 @@ def in_multirun() -> bool:
     return HydraConfig.initialized() and str(HydraConfig.get().mode).endswith("MULTIRUN")
 
 
+_ADVISED: set[str] = set()
+
+
 def preflight(cfg: DictConfig) -> None:
     """Everything that can refuse an input, before anything runs or is written: the ranges, then
     one replicate's construction and initial state (a bad route file, a plug-in that breaks its
@@ -65,8 +68,10 @@ def preflight(cfg: DictConfig) -> None:
     loop = build.build_loop(cfg, [0])
     ClosedLoop(loop).initial_state()
     check_viewer(cfg)
-    if advice := eso_bandwidth_advice(cfg, loop.x0[2][0]):
-        log.warning(advice)
+    for advice in advisories(cfg, loop.x0[2][0]):
+        if advice not in _ADVISED:  # once per process: a pipeline's many jobs say it once
+            _ADVISED.add(advice)
+            log.warning(advice)
 
 
 def check_viewer(cfg: DictConfig) -> None:

@@ -43,7 +43,8 @@ Choices [documented here, not given by the data]:
   ``read_veres_WD`` mirrors the three drift DOFs with the sign rule of six, so its yaw drift
   there is the mirror's with the wrong sign (at 40 and 320 deg the stored values are equal).
 * Speed: linear in U between the data's speeds (S175: 0-10.3 m/s model, 0-8.7 m/s at YULONG's
-  scale); a ship faster than the data by more than 10 % is refused.
+  scale, Froude number 0.25); a faster ship gets the tables of the highest speed, with a warning
+  (``beyond``; the frigate at 9 m/s: 7.8 m/s at its scale).
 * Frequency: linear between the data's frequencies, real and imaginary parts separately (as MSS's
   ``waveMotionRAO``); everything goes to 0 at omega = 0 (long waves neither excite nor drift);
   above the highest frequency (S175: 3.7 rad/s at YULONG's scale, 5 omega_p at Hs 0.6 m) the
@@ -91,6 +92,7 @@ class HullTables:
     Y2: np.ndarray
     N2: np.ndarray
     source: str
+    beyond: str = ""  #: where the ship is faster than the data: what is used instead (a warning)
 
 
 def mirror(half: np.ndarray) -> np.ndarray:
@@ -126,13 +128,8 @@ def load(name: str, ship: Ship) -> HullTables:
     speeds = np.atleast_1d(np.asarray(v.velocities, float))
     lam = ship.L / float(v.main.Lpp)
     rho = RHO_WATER / float(v.main.rho)
-    U = ship.U / np.sqrt(lam)
-    if U > 1.1 * speeds.max():
-        raise ConfigError(
-            f"the ship's speed {ship.U:g} m/s (ship.speed, else ship.U) is out of range for waves.hydro='{name}': "
-            f"allowed up to "
-            f"{1.1 * speeds.max() * np.sqrt(lam):.2f} m/s (its data end at {speeds.max():g} m/s at {v.main.Lpp:g} m)"
-        )
+    top = float(speeds.max()) * np.sqrt(lam)  # the data's highest speed at the ship's scale [m/s]
+    U = min(ship.U, top) / np.sqrt(lam)
     n = len(speeds)
 
     def at_U(a):  # (frequency, direction, speed slots) -> (frequency, direction 0..180 deg)
@@ -151,6 +148,12 @@ def load(name: str, ship: Ship) -> HullTables:
         Y2=mirror(at_U(v.driftfrc.amp[1])) * lam * rho,
         N2=mirror(at_U(v.driftfrc.amp[2])) * lam**2 * rho,
         source=f"{path.name} (Lpp {float(v.main.Lpp):g} m) Froude-scaled by {lam:.3f}",
+        beyond=(
+            f"the ship's speed {ship.U:g} m/s is beyond waves.hydro='{name}' ({top:.2f} m/s at its scale): "
+            f"its tables at {top:.2f} m/s are used"
+        )
+        if ship.U > top
+        else "",
     )
 
 

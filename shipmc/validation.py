@@ -223,22 +223,26 @@ def validate(cfg: DictConfig) -> None:
     )
 
 
-def eso_bandwidth_advice(cfg: DictConfig, psi0: float) -> str | None:
-    """A warning (not a refusal) where the ESO's bandwidth ``controller.w0`` exceeds a third of the
-    sea's peak encounter frequency on the initial course psi0 [rad]: the observer then takes the
-    wave-frequency yaw for a disturbance to cancel, and the rudder answers the waves."""
-    w0, w = cfg.controller.get("w0"), cfg.waves
-    if w0 is None or w.Hs <= 0 or w.yaw_model == "none":
-        return None
-    ship = make_ship(cfg.ship)
-    beta = math.remainder(math.radians(w.chi_deg) - psi0, 2 * math.pi)
-    we = abs(float(encounter_frequency(make_spectrum(w).peak_frequency, ship.U, beta)))
-    if w0 <= we / 3:
-        return None
-    return (
-        f"controller.w0={w0:.3g} rad/s is above a third of the sea's peak encounter frequency on the initial "
-        f"course ({we:.3g} rad/s / 3 = {we / 3:.3g}): the ESO will take wave-frequency yaw for a disturbance"
-    )
+def advisories(cfg: DictConfig, psi0: float) -> list[str]:
+    """Warnings (not refusals) on a valid config, psi0 [rad] the initial heading: on the physical sea
+    the ESO's bandwidth ``controller.w0`` above a third of the peak encounter frequency on the
+    initial course (the observer then takes the wave-frequency yaw for a disturbance to cancel, and
+    the rudder answers the waves); a ship faster than its hydrodynamic data."""
+    out, w, ship = [], cfg.waves, make_ship(cfg.ship)
+    w0 = cfg.controller.get("w0")
+    if w0 is not None and w.Hs > 0 and w.yaw_model == "physical":
+        beta = math.remainder(math.radians(w.chi_deg) - psi0, 2 * math.pi)
+        we = abs(float(encounter_frequency(make_spectrum(w).peak_frequency, ship.U, beta)))
+        if w0 > we / 3:
+            out.append(
+                f"controller.w0={w0:.3g} rad/s is above a third of the sea's peak encounter frequency on the "
+                f"initial course ({we:.3g} rad/s / 3 = {we / 3:.3g}): the ESO will take wave-frequency yaw for "
+                "a disturbance"
+            )
+    name = hydro.resolve(w.hydro, cfg.ship.hydro)
+    if name != "box" and w.yaw_model == "physical" and (beyond := hydro.load(name, ship).beyond):
+        out.append(beyond)
+    return out
 
 
 def _check_consistency(cfg: DictConfig) -> None:
@@ -269,7 +273,7 @@ def _check_consistency(cfg: DictConfig) -> None:
             _check(ok, key, h, f"{', '.join(names)} or an existing MSS vessel .mat file")
     name = hydro.resolve(cfg.waves.hydro, sh.hydro)
     if name != "box" and cfg.waves.yaw_model == "physical":
-        hydro.load(name, make_ship(sh))  # a file that is no vessel, or a ship faster than its data: one line now
+        hydro.load(name, make_ship(sh))  # a file that is no vessel: one line now
     init = s.init
     _check(abs(init.dy) < s.diverge_xte, "sim.init.dy", init.dy, f"|dy| < sim.diverge_xte = {s.diverge_xte} m")
     _check(

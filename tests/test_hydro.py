@@ -12,7 +12,7 @@ from scipy.io import loadmat
 from tests_support import yulong
 
 import shipmc
-from shipmc import hydro
+from shipmc import hydro, validation
 from shipmc.sea import PhysicalSea, expected_loads
 from shipmc.vessel import RHO_WATER
 from shipmc.waves import G, PiersonMoskowitz, Realisation, SeaState, fk_box_yaw_moment_rao
@@ -146,10 +146,18 @@ def test_the_s175_nomoto_indices_are_son_and_nomotos_linear_model():
     "over, msg",
     [
         (["waves.hydro=/no/such.mat"], "waves.hydro='/no/such.mat' is out of range"),
-        (["waves.hydro=s175", "ship.speed=12"], "out of range for waves.hydro='s175'"),
         (["ship.hydro=box"], "ship.hydro='box' is out of range"),
     ],
 )
 def test_a_bad_database_is_one_line_before_the_run(over, msg):
     with pytest.raises(shipmc.ConfigError, match=msg):
         shipmc.simulate(["mc.runs=1", "sim.duration=10", *over])
+
+
+def test_a_ship_faster_than_its_data_gets_the_top_speeds_tables_and_a_warning():
+    top = float(RAW.velocities[-1]) * np.sqrt(126 / 175)
+    fast = hydro.load("s175", dataclasses.replace(SHIP, U=top + 2))
+    assert "beyond waves.hydro='s175'" in fast.beyond and not hydro.load("s175", SHIP).beyond
+    assert np.array_equal(fast.psi, hydro.load("s175", dataclasses.replace(SHIP, U=top)).psi)
+    cfg = shipmc.compose(["waves.hydro=s175", f"ship.speed={top + 2}"])
+    assert any("beyond" in a for a in validation.advisories(cfg, 0.0))
