@@ -4,6 +4,7 @@
 # a 10 deg/s steering gear (the paper's gains diverge at 3 deg/s), ESO-BFTSM with the paper's
 # gains. docs/paper.md reproduces the paper with it. Everything else is conf/config.yaml's.
 defaults:
+  - override /ship: yulong_paper      # YULONG with alpha = 30 s^3, as the paper's simulation read it
   - override /controller: eso_bftsm   # the paper's gains (conf/controller/eso_bftsm.yaml)
   - override /tuning: none            # every controller with its own (the paper's) gains
   - override /waves: equivalent_rudder
@@ -16,9 +17,6 @@ sim:
   dt: 0.25
 ship:
   rate_max_deg_s: 10.0
-  # the paper's printed alpha' = 30 as its simulation used it (s^3): docs/paper.md is reproduced with
-  # it; the default reads it as the non-dimensional n3' = 30 (conf/ship/yulong.yaml)
-  alpha: 30.0
 autopilot:   # the paper's autopilot has no deadband
   yaw_deadband_deg: 0.0
   rudder_deadband_deg: 0.0

@@ -14,7 +14,7 @@ T: 216.0
 # Norrbin cubic: the paper prints alpha' = 30, primed (non-dimensional, as its K', T' would be):
 # n3' = n3 (U/L)^2 = 30 with n3 = alpha K, so alpha = 30 (L/U)^2 / K = 19220.7 s^3 (docs/model.md,
 # Ships): a steady 35 deg turn of 3.74 L at 1.75 deg/s (30 s^3 gave 0.60 L at 11 deg/s).
-# scenario=paper keeps the 30 s^3 the paper's simulation used.
+# scenario=paper runs ship=yulong_paper, with the 30 s^3 the paper's simulation used.
 alpha: 19220.7
 # truth plant: the design model itself; ship.model=clarke: the linear 3-DOF model of L, B, d, Cb
 # (docs/model.md, Truth plants; results/manoeuvres/ compares the two)
