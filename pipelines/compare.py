@@ -28,7 +28,7 @@ import pandas as pd
 from pipelines import tune
 from pipelines.common import COLOURS, LABELS, PAGE, cell_table, cfg_of, figure, run_cells, save
 from pipelines.tune import CONTROLLERS, PRESETS, ROOT
-from shipmc import aggregation, api
+from shipmc import aggregation, api, hydro
 
 HS = (1.0, 2.0, 3.0, 4.0, 5.0, 6.0)
 DIRECTIONS = (45.0, 90.0, 135.0, 180.0)  # deg, towards which the waves travel (0 following, 180 head)
@@ -166,6 +166,22 @@ def in_short(table, paired, fronts, ctrls, names) -> str:
     return "; ".join(out) + "."
 
 
+def floor_note() -> str:
+    """How to read the 45-deg cell: with the box's closed forms its wave response is the encounter
+    floor's; the hull data need none."""
+    cfg = api.compose([])
+    if hydro.resolve(cfg.waves.hydro, cfg.ship.hydro) == "box":
+        return (
+            "Read the direction sweep with #26 in mind: at 45 deg (following and stern-quartering seas) the sea's "
+            "encounter-frequency floor still sets the wave response (docs/model.md), so those cells say little "
+            "about the controllers."
+        )
+    return (
+        "The sea's wave response comes from the hull's data (waves.hydro, docs/model.md), which need no "
+        "encounter-frequency floor: the 45-deg cell (following and stern-quartering seas) is as physical as the others."
+    )
+
+
 def finding(table, paired, fronts, ctrls, args) -> str:
     lab = lambda c: LABELS.get(c, c)  # noqa: E731
     names = list(dict.fromkeys(table.cell))
@@ -182,9 +198,7 @@ def finding(table, paired, fronts, ctrls, args) -> str:
         "(another `pipelines.tune --seed`) would move them is not measured yet: read differences of a few "
         "tenths of a metre between tuned points with that in mind.",
         "",
-        "Read the direction sweep with #26 in mind: at 45 deg (following and stern-quartering seas) the sea's "
-        "encounter-frequency floor still sets the wave response (docs/model.md), so those cells say little about "
-        "the controllers.",
+        floor_note(),
         "",
     ]
     fails = table.groupby("controller", sort=False).apply(lambda g: (int(g.n_diverged.sum()), int(g.n.sum())))
