@@ -161,7 +161,7 @@ def build_loop(cfg: DictConfig, indices, controller=None) -> Loop:
         forcing = yaw_forcing(ym, real, sea, ship, plant.b, cfg.waves.rudder_deg_per_m)
     plant = make_plant(cfg.ship, plant)
     if physical and cfg.waves.sway_inertia and not getattr(plant, "n_states", 0):
-        plant = DriftSway().bind(plant)  # a yaw-only plant: the drift moves it sideways with inertia
+        plant = DriftSway().bind(plant, ship)  # a yaw-only plant: the drift moves it sideways with inertia
     wc = cfg.wind
     if wc.speed > 0:
         wind = Wind(

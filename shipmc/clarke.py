@@ -164,8 +164,11 @@ class DriftSway:
     def __init__(self):
         self.plant = self.U = self.m_v = self.Y_v = None
 
-    def bind(self, batch):
-        ship = batch.nominal if hasattr(batch, "nominal") else batch
+    def bind(self, batch, hull=None):
+        """Wrap the yaw-only plant ``batch``; ``hull``: the ``vessel.Ship`` whose dimensions set the
+        sway inertia and damping (None: the plant's own, a Norrbin ``ShipBatch``; a user's
+        ``contracts.PlantModel`` has none, so build passes the config's ship)."""
+        ship = hull if hull is not None else (batch.nominal if hasattr(batch, "nominal") else batch)
         c = derivatives(ship.L, ship.B, ship.d, ship.Cb)
         self.plant, self.U = batch, ship.U
         self.m_v = ship.mass - c["Y_vdot"] * 0.5 * RHO_WATER * ship.L**3  # [kg]

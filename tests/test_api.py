@@ -158,6 +158,8 @@ def test_the_wheel_carries_its_configs_and_runs_outside_the_repository(tmp_path)
         "shipmc/conf/config.yaml",
         "shipmc/conf/controller/eso_bftsm.yaml",
         "shipmc/conf/track/example_route.csv",
+        "shipmc/data/mss/s175.mat",  # the default sea's hull data, with its licence notice
+        "shipmc/data/mss/LICENSE",
     } <= names
     ep = next(n for n in names if n.endswith("entry_points.txt"))
     assert "shipmc = shipmc.cli:cli" in z.read(ep).decode()

@@ -69,6 +69,11 @@ def _steady_rudder(*over):
         "sim.duration=300",
         "track=straight",
         "controller=eso_bftsm_robust",
+        # no deadbands (a 1 deg hysteresis on the order leaves the rudder anywhere within 1 deg) and
+        # no slow GNSS error (the ship follows it for minutes: the rudder's 50 s mean would too)
+        "autopilot.yaw_deadband_deg=0",
+        "autopilot.rudder_deadband_deg=0",
+        "sensors.position_gm_std=0",
         *over,
     )
     loop = build.build_loop(c, [0])

@@ -34,6 +34,7 @@ def test_online_metrics_equal_the_trace(mode):
         "mc.runs=2",
         "controller=eso_bftsm_robust",
         "sim.init.dy=50",
+        "sim.init.dpsi_deg=20",
         "metrics.steady_after=250",
     )
     tr = Trace([1])
@@ -56,7 +57,7 @@ def test_online_metrics_equal_the_trace(mode):
     assert m.rudder_reversals == reversals(delta, np.deg2rad(c.metrics.reversal_deadband_deg))
     rate_max = np.deg2rad(c.ship.rate_max_deg_s)
     assert m.frac_rate_limit == pytest.approx(np.mean(np.abs(a["delta_dot"]) >= 0.99 * rate_max))
-    assert 0 < m.frac_rate_limit < 1  # the 50 m start does push the 3 deg/s gear
+    assert 0 < m.frac_rate_limit < 1  # the 50 m, 20 deg start does push the 3 deg/s gear
     assert m.eso_err_rms == pytest.approx(np.sqrt(np.mean((a["h_hat"] - a["h"]) ** 2)), rel=1e-9)
     assert m.s_conv_time_s == pytest.approx(last_out(np.abs(a["s"]) > c.metrics.s_band), nan_ok=True)
 
@@ -89,11 +90,12 @@ def test_a_table_cell_keeps_the_ci_asymmetric_its_digits_honest_and_counts_the_r
 @pytest.mark.slow  # over 2 s: the fast tier stays under a minute
 def test_the_catalogue_names_every_metric_a_job_writes():
     """metrics.CATALOGUE is the one list of metric names: every numeric column of a job's rows is
-    in it, in the rows' order, and nothing else is (a 3-DOF plant adds the drift metrics)."""
+    in it, in the rows' order, and nothing else is (a plant with sway, 3-DOF or the yaw-only one with
+    the drift's sway inertia, adds the drift metrics)."""
     from shipmc.aggregation import STATUS_COLUMNS
     from shipmc.metrics import CATALOGUE
 
-    yaw = montecarlo.run_batch(make_cfg("debug=default", "sim.duration=5"), [0])
+    yaw = montecarlo.run_batch(make_cfg("debug=default", "sim.duration=5", "waves.sway_inertia=false"), [0])
     sway = montecarlo.run_batch(make_cfg("debug=default", "sim.duration=5", "ship.model=clarke"), [0])
     cols = [c for c in sway.columns if c not in STATUS_COLUMNS]
     assert cols == list(CATALOGUE)

@@ -119,7 +119,8 @@ def test_drift_with_inertia_keeps_the_mean_and_moves_the_variance_below_the_sway
     1/(1 + i omega T_v) divides the wave-frequency part (omega > 0.5 rad/s) by at least
     1 + (0.5 T_v)^2, and most of what is left is slow.  (Its DC gain, the mean drift velocity, is
     the step response's, checked above: 900 s means of a drift this slow scatter by 10-20 %.)"""
-    over = ["sim.duration=1200", "waves.Hs=4", "waves.chi_deg=90", "sensors=ideal"]
+    # the box's drift (the test was measured on it; the lag does not depend on the hull)
+    over = ["sim.duration=1200", "waves.Hs=4", "waves.chi_deg=90", "sensors=ideal", "waves.hydro=box"]
     T_v = DriftSway().bind(make_ship(shipmc.compose(over).ship)).T_v
     low, wf = {}, {}
     for inertia in (False, True):

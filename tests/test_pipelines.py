@@ -107,14 +107,20 @@ def test_sea_study_pipeline(tmp_path):
 def test_sea_check_pipeline(tmp_path):
     run("pipelines.seacheck", "--quick", "--out", str(tmp_path))
     df = pd.read_csv(tmp_path / "seacheck.csv", index_col=0)
-    assert list(df.columns) == ["default", "sea2"]
+    assert list(df.columns) == ["default", "first pass"]
     num = df.drop(["runs", "duration_s"]).astype(float)
     assert (num.loc[["sea_failure_fraction", "calm_failure_fraction"]] == 0).all().all()
     # the band-pass filter removes more of the encounter band and of 3 rad/s than the low-pass one
-    assert num.at["filter_max_we_30pct", "sea2"] < num.at["filter_max_we_30pct", "default"]
-    assert num.at["filter_at_3", "sea2"] < num.at["filter_at_3", "default"]
+    assert num.at["filter_max_we_30pct", "default"] < num.at["filter_max_we_30pct", "first pass"]
+    assert num.at["filter_at_3", "default"] < num.at["filter_at_3", "first pass"]
     # with sway inertia the drift velocity is mostly slow
-    assert num.at["drift_var_below_0.05", "sea2"] > num.at["drift_var_below_0.05", "default"]
+    assert num.at["drift_var_below_0.05", "default"] > num.at["drift_var_below_0.05", "first pass"]
+    # the hull data need no encounter floor; the box's WF yaw at 45 deg depends on it
+    assert num.at["chi45_wf_yaw_floor_ratio", "default"] == 1.0
+    assert num.at["chi45_wf_yaw_floor_ratio", "first pass"] < 0.9
+    # the S175's mean drift is larger than the box's and rises with Hs
+    for k in ("mean_yaw_drift_pct_authority", "mean_sway_drift_m_s"):
+        assert num.at[f"{k}_hs6", "default"] > num.at[f"{k}_hs3", "default"] > num.at[f"{k}_hs3", "first pass"]
 
 
 def test_manoeuvres_pipeline(tmp_path):
@@ -136,8 +142,9 @@ def test_plant_study_pipeline(tmp_path):
         ("kvlcc2", "norrbin"),
         ("kvlcc2", "mmg"),
     }
-    three_dof = cells.plant != "norrbin"
-    assert cells.drift_rms_deg[three_dof].gt(0).all() and cells.drift_rms_deg[~three_dof].isna().all()
+    # every plant sideslips: the 3-DOF ones by their own sway, the Norrbin one by the drift's sway
+    # inertia (waves.sway_inertia, the default sea)
+    assert cells.drift_rms_deg.gt(0).all()
     assert len(pd.read_csv(tmp_path / "plant_effect.csv")) == 2
 
 

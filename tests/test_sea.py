@@ -268,7 +268,7 @@ def test_the_band_pass_filter_moves_the_rudder_less_than_the_low_pass_one():
     leaves less wave-frequency motion in the feedback than the low-pass form (measured 278 against
     374 deg of travel per 600 s over 8 replicates), at a comparable tracking error."""
     over = ["mc.runs=4", "sim.duration=300"]
-    lp, bp = shipmc.simulate(over), shipmc.simulate([*over, "wave_filter.model=bandpass"])
+    lp, bp = shipmc.simulate([*over, "wave_filter.model=lowpass"]), shipmc.simulate(over)
     assert (bp.status == "ok").all()
     assert bp.rudder_travel_deg.mean() < 0.9 * lp.rudder_travel_deg.mean()
     assert bp.xte_rms_m.mean() < 1.5 * lp.xte_rms_m.mean()
