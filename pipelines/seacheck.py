@@ -1,11 +1,14 @@
 """The sea's second-pass figures (issue #26): python -m pipelines.seacheck [--quick] [--runs N]
 
-For the default job and for ``experiment=sea2`` (every part of the second pass switched on), on the
-same replicates: the wear the rudder does (travel, reversals, time at the rate limit, each with the
-failure fraction beside it), the wave-frequency part of the rudder angle, how slow the sway drift
-velocity is (the share of its variance below 0.05 rad/s, over four runs as long), calm water with
-the marine sensors against ideal ones, and the wave filter's |psi_hat / psi| on the job's initial
-course (``shipmc.api.wave_filter_response``).  Writes results/seacheck/seacheck.csv and prints it.
+For the default job and for ``experiment=sea1`` (the first pass's sea, for comparison; the same
+tuned gains), on the same replicates: the wear the rudder does (travel, reversals, time at the
+rate limit, each with the failure fraction beside it), the wave-frequency part of the rudder
+angle, how slow the sway drift velocity is (the share of its variance below 0.05 rad/s, over four
+runs as long), calm water with the marine sensors against ideal ones, the wave filter's
+|psi_hat / psi| on the job's initial course (``shipmc.api.wave_filter_response``), PID with the
+notch against PID with the Kalman filter, waves at 45 deg (stern-quartering on the mean course)
+with the box's encounter floor at 0.02 and 0.15 rad/s, and the mean drift at Hs 3 and 6 m
+(``shipmc.api.expected_loads``).  Writes results/seacheck/seacheck.csv and prints it.
 """
 
 from __future__ import annotations
@@ -19,7 +22,9 @@ import pandas as pd
 from shipmc import api
 
 OUT = Path("results/seacheck")  #: the default output folder (--out)
-CASES = {"default": [], "sea2": ["experiment=sea2"]}
+FILTERS = ("notch", "kalman")
+CASES = {"default": [], "first pass": ["experiment=sea1"]}
+FLOORS = (0.02, 0.15)  #: rad/s, the box's encounter floors compared at 45 deg
 
 
 def band_std(x, dt, lo, hi=np.inf):
@@ -91,6 +96,17 @@ def main(argv=None):
         row.update({f"calm_{k}": v for k, v in calm.items()})
         row["calm_xte_over_ideal"] = calm["xte_rms_m"] / ideal["xte_rms_m"]
         row.update(filter_figures([*base, *over]))
+        pid = {f: wear(api.simulate([*base, *over, "controller=pid", f"wave_filter={f}"], workers=2)) for f in FILTERS}
+        row["pid_notch_over_kalman_xte"] = pid["notch"]["xte_rms_m"] / pid["kalman"]["xte_rms_m"]
+        at45 = [[*base, *over, "waves.chi_deg=45", f"waves.omega_e_min={f}"] for f in FLOORS]
+        xte45 = [wear(api.simulate(o, workers=2))["xte_rms_m"] for o in at45]
+        wf45 = [np.rad2deg(api.expected_loads(o)["psi_w_std"]) for o in at45]
+        row.update({"chi45_wf_yaw_deg": wf45[0], "chi45_wf_yaw_floor_ratio": wf45[1] / wf45[0]})
+        row.update({"chi45_xte_m": xte45[0], "chi45_xte_floor_ratio": xte45[1] / xte45[0]})
+        for Hs in (3, 6):
+            e = api.expected_loads([*over, f"waves.Hs={Hs}"])
+            row[f"mean_yaw_drift_pct_authority_hs{Hs}"] = 100 * e["w_over_authority"]
+            row[f"mean_sway_drift_m_s_hs{Hs}"] = e["v"]
         rows.append(row)
         print(f"  {name} done", flush=True)
     df = pd.DataFrame(rows).set_index("case").T

@@ -28,7 +28,7 @@ from pipelines.common import COLOURS, CORES, LABELS, PAGE, cell_table, cfg_of, f
 # every controller with the gains pipelines.tune gave it on the default sea (the same tuning effort,
 # docs/compare.md); the hand-tuned eso_bftsm_robust and the paper's gains are not ranked here
 from pipelines.tune import CONTROLLERS
-from shipmc import aggregation, api, build, metrics
+from shipmc import aggregation, api, metrics
 
 FILTERS = ("kalman", "none")
 HS = (1.0, 2.0, 3.0, 4.0, 5.0, 6.0)
@@ -41,19 +41,15 @@ def loads_table() -> pd.DataFrame:
     """Expected wave loads on YULONG at 7.2 m/s, waves at 135 deg on a northward course, per Hs:
     WF yaw std, mean yaw drift (also as a fraction of the rudder's authority b 35 deg) and mean
     sway drift velocity, from the spectrum (no simulation)."""
-    from shipmc.sea import expected_loads
-
     rows = []
     for Hs in HS:
-        cfg = cfg_of(f"waves.Hs={Hs}")
-        ship, sea = build.make_ship(cfg.ship), build.make_sea(cfg.waves)
-        e = expected_loads(sea, ship, np.deg2rad(cfg.waves.chi_deg))
+        e = api.expected_loads(cfg_of(f"waves.Hs={Hs}"))
         rows.append(
             dict(
                 Hs_m=Hs,
                 psi_w_std_deg=np.rad2deg(e["psi_w_std"]),
                 mean_drift_rad_s2=e["w"],
-                mean_drift_over_rudder_authority=e["w"] / (ship.b * ship.delta_max),
+                mean_drift_over_rudder_authority=e["w_over_authority"],
                 sway_drift_m_s=e["v"],
             )
         )

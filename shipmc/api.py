@@ -32,7 +32,7 @@ import pandas as pd
 from hydra.utils import get_class
 from omegaconf import DictConfig, OmegaConf
 
-from . import app, build, cli, comparison, montecarlo
+from . import app, build, cli, comparison, montecarlo, sea
 from .batchmath import wrap
 from .errors import ConfigError
 from .outputs import JobOutputs
@@ -138,6 +138,19 @@ def wave_filter_response(run: Sequence[str] | DictConfig = (), omegas=(0.1, 3.0)
     if relative:
         omegas = omegas * abs(float(encounter_frequency(build.make_sea(cfg.waves).omega_p, loop.ship.U, beta)))
     return heading_response(kf, omegas, cfg.sim.Ts, design)
+
+
+def expected_loads(run: Sequence[str] | DictConfig = (), chi_deg: float | None = None) -> dict:
+    """What the configuration's sea does on average to its ship, waves at ``chi_deg`` [deg] to the
+    heading (None: ``waves.chi_deg``), from the spectrum on a fine grid (no simulation,
+    ``shipmc.sea.expected_loads`` with the configured hull): ``psi_w_std`` [rad] of the WF yaw, mean
+    yaw drift ``w`` [rad/s^2] and its share of the rudder's authority ``w_over_authority`` [-],
+    mean sway drift ``v`` [m/s]."""
+    cfg = _config(run)
+    ship = build.make_ship(cfg.ship)
+    beta = np.deg2rad(cfg.waves.chi_deg if chi_deg is None else chi_deg)
+    e = sea.expected_loads(build.make_sea(cfg.waves), ship, float(beta), hull=build.hull_model(cfg, ship))
+    return {**e, "w_over_authority": e["w"] / (ship.b * ship.delta_max)}
 
 
 def sweep(params: Mapping[str, Sequence], overrides: Sequence[str] = (), workers: int = 1) -> pd.DataFrame:
