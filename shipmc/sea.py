@@ -11,6 +11,11 @@ the sensors see (``shipmc.sensors``).  Loads and motions (SI units)::
     relative wave direction            beta = wrap(theta_w - psi)    (0: following, pi: head seas)
     encounter frequency                omega_e,i = omega_i - k_i U cos(beta),  k_i = omega_i^2 / g
 
+    The hull model (``waves.hydro``) gives each component's WF yaw per unit amplitude and its drift
+    coefficient: the hull's data (``hydro.DataHull``: the ship's or the S175's yaw motion RAO and
+    drift coefficients, Froude-scaled, ``shipmc/hydro.py``; the default sea), or the closed forms
+    of the box below (``BoxHull``, ``waves.hydro=box``).  Box:
+
     WF yaw      psi_w = Re sum_i a_i N_i(beta) H(omega_e,i) e^{i Theta_i}              [rad]
                 r_w   = Re sum_i i omega_e,i a_i N_i(beta) H(omega_e,i) e^{i Theta_i}  [rad/s]
                 N_i: first-order Froude-Krylov yaw moment per unit amplitude on the box L x B x d
@@ -28,10 +33,14 @@ the sensors see (``shipmc.sensors``).  Loads and motions (SI units)::
                 R(kd): Ursell's (1947) reflection coefficient of a vertical barrier of draught d in
                 deep water, pi I1(kd) / sqrt(pi^2 I1(kd)^2 + K1(kd)^2): 1 for short waves, (pi/2)(kd)^2
                 for long ones, so the drift vanishes smoothly with kd (no fitted polynomial).
-    into the LF model   yaw:  w = N_2 / I_z [rad/s^2];   sway: a drift velocity v_d = F_2y / |Y_v| [m/s]
-                (quasi-static: Clarke's (1983) linear sway damping Y_v = -1/2 rho L^2 U pi (d/L)^2
-                (1 + 0.4 Cb B/d), ``clarke.sway_damping``), added to the kinematics across the heading;
-                on a 3-DOF plant (``ship.model=mmg|clarke``) the force F_2y itself drives the sway.
+                (the data: the same form for the positive and the negative parts of each coefficient,
+                ``hydro.DataHull.drift``)
+    into the LF model   yaw:  w = N_2 / I_z [rad/s^2];   sway: the force F_2y drives a sway state
+                through the hull's inertia on a yaw-only plant (``waves.sway_inertia``, the default,
+                ``clarke.DriftSway``), or a quasi-static drift velocity v_d = F_2y / |Y_v| [m/s]
+                (Clarke's (1983) linear sway damping Y_v = -1/2 rho L^2 U pi (d/L)^2 (1 + 0.4 Cb B/d),
+                ``clarke.sway_damping``) added to the kinematics across the heading; on a 3-DOF plant
+                (``ship.model=mmg|clarke``) the force F_2y drives its own sway.
 
 Modelling choices: unidirectional sea, deep water; diffraction of the first-order moment, the
 WF sway motion, the surge drift (added resistance) and the Munk moment are neglected; the
