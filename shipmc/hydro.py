@@ -91,7 +91,6 @@ class HullTables:
     N1: np.ndarray
     Y2: np.ndarray
     N2: np.ndarray
-    source: str
     beyond: str = ""  #: where the ship is faster than the data: what is used instead (a warning)
 
 
@@ -147,7 +146,6 @@ def load(name: str, ship: Ship) -> HullTables:
         N1=mirror(rao(v.forceRAO, yaw)) * lam**3 * rho,
         Y2=mirror(at_U(v.driftfrc.amp[1])) * lam * rho,
         N2=mirror(at_U(v.driftfrc.amp[2])) * lam**2 * rho,
-        source=f"{path.name} (Lpp {float(v.main.Lpp):g} m) Froude-scaled by {lam:.3f}",
         beyond=(
             f"the ship's speed {ship.U:g} m/s is beyond waves.hydro='{name}' ({top:.2f} m/s at its scale): "
             f"its tables at {top:.2f} m/s are used"
@@ -187,15 +185,15 @@ class DataHull:
         return H, 1j * we * H
 
     def drift_rows(self, beta):
-        """Rows of the drift's phasor sums (cosine, sine): a sqrt(T+), a sqrt(T-) of sway, then yaw,
-        T+- the positive and negative parts of each drift coefficient."""
+        """Rows of the drift's phasor sums (of cosines and of sines alike): a sqrt(T+), a sqrt(T-)
+        of sway, then yaw, T+- the positive and negative parts of each drift coefficient."""
         rows = []
         for t in (self.Y2, self.N2):
             T = self._at(t, beta)
             rows += [self.a * np.sqrt(np.maximum(T, 0.0)), self.a * np.sqrt(np.maximum(-T, 0.0))]
-        return rows, rows
+        return rows
 
-    def drift(self, re, im, re_eta, beta, gain):
+    def drift(self, re, im, beta, gain):
         """(sway force [N], yaw moment [N m]): Newman's approximation in the geometric-mean form
         T_ij = sqrt(T_i T_j) (as ``sea.BoxHull``) for the coefficients of one sign, 0 between
         signs: F = |sum a_i sqrt(T+_i) e^{i Theta_i}|^2 - |sum a_i sqrt(T-_i) e^{i Theta_i}|^2.

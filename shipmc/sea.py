@@ -137,10 +137,10 @@ class BoxHull:
         return H, 1j * we * H
 
     def drift_rows(self, beta):
-        """Rows of the drift's phasor sums (cosine, sine): a R both."""
-        return (self.aR,), (self.aR,)
+        """Rows of the drift's phasor sums (of cosines and of sines alike): a R."""
+        return (self.aR,)
 
-    def drift(self, re, im, re_eta, beta, gain):
+    def drift(self, re, im, beta, gain):
         """(sway force [N], yaw moment [N m]): 1/2 rho g |sum a_i R_i e^{i Theta_i}|^2 G(beta)."""
         q = 0.5 * RHO_WATER * G * gain * gain * (re[:, 0] ** 2 + im[:, 0] ** 2)
         return q * np.interp(beta, self.grid, self.Gy), q * np.interp(beta, self.grid, self.GN)
@@ -210,9 +210,9 @@ class PhysicalSea:
             # wrapped, so that single precision suffices for the trigonometry
             self.theta = wrap(self.theta)
             Hpsi, Hr = self.transfer(beta)
-            dc, ds = self.hull.drift_rows(beta)
-            self.Cc = np.stack([self.a, Hpsi.real, Hr.real, *dc], axis=1).astype(np.float32)
-            self.Cs = np.stack([-Hpsi.imag, -Hr.imag, *ds], axis=1).astype(np.float32)
+            drift = self.hull.drift_rows(beta)
+            self.Cc = np.stack([self.a, Hpsi.real, Hr.real, *drift], axis=1).astype(np.float32)
+            self.Cs = np.stack([-Hpsi.imag, -Hr.imag, *drift], axis=1).astype(np.float32)
         self.count += 1
         # single-precision cos and sin: 10 times faster than double, errors ~1e-7 of each sum
         th = self.theta.astype(np.float32)
@@ -221,7 +221,7 @@ class PhysicalSea:
         self.eta = gain * re[:, 0]
         self.psi_w = gain * (re[:, 1] + im[:, 0])
         self.r_w = gain * (re[:, 2] + im[:, 1])
-        self.Y_drift, N2 = self.hull.drift(re[:, 3:], im[:, 2:], re[:, 0], beta, gain)
+        self.Y_drift, N2 = self.hull.drift(re[:, 3:], im[:, 2:], beta, gain)
         self.w = N2 / self.I
         self.v_drift = self.Y_drift / self.Yv
 

@@ -90,16 +90,21 @@ def test_the_s175_sea_matches_the_reviews_scaled_s175_and_drift_rises_with_hs():
     assert all(a["v"] < b["v"] and a["w"] < b["w"] for a, b in zip(drift, drift[1:]))
 
 
-def test_the_time_mean_of_the_drift_is_the_mean_drift():
+@pytest.mark.parametrize("theta_w", [2.0, np.deg2rad(40)])
+def test_the_time_mean_of_the_drift_is_the_mean_drift(theta_w):
     """Over many independent realisations the drift force's time mean is sum a_i^2 T_i (the
-    split into coefficients of either sign must not bias it)."""
+    split into coefficients of either sign must not bias it: at 40 deg the yaw drift coefficient
+    changes sign within the band)."""
     t = hydro.load("s175", SHIP)
+    band = (t.omega > 0.4) & (t.omega < 2.0)
+    if theta_w < 1:
+        assert t.N2[band, 4].min() < 0 < t.N2[band, 4].max()
     rng = np.random.default_rng(4)
     N, n = 400, 48
     omega = 0.4 + 1.6 * rng.random((N, n))
     a = 0.3 * rng.random((N, n))
     real = Realisation(omega, omega, a, 2 * np.pi * rng.random((N, n)))
-    sea = PhysicalSea(real, SHIP, 2.0, hull=partial(hydro.DataHull, t))
+    sea = PhysicalSea(real, SHIP, theta_w, hull=partial(hydro.DataHull, t))
     X = np.zeros((3, N))
     Y, M = [], []
     for s in np.arange(0, 200, 5.0):
