@@ -143,7 +143,7 @@ def fig_zigzag(out, K, T, d0):
     tr = truth_of("kvlcc2", "mmg")
     zz = mv.zigzag(tr, np.deg2rad(10), np.deg2rad(10), dt=0.5)["trace"]
     t, d, psi, r = (zz[k][:, 0] for k in ("t", "delta", "psi", "r"))
-    psin = mv.heading(t, mv.nomoto_response(t, d - d0, K, T))
+    psin = mv.heading(t, mv.nomoto_response(t, d - d0, 1 / T, K / T))
     fig, ax = figure(PAGE, 3.0)
     ax.plot(t, np.rad2deg(psi), label="heading, MMG")
     ax.plot(

@@ -12,16 +12,23 @@ r yaw rate, hull (H), propeller (P) and rudder (R) forces::
     Y_H = 1/2 rho L d U^2 (Y_v v' + Y_r r' + Y_vvv v'^3 + Y_vvr v'^2 r' + Y_vrr v' r'^2 + Y_rrr r'^3)
     N_H = 1/2 rho L^2 d U^2 (N_v v' + N_r r' + N_vvv v'^3 + N_vvr v'^2 r' + N_vrr v' r'^2 + N_rrr r'^3)
     X_P = (1 - t_P) rho n^2 D_P^4 K_T(J),  K_T = k0 + k1 J + k2 J^2,  J = u (1 - w_P) / (n D_P)
+          (evaluated as n^2 K_T = k0 n^2 + k1 n u_P / D_P + k2 (u_P / D_P)^2, u_P = u (1 - w_P): finite
+          at n = 0, a locked propeller's drag k2 u_P^2, and at u = 0, a propeller starting the ship)
     beta_P = beta - x_P' r',  1 - w_P = (1 - w_P0) (1 + (1 - exp(-C1 |beta_P|)) (C2 - 1))
              (C2 = C2_plus for beta_P > 0, else C2_minus; ``wake="exp"``: w_P = w_P0 exp(-4 beta_P^2))
     u_R = eps u (1 - w_P) sqrt(eta (1 + kappa (sqrt(1 + 8 K_T / (pi J^2)) - 1))^2 + 1 - eta),  eta = D_P / H_R
+          (evaluated as eps sqrt(eta ((1 - kappa) u_P + kappa sqrt(u_P^2 + 8 D_P^2 n^2 K_T / pi))^2
+          + (1 - eta) u_P^2), the same for u_P > 0 and finite at J = 0 or infinity; the slipstream's
+          radicand is held at >= 0 where a windmilling propeller's K_T < 0)
     v_R = U gamma_R beta_R,  beta_R = beta - l_R' r',  gamma_R = gamma_R_minus (beta_R < 0) | gamma_R_plus
     F_N = 1/2 rho A_R (u_R^2 + v_R^2) f_alpha sin(delta - atan2(v_R, u_R))
     X_R = -(1 - t_R) F_N sin(delta),  Y_R = -(1 + a_H) F_N cos(delta),  N_R = -(x_R + a_H x_H) F_N cos(delta)
 
-Modelling choices [documented]: the propeller turns at a constant rate n [1/s], solved so that the
-ship is in surge equilibrium at the configured speed U going straight (the SIMMAN convention);
-I_zG = m (k_zz L)^2, k_zz = 0.25; m = rho nabla; the wave drift sway force Y_d [N] and the yaw
+Modelling choices [documented]: the propeller turns at a constant rate n [1/s]: ``n_P`` if set (a
+trial's measured rate), else solved so that the ship is in surge equilibrium at the configured
+speed U going straight (the SIMMAN convention); a replay (``shipmc.trials``) sets it per step from
+the trial's record; I_zG = m (k_zz L)^2, k_zz = 0.25 unless set; m = rho nabla, rho = 1025 kg/m^3
+(sea water) unless set (998 for a fresh-water pond); the wave drift sway force Y_d [N] and the yaw
 disturbance w [rad/s^2] (as an acceleration of the hull) are added; the sign convention is the
 project's (x north, y east, psi clockwise, delta > 0 turns to starboard, as in the paper).
 
@@ -97,6 +104,10 @@ class MMGParams:
     kappa: A[float, COEF_POSITIVE]  #: propeller-slipstream constant [-]
     f_alpha: A[float, COEF_POSITIVE]  #: rudder lift gradient [-]
     k_zz: A[float, between(0, 0.5, lo_open=True)] = 0.25  #: yaw radius of gyration / L [-]
+    #: water density [kg/m^3]: fresh (998) to the densest sea water
+    rho: A[float, between(990, 1040, "kg/m^3")] = RHO_WATER
+    #: propeller rate [1/s]; None: the rate that holds the ship's speed U going straight
+    n_P: A[float | None, between(0, 100, "1/s", "or null: the self-propulsion point at U")] = None
     wake: str = "yasukawa"  #: yasukawa (C1, C2) | exp (w_P0 exp(-4 beta_P^2))
 
 
@@ -119,17 +130,20 @@ class MMG:
         if p.wake not in ("yasukawa", "exp"):
             raise ConfigError(f"ship.mmg.wake={p.wake!r}: allowed yasukawa, exp")
         self.L, self.d, self.U = L, d, ship.U
-        self.m = m = RHO_WATER * p.nabla
-        q = 0.5 * RHO_WATER * L**2 * d
+        self.rho = p.rho
+        self.m = m = p.rho * p.nabla
+        q = 0.5 * p.rho * L**2 * d
         self.mx, self.my, self.Jz = p.m_x * q, p.m_y * q, p.J_z * q * L**2
         self.Iz = m * (p.k_zz * L) ** 2 + p.x_G**2 * m + self.Jz
         self.eta = p.D_P / p.H_R
-        self.n = self.propeller_rate(ship.U)
+        self.n = self.propeller_rate(ship.U) if p.n_P is None else p.n_P
         if not (np.isfinite(self.n) and self.n > 0):  # the plant would be NaN from its first step
             raise ConfigError(
                 f"ship.mmg: no propeller rate drives {ship.name} straight ahead at U = {ship.U:g} m/s with "
                 f"K_T = {p.k0:g} + {p.k1:g} J + {p.k2:g} J^2, t_P = {p.t_P:g}, R_0 = {p.R_0:g}; allowed: "
                 "coefficients of a propeller that pushes"
+                if p.n_P is None
+                else f"ship.mmg.n_P={p.n_P:g}: allowed (0, 100] 1/s (a propeller that turns)"
             )
         return self
 
@@ -149,13 +163,13 @@ class MMG:
 
     def forces(self, u, v, r, delta):
         """(X, Y, N) [N, N, N m] of hull, propeller and rudder at midship."""
-        p, L, d, n = self.p, self.L, self.d, self.n
-        U2 = u * u + v * v
+        p, L, d, n, rho = self.p, self.L, self.d, self.n, self.rho
+        U2 = np.maximum(u * u + v * v, 1e-12)  # finite at rest (the hull model is for a ship under way)
         U = np.sqrt(U2)
         beta = np.arctan2(-v, u)
         vp, rp = v / U, r * L / U
         vp2, rp2 = vp * vp, rp * rp
-        qh = 0.5 * RHO_WATER * L * d * U2
+        qh = 0.5 * rho * L * d * U2
         X_H = qh * (-p.R_0 + p.X_vv * vp2 + p.X_vr * vp * rp + p.X_rr * rp2 + p.X_vvvv * vp2 * vp2)
         Y_H = qh * (
             p.Y_v * vp + p.Y_r * rp + p.Y_vvv * vp2 * vp + p.Y_vvr * vp2 * rp + p.Y_vrr * vp * rp2 + p.Y_rrr * rp2 * rp
@@ -178,14 +192,15 @@ class MMG:
         else:
             C2 = np.where(beta_P > 0, p.C2_plus, p.C2_minus)
             one_w = (1 - p.w_P0) * (1 + (1 - np.exp(-p.C1 * np.abs(beta_P))) * (C2 - 1))
-        J = u * one_w / (n * p.D_P)
-        K_T = p.k0 + p.k1 * J + p.k2 * J * J
-        X_P = (1 - p.t_P) * RHO_WATER * n * n * p.D_P**4 * K_T
+        uP = u * one_w
+        nKT = p.k0 * n * n + (p.k1 * n + p.k2 * uP / p.D_P) * uP / p.D_P  # n^2 K_T [1/s^2]
+        X_P = (1 - p.t_P) * rho * p.D_P**4 * nKT
         beta_R = beta - p.l_R * rp
         v_R = U * np.where(beta_R < 0, p.gamma_R_minus, p.gamma_R_plus) * beta_R
-        slip = 1 + p.kappa * (np.sqrt(1 + 8 * K_T / (np.pi * J * J)) - 1)
-        u_R = p.epsilon * u * one_w * np.sqrt(self.eta * slip * slip + 1 - self.eta)
-        F_N = 0.5 * RHO_WATER * p.A_R * (u_R * u_R + v_R * v_R) * p.f_alpha * np.sin(delta - np.arctan2(v_R, u_R))
+        jet = np.sqrt(np.maximum(uP * uP + (8 / np.pi) * p.D_P**2 * nKT, 0.0))  # u_P sqrt(1 + 8 K_T / (pi J^2))
+        slip = (1 - p.kappa) * uP + p.kappa * jet
+        u_R = p.epsilon * np.sqrt(self.eta * slip * slip + (1 - self.eta) * uP * uP)  # ahead (u_P >= 0) only
+        F_N = 0.5 * rho * p.A_R * (u_R * u_R + v_R * v_R) * p.f_alpha * np.sin(delta - np.arctan2(v_R, u_R))
         cd = np.cos(delta)
         X = X_H + X_P - (1 - p.t_R) * F_N * np.sin(delta)
         Y = Y_H - (1 + p.a_H) * F_N * cd
