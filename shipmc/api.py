@@ -32,7 +32,7 @@ import pandas as pd
 from hydra.utils import get_class
 from omegaconf import DictConfig, OmegaConf
 
-from . import app, build, cli, comparison, montecarlo, sea
+from . import app, build, cli, comparison, manoeuvres, montecarlo, sea, trials
 from .batchmath import wrap
 from .errors import ConfigError
 from .outputs import JobOutputs
@@ -176,3 +176,41 @@ def compare(runs: Mapping[str, Sequence[str]], path, replicate: int = 0) -> Path
     per controller, otherwise alike: common random numbers), written to ``path``
     (``shipmc.comparison``); returns the path."""
     return comparison.compare({k: compose(v) for k, v in runs.items()}, path, replicate=replicate)
+
+
+def read_trial(path) -> trials.Trial:
+    """A measured trial from a CSV in shipmc's trial format or FRT-DS-ESSO's (``shipmc.trials``);
+    a file that is neither raises :class:`ConfigError` naming the file and what is missing."""
+    return trials.read(path)
+
+
+def replay(trial, run: Sequence[str] | DictConfig = (), start: int | None = None, servo: bool = False) -> pd.DataFrame:
+    """The trial's measured rudder (and propeller rate, on a plant with a propeller) through the
+    truth plant of ``run``'s ship (overrides such as ``["ship=esso_osaka", "ship.model=clarke"]``,
+    or a composed config), open loop from the measured state at sample ``start`` (default 2 s
+    before the execute), the rudder as it was (``servo``: as an order to the ship's servo).
+    ``trial``: a path or a :func:`read_trial` result.  Returns the simulated samples (t [s], x, y
+    [m], psi [rad], r [rad/s], delta [rad], u, v [m/s]) with ``attrs["comparison"]``: measured
+    against simulated (``shipmc.trials.compare``: RMS errors and the trial's indices)."""
+    tr = trial if isinstance(trial, trials.Trial) else trials.read(trial)
+    cfg = _config(run)
+    i0 = trials.replay_start(tr) if start is None else start
+    sim = trials.replay(build.make_truth(cfg.ship), tr, start=i0, servo=servo)
+    out = pd.DataFrame({k: sim[k][:, 0] for k in ("t", "x", "y", "psi", "r", "delta", "u", "v")})
+    out.attrs["comparison"] = trials.compare(tr, sim, i0)
+    return out
+
+
+def identify(trial, length: float, cubic: bool = False, scheduled: bool = False, bounds=None) -> dict:
+    """Nomoto's K, T (Norrbin's cubic too if ``cubic``) fitted to a trial's rudder, heading and yaw
+    rate from 2 s before its execute (``shipmc.manoeuvres.fit_nomoto``: unbounded in the damping,
+    so that a course-unstable ship is found, ``at_bound`` naming any bound that holds); ``length``
+    [m] the ship's L for the non-dimensional K' = K L/U, T' = T U/L (reported with the trial's mean
+    speed U); ``scheduled``: the model scaled with the trial's measured speed at every step."""
+    tr = trial if isinstance(trial, trials.Trial) else trials.read(trial)
+    w = tr.window(trials.replay_start(tr), tr.end)
+    U = np.hypot(w.u, w.v)
+    Um = float(U.mean())
+    kw = {"U": U, "L": length} if scheduled else {}
+    f = manoeuvres.fit_nomoto(w.t - w.t[0], w.delta, w.psi, w.r, 1.5 * Um / length, length / Um, cubic, bounds, **kw)
+    return f | {"U": Um, "K_nd": f["K"] * length / Um, "T_nd": f["T"] * Um / length}

@@ -1,0 +1,214 @@
+"""Measured trials replayed through the plants: python -m pipelines.trials [DIR] [--ship S] [--out DIR].
+
+Every trial file under DIR (shipmc's trial format or FRT-DS-ESSO's, ``shipmc/trials.py``; other
+CSV files are passed over with a line saying why) is replayed open loop, its measured rudder and
+propeller rate from the measured state 2 s before the execute, through:
+
+- ``identified``: the Nomoto model K' T' identified from the folder's measured zig-zags, each
+  zig-zag replayed with the model of the *other* zig-zags (leave one out: a prediction, not a fit);
+  a turn with the model of all of them; its neutral rudder delta_0 (the median of theirs: the
+  propeller's asymmetry and the pond's wind) taken off the measured rudder;
+- the ship config's truth plants named by ``--plants`` (default ``clarke``, the linear model from
+  main dimensions, the plant offered for a hull without coefficients);
+
+each at the trial's mean measured speed over the replay (a yaw-only plant holds it; Nomoto
+scaling).  A replay whose drift angle exceeds 60 deg is flagged ``diverged``.
+
+Identification: each measured zig-zag is fitted with Nomoto's first-order model at its mean speed,
+the same with the speed schedule of the trial (K', T' held), and Norrbin's cubic
+(``shipmc.manoeuvres.fit_nomoto``, unbounded in the damping: a course-unstable fit is reported,
+not clipped).  The design model is the median K', T' of the first-order fits over the zig-zags.
+
+Writes into --out (default results/trials/): identified.csv (each fit and the pooled design
+model, with the files it came from), trials.csv (each trial x plant: RMS heading, yaw-rate, speed
+and position errors, each index measured, simulated and their difference), trials.md, and a
+figure per trial (fig_<trial>.png/pdf: heading and track, measured against each plant).  The
+figures draw the measured records: for the FRT-DS-ESSO files (CC BY-NC-SA 4.0) they are not
+committed (results/trials/.gitignore), the tables of derived numbers are.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+from omegaconf import OmegaConf
+
+from pipelines.common import PAGE, cfg_of, figure, save
+from shipmc import api
+from shipmc import manoeuvres as mv
+from shipmc import trials as tl
+from shipmc.build import make_truth
+from shipmc.errors import ConfigError
+from shipmc.files import write_csv
+
+DEFAULT_DIR = tl.data_dir() / "esso_osaka"
+
+
+def load(folder: Path) -> list[tl.Trial]:
+    """Every trial file under ``folder``, sorted by name; a file that is not a trial is named and passed over."""
+    out = []
+    for p in sorted(Path(folder).rglob("*.csv")):
+        try:
+            t = tl.read(p)
+            t.kind  # noqa: B018  (a record whose rudder is never held is not a trial)
+        except ConfigError as e:
+            print(f"passed over: {e}", file=sys.stderr)
+            continue
+        out.append(t)
+    return out
+
+
+def identify(zigzags: list[tl.Trial], L: float) -> pd.DataFrame:
+    """identified.csv: each zig-zag's fits (module docstring) and the pooled design model."""
+    rows = []
+    for z in zigzags:
+        for model, kw in (("nomoto", {}), ("nomoto_scheduled", {"scheduled": True}), ("norrbin", {"cubic": True})):
+            f = api.identify(z, L, **kw)
+            U = f["U"]
+            rows.append(
+                {
+                    "trial": z.name,
+                    "model": model,
+                    "U_m_s": U,
+                    "K_nd": f["K_nd"],
+                    "T_nd": f["T_nd"],
+                    "n3_nd": f["a2"] / f["a1"] * (U / L) ** 2 if f["a1"] else np.nan,  # n3 = alpha K = a2/a1
+                    "K_1_s": f["K"],
+                    "T_s": f["T"],
+                    "delta_0_deg": np.rad2deg(f["delta_0"]),
+                    "stable": f["stable"],
+                    "heading_rms_deg": np.rad2deg(f["psi_rms"]),
+                    "yaw_rate_rms_deg_s": np.rad2deg(f["r_rms"]),
+                    "at_bound": " ".join(f["at_bound"]),
+                }
+            )
+    df = pd.DataFrame(rows)
+    first = df[df.model == "nomoto"]
+    K, T, d0 = design(df)
+    pooled = {"trial": "median of " + " ".join(first.trial), "model": "design", "K_nd": K, "T_nd": T}
+    pooled |= {"delta_0_deg": np.rad2deg(d0), "stable": T > 0}
+    return pd.concat([df, pd.DataFrame([pooled])], ignore_index=True)
+
+
+def design(ident: pd.DataFrame, leave_out: str | None = None) -> tuple[float, float, float]:
+    """(K', T', delta_0 [rad]): the medians of the first-order fits over the zig-zags, without ``leave_out``."""
+    f = ident[(ident.model == "nomoto") & (ident.trial != leave_out)]
+    return float(f.K_nd.median()), float(f.T_nd.median()), float(np.deg2rad(f.delta_0_deg.median()))
+
+
+def ship_at(base, U: float, model: str, KT=None):
+    """The ship config node at speed U [m/s] on truth plant ``model``; K, T from (K', T') if given."""
+    c = OmegaConf.create(OmegaConf.to_container(base))
+    c.model, c.speed = model, None
+    c.U = float(U)
+    if KT is not None:
+        c.K, c.T, c.alpha = KT[0] * U / c.L, KT[1] * c.L / U, 0.0
+    else:
+        c.U, c.speed = base.U, float(U)  # the config's K, T scaled to U
+    return c
+
+
+DRIFT_MAX = 60.0  #: deg: a replay whose drift angle goes beyond has left every plant's range: diverged
+
+
+def replay_all(trials: list[tl.Trial], base, ident: pd.DataFrame, plants) -> tuple[pd.DataFrame, dict]:
+    """Each trial on each plant at the trial's mean measured speed over the replay."""
+    rows, traces = [], {}
+    for tr in trials:
+        i0 = tl.replay_start(tr)
+        U = float(np.hypot(tr.u[i0 : tr.end], tr.v[i0 : tr.end]).mean())
+        K, T, d0 = design(ident, tr.name if tr.kind == "zigzag" else None)
+        # the identified model's neutral rudder: the plant sees delta - delta_0
+        runs = {"identified": (ship_at(base, U, "norrbin", (K, T)), d0)}
+        runs |= {p: (ship_at(base, U, p), 0.0) for p in plants}
+        for name, (c, d0) in runs.items():
+            given = tr.window(0, len(tr.t))
+            given.delta = tr.delta - d0
+            try:
+                sim = tl.replay(make_truth(c), given, start=i0)
+            except ConfigError as e:
+                print(f"{tr.name} on {name}: {e}", file=sys.stderr)
+                continue
+            traces[tr.name, name] = sim
+            row = {"trial": tr.name, "plant": name, "U_m_s": U} | tl.compare(tr, sim, i0)
+            drift = mv.max_drift_deg(sim) if np.all(np.isfinite(sim["v"])) else np.inf
+            row["max_drift_deg_simulated"] = drift
+            row["diverged"] = bool(drift > DRIFT_MAX)
+            rows.append(row)
+    return pd.DataFrame(rows), traces
+
+
+def fig_trial(tr: tl.Trial, traces: dict, out: Path) -> None:
+    fig, (a, b) = figure(PAGE, 2.6, ncols=2)
+    i0 = tl.replay_start(tr)
+    sl = slice(i0, tr.end)
+    a.plot(tr.t[sl], np.rad2deg(tr.psi[sl]), "k", label="measured")
+    b.plot(tr.y[sl], tr.x[sl], "k", label="measured")
+    for (name, plant), sim in traces.items():
+        if name != tr.name:
+            continue
+        ok = np.abs(sim["psi"][:, 0] - sim["psi"][0, 0]) < 4 * np.pi  # a diverging plant is drawn to 720 deg
+        a.plot(sim["t"][ok, 0], np.rad2deg(sim["psi"][ok, 0]), label=plant)
+        b.plot(sim["y"][ok, 0], sim["x"][ok, 0], label=plant)
+    lo, hi = np.rad2deg([tr.psi[sl].min(), tr.psi[sl].max()])
+    a.set_ylim(lo - 0.5 * (hi - lo) - 10, hi + 0.5 * (hi - lo) + 10)  # a diverging plant leaves the view
+    a.set_xlabel("t [s]")
+    a.set_ylabel("heading [deg]")
+    b.set_xlabel("y [m] (east)")
+    b.set_ylabel("x [m] (north)")
+    b.set_aspect("equal", adjustable="datalim")
+    a.legend(loc="best")
+    save(fig, out / f"fig_{tr.name}.png")
+
+
+def markdown(df: pd.DataFrame, ident: pd.DataFrame, folder: Path) -> str:
+    cols = ["trial", "plant", "heading_rms_deg", "yaw_rate_rms_deg_s", "speed_rms_m_s", "position_rms_m"]
+    idx = [c for c in df.columns if c.endswith("_error")]
+    lines = [
+        f"# Measured trials replayed (`python -m pipelines.trials {folder}`)",
+        "",
+        "Generated: rewritten by every run. Open loop: the measured rudder and propeller rate from the",
+        "measured state 2 s before the execute. `identified`: Nomoto K', T' of the other zig-zags.",
+        "",
+        "| " + " | ".join(cols + [c.replace("_error", " error") for c in idx]) + " |",
+        "|" + "---|" * (len(cols) + len(idx)),
+    ]
+    for _, r in df.iterrows():
+        cells = [r.trial, r.plant] + [f"{r[c]:.3g}" for c in cols[2:] + idx]
+        lines.append("| " + " | ".join(str(c).replace("nan", "") for c in cells) + " |")
+    d = ident[ident.model == "design"].iloc[0]
+    lines += ["", f"Design model (median of the zig-zags' first-order fits): K' = {d.K_nd:.3g}, T' = {d.T_nd:.3g}."]
+    return "\n".join(lines) + "\n"
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("folder", nargs="?", type=Path, default=DEFAULT_DIR, help="trial files (searched recursively)")
+    ap.add_argument("--ship", default="esso_osaka", help="the ship config of the trials")
+    ap.add_argument("--plants", nargs="*", default=["clarke"], help="the ship's truth plants to replay on")
+    ap.add_argument("--out", type=Path, default=Path("results/trials"))
+    a = ap.parse_args(argv)
+    if not a.folder.is_dir():
+        ap.exit(2, f"{a.folder}: no such folder (the measured trials: ../shared/data/esso_osaka, or SHIPMC_DATA)\n")
+    trials = load(a.folder)
+    zigzags = [t for t in trials if t.kind == "zigzag"]
+    if not zigzags:
+        ap.exit(2, f"{a.folder}: no zig-zag among {len(trials)} trials: nothing to identify the design model from\n")
+    base = cfg_of(f"ship={a.ship}").ship
+    ident = identify(zigzags, base.L)
+    df, traces = replay_all(trials, base, ident, a.plants)
+    a.out.mkdir(parents=True, exist_ok=True)
+    write_csv(ident, a.out / "identified.csv")
+    write_csv(df, a.out / "trials.csv")
+    (a.out / "trials.md").write_text(markdown(df, ident, a.folder))
+    for tr in trials:
+        fig_trial(tr, traces, a.out)
+    print(df[["trial", "plant", "heading_rms_deg", "position_rms_m"]].to_string(index=False))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,315 @@
+r"""Measured trials: the trial file format, a reader for the FRT-DS-ESSO files, the replay of a
+trial's rudder and propeller through a plant, open loop, and the measured-against-simulated figures.
+
+Trial file (shipmc's format, CSV with a header row naming the columns, any order, SI units, one
+row per sample on a uniform time step)::
+
+    t         s      time
+    x, y      m      position of midship, x north, y east (any fixed origin)
+    psi       rad    heading, clockwise from north (x)
+    u, v      m/s    surge and sway velocity at midship
+    r         rad/s  yaw rate, > 0 turning to starboard
+    delta     rad    rudder angle, > 0 turns the ship to starboard
+    n         1/s    propeller rate (optional)
+    wind_speed, wind_dir   m/s, rad   relative wind at midship, speed and the direction it comes
+              from, clockwise from the bow (optional; read, not yet applied: the plants have no
+              wind force on the hull)
+
+The FRT-DS-ESSO files (Osaka University's free-running tests of the Esso Osaka model, columns
+``t [s]``, ``x_position_mid [m]``, ``u_velo [m/s]``, ``y_position_mid [m]``, ``vm_velo [m/s]``,
+``psi_hat [rad]``, ``r_angvelo [rad/s]``, ``n_prop [rps]``, ``delta_rudder [rad]``,
+``wind_velo_relative_mid [m/s]``, ``wind_dir_relative_mid [rad]``, ...) use the same axes and
+signs (checked: dx/dt = u cos psi - v sin psi, and a positive rudder turns psi positive); their
+rows with no values (a file's padding) are dropped.
+
+Where a trial starts and ends [choices]: the trial's rudder amplitude A is the median of |delta|
+over the samples above half its largest value; the execute is the first sample with |delta| >=
+A/2 (the rudder half-way to its first order: before it the pond's ship is being steered straight,
+after it the manoeuvre runs); a replay starts ``lead`` = 2 s before the execute from the measured
+state there and ends where the record does, or where the propeller is stopped (its rate below
+half the trial's, the end of a pond run).  The execute's position and heading are the origin and
+the original course of the trial's indices.
+
+Replay: the plant is integrated by RK4 at the record's own step with the measured rudder angle
+(its mean over each step; ``servo=True`` sends it through the ship's servo as an order instead)
+and, where the plant has a propeller and the record a rate, the measured rate over each step; a
+yaw-only plant moves at its ship's speed U.  What is compared over the replay: RMS heading
+[deg], yaw-rate [deg/s], speed [m/s] and position [m] errors, and the trial's indices computed
+alike on both (``shipmc.manoeuvres``: overshoots after each measured rudder reversal, beyond the
+heading at the reversal; turning advance, transfer, tactical diameter, steady turn rate and
+drift).
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from . import manoeuvres as mv
+from .errors import ConfigError
+from .vessel import Truth
+
+#: shipmc's columns, in order; the optional ones after ``delta``
+COLUMNS = ("t", "x", "y", "psi", "u", "v", "r", "delta")
+OPTIONAL = ("n", "wind_speed", "wind_dir")
+#: FRT-DS-ESSO's column names (units stripped) for shipmc's
+ESSO = {
+    "t": "t",
+    "x_position_mid": "x",
+    "y_position_mid": "y",
+    "psi_hat": "psi",
+    "u_velo": "u",
+    "vm_velo": "v",
+    "r_angvelo": "r",
+    "delta_rudder": "delta",
+    "n_prop": "n",
+    "wind_velo_relative_mid": "wind_speed",
+    "wind_dir_relative_mid": "wind_dir",
+}
+LEAD = 2.0  #: s: a replay starts this long before the execute
+
+
+def data_dir() -> Path:
+    """The measured data: ``SHIPMC_DATA`` if set, else ``../shared/data`` beside the project
+    (the FRT-DS-ESSO files are CC BY-NC-SA: read from there, never copied into the project)."""
+    return Path(os.environ.get("SHIPMC_DATA", Path(__file__).resolve().parents[2] / "shared" / "data"))
+
+
+@dataclass
+class Trial:
+    """One measured (or simulated) free-running trial: arrays (n,) in the file format's units."""
+
+    name: str
+    t: np.ndarray
+    x: np.ndarray
+    y: np.ndarray
+    psi: np.ndarray
+    u: np.ndarray
+    v: np.ndarray
+    r: np.ndarray
+    delta: np.ndarray
+    n: np.ndarray | None = None
+    wind_speed: np.ndarray | None = None
+    wind_dir: np.ndarray | None = None
+
+    @property
+    def dt(self) -> float:
+        return float(self.t[1] - self.t[0])
+
+    @property
+    def held(self) -> np.ndarray:
+        """Samples where the rudder is held (its range over 3 s below 0.5 deg) away from zero
+        (beyond 2 deg): a trial's orders, not a helmsman's steering."""
+        w = max(int(round(3.0 / self.dt)), 2)
+        d = pd.Series(self.delta)
+        span = d.rolling(w, center=True, min_periods=1).max() - d.rolling(w, center=True, min_periods=1).min()
+        return ((span < np.deg2rad(0.5)) & (d.abs() > np.deg2rad(2.0))).to_numpy()
+
+    @property
+    def amplitude(self) -> float:
+        """The rudder amplitude A [rad]: the median |delta| where the rudder is held."""
+        h = self.held
+        if not h.any():
+            raise ConfigError(f"trial {self.name}: the rudder is never held beyond 2 deg; allowed: a turn or a zig-zag")
+        return float(np.median(np.abs(self.delta[h])))
+
+    def _orders(self) -> list[int]:
+        """Index of each order: the rudder half-way to a hold at >= 0.8 A of a new sign (looked for
+        up to 3 s before the hold)."""
+        A, d = self.amplitude, self.delta
+        big = np.nonzero(self.held & (np.abs(d) >= 0.8 * A))[0]
+        starts = [big[0]] + [b for a, b in zip(big[:-1], big[1:]) if np.sign(d[a]) != np.sign(d[b])]
+        back = int(round(3.0 / self.dt))
+        out = []
+        for h in starts:
+            j = h
+            while j > max(h - back, 0) and abs(d[j - 1] - d[h]) < 0.5 * A:
+                j -= 1
+            out.append(int(j))
+        return out
+
+    @property
+    def execute(self) -> int:
+        """Index of the execute: the first order (the module docstring)."""
+        return self._orders()[0]
+
+    @property
+    def end(self) -> int:
+        """One past the last sample of the manoeuvre: where the propeller stops, or the record ends."""
+        if self.n is None:
+            return len(self.t)
+        i = self.execute
+        stopped = np.nonzero(self.n[i:] < 0.5 * np.median(self.n[i:]))[0]
+        return i + int(stopped[0]) if stopped.size else len(self.t)
+
+    @property
+    def reversals(self) -> list[int]:
+        """Indices of the rudder's reversals after the execute, up to the end (a zig-zag's; none for a turn)."""
+        return [i for i in self._orders()[1:] if i < self.end]
+
+    @property
+    def kind(self) -> str:
+        """``zigzag`` (two or more rudder reversals), ``turn`` (none) or ``other``."""
+        n = len(self.reversals)
+        return "zigzag" if n >= 2 else "turn" if n == 0 else "other"
+
+    @property
+    def side(self) -> float:
+        """The first turn's side: +1 starboard, -1 port."""
+        return float(np.sign(self.delta[self.execute]))
+
+    def window(self, i0: int, i1: int) -> Trial:
+        """The samples [i0, i1), time kept."""
+        cut = {k: (None if a is None else a[i0:i1]) for k, a in self._arrays().items()}
+        return Trial(self.name, **cut)
+
+    def _arrays(self) -> dict:
+        return {k: getattr(self, k) for k in COLUMNS + OPTIONAL}
+
+
+def read(path) -> Trial:
+    """A trial from a CSV in shipmc's format or FRT-DS-ESSO's (told apart by the column names)."""
+    path = Path(path)
+    try:
+        df = pd.read_csv(path)
+    except (OSError, pd.errors.ParserError, UnicodeDecodeError) as e:
+        raise ConfigError(f"trial {path}: not a readable CSV ({e})") from None
+    df.columns = [c.split("[")[0].strip() for c in df.columns]
+    if "x_position_mid" in df.columns:
+        df = df.rename(columns=ESSO)
+    missing = [c for c in COLUMNS if c not in df.columns]
+    if missing:
+        raise ConfigError(
+            f"trial {path}: no column {', '.join(missing)}; allowed: shipmc's trial format "
+            f"({', '.join(COLUMNS)}[, {', '.join(OPTIONAL)}]) or FRT-DS-ESSO's"
+        )
+    keep = [c for c in COLUMNS + OPTIONAL if c in df.columns]
+    df = df[keep].apply(pd.to_numeric, errors="coerce").dropna(how="all")
+    bad = df[list(COLUMNS)].isna().any(axis=1)
+    if bad.any():
+        row = int(np.argmax(bad.to_numpy())) + 2  # the file's line: header and 1-based
+        raise ConfigError(
+            f"trial {path}: line {row} has no number in a required column; allowed: numbers in {', '.join(COLUMNS)}"
+        )
+    t = df["t"].to_numpy()
+    if len(t) < 3 or not np.allclose(np.diff(t), t[1] - t[0], rtol=1e-3, atol=1e-9) or t[1] <= t[0]:
+        raise ConfigError(f"trial {path}: t must rise on a uniform step (>= 3 samples); allowed: a uniform time grid")
+    arr = {c: df[c].to_numpy(float) if c in df.columns else None for c in COLUMNS + OPTIONAL}
+    arr["psi"] = np.unwrap(arr["psi"])
+    return Trial(path.stem, **arr)
+
+
+def write(trial: Trial, path) -> Path:
+    """The trial in shipmc's format (the columns it has)."""
+    cols = {k: a for k, a in trial._arrays().items() if a is not None}
+    path = Path(path)
+    pd.DataFrame(cols).to_csv(path, index=False, float_format="%.10g")
+    return path
+
+
+def from_trace(name: str, tr: dict, j: int = 0, n=None) -> Trial:
+    """A trial from a :func:`shipmc.manoeuvres.run` trace (replicate ``j``), e.g. to test the replay."""
+    arr = {k: tr[k][:, j].copy() for k in COLUMNS}
+    return Trial(name, **arr, n=None if n is None else np.broadcast_to(n, arr["t"].shape).astype(float))
+
+
+def replay_start(trial: Trial) -> int:
+    """Index where a replay starts by default: :data:`LEAD` before the execute."""
+    return max(trial.execute - int(round(LEAD / trial.dt)), 0)
+
+
+def replay(truth: Truth, trial: Trial, start: int | None = None, end: int | None = None, servo: bool = False) -> dict:
+    """The trial's rudder (and propeller rate) through ``truth`` from the measured state at
+    ``start`` (default: :func:`replay_start`) to ``end`` (default: the trial's end); returns a
+    :func:`shipmc.manoeuvres.run` trace (arrays (n, 1)) on the trial's times."""
+    i0 = replay_start(trial) if start is None else start
+    i1 = trial.end if end is None else end
+    w = trial.window(i0, i1)
+    dt, t0 = w.dt, w.t[0]
+    run_truth = truth if servo else Truth(replace(truth.ship, T_E=0.0), truth.plant, truth.current)
+    d = w.delta
+    step = np.append(0.5 * (d[1:] + d[:-1]), d[-1])  # the rudder's mean over each step
+
+    def command(t, X):
+        return np.full(X.shape[1], step[min(int(round(t / dt)), len(step) - 1)])
+
+    before = None
+    if w.n is not None and hasattr(truth.plant, "n"):
+        nstep = np.append(0.5 * (w.n[1:] + w.n[:-1]), w.n[-1])
+
+        def before(t):
+            truth.plant.n = nstep[min(int(round(t / dt)), len(nstep) - 1)]
+
+    x0 = (w.x[0], w.y[0], w.psi[0], w.u[0], w.v[0], w.r[0])
+    n_saved = getattr(truth.plant, "n", None)
+    try:
+        tr = mv.run(run_truth, command, (len(w.t) - 1) * dt, dt, x0=x0, before_step=before)
+    finally:
+        if n_saved is not None:
+            truth.plant.n = n_saved
+    tr["t"] = tr["t"] + t0
+    return tr
+
+
+def _frame(t, x, y, psi, i):
+    """Time, along, across and heading from sample i (the execute's position and course)."""
+    c, s = np.cos(psi[i]), np.sin(psi[i])
+    dx, dy = x - x[i], y - y[i]
+    return t - t[i], dx * c + dy * s, -dx * s + dy * c, psi - psi[i]
+
+
+def indices(trial: Trial) -> dict:
+    """The trial's indices (``shipmc.manoeuvres``): a zig-zag's overshoots [deg], each beyond the
+    heading at its rudder reversal (a pond's zig-zag reverses at headings that are not symmetric
+    about the course at the execute: wind, and the operator's reference); a turn's advance,
+    transfer, tactical diameter [m], steady turn rate [deg/s], speed ratio and drift [deg],
+    mirrored to starboard."""
+    i, kind = trial.execute, trial.kind
+    t, x, y, psi = _frame(trial.t, trial.x, trial.y, trial.psi, i)
+    if kind == "zigzag":
+        o = mv.overshoots(psi[: trial.end], trial.reversals, None, trial.side)
+        return {f"overshoot{k + 1}_deg": v for k, v in enumerate(o)}
+    if kind == "turn":
+        U0 = float(np.hypot(trial.u[i], trial.v[i]))
+        sl = slice(i, trial.end)
+        return mv.turning_indices(t[sl], x[sl], y[sl], psi[sl], trial.r[sl], trial.u[sl], trial.v[sl], U0, trial.side)
+    return {}
+
+
+def simulated(trial: Trial, tr: dict, i0: int) -> Trial:
+    """The replay's trace as a trial on the measured record's indices: samples before ``i0`` (the
+    replay's start) and after the replay's end hold the measured values, so that the execute,
+    the reversals and the end found on it are the measured ones."""
+    sim = trial.window(0, len(trial.t))
+    m = tr["t"].shape[0]
+    for k in ("x", "y", "psi", "u", "v", "r"):
+        a = getattr(sim, k).copy()
+        a[i0 : i0 + m] = tr[k][:, 0]
+        setattr(sim, k, a)
+    return sim
+
+
+def compare(trial: Trial, tr: dict, i0: int) -> dict:
+    """Measured against replayed: RMS heading [deg], yaw-rate [deg/s], speed [m/s] and position
+    [m] errors over the replay, and each index measured, simulated and their difference."""
+    m = tr["t"].shape[0]
+    sl = slice(i0, i0 + m)
+    sim = simulated(trial, tr, i0)
+    rms = lambda a: float(np.sqrt(np.mean(a**2)))  # noqa: E731
+    out = {
+        "kind": trial.kind,
+        "duration_s": float(tr["t"][-1, 0] - tr["t"][0, 0]),
+        "heading_rms_deg": rms(np.rad2deg(sim.psi[sl] - trial.psi[sl])),
+        "yaw_rate_rms_deg_s": rms(np.rad2deg(sim.r[sl] - trial.r[sl])),
+        "speed_rms_m_s": rms(np.hypot(sim.u[sl], sim.v[sl]) - np.hypot(trial.u[sl], trial.v[sl])),
+        "position_rms_m": rms(np.hypot(sim.x[sl] - trial.x[sl], sim.y[sl] - trial.y[sl])),
+    }
+    ms, ss = indices(trial), indices(sim)
+    for k, v in ms.items():
+        out[f"{k}_measured"], out[f"{k}_simulated"] = v, ss.get(k, np.nan)
+        out[f"{k}_error"] = ss.get(k, np.nan) - v
+    return out

@@ -1,0 +1,200 @@
+"""Measured trials: the reader, the open-loop replay, the identification, both sides of the standard
+trials, the MMG propeller at rest; and, where ../shared/data is present, the measured Esso Osaka
+trials (the tests that need them skip with the reason elsewhere)."""
+
+import numpy as np
+import pandas as pd
+import pytest
+
+import shipmc
+from shipmc import api, build, manoeuvres, trials
+from shipmc.errors import ConfigError
+
+ESSO = trials.data_dir() / "esso_osaka"
+needs_data = pytest.mark.skipif(
+    not ESSO.is_dir(), reason=f"the measured Esso Osaka trials are not at {ESSO} (set SHIPMC_DATA to their folder)"
+)
+
+
+def _truth(*overrides):
+    return build.make_truth(api.compose(list(overrides)).ship)
+
+
+def _recorded_zigzag(ship):
+    tr = _truth(f"ship={ship}")
+    zz = manoeuvres.zigzag(tr, np.deg2rad(10), np.deg2rad(10), dt=0.5)
+    return trials.from_trace("zz", zz["trace"], n=getattr(tr.plant, "n", None))
+
+
+@pytest.mark.parametrize("ship", [pytest.param("kvlcc2", marks=pytest.mark.slow), "mariner"])
+def test_a_simulated_zigzag_written_read_and_replayed_gives_itself_back(tmp_path, ship):
+    rec = trials.read(trials.write(_recorded_zigzag(ship), tmp_path / "zz.csv"))
+    assert rec.kind == "zigzag" and len(rec.reversals) >= 4
+    errors = {}
+    for lag in (0, 1):  # a negative control: the rudder one sample late must show
+        given = rec.window(0, len(rec.t))
+        given.delta = np.concatenate([rec.delta[:1]] * lag + [rec.delta[: len(rec.delta) - lag]])
+        sim = trials.replay(_truth(f"ship={ship}"), given, start=0)
+        errors[lag] = trials.compare(rec, sim, 0)
+    over = [k for k in errors[0] if k.startswith("overshoot") and k.endswith("_error")]
+    assert len(over) >= 4
+    assert errors[0]["heading_rms_deg"] < 0.02 and max(abs(errors[0][k]) for k in over) < 0.02
+    assert errors[1]["heading_rms_deg"] > 0.05 and max(abs(errors[1][k]) for k in over) > 0.05
+
+
+@pytest.mark.slow
+def test_the_api_replays_a_trial_file_through_the_configured_plant(tmp_path):
+    path = trials.write(_recorded_zigzag("kvlcc2"), tmp_path / "zz.csv")
+    df = shipmc.replay(path, ["ship=kvlcc2"], start=0)
+    assert list(df.columns) == ["t", "x", "y", "psi", "r", "delta", "u", "v"]
+    assert df.attrs["comparison"]["heading_rms_deg"] < 0.02
+    # the propeller rate of the record drives the plant: a stopped propeller slows the ship
+    rec = trials.read(path)
+    rec.n = np.zeros_like(rec.t)
+    slow = shipmc.replay(rec, ["ship=kvlcc2"], start=0)
+    assert np.all(np.isfinite(slow.u)) and slow.u.iloc[-1] < 0.5 * df.u.iloc[-1]
+
+
+def test_the_frt_ds_esso_format_is_read_and_its_padding_dropped(tmp_path):
+    rec = _recorded_zigzag("mariner")
+    rec.n = np.full_like(rec.t, 1.75)
+    names = {v: k for k, v in trials.ESSO.items()}
+    units = {
+        "t": "s",
+        "x": "m",
+        "y": "m",
+        "psi": "rad",
+        "u": "m/s",
+        "v": "m/s",
+        "r": "rad/s",
+        "delta": "rad",
+        "n": "rps",
+    }
+    cols = {f"{names[k]} [{units[k]}]": getattr(rec, k) for k in units}
+    df = pd.DataFrame(cols)
+    df = pd.concat([df, pd.DataFrame([[np.nan] * len(cols)] * 3, columns=df.columns)])  # the files' empty rows
+    df.to_csv(tmp_path / "esso.csv", index=False)
+    back = trials.read(tmp_path / "esso.csv")
+    assert len(back.t) == len(rec.t)
+    for k in units:
+        assert np.allclose(getattr(back, k), getattr(rec, k), rtol=1e-9, atol=1e-12), k
+
+
+@pytest.mark.parametrize(
+    "edit, message",
+    [
+        (lambda d: d.drop(columns="psi"), r"no column psi; allowed: shipmc's trial format"),
+        (lambda d: d.assign(delta=d.delta.where(d.index != 5)), r"line 7 has no number in a required column"),
+        (lambda d: d.assign(t=d.t**1.5), r"t must rise on a uniform step"),
+    ],
+)
+def test_a_bad_trial_file_gets_one_line_naming_what_is_wrong(tmp_path, edit, message):
+    path = trials.write(_recorded_zigzag("mariner"), tmp_path / "zz.csv")
+    edit(pd.read_csv(path)).to_csv(path, index=False)
+    with pytest.raises(ConfigError, match=message) as e:
+        trials.read(path)
+    assert "\n" not in str(e.value)
+
+
+def test_the_mmg_propeller_is_the_textbook_under_way_and_finite_at_rest():
+    P = _truth("ship=kvlcc2").plant
+    p, n = P.p, P.n
+    u, zero, d = np.array([7.9, 3.0]), np.zeros(2), np.full(2, 0.3)
+    # going straight (beta = 0: 1 - w_P = 1 - w_P0), Yasukawa and Yoshimura's J-form (eq. 17, 28),
+    # independent of the code's n^2 K_T form
+    uP = u * (1 - p.w_P0)
+    J = uP / (n * p.D_P)
+    KT = p.k0 + p.k1 * J + p.k2 * J**2
+    uR = p.epsilon * uP * np.sqrt(P.eta * (1 + p.kappa * (np.sqrt(1 + 8 * KT / (np.pi * J**2)) - 1)) ** 2 + 1 - P.eta)
+    # rudder amidships: X less X with the propeller locked is the thrust less the locked drag k2 u_P^2
+    Xa = P.forces(u, zero, zero, zero)[0]
+    P.n = 0.0
+    Xb = P.forces(u, zero, zero, zero)[0]
+    at_rest = P.forces(zero, zero, np.array([0.0, 0.01]), d)
+    P.n = n
+    thrust = (1 - p.t_P) * P.rho * p.D_P**4 * (n**2 * KT - p.k2 * (uP / p.D_P) ** 2)
+    assert Xa - Xb == pytest.approx(thrust, rel=1e-12)
+    # a rudder angle without sway or yaw: Y is the rudder's alone, -(1 + a_H) F_N cos(delta), F_N from u_R
+    Y = P.forces(u, zero, zero, d)[1]
+    F_N = 0.5 * P.rho * p.A_R * uR**2 * p.f_alpha * np.sin(d)
+    assert Y == pytest.approx(-(1 + p.a_H) * F_N * np.cos(d), rel=1e-12)
+    assert np.all(np.isfinite(Xb)) and np.all(np.isfinite(at_rest))  # J infinite, and U = 0
+
+
+def test_the_fit_finds_a_course_unstable_ship_and_names_a_bound_that_holds():
+    t = np.arange(0, 400, 0.5)
+    delta = np.deg2rad(10) * np.sign(np.sin(2 * np.pi * t / 80))
+    a1, b = -0.01, 0.002  # course-unstable: T = -100 s, K = -0.2 1/s
+    r = manoeuvres.nomoto_response(t, delta, a1, b)
+    psi = manoeuvres.heading(t, r)
+    f = manoeuvres.fit_nomoto(t, delta, psi, r, 0.1, 50.0)
+    assert not f["stable"] and f["a1"] == pytest.approx(a1, rel=1e-3) and f["b"] == pytest.approx(b, rel=1e-3)
+    assert f["T"] == pytest.approx(-100, rel=1e-3) and f["at_bound"] == []
+    held = manoeuvres.fit_nomoto(t, delta, psi, r, 0.1, 50.0, bounds={"a1": (0.0, 1.0)})
+    # the damping held at zero, the neutral rudder runs to its bound trying to make up for it
+    assert held["at_bound"] == ["a1", "delta_0"] and held["psi_rms"] > 10 * f["psi_rms"]
+
+
+def test_the_fit_recovers_a_norrbin_cubic_and_a_speed_scheduled_model():
+    t = np.arange(0, 600, 0.5)
+    delta = np.deg2rad(20) * np.sign(np.sin(2 * np.pi * t / 150))
+    r = manoeuvres.nomoto_response(t, delta, 0.02, 0.004, a2=30.0)
+    f = manoeuvres.fit_nomoto(t, delta, manoeuvres.heading(t, r), r, 0.1, 30.0, cubic=True)
+    assert (f["a1"], f["b"], f["a2"]) == pytest.approx((0.02, 0.004, 30.0), rel=1e-3)
+    L, U = 100.0, np.linspace(4.0, 8.0, t.size)  # an accelerating ship, K' = 2, T' = 1.5
+    Us = 0.5 * (U[1:] + U[:-1])
+    r = manoeuvres.nomoto_response(t, delta, Us / L / 1.5, (Us / L) ** 2 * 2 / 1.5)
+    f = manoeuvres.fit_nomoto(t, delta, manoeuvres.heading(t, r), r, 0.1, 30.0, U=U, L=L)
+    assert f["K"] * L / f["U"] == pytest.approx(2.0, rel=1e-3) and f["T"] * f["U"] / L == pytest.approx(1.5, rel=1e-3)
+
+
+@pytest.mark.parametrize("ship", ["mariner", pytest.param("kvlcc2", marks=pytest.mark.slow)])
+def test_a_trial_to_port_mirrors_one_to_starboard_on_a_symmetric_plant(ship):
+    tr = _truth(f"ship={ship}", "ship.model=norrbin")
+    a = manoeuvres.turning_circle(tr, np.deg2rad(35), side=1)
+    b = manoeuvres.turning_circle(tr, np.deg2rad(35), side=-1)
+    assert a["tactical_diameter_m"] > 0 and b == pytest.approx(a, rel=1e-12, abs=1e-9)
+    za = manoeuvres.zigzag(tr, np.deg2rad(10), np.deg2rad(10), side=1)["overshoots_deg"]
+    zb = manoeuvres.zigzag(tr, np.deg2rad(10), np.deg2rad(10), side=-1)["overshoots_deg"]
+    assert za == pytest.approx(zb, abs=1e-9) and len(za) == 4
+
+
+@needs_data
+def test_the_measured_trials_are_read_and_told_apart():
+    found = {t.name: t for t in map(trials.read, sorted(ESSO.glob("[tz]*/*.csv")))}
+    kinds = sorted(t.kind for t in found.values())
+    assert kinds == ["turn"] * 4 + ["zigzag"] * 4
+    for t in found.values():
+        # the execute is where the rudder goes to its order: the trial's amplitude within 2 s
+        i, k = t.execute, int(round(2.0 / t.dt))
+        assert np.abs(t.delta[i : i + k]).max() > 0.8 * t.amplitude
+        assert np.hypot(t.u[i], t.v[i]) > 0.1  # under way
+        assert 0.1 < np.rad2deg(t.amplitude) / 35 <= 1.02
+
+
+@needs_data
+def test_the_esso_osaka_config_holds_the_identified_design_model():
+    """conf/ship/esso_osaka.yaml's K, T at its U are the median K', T' of the zig-zags' fits (0.5 %)."""
+    ship = api.compose(["ship=esso_osaka"]).ship
+    fits = [api.identify(p, ship.L) for p in sorted(ESSO.glob("zigzag/*.csv"))]
+    K = np.median([f["K_nd"] for f in fits]) * ship.U / ship.L
+    T = np.median([f["T_nd"] for f in fits]) * ship.L / ship.U
+    assert (ship.K, ship.T) == pytest.approx((K, T), rel=5e-3)
+    assert all(f["stable"] and f["at_bound"] == [] for f in fits)
+
+
+SIMMAN = trials.data_dir() / "kvlcc2_freerunning.csv"
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(not SIMMAN.is_file(), reason=f"the SIMMAN 2008 KVLCC2 indices are not at {SIMMAN}")
+@pytest.mark.parametrize("side", ["starboard", "port"])
+def test_kvlccs_turning_circle_is_within_ten_percent_of_marins(side):
+    """The MMG plant against the measured ship (ITTC's usual acceptance for turning indices, 10 %);
+    its zig-zag overshoots are not: 30-45 % low at 10/10 (docs/model.md, Measured trials)."""
+    from pipelines import simman
+
+    row = pd.read_csv(SIMMAN).query("facility == 'MARIN' and trial.str.startswith('tc') and side == @side").iloc[0]
+    got = simman.indices(row, simman.variants(row)["config"])
+    for k in ("advance_L", "tactical_diameter_L", "time_90_nd"):
+        assert got[k] == pytest.approx(row[k], rel=0.10), k
