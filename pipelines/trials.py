@@ -9,7 +9,8 @@ propeller rate from the measured state 2 s before the execute, through:
   a turn with the model of all of them; its neutral rudder delta_0 (the median of theirs: the
   propeller's asymmetry and the pond's wind) taken off the measured rudder;
 - the ship config's truth plants named by ``--plants`` (default ``clarke``, the linear model from
-  main dimensions, the plant offered for a hull without coefficients);
+  main dimensions, the plant offered for a hull without coefficients, and ``mmg``: for
+  ``ship=esso_osaka`` the authors' coefficient set on its cross-flow hull, ``shipmc/osaka.py``);
 
 each at the trial's mean measured speed over the replay (a yaw-only plant holds it; Nomoto
 scaling).  A replay whose drift angle exceeds 60 deg is flagged ``diverged``.
@@ -189,7 +190,7 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("folder", nargs="?", type=Path, default=DEFAULT_DIR, help="trial files (searched recursively)")
     ap.add_argument("--ship", default="esso_osaka", help="the ship config of the trials")
-    ap.add_argument("--plants", nargs="*", default=["clarke"], help="the ship's truth plants to replay on")
+    ap.add_argument("--plants", nargs="*", default=["clarke", "mmg"], help="the ship's truth plants to replay on")
     ap.add_argument("--out", type=Path, default=Path("results/trials"))
     a = ap.parse_args(argv)
     if not a.folder.is_dir():

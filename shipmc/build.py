@@ -11,13 +11,14 @@ adding a new random feature (a new stream) changes none of the existing draws.
 from __future__ import annotations
 
 from functools import partial
+from pathlib import Path
 
 import numpy as np
 from hydra.errors import InstantiationException
 from hydra.utils import instantiate
 from omegaconf import DictConfig, OmegaConf
 
-from . import contracts, hydro
+from . import contracts, hydro, osaka
 from .batchmath import wrap
 from .clarke import ClarkeLinear, DriftSway
 from .errors import ConfigError
@@ -28,6 +29,7 @@ from .mmg import MMG, MMGParams
 from .navigation import PositionFilter
 from .sea import BoxHull, PhysicalSea, expected_loads, wf_yaw_std
 from .sensors import Sensors, SensorSpec
+from .trials import data_dir
 from .vessel import Ship, Truth, ship_from_table
 from .wavefilter import KalmanWaveFilter, NotchWaveFilter
 from .waves import (
@@ -88,6 +90,16 @@ def make_ship(c) -> Ship:
 PLANTS = ("norrbin", "clarke", "mmg")
 
 
+def mmg_params(c) -> MMGParams | None:
+    """The ship config's MMG parameters: its ``mmg`` block, or the files of its ``mmg_data`` folder."""
+    if c.get("mmg") is not None:
+        return MMGParams(**OmegaConf.to_container(c.mmg, resolve=True))
+    if c.get("mmg_data"):
+        folder = Path(c.mmg_data)
+        return MMGParams(**osaka.read(folder if folder.is_absolute() else data_dir() / folder, c.L, c.d))
+    return None
+
+
 def make_plant(c, batch):
     """The truth plant ``ship.model`` names, bound to the per-replicate Norrbin data ``batch``
     (``norrbin``: the batch itself, the controllers' design model with ``mc.perturb`` applied)."""
@@ -97,7 +109,7 @@ def make_plant(c, batch):
     if m == "clarke":
         plant = ClarkeLinear()
     elif m == "mmg":
-        plant = MMG(None if c.mmg is None else MMGParams(**OmegaConf.to_container(c.mmg)))
+        plant = MMG(mmg_params(c))
     elif isinstance(m, str):
         raise ConfigError(f"ship.model={m!r}: allowed {', '.join(PLANTS)} or a node with a _target_")
     else:

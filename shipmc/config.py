@@ -126,6 +126,9 @@ class ShipConf:
     # (the ship's mmg parameters), or a node with a _target_ (contracts.PlantModel, ManoeuvringModel)
     model: Any = "norrbin"
     mmg: MMGParams | None = None  # MMG standard-method parameters (shipmc/mmg.py; ship=kvlcc2)
+    # or the MMG coefficients in Osaka University's files (shipmc/osaka.py): a folder, relative to
+    # the measured data (SHIPMC_DATA, default ../shared/data) unless absolute; read, not shipped
+    mmg_data: str | None = None
     # the ship's own hydrodynamic database for the physical sea (s175 or an MSS vessel .mat file);
     # None: it has none, and waves.hydro=ship takes the Froude-scaled S175 (shipmc/hydro.py)
     hydro: str | None = None

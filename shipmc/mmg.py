@@ -108,7 +108,35 @@ class MMGParams:
     rho: A[float, between(990, 1040, "kg/m^3")] = RHO_WATER
     #: propeller rate [1/s]; None: the rate that holds the ship's speed U going straight
     n_P: A[float | None, between(0, 100, "1/s", "or null: the self-propulsion point at U")] = None
-    wake: str = "yasukawa"  #: yasukawa (C1, C2) | exp (w_P0 exp(-4 beta_P^2))
+    wake: str = "yasukawa"  #: yasukawa (C1, C2) | exp (w_P0 exp(-4 beta_P^2)) | quadratic (tau_P, C_P)
+    tau_P: A[float, COEF] = 0.0  #: wake="quadratic": w_P = w_P0 - tau_P |b_P| - C_P b_P^2, b_P = v' + x_P r' [-]
+    C_P: A[float, COEF] = 0.0
+    #: polynomial (Yasukawa and Yoshimura's X_vv ... N_rrr) | crossflow (Yoshimura's low-speed model:
+    #: X_0F, X_0A, X_vr, Y_v, Y_r, N_v, N_r and the cross-flow drag C_D, C_rY, C_rN)
+    hull: str = "polynomial"
+    X_0F: A[float, COEF] = 0.0  #: crossflow: resistance coefficient going ahead [-]
+    X_0A: A[float, COEF] = 0.0  #: crossflow: resistance coefficient going astern [-]
+    C_D: A[float, COEF_NONNEG] = 0.0  #: crossflow: sway drag coefficient [-]
+    C_rY: A[float, COEF] = 0.0  #: crossflow: yaw-rate factor of the local sway velocity in Y [-]
+    C_rN: A[float, COEF] = 0.0  #: crossflow: the same in N [-]
+
+
+def crossflow_integral(a, b, k: int):
+    """int_{-1/2}^{1/2} |a + b x| (a + b x) x^k dx, k = 0 or 1, in closed form: where a + b x keeps
+    its sign over the hull, sign(a) (a^2 + b^2/12) and sign(a) a b/6; where it changes sign, with
+    z = a + b x, [z^2 |z| / (3 b)] and [(z^3 |z| / 4 - a z^2 |z| / 3) / b^2] between the ends."""
+    a, b = np.broadcast_arrays(np.asarray(a, float), np.asarray(b, float))
+    same = np.abs(b) <= 2 * np.abs(a)
+    bs = np.where(same, 1.0, b)  # the crossing branch only where |b| > 2 |a| >= 0: b != 0 there
+    z1, z0 = a + 0.5 * bs, a - 0.5 * bs
+    if k == 0:
+        keep = np.sign(a) * (a * a + b * b / 12)
+        cross = (z1 * z1 * np.abs(z1) - z0 * z0 * np.abs(z0)) / (3 * bs)
+    else:
+        keep = np.sign(a) * a * b / 6
+        F = lambda z: z**3 * np.abs(z) / 4 - a * z * z * np.abs(z) / 3  # noqa: E731
+        cross = (F(z1) - F(z0)) / (bs * bs)
+    return np.where(same, keep, cross)
 
 
 class MMG:
@@ -127,8 +155,10 @@ class MMG:
         if self.p is None:
             raise ConfigError(f"ship.model=mmg: ship={ship.name} has no ship.mmg parameters (ship=kvlcc2 has them)")
         p, L, d = self.p, ship.L, ship.d
-        if p.wake not in ("yasukawa", "exp"):
-            raise ConfigError(f"ship.mmg.wake={p.wake!r}: allowed yasukawa, exp")
+        if p.wake not in ("yasukawa", "exp", "quadratic"):
+            raise ConfigError(f"ship.mmg.wake={p.wake!r}: allowed yasukawa, exp, quadratic")
+        if p.hull not in ("polynomial", "crossflow"):
+            raise ConfigError(f"ship.mmg.hull={p.hull!r}: allowed polynomial, crossflow")
         self.L, self.d, self.U = L, d, ship.U
         self.rho = p.rho
         self.m = m = p.rho * p.nabla
@@ -163,32 +193,17 @@ class MMG:
 
     def forces(self, u, v, r, delta):
         """(X, Y, N) [N, N, N m] of hull, propeller and rudder at midship."""
-        p, L, d, n, rho = self.p, self.L, self.d, self.n, self.rho
+        p, L, n, rho = self.p, self.L, self.n, self.rho
         U2 = np.maximum(u * u + v * v, 1e-12)  # finite at rest (the hull model is for a ship under way)
         U = np.sqrt(U2)
         beta = np.arctan2(-v, u)
         vp, rp = v / U, r * L / U
-        vp2, rp2 = vp * vp, rp * rp
-        qh = 0.5 * rho * L * d * U2
-        X_H = qh * (-p.R_0 + p.X_vv * vp2 + p.X_vr * vp * rp + p.X_rr * rp2 + p.X_vvvv * vp2 * vp2)
-        Y_H = qh * (
-            p.Y_v * vp + p.Y_r * rp + p.Y_vvv * vp2 * vp + p.Y_vvr * vp2 * rp + p.Y_vrr * vp * rp2 + p.Y_rrr * rp2 * rp
-        )
-        N_H = (
-            qh
-            * L
-            * (
-                p.N_v * vp
-                + p.N_r * rp
-                + p.N_vvv * vp2 * vp
-                + p.N_vvr * vp2 * rp
-                + p.N_vrr * vp * rp2
-                + p.N_rrr * rp2 * rp
-            )
-        )
+        X_H, Y_H, N_H = (self._crossflow if p.hull == "crossflow" else self._polynomial)(u, v, r, U, U2, vp, rp)
         beta_P = beta - p.x_P * rp
         if p.wake == "exp":
             one_w = 1 - p.w_P0 * np.exp(-4.0 * beta_P * beta_P)
+        elif p.wake == "quadratic":  # held in (0, 1]: no wake beyond the propeller's own flow
+            one_w = np.clip(1 - p.w_P0 + p.tau_P * np.abs(beta_P) + p.C_P * beta_P * beta_P, 1e-6, 1.0)
         else:
             C2 = np.where(beta_P > 0, p.C2_plus, p.C2_minus)
             one_w = (1 - p.w_P0) * (1 + (1 - np.exp(-p.C1 * np.abs(beta_P))) * (C2 - 1))
@@ -206,6 +221,40 @@ class MMG:
         Y = Y_H - (1 + p.a_H) * F_N * cd
         N = N_H - (p.x_R + p.a_H * p.x_H) * L * F_N * cd
         return X, Y, N
+
+    def _polynomial(self, u, v, r, U, U2, vp, rp):
+        """Yasukawa and Yoshimura's hull: 1/2 rho L d U^2 times the polynomials in v', r'."""
+        p = self.p
+        vp2, rp2 = vp * vp, rp * rp
+        qh = 0.5 * self.rho * self.L * self.d * U2
+        X_H = qh * (-p.R_0 + p.X_vv * vp2 + p.X_vr * vp * rp + p.X_rr * rp2 + p.X_vvvv * vp2 * vp2)
+        Y_H = qh * (
+            p.Y_v * vp + p.Y_r * rp + p.Y_vvv * vp2 * vp + p.Y_vvr * vp2 * rp + p.Y_vrr * vp * rp2 + p.Y_rrr * rp2 * rp
+        )
+        N_H = (
+            qh
+            * self.L
+            * (
+                p.N_v * vp
+                + p.N_r * rp
+                + p.N_vvv * vp2 * vp
+                + p.N_vvr * vp2 * rp
+                + p.N_vrr * vp * rp2
+                + p.N_rrr * rp2 * rp
+            )
+        )
+        return X_H, Y_H, N_H
+
+    def _crossflow(self, u, v, r, U, U2, vp, rp):
+        """Yoshimura's low-speed hull (module docstring): linear terms in v, r L and the cross-flow
+        drag of each section, C_D int |v + C_r r L x'| (v + C_r r L x') [x'] dx' over x' in [-1/2, 1/2]."""
+        p, L = self.p, self.L
+        q = 0.5 * self.rho * L * self.d
+        absbeta = np.abs(np.arctan2(v, u))
+        X_H = q * ((p.X_0F + (p.X_0A - p.X_0F) * absbeta / np.pi) * u * U + p.X_vr * v * r * L)
+        Y_H = q * (p.Y_v * v * np.abs(u) + p.Y_r * r * L * u - p.C_D * crossflow_integral(v, p.C_rY * r * L, 0))
+        N_H = q * L * (p.N_v * v * u + p.N_r * r * L * np.abs(u) - p.C_D * crossflow_integral(v, p.C_rN * r * L, 1))
+        return X_H, Y_H, N_H
 
     def rates(self, q, r, delta, w, Y):
         """(q' = (u', v') (2, N), r' [rad/s^2]) from q = (u, v) [m/s], r [rad/s], delta [rad],

@@ -18,7 +18,7 @@ from pathlib import Path
 from omegaconf import DictConfig, ListConfig, OmegaConf
 
 from . import hydro
-from .build import make_ship, make_spectrum, make_track, sensor_spec
+from .build import make_ship, make_spectrum, make_track, mmg_params, sensor_spec
 from .config import RENAMED
 from .errors import ConfigError
 from .mmg import MMG
@@ -195,7 +195,12 @@ def validate(cfg: DictConfig) -> None:
             f"0 with ship.model={sh.model} (the perturbation acts on the Norrbin plant only)",
         )
     if sh.model == "mmg":
-        _check(sh.mmg is not None, "ship.model", sh.model, "mmg only for a ship with mmg parameters (ship=kvlcc2)")
+        _check(
+            sh.mmg is not None or sh.get("mmg_data") is not None,
+            "ship.model",
+            sh.model,
+            "mmg only for a ship with mmg parameters or mmg_data (ship=kvlcc2, esso_osaka)",
+        )
     if s.mode == "sampled":
         _check(_finite(s.Ts) and s.Ts >= s.dt, "sim.Ts", s.Ts, f">= sim.dt = {s.dt} s")
         ratio = s.Ts / s.dt
@@ -279,16 +284,18 @@ def _check_consistency(cfg: DictConfig) -> None:
         for k in ("table_K", "table_T", "table_n3"):
             t = sh.get(k)
             _check(t is None or len(t) == len(U), f"ship.{k}", t, f"one value per ship.table_U speed ({len(U)})")
-    if sh.get("mmg") is not None:
+    # read once where the plant needs them: a missing coefficient file is one line now
+    params = mmg_params(sh) if sh.model == "mmg" or sh.get("mmg") is not None else None
+    if params is not None:
         hull = sh.Cb * sh.L * sh.B * sh.d
         _check(
-            abs(sh.mmg.nabla / hull - 1) <= 0.1,
+            abs(params.nabla / hull - 1) <= 0.1,
             "ship.mmg.nabla",
-            sh.mmg.nabla,
+            params.nabla,
             f"within 10 % of the ship's Cb L B d = {hull:.6g} m^3 (MMG coefficients belong to one hull)",
         )
-    if sh.model == "mmg" and sh.get("mmg") is not None:  # a propeller that cannot push: one line now
-        MMG(OmegaConf.to_container(sh.mmg, resolve=True)).bind(make_ship(sh))
+    if sh.model == "mmg" and params is not None:  # a propeller that cannot push: one line now
+        MMG(params).bind(make_ship(sh))
     for key, h, names in (("waves.hydro", cfg.waves.hydro, hydro.BUILT_IN), ("ship.hydro", sh.hydro, ("s175",))):
         if h is not None:
             ok = h in names or Path(h).expanduser().is_file()

@@ -198,3 +198,65 @@ def test_kvlccs_turning_circle_is_within_ten_percent_of_marins(side):
     got = simman.indices(row, simman.variants(row)["config"])
     for k in ("advance_L", "tactical_diameter_L", "time_90_nd"):
         assert got[k] == pytest.approx(row[k], rel=0.10), k
+
+
+@pytest.mark.parametrize(
+    "a, b", [(0.1, 0.05), (0.1, 0.5), (-0.2, 1.0), (0.0, 0.3), (0.05, -0.9), (0.3, 0.0), (0.0, 0.0)]
+)
+def test_the_crossflow_integrals_are_the_quadrature(a, b):
+    from scipy.integrate import quad
+
+    from shipmc.mmg import crossflow_integral
+
+    kink = [-a / b] if b and abs(a / b) < 0.5 else None
+    for k in (0, 1):
+        ref = quad(lambda x: abs(a + b * x) * (a + b * x) * x**k, -0.5, 0.5, points=kink)[0]
+        assert float(crossflow_integral(a, b, k)) == pytest.approx(ref, rel=1e-12, abs=1e-15)
+
+
+def _osaka_folder(tmp_path):
+    """A made-up coefficient set in Osaka University's file format (not the real one)."""
+    pp = {"lpp": 3.0, "breadth": 0.49, "draft": 0.201, "mass_nd": 0.27, "x_lcg": 0.03, "rho_fresh": 998.0}
+    pp |= {"dia_prop": 0.084, "area_rudder": 0.0106, "lambda_rudder": 1.5, "x_location_rudder": -1.5}
+    c = {"massx_nd": 0.05, "massy_nd": 0.26, "IzzJzz_nd": 0.03, "xvr_nd": -0.01, "yv_nd": -0.37, "yr_nd": 0.1}
+    c |= {"nv_nd": -0.15, "nr_nd": -0.05, "coeff_drag_sway": 1.0, "cry_cross_flow": 2.0, "crn_cross_flow": 0.8}
+    c |= {"coeff_drag_fore": -0.02, "coeff_drag_aft": -0.03, "kt_coeff0": 0.33, "kt_coeff1": -0.33}
+    c |= {"kt_coeff2": -0.16, "t_prop": 0.2, "w_prop_zero": 0.6, "tau_prop": 0.9, "coeff_cp_prop": -0.4}
+    c |= {"xp_prop_nd": -0.5, "t_rudder": 0.2, "ah_rudder": 0.4, "xh_rudder_nd": -0.45, "lr_rudder_nd": -1.0}
+    c |= {"kx_rudder": 0.3, "epsilon_rudder": 1.4, "gammaN_rudder": 0.44, "gammaP_rudder": 0.35}
+    pd.DataFrame({"parameter": list(pp), "value": list(pp.values())}).to_csv(
+        tmp_path / "principal_particulars.csv", index=False
+    )
+    pd.DataFrame({"parameter": list(c), "params_init": list(c.values())}).to_csv(
+        tmp_path / "MMG_params.csv", index=False
+    )
+    return tmp_path
+
+
+def test_an_osaka_coefficient_set_becomes_a_crossflow_mmg_plant(tmp_path):
+    folder = _osaka_folder(tmp_path)
+    ship = ["ship=esso_osaka", "ship.model=mmg", f"ship.mmg_data={folder}"]
+    P = build.make_truth(api.compose(ship).ship).plant
+    # their total yaw inertia about midship, (I_zz + J_z)' 1/2 rho L^4 d + x_G^2 m, is the plant's
+    L, d = 3.0, 0.201
+    assert P.Iz == pytest.approx(0.03 * 0.5 * 998 * L**4 * d + (0.03 * L) ** 2 * P.m, rel=1e-12)
+    assert P.m == pytest.approx(0.27 * 0.5 * 998 * L**2 * d, rel=1e-12) and P.n > 0
+    # pure sway, rudder amidships: Y_H = 1/2 rho L d (Y_v v |u| - C_D v |v|), the rudder's v_R share beside it
+    u, v = np.array([0.3]), np.array([0.05])
+    X_H, Y_H, N_H = P._crossflow(u, v, np.zeros(1), np.hypot(u, v), None, None, None)
+    assert Y_H == pytest.approx(0.5 * 998 * L * d * (-0.37 * v * u - 1.0 * v * np.abs(v)), rel=1e-12)
+    missing = ["ship=esso_osaka", "ship.model=mmg", f"ship.mmg_data={tmp_path / 'nowhere'}"]
+    with pytest.raises(ConfigError, match=r"ship.mmg_data: .*nowhere/MMG_params.csv not found"):
+        api.compose(missing)
+    with pytest.raises(ConfigError, match=r"lpp 3 m is not ship.L = 3.5 m; allowed: within 1 %"):
+        api.compose([*ship, "ship.L=3.5"])
+
+
+@needs_data
+@pytest.mark.slow
+def test_the_esso_osaka_mmg_follows_a_measured_20_20_zigzag():
+    """The authors' coefficient set on its own cross-flow hull, replayed open loop without wind:
+    6.9 deg heading RMS on this 20/20 zig-zag (docs/model.md, Measured trials; the outside check's
+    refit to the polynomial hull gave 7-8 deg)."""
+    df = shipmc.replay(ESSO / "zigzag" / "zigzag_31-Jul-2020_13_04_24.csv", ["ship=esso_osaka", "ship.model=mmg"])
+    assert df.attrs["comparison"]["heading_rms_deg"] < 10.0
