@@ -13,7 +13,8 @@ propeller rate from the measured state 2 s before the execute, through:
   ``ship=esso_osaka`` the authors' coefficient set on its cross-flow hull, ``shipmc/osaka.py``);
 
 each at the trial's mean measured speed over the replay (a yaw-only plant holds it; Nomoto
-scaling).  A replay whose drift angle exceeds 60 deg is flagged ``diverged``.
+scaling); a 3-DOF plant feels the measured wind (``shipmc.windload``, Blendermann's loads on the
+ship's windage; ``--no-wind`` leaves it out).  A replay whose drift angle exceeds 60 deg is flagged ``diverged``.
 
 Identification: each measured zig-zag is fitted with Nomoto's first-order model at its mean speed,
 the same with the speed schedule of the trial (K', T' held), and Norrbin's cubic
@@ -42,7 +43,7 @@ from pipelines.common import PAGE, cfg_of, figure, save
 from shipmc import api
 from shipmc import manoeuvres as mv
 from shipmc import trials as tl
-from shipmc.build import make_truth
+from shipmc.build import make_truth, windage
 from shipmc.errors import ConfigError
 from shipmc.files import write_csv
 
@@ -116,21 +117,30 @@ def ship_at(base, U: float, model: str, KT=None):
 DRIFT_MAX = 60.0  #: deg: a replay whose drift angle goes beyond has left every plant's range: diverged
 
 
-def replay_all(trials: list[tl.Trial], base, ident: pd.DataFrame, plants) -> tuple[pd.DataFrame, dict]:
-    """Each trial on each plant at the trial's mean measured speed over the replay."""
+def replay_all(
+    trials: list[tl.Trial], base, ident: pd.DataFrame, plants, wind: bool = True
+) -> tuple[pd.DataFrame, dict]:
+    """Each trial on each plant at the trial's mean measured speed over the replay; a 3-DOF plant
+    of a record with wind twice, with the measured wind and, as ``<plant>, no wind``, without."""
     rows, traces = [], {}
     for tr in trials:
         i0 = tl.replay_start(tr)
         U = float(np.hypot(tr.u[i0 : tr.end], tr.v[i0 : tr.end]).mean())
         K, T, d0 = design(ident, tr.name if tr.kind == "zigzag" else None)
         # the identified model's neutral rudder: the plant sees delta - delta_0
-        runs = {"identified": (ship_at(base, U, "norrbin", (K, T)), d0)}
-        runs |= {p: (ship_at(base, U, p), 0.0) for p in plants}
-        for name, (c, d0) in runs.items():
+        runs = {"identified": (ship_at(base, U, "norrbin", (K, T)), d0, False)}
+        for p in plants:
+            runs[p] = (ship_at(base, U, p), 0.0, wind)
+            if wind and tr.air_velocity() is not None:
+                runs[f"{p}, no wind"] = (ship_at(base, U, p), 0.0, False)
+        for name, (c, d0, blow) in runs.items():
             given = tr.window(0, len(tr.t))
             given.delta = tr.delta - d0
             try:
-                sim = tl.replay(make_truth(c), given, start=i0)
+                truth = make_truth(c)
+                if blow and not truth.ip:
+                    continue  # a yaw-only plant takes no wind: its row is the no-wind one
+                sim = tl.replay(truth, given, start=i0, windage=windage(c) if blow else None)
             except ConfigError as e:
                 print(f"{tr.name} on {name}: {e}", file=sys.stderr)
                 continue
@@ -192,6 +202,7 @@ def main(argv=None):
     ap.add_argument("--ship", default="esso_osaka", help="the ship config of the trials")
     ap.add_argument("--plants", nargs="*", default=["clarke", "mmg"], help="the ship's truth plants to replay on")
     ap.add_argument("--out", type=Path, default=Path("results/trials"))
+    ap.add_argument("--no-wind", action="store_true", help="replay without the measured wind")
     a = ap.parse_args(argv)
     if not a.folder.is_dir():
         ap.exit(2, f"{a.folder}: no such folder (the measured trials: ../shared/data/esso_osaka, or SHIPMC_DATA)\n")
@@ -201,7 +212,7 @@ def main(argv=None):
         ap.exit(2, f"{a.folder}: no zig-zag among {len(trials)} trials: nothing to identify the design model from\n")
     base = cfg_of(f"ship={a.ship}").ship
     ident = identify(zigzags, base.L)
-    df, traces = replay_all(trials, base, ident, a.plants)
+    df, traces = replay_all(trials, base, ident, a.plants, wind=not a.no_wind)
     a.out.mkdir(parents=True, exist_ok=True)
     write_csv(ident, a.out / "identified.csv")
     write_csv(df, a.out / "trials.csv")

@@ -184,18 +184,23 @@ def read_trial(path) -> trials.Trial:
     return trials.read(path)
 
 
-def replay(trial, run: Sequence[str] | DictConfig = (), start: int | None = None, servo: bool = False) -> pd.DataFrame:
+def replay(
+    trial, run: Sequence[str] | DictConfig = (), start: int | None = None, servo: bool = False, wind: bool = True
+) -> pd.DataFrame:
     """The trial's measured rudder (and propeller rate, on a plant with a propeller) through the
     truth plant of ``run``'s ship (overrides such as ``["ship=esso_osaka", "ship.model=clarke"]``,
     or a composed config), open loop from the measured state at sample ``start`` (default 2 s
-    before the execute), the rudder as it was (``servo``: as an order to the ship's servo).
+    before the execute), the rudder as it was (``servo``: as an order to the ship's servo); with
+    ``wind`` and a record with wind, a 3-DOF plant feels the measured wind on the ship's windage
+    (``ship.A_L``, ``A_F``, ``x_AL``, ``windage``: Blendermann's loads, ``shipmc.windload``).
     ``trial``: a path or a :func:`read_trial` result.  Returns the simulated samples (t [s], x, y
     [m], psi [rad], r [rad/s], delta [rad], u, v [m/s]) with ``attrs["comparison"]``: measured
     against simulated (``shipmc.trials.compare``: RMS errors and the trial's indices)."""
     tr = trial if isinstance(trial, trials.Trial) else trials.read(trial)
     cfg = _config(run)
     i0 = trials.replay_start(tr) if start is None else start
-    sim = trials.replay(build.make_truth(cfg.ship), tr, start=i0, servo=servo)
+    windage = build.windage(cfg.ship) if wind else None
+    sim = trials.replay(build.make_truth(cfg.ship), tr, start=i0, servo=servo, windage=windage)
     out = pd.DataFrame({k: sim[k][:, 0] for k in ("t", "x", "y", "psi", "r", "delta", "u", "v")})
     out.attrs["comparison"] = trials.compare(tr, sim, i0)
     return out

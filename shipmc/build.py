@@ -18,7 +18,7 @@ from hydra.errors import InstantiationException
 from hydra.utils import instantiate
 from omegaconf import DictConfig, OmegaConf
 
-from . import contracts, hydro, osaka
+from . import contracts, hydro, osaka, windload
 from .batchmath import wrap
 from .clarke import ClarkeLinear, DriftSway
 from .errors import ConfigError
@@ -90,14 +90,32 @@ def make_ship(c) -> Ship:
 PLANTS = ("norrbin", "clarke", "mmg")
 
 
+def _mmg_folder(c) -> Path | None:
+    if not c.get("mmg_data"):
+        return None
+    folder = Path(c.mmg_data)
+    return folder if folder.is_absolute() else data_dir() / folder
+
+
 def mmg_params(c) -> MMGParams | None:
     """The ship config's MMG parameters: its ``mmg`` block, or the files of its ``mmg_data`` folder."""
     if c.get("mmg") is not None:
         return MMGParams(**OmegaConf.to_container(c.mmg, resolve=True))
-    if c.get("mmg_data"):
-        folder = Path(c.mmg_data)
-        return MMGParams(**osaka.read(folder if folder.is_absolute() else data_dir() / folder, c.L, c.d))
-    return None
+    folder = _mmg_folder(c)
+    return None if folder is None else MMGParams(**osaka.read(folder, c.L, c.d))
+
+
+def windage(c) -> dict:
+    """Blendermann's inputs (``shipmc.windload``) for the ship config ``c``: the ship type and the
+    areas and centroid from the config, else from its ``mmg_data`` files, else the defaults
+    (A_L = 0.1 L^2, A_F = A_L B / L, x_AL = 0)."""
+    files = osaka.windage(_mmg_folder(c)) if _mmg_folder(c) is not None else {}
+    A_L = c.A_L if c.A_L is not None else files.get("A_L", 0.1 * c.L**2)
+    A_F = c.A_F if c.A_F is not None else files.get("A_F", A_L * c.B / c.L)
+    x_AL = c.x_AL if c.x_AL is not None else files.get("x_AL", 0.0)
+    if c.windage not in windload.TYPES:
+        raise ConfigError(f"ship.windage={c.windage!r}: allowed {', '.join(windload.TYPES)}")
+    return {"kind": c.windage, "A_F": float(A_F), "A_L": float(A_L), "x_L": float(x_AL), "L": float(c.L)}
 
 
 def make_plant(c, batch):

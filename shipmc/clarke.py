@@ -133,8 +133,9 @@ class ClarkeLinear:
         """(u, v) at t = 0: straight ahead at U."""
         return np.stack([np.full(N, self.U), np.zeros(N)])
 
-    def rates(self, q, r, delta, w, Y):
-        """(q' (2, N), r' [rad/s^2]) from q = (u, v), r [rad/s], delta [rad], w [rad/s^2], Y [N]."""
+    def rates(self, q, r, delta, w, Y, X=None):
+        """(q' (2, N), r' [rad/s^2]) from q = (u, v), r [rad/s], delta [rad], w [rad/s^2], Y [N]; a
+        surge force X is ignored (surge is held at U)."""
         v = q[1]
         A, Bd = self.A, self.Bd
         f = np.sin(delta) * np.cos(delta)
@@ -183,8 +184,9 @@ class DriftSway:
     def init(self, N):
         return np.stack([np.full(N, self.U), np.zeros(N)])
 
-    def rates(self, q, r, delta, w, Y):
-        """(q' (2, N), r' [rad/s^2]) from q = (u, v), r [rad/s], delta [rad], w [rad/s^2], Y [N]."""
+    def rates(self, q, r, delta, w, Y, X=None):
+        """(q' (2, N), r' [rad/s^2]) from q = (u, v), r [rad/s], delta [rad], w [rad/s^2], Y [N]; a
+        surge force X is ignored (surge is held at U)."""
         v = q[1]
         v_dot = self.Y_v * v if Y is None else self.Y_v * v + Y
         return np.stack([0.0 * v, v_dot / self.m_v]), self.plant.yaw_accel(r, delta, w)

@@ -122,6 +122,12 @@ class ShipConf:
     delta_max_deg: A[float, between(0, 90, "deg", lo_open=True)] = 35.0
     rate_max_deg_s: A[float, positive("deg/s")] = 3.0
     A_L: A[float | None, positive("m^2", "or null: 0.1 L^2")] = None  # lateral windage area
+    # the wind loads of a replay (shipmc/windload.py, Blendermann): frontal area (null: A_L B / L), the
+    # lateral area's centroid forward of midship, the ship type of his table; a ship with mmg_data
+    # takes the areas and centroid its files give where these are null
+    A_F: A[float | None, positive("m^2", "or null: A_L B / L")] = None
+    x_AL: A[float | None, between(-250, 250, "m", "or null: 0")] = None
+    windage: str = "cargo_loaded"
     # truth plant: norrbin (the design model itself) | clarke (linear sway-yaw from L, B, d, Cb) | mmg
     # (the ship's mmg parameters), or a node with a _target_ (contracts.PlantModel, ManoeuvringModel)
     model: Any = "norrbin"

@@ -175,7 +175,9 @@ class ManoeuvringModel(Protocol):
 
     def rates(self, q, r, delta, w, Y) -> tuple[np.ndarray, np.ndarray]:
         """(q' (n_states, N), r' [rad/s^2]) from the plant states q, r [rad/s], delta [rad], the yaw
-        disturbance w [rad/s^2] and the sway drift force Y [N] (None when there is none)."""
+        disturbance w [rad/s^2] and the sway drift force Y [N] (None when there is none).  Only a
+        replay with wind (``Truth.hold_loads``) passes an external surge force as the keyword
+        ``X`` [N]: a plant that takes it moves with the wind's drag too."""
 
 
 @runtime_checkable

@@ -58,7 +58,7 @@ def initial_state(truth: Truth, N: int = 1, x0=None) -> np.ndarray:
 def run(truth: Truth, command, duration: float, dt: float, N: int = 1, x0=None, before_step=None) -> dict:
     """Integrate ``truth`` for ``duration`` [s] from :func:`initial_state` (a straight run, or ``x0``).
     ``command(t, X)`` gives the rudder command delta_E [rad] (N,) at the start of each step;
-    ``before_step(t)``, if given, sets what else the step holds (a replay's propeller rate).
+    ``before_step(t, X)``, if given, sets what else the step holds (a replay's propeller rate and wind).
     Returns arrays (n_t, N): t [s], x, y [m], psi [rad] (unwrapped), r [rad/s], delta [rad], u, v [m/s]."""
     X = initial_state(truth, N, x0)
     n = int(round(duration / dt))
@@ -73,7 +73,7 @@ def run(truth: Truth, command, duration: float, dt: float, N: int = 1, x0=None, 
         if i == n:
             break
         if before_step is not None:
-            before_step(i * dt)
+            before_step(i * dt, X)
         dE = command(i * dt, X)
         if truth.ideal_servo:  # the step's rudder is the command itself: no servo row to hold it
             out["delta"][i] = ideal_rudder(dE, truth.ship)

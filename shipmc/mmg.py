@@ -256,14 +256,17 @@ class MMG:
         N_H = q * L * (p.N_v * v * u + p.N_r * r * L * np.abs(u) - p.C_D * crossflow_integral(v, p.C_rN * r * L, 1))
         return X_H, Y_H, N_H
 
-    def rates(self, q, r, delta, w, Y):
+    def rates(self, q, r, delta, w, Y, X=None):
         """(q' = (u', v') (2, N), r' [rad/s^2]) from q = (u, v) [m/s], r [rad/s], delta [rad],
-        w [rad/s^2] and the sway drift force Y [N] (or None)."""
+        w [rad/s^2], the sway drift force Y [N] (or None) and an external surge force X [N] (or None)."""
         u, v = q[0], q[1]
         m, mx, my, xG = self.m, self.mx, self.my, self.p.x_G
+        Xext = X
         X, Yf, N = self.forces(u, v, r, delta)
         if Y is not None:
             Yf = Yf + Y
+        if Xext is not None:
+            X = X + Xext
         u_dot = (X + (m + my) * v * r + xG * m * r * r) / (m + mx)
         # the sway-yaw pair is coupled through x_G m: solve the 2x2 system
         Fy, Fn = Yf - (m + mx) * u * r, N - xG * m * u * r

@@ -110,3 +110,11 @@ def read(folder, L: float, d: float) -> dict:
         "gamma_R_minus": c["gammaP_rudder"],
         "gamma_R_plus": c["gammaN_rudder"],
     }
+
+
+def windage(folder) -> dict:
+    """The wind areas of the files' principal particulars: A_F, A_L [m^2] (projected transverse and
+    lateral) and x_AL [m] (their LCW, midship to the lateral area's centre, taken as forward-positive:
+    -0.013 m on the Esso Osaka model, 0.4 % of L, so the sign hardly matters)."""
+    pp = _table(Path(folder) / "principal_particulars.csv", "value")
+    return {"A_F": pp["area_projected_trans"], "A_L": pp["area_projected_lateral"], "x_AL": pp["LCW"]}

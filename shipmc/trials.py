@@ -11,9 +11,11 @@ row per sample on a uniform time step)::
     r         rad/s  yaw rate, > 0 turning to starboard
     delta     rad    rudder angle, > 0 turns the ship to starboard
     n         1/s    propeller rate (optional)
-    wind_speed, wind_dir   m/s, rad   relative wind at midship, speed and the direction it comes
-              from, clockwise from the bow (optional; read, not yet applied: the plants have no
-              wind force on the hull)
+    wind_speed, wind_dir   m/s, rad   relative (apparent) wind at midship, speed and the direction
+              it comes from, clockwise from the bow (optional)
+    wind_true_speed, wind_true_dir   m/s, rad   true wind, speed and the direction it comes from,
+              clockwise from north (optional; where absent, made from the relative wind and the
+              measured ship velocity)
 
 The FRT-DS-ESSO files (Osaka University's free-running tests of the Esso Osaka model, columns
 ``t [s]``, ``x_position_mid [m]``, ``u_velo [m/s]``, ``y_position_mid [m]``, ``vm_velo [m/s]``,
@@ -50,12 +52,13 @@ import numpy as np
 import pandas as pd
 
 from . import manoeuvres as mv
+from . import windload
 from .errors import ConfigError
 from .vessel import Truth
 
 #: shipmc's columns, in order; the optional ones after ``delta``
 COLUMNS = ("t", "x", "y", "psi", "u", "v", "r", "delta")
-OPTIONAL = ("n", "wind_speed", "wind_dir")
+OPTIONAL = ("n", "wind_speed", "wind_dir", "wind_true_speed", "wind_true_dir")
 #: FRT-DS-ESSO's column names (units stripped) for shipmc's
 ESSO = {
     "t": "t",
@@ -69,6 +72,8 @@ ESSO = {
     "n_prop": "n",
     "wind_velo_relative_mid": "wind_speed",
     "wind_dir_relative_mid": "wind_dir",
+    "wind_velo_true": "wind_true_speed",
+    "wind_dir_true": "wind_true_dir",
 }
 LEAD = 2.0  #: s: a replay starts this long before the execute
 
@@ -95,6 +100,8 @@ class Trial:
     n: np.ndarray | None = None
     wind_speed: np.ndarray | None = None
     wind_dir: np.ndarray | None = None
+    wind_true_speed: np.ndarray | None = None
+    wind_true_dir: np.ndarray | None = None
 
     @property
     def dt(self) -> float:
@@ -142,7 +149,7 @@ class Trial:
         """One past the last sample of the manoeuvre: where the propeller stops, or the record ends."""
         if self.n is None:
             return len(self.t)
-        i = self.execute
+        i = self.execute if self.held.any() else 0  # a record without a rudder order: from its start
         stopped = np.nonzero(self.n[i:] < 0.5 * np.median(self.n[i:]))[0]
         return i + int(stopped[0]) if stopped.size else len(self.t)
 
@@ -161,6 +168,18 @@ class Trial:
     def side(self) -> float:
         """The first turn's side: +1 starboard, -1 port."""
         return float(np.sign(self.delta[self.execute]))
+
+    def air_velocity(self):
+        """(north, east) [m/s] arrays: the air's velocity over ground (where it blows to), from the
+        true wind, else from the relative wind plus the measured ship velocity; None without wind."""
+        if self.wind_true_speed is not None and self.wind_true_dir is not None:
+            V, g = self.wind_true_speed, self.wind_true_dir
+            return -V * np.cos(g), -V * np.sin(g)
+        if self.wind_speed is None or self.wind_dir is None:
+            return None
+        c, s = np.cos(self.psi), np.sin(self.psi)
+        ax, ay = -self.wind_speed * np.cos(self.wind_dir), -self.wind_speed * np.sin(self.wind_dir)  # ship axes
+        return ax * c - ay * s + self.u * c - self.v * s, ax * s + ay * c + self.u * s + self.v * c
 
     def window(self, i0: int, i1: int) -> Trial:
         """The samples [i0, i1), time kept."""
@@ -222,10 +241,20 @@ def replay_start(trial: Trial) -> int:
     return max(trial.execute - int(round(LEAD / trial.dt)), 0)
 
 
-def replay(truth: Truth, trial: Trial, start: int | None = None, end: int | None = None, servo: bool = False) -> dict:
+def replay(
+    truth: Truth,
+    trial: Trial,
+    start: int | None = None,
+    end: int | None = None,
+    servo: bool = False,
+    windage: dict | None = None,
+) -> dict:
     """The trial's rudder (and propeller rate) through ``truth`` from the measured state at
-    ``start`` (default: :func:`replay_start`) to ``end`` (default: the trial's end); returns a
-    :func:`shipmc.manoeuvres.run` trace (arrays (n, 1)) on the trial's times."""
+    ``start`` (default: :func:`replay_start`) to ``end`` (default: the trial's end); with
+    ``windage`` (``build.windage``) and a record with wind, a 3-DOF plant also takes the wind's
+    loads (``shipmc.windload``) from the measured air velocity and the simulated ship's motion,
+    held over each step.  Returns a :func:`shipmc.manoeuvres.run` trace (arrays (n, 1)) on the
+    trial's times."""
     i0 = replay_start(trial) if start is None else start
     i1 = trial.end if end is None else end
     w = trial.window(i0, i1)
@@ -237,18 +266,28 @@ def replay(truth: Truth, trial: Trial, start: int | None = None, end: int | None
     def command(t, X):
         return np.full(X.shape[1], step[min(int(round(t / dt)), len(step) - 1)])
 
-    before = None
-    if w.n is not None and hasattr(truth.plant, "n"):
-        nstep = np.append(0.5 * (w.n[1:] + w.n[:-1]), w.n[-1])
+    held = lambda a: np.append(0.5 * (a[1:] + a[:-1]), a[-1])  # noqa: E731  (the mean over each step)
+    nstep = held(w.n) if w.n is not None and hasattr(truth.plant, "n") else None
+    air = w.air_velocity() if windage is not None and truth.ip else None
+    if air is not None:
+        air = held(air[0]), held(air[1])
 
-        def before(t):
-            truth.plant.n = nstep[min(int(round(t / dt)), len(nstep) - 1)]
+    def before(t, X):
+        i = min(int(round(t / dt)), len(d) - 1)
+        if nstep is not None:
+            truth.plant.n = nstep[i]
+        if air is not None:
+            c, s = np.cos(X[2]), np.sin(X[2])
+            u, v = X[truth.ip.start], X[truth.ip.start + 1]
+            gx, gy = u * c - v * s - air[0][i], u * s + v * c - air[1][i]  # the ship against the air
+            run_truth.hold_loads(*windload.loads(gx * c + gy * s, -gx * s + gy * c, **windage))
 
     x0 = (w.x[0], w.y[0], w.psi[0], w.u[0], w.v[0], w.r[0])
     n_saved = getattr(truth.plant, "n", None)
     try:
         tr = mv.run(run_truth, command, (len(w.t) - 1) * dt, dt, x0=x0, before_step=before)
     finally:
+        run_truth.loads = None
         if n_saved is not None:
             truth.plant.n = n_saved
     tr["t"] = tr["t"] + t0

@@ -202,11 +202,26 @@ class Truth:
         self.ideal_servo = ship.T_E <= 0
         self.v_drift = None  #: sway drift velocity across the heading [m/s] (yaw-only plants)
         self.Y_drift = None  #: sway drift force [N] (3-DOF plants)
+        self.loads = None  #: external (X, Y, N) [N, N, N m] on a 3-DOF plant (a replay's wind), or None
 
     def hold_drift(self, v_drift, Y_drift) -> None:
         """The physical sea's drift loads, held over the next step (``integrator.simulate``):
         v_drift [m/s] (yaw-only plants) and Y_drift [N] (3-DOF plants), arrays (N,)."""
         self.v_drift, self.Y_drift = v_drift, Y_drift
+
+    def hold_loads(self, X, Y, N) -> None:
+        """External loads on a 3-DOF plant, held over the next step (a replay's wind, ``shipmc.trials``):
+        surge X [N] (passed to the plant as ``rates(..., X=)``), sway Y [N] (added to the drift
+        force), yaw N [N m] (as the acceleration N / I_z, I_z the plant's ``Iz`` if it has one)."""
+        self.loads = (X, Y, N)
+
+    def _plant_rates(self, q, r, delta, w):
+        if self.loads is None:
+            return self.plant.rates(q, r, delta, w, self.Y_drift)
+        X, Y, N = self.loads
+        Iz = getattr(self.plant, "Iz", None) or self.ship.yaw_inertia
+        Yt = Y if self.Y_drift is None else self.Y_drift + Y
+        return self.plant.rates(q, r, delta, w + N / Iz, Yt, X=X)
 
     def states(self, X):
         """A 3-DOF plant's rows of X (u, v, ...), or None."""
@@ -229,7 +244,7 @@ class Truth:
     def yaw_accel(self, X, delta, w):
         """r' [rad/s^2] at the state X and rudder angle delta [rad]."""
         if self.ip:
-            return self.plant.rates(X[self.ip], X[3], delta, w, self.Y_drift)[1]
+            return self._plant_rates(X[self.ip], X[3], delta, w)[1]
         return self.plant.yaw_accel(X[3], delta, w)
 
     def rates(self, X, delta_E, w, out, v=None):
@@ -245,7 +260,7 @@ class Truth:
             out[4] = servo(delta, delta_E, self.ship)
         if self.ip:
             q = X[self.ip]
-            out[self.ip], out[3] = self.plant.rates(q, r, delta, w, self.Y_drift)
+            out[self.ip], out[3] = self._plant_rates(q, r, delta, w)
             out[0], out[1] = v if v is not None else self.velocity(psi, q)
         else:
             out[0], out[1] = v if v is not None else self.velocity(psi)

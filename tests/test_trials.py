@@ -260,3 +260,36 @@ def test_the_esso_osaka_mmg_follows_a_measured_20_20_zigzag():
     refit to the polynomial hull gave 7-8 deg)."""
     df = shipmc.replay(ESSO / "zigzag" / "zigzag_31-Jul-2020_13_04_24.csv", ["ship=esso_osaka", "ship.model=mmg"])
     assert df.attrs["comparison"]["heading_rms_deg"] < 10.0
+
+
+def test_blendermanns_wind_loads_point_the_way_the_air_moves():
+    from shipmc import windload
+
+    args = dict(kind="tanker_loaded", A_F=100.0, A_L=400.0, x_L=5.0, L=100.0)
+    q = 0.5 * windload.RHO_AIR * 10.0**2
+    X, Y, N = windload.loads(10.0, 0.0, **args)  # going ahead into still air: drag only
+    assert X == pytest.approx(-q * 100.0 * 0.90) and Y == 0 and N == 0
+    X, Y, N = windload.loads(0.0, 10.0, **args)  # wind from starboard: pushed to port, at the centroid
+    assert abs(X) < 1e-9 and Y == pytest.approx(-q * 400.0 * 0.70) and N == pytest.approx(Y * 5.0)
+    for u, v in ((8.0, 3.0), (-2.0, 6.0), (5.0, -0.5)):  # the mirror image: the same surge, opposite sway and yaw
+        a, b = np.array(windload.loads(u, v, **args)), np.array(windload.loads(u, -v, **args))
+        assert b == pytest.approx(a * [1, -1, -1])
+
+
+def test_a_replay_feels_the_measured_wind_and_the_true_wind_is_rebuilt_from_the_relative():
+    tr = _truth("ship=kvlcc2")
+    rec = trials.from_trace("straight", manoeuvres.run(tr, lambda t, X: np.zeros(1), 300.0, 1.0), n=tr.plant.n)
+    # a 20 m/s wind from the east (from 90 deg), blowing the ship (heading north) to port
+    rec.wind_true_speed, rec.wind_true_dir = np.full_like(rec.t, 20.0), np.full_like(rec.t, np.pi / 2)
+    air = rec.air_velocity()
+    assert air[0] == pytest.approx(0.0, abs=1e-12) and air[1] == pytest.approx(-20.0)
+    # the same wind as an anemometer on board sees it: the ship's own speed against it
+    rel = rec.window(0, len(rec.t))
+    ax, ay = air[0] - rec.u, air[1] - 0.0  # the air against the ship, heading north (ship axes = earth axes)
+    rel.wind_true_speed = rel.wind_true_dir = None
+    rel.wind_speed, rel.wind_dir = np.hypot(ax, ay), np.arctan2(-ay, -ax)
+    assert np.allclose(np.array(rel.air_velocity()), np.array(air), atol=1e-9)
+    still = trials.replay(_truth("ship=kvlcc2"), rec, start=0)
+    blown = trials.replay(_truth("ship=kvlcc2"), rec, start=0, windage=build.windage(api.compose(["ship=kvlcc2"]).ship))
+    # set to leeward (west) at first; later the hull's sway moment turns it (no helmsman here)
+    assert np.abs(still["v"]).max() < 1e-9 and blown["v"][50, 0] < -0.1 and blown["y"][50, 0] < -1.0

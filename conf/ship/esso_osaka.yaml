@@ -24,6 +24,7 @@ T_E: 0.0
 delta_max_deg: 35.0
 rate_max_deg_s: 300.0
 model: norrbin
+windage: tanker_loaded
 source: "Miyauchi et al. 2022 (FRT-DS-ESSO main dimensions); K, T identified from its measured zig-zags (python -m pipelines.trials)"
 # ship.model=mmg: the authors' MMG set (Yoshimura's cross-flow hull; shipmc/osaka.py maps it), read
 # from the measured data folder at run time
