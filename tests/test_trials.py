@@ -293,3 +293,31 @@ def test_a_replay_feels_the_measured_wind_and_the_true_wind_is_rebuilt_from_the_
     blown = trials.replay(_truth("ship=kvlcc2"), rec, start=0, windage=build.windage(api.compose(["ship=kvlcc2"]).ship))
     # set to leeward (west) at first; later the hull's sway moment turns it (no helmsman here)
     assert np.abs(still["v"]).max() < 1e-9 and blown["v"][50, 0] < -0.1 and blown["y"][50, 0] < -1.0
+
+
+@pytest.mark.slow
+def test_the_trials_pipeline_identifies_a_known_ship_from_its_zigzags(tmp_path):
+    """Zig-zags of the esso_osaka Nomoto ship at two speeds, written as trial files: the pipeline
+    finds its K', T' (Nomoto scaling makes them one model) and each leave-one-out replay gives the
+    trial back; a file that is no trial is passed over with its reason."""
+    from pipelines import trials as pipeline
+
+    folder = tmp_path / "trials"
+    folder.mkdir()
+    for U in (0.3, 0.45):
+        tr = _truth("ship=esso_osaka", f"ship.speed={U}")
+        zz = manoeuvres.zigzag(tr, np.deg2rad(20), np.deg2rad(20), dt=0.05)
+        trials.write(trials.from_trace(f"zz_{U}", zz["trace"]), folder / f"zz_{U}.csv")
+    (folder / "notes.csv").write_text("a,b\n1,2\n")
+    pipeline.main([str(folder), "--plants", "clarke", "--out", str(tmp_path / "out")])
+    ident = pd.read_csv(tmp_path / "out" / "identified.csv")
+    ship = api.compose(["ship=esso_osaka"]).ship
+    design = ident[ident.model == "design"].iloc[0]
+    # 1 %: the records hold the ideal rudder over each 0.05 s step, the fit takes a step's mean
+    # (right for a measured, continuous rudder): each reversal's step is half off, a bias of
+    # 0.25 % in K' and 0.45 % in T' here that shrinks with the step (0.09 and 0.18 % at 0.02 s)
+    assert design.K_nd == pytest.approx(ship.K * ship.L / ship.U, rel=0.01)
+    assert design.T_nd == pytest.approx(ship.T * ship.U / ship.L, rel=0.01)
+    df = pd.read_csv(tmp_path / "out" / "trials.csv")
+    assert set(df.trial) == {"zz_0.3", "zz_0.45"}
+    assert (df[df.plant == "identified"].heading_rms_deg < 0.2).all()
