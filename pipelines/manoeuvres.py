@@ -30,12 +30,16 @@ from shipmc.build import make_truth
 PLANTS = [
     ("yulong", "norrbin"),
     ("yulong", "clarke"),
+    ("yulong", "clarke_fin"),
     ("mariner", "norrbin"),
     ("mariner", "clarke"),
+    ("mariner", "clarke_fin"),
     ("frigate", "norrbin"),
     ("frigate", "clarke"),
+    ("frigate", "clarke_fin"),
     ("kvlcc2", "mmg"),
     ("kvlcc2", "norrbin"),
+    ("kvlcc2", "clarke_fin"),
 ]
 LINEAR_DRIFT_MAX = 20.0  # deg: beyond it the Clarke model's trial is not reported
 
@@ -57,14 +61,14 @@ def trials(ship, model, zigzag_dt=0.1) -> dict:
     s = tr.ship
     row = {"ship": ship, "plant": model, "L_m": s.L, "U_m_s": s.U, "L_over_U_s": s.L / s.U}
     tc = mv.turning_circle(tr, np.deg2rad(35))
-    ok_turn = model != "clarke" or tc["max_drift_deg"] <= LINEAR_DRIFT_MAX
+    ok_turn = not model.startswith("clarke") or tc["max_drift_deg"] <= LINEAR_DRIFT_MAX
     for k in ("advance_m", "transfer_m", "tactical_diameter_m"):
         row[k.replace("_m", "_L")] = tc[k] / s.L if ok_turn else np.nan
     for k in ("steady_speed_ratio", "steady_drift_deg", "time_90_s"):
         row[k] = tc.get(k, np.nan) if ok_turn else np.nan
     for a in (10, 20):
         zz = mv.zigzag(tr, np.deg2rad(a), np.deg2rad(a), dt=zigzag_dt)
-        ok = model != "clarke" or mv.max_drift_deg(zz["trace"]) <= LINEAR_DRIFT_MAX
+        ok = not model.startswith("clarke") or mv.max_drift_deg(zz["trace"]) <= LINEAR_DRIFT_MAX
         o = zz["overshoots_deg"] + [np.nan] * 2
         row[f"zz{a}_overshoot1_deg"], row[f"zz{a}_overshoot2_deg"] = (o[0], o[1]) if ok else (np.nan, np.nan)
     # IMO MSC.137(76) 5.4: advance <= 4.5 L, tactical diameter <= 5 L; overshoots by L/V
@@ -90,9 +94,9 @@ def nomoto_row(ship, model) -> dict:
     tr = truth_of(ship, model)
     f = mv.nomoto_from_zigzag(tr)
     K, T, d0, rms = f["K"], f["T"], f["delta_0"], f["psi_rms"]
-    if model == "clarke" and f["max_drift_deg"] > LINEAR_DRIFT_MAX:
+    if model.startswith("clarke") and f["max_drift_deg"] > LINEAR_DRIFT_MAX:
         K = T = d0 = rms = np.nan
-    lin = tr.plant.nomoto() if model == "clarke" else {}
+    lin = tr.plant.nomoto() if model.startswith("clarke") else {}
     return {
         "ship": ship,
         "plant": model,
@@ -128,7 +132,7 @@ def fig_turning(out):
             tr = truth_of(ship, model)
             run = mv.run(tr, lambda t, X: np.full(1, np.deg2rad(35)), 40 * tr.ship.L / tr.ship.U, 0.5)
             keep = np.rad2deg(run["psi"][:, 0]) <= 360
-            if model == "clarke" and mv.max_drift_deg(run) > LINEAR_DRIFT_MAX:
+            if model.startswith("clarke") and mv.max_drift_deg(run) > LINEAR_DRIFT_MAX:
                 continue
             ax.plot(run["y"][keep, 0] / tr.ship.L, run["x"][keep, 0] / tr.ship.L, label=model)
         ax.set_title(ship)

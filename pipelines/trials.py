@@ -9,7 +9,7 @@ propeller rate from the measured state 2 s before the execute, through:
   a turn with the model of all of them; its neutral rudder delta_0 (the median of theirs: the
   propeller's asymmetry and the pond's wind) taken off the measured rudder;
 - the ship config's truth plants named by ``--plants`` (default ``clarke``, the linear model from
-  main dimensions, the plant offered for a hull without coefficients, and ``mmg``: for
+  main dimensions, ``clarke_fin``, the same with the rudder's fin damping, and ``mmg``: for
   ``ship=esso_osaka`` the authors' coefficient set on its cross-flow hull, ``shipmc/osaka.py``);
 
 each at the trial's mean measured speed over the replay (a yaw-only plant holds it; Nomoto
@@ -200,7 +200,9 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("folder", nargs="?", type=Path, default=DEFAULT_DIR, help="trial files (searched recursively)")
     ap.add_argument("--ship", default="esso_osaka", help="the ship config of the trials")
-    ap.add_argument("--plants", nargs="*", default=["clarke", "mmg"], help="the ship's truth plants to replay on")
+    ap.add_argument(
+        "--plants", nargs="*", default=["clarke", "clarke_fin", "mmg"], help="the ship's truth plants to replay on"
+    )
     ap.add_argument("--out", type=Path, default=Path("results/trials"))
     ap.add_argument("--no-wind", action="store_true", help="replay without the measured wind")
     a = ap.parse_args(argv)

@@ -43,7 +43,7 @@ from .waves import (
     realise,
     yaw_forcing,
 )
-from .wind import Wind, combine, wind_forcing
+from .wind import Wind, combine, gusts, wind_forcing
 
 SPECTRA = {"pm": PiersonMoskowitz, "jonswap": Jonswap, "ittc": ITTC}
 SCHEDULE_POINTS = 24  #: relative wave directions of the scheduled wave filter's designs (15 deg apart)
@@ -87,7 +87,7 @@ def make_ship(c) -> Ship:
     return Ship(name=c.name, U=c.U, K=c.K, T=c.T, alpha=c.alpha, **hull, **servo).at_speed(speed)
 
 
-PLANTS = ("norrbin", "clarke", "mmg")
+PLANTS = ("norrbin", "clarke", "clarke_fin", "mmg")
 
 
 def _mmg_folder(c) -> Path | None:
@@ -124,8 +124,8 @@ def make_plant(c, batch):
     m = c.model
     if m is None or m == "norrbin":
         return batch
-    if m == "clarke":
-        plant = ClarkeLinear()
+    if m in ("clarke", "clarke_fin"):
+        plant = ClarkeLinear(fin=m == "clarke_fin")
     elif m == "mmg":
         plant = MMG(mmg_params(c))
     elif isinstance(m, str):
@@ -207,13 +207,6 @@ def build_loop(cfg: DictConfig, indices, controller=None) -> Loop:
     plant = make_plant(cfg.ship, plant)
     if physical and cfg.waves.sway_inertia and not getattr(plant, "n_states", 0):
         plant = DriftSway().bind(plant, ship)  # a yaw-only plant: the drift moves it sideways with inertia
-    wc = cfg.wind
-    if wc.speed > 0:
-        wind = Wind(
-            speed=wc.speed, gamma=np.deg2rad(wc.gamma_deg), gusts=wc.gusts, n_components=wc.n_components, c_N=wc.c_N
-        )
-        A_L = cfg.ship.A_L if cfg.ship.A_L is not None else 0.1 * ship.L**2
-        forcing = combine(forcing, wind_forcing(wind, ship, A_L, rngs(seed, indices, STREAM_WIND)))
     cur = cfg.current
     current = (cur.speed * np.cos(np.deg2rad(cur.direction_deg)), cur.speed * np.sin(np.deg2rad(cur.direction_deg)))
     # initial pose: offset from the track point sigma0 along its normal, heading off its tangent
@@ -228,6 +221,18 @@ def build_loop(cfg: DictConfig, indices, controller=None) -> Loop:
     x0[1] = py + dy * np.cos(psi_p)
     x0[2] = psi_p + dpsi
     x0[3] = np.deg2rad(ini.r_deg_s)
+    wc, hull_wind = cfg.wind, None
+    if wc.speed > 0 and getattr(plant, "n_states", 0) and not isinstance(plant, DriftSway):
+        # a 3-DOF plant: the wind's loads on its hull, from its own motion (windload.HullWind)
+        n = wc.n_components if wc.gusts else 0
+        g = gusts(wc.speed, n, rngs(seed, indices, STREAM_WIND)) if n else (np.zeros((N, 0)),) * 3
+        hull_wind = windload.HullWind(wc.speed, psi_p + np.deg2rad(wc.gamma_deg), g, windage(cfg.ship))
+    elif wc.speed > 0:
+        wind = Wind(
+            speed=wc.speed, gamma=np.deg2rad(wc.gamma_deg), gusts=wc.gusts, n_components=wc.n_components, c_N=wc.c_N
+        )
+        A_L = cfg.ship.A_L if cfg.ship.A_L is not None else 0.1 * ship.L**2
+        forcing = combine(forcing, wind_forcing(wind, ship, A_L, rngs(seed, indices, STREAM_WIND)))
     ocean = None
     if physical:
         every = max(1, round(cfg.waves.transfer_update / cfg.sim.dt))
@@ -252,6 +257,7 @@ def build_loop(cfg: DictConfig, indices, controller=None) -> Loop:
         navigation=navigation,
         yaw_deadband=np.deg2rad(cfg.autopilot.yaw_deadband_deg),
         rudder_deadband=np.deg2rad(cfg.autopilot.rudder_deadband_deg),
+        hull_wind=hull_wind,
     )
 
 

@@ -21,6 +21,18 @@ Lambda = 0.7, area A_R = b_R^2 / Lambda, normal-force coefficient C_N = 6.13 Lam
 F_N = 1/2 rho U^2 A_R C_N sin(delta), Y_R = -(1 + a_H) F_N cos(delta),
 N_R = -(x_R + a_H x_H) F_N cos(delta), a_H = 0.4, x_R = -0.45 L, x_H = -L.
 
+The rudder as a fin (``fin=True``, ``ship.model=clarke_fin``) [choice, the remedy for full-form
+hulls]: Clarke's regressions are for the hull; a rudder also meets the hull's sway and yaw, at the
+angle of attack delta + gamma_R (v + l_R r)/U (the MMG's effective inflow, linearised, without the
+propeller's slipstream), which adds to the damping::
+
+    Y_R = -(1 + a_H) F (delta + gamma_R (v + l_R r)/U),   N_R = -(x_R + a_H x_H) F (...),   F = F_N / sin(delta)
+
+gamma_R = 0.45 and l_R = -0.9 L: the means of the two MMG sets in the project (KVLCC2's gamma_R
+0.395 / 0.640, l_R -0.71; the Esso Osaka's 0.351 / 0.441, -1.08), chosen before any replay.  It
+makes Clarke's course-unstable full-form hulls stable (the Esso Osaka model: K' = -4.72, T' = -5.36
+without, 2.47 and 2.45 with; identified from its zig-zags 1.34 and 1.15).
+
 Modelling choices [documented, not from Clarke]: the rigid-body centripetal term m U r is written
 out in the sway equation (Clarke's regressions are hydrodynamic derivatives; MSS ``clarke83``
 folds it into Y_r, which without it gives complex sway-yaw poles for these hulls); surge is held at
@@ -37,6 +49,8 @@ aspect         -       rudder aspect ratio Lambda
 span           -       rudder span / draught
 a_H            -       rudder-to-hull force increase factor
 x_R, x_H       -       rudder and hull-interaction force positions / L
+gamma_R        -       flow straightening at the rudder (fin only)
+l_R            -       effective rudder position in the inflow / L (fin only)
 =============  ======  ===================================================
 """
 
@@ -81,8 +95,12 @@ class ClarkeLinear:
         a_H: float = 0.4,
         x_R: float = -0.45,
         x_H: float = -1.0,
+        fin: bool = False,
+        gamma_R: float = 0.45,
+        l_R: float = -0.9,
     ):
         self.k_zz, self.aspect, self.span, self.a_H, self.x_R, self.x_H = k_zz, aspect, span, a_H, x_R, x_H
+        self.fin, self.gamma_R, self.l_R = fin, gamma_R, l_R
         self.U = None
 
     def matrices(self, ship: Ship):
@@ -104,6 +122,9 @@ class ClarkeLinear:
         C_N = 6.13 * self.aspect / (self.aspect + 2.25)
         F = 0.5 * RHO_WATER * U**2 * A_R * C_N  # F_N / sin(delta) [N]
         b = np.array([-(1 + self.a_H) * F, -(self.x_R + self.a_H * self.x_H) * L * F])
+        if self.fin:  # the rudder's force at the inflow angle gamma_R (v + l_R r)/U: -b times it
+            g = self.gamma_R / U
+            D = D - np.outer(b, [g, g * self.l_R * L])
         return M, D, b
 
     def bind(self, batch):

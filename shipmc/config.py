@@ -128,7 +128,8 @@ class ShipConf:
     A_F: A[float | None, positive("m^2", "or null: A_L B / L")] = None
     x_AL: A[float | None, between(-250, 250, "m", "or null: 0")] = None
     windage: str = "cargo_loaded"
-    # truth plant: norrbin (the design model itself) | clarke (linear sway-yaw from L, B, d, Cb) | mmg
+    # truth plant: norrbin (the design model itself) | clarke (linear sway-yaw from L, B, d, Cb) |
+    # clarke_fin (the same with the rudder's fin damping, for full-form hulls) | mmg
     # (the ship's mmg parameters), or a node with a _target_ (contracts.PlantModel, ManoeuvringModel)
     model: Any = "norrbin"
     mmg: MMGParams | None = None  # MMG standard-method parameters (shipmc/mmg.py; ship=kvlcc2)

@@ -282,8 +282,10 @@ def simulate(
     n_steps = st.n_steps
     report = max(1, n_steps // 10)
     t0 = time.perf_counter()
-    sea = loop.sea
+    sea, hull_wind = loop.sea, loop.hull_wind
     for n in range(n_steps + 1):
+        if hull_wind is not None:
+            hull_wind.update(sch.cl.truth, X, n * st.dt)
         if sea is not None:
             # the sea at the ship now; its drift loads are held over the step
             sea.update(X, n * st.dt, F.gain())

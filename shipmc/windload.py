@@ -15,6 +15,12 @@ it stands, which is not antisymmetric].  x_L [m]: the lateral area's centroid fo
 (MSS's ``sL``); L: the length the moment is referred to (L_oa in Blendermann; L_pp here, [choice]).
 rho_a = 1.224 kg/m^3 (MSS).  The roll moment is not used (no roll).
 
+In a simulation (:class:`HullWind`, the ``wind`` group on a 3-DOF truth plant) the true wind
+blows towards the track's initial course plus ``wind.gamma_deg``, at the mean speed plus the
+Harris gusts of ``shipmc.wind`` (the same draws), and the loads follow the ship's own heading and
+velocity over ground each step: a turn changes the apparent wind.  On a yaw-only plant the
+``wind`` group stays the yaw moment of ``shipmc.wind`` on the nominal course.
+
 =================  ====  ===================================================
 name               unit  meaning
 =================  ====  ===================================================
@@ -73,3 +79,24 @@ def loads(u_rw, v_rw, kind: str, A_F: float, A_L: float, x_L: float, L: float):
     q = 0.5 * RHO_AIR * (u_rw * u_rw + v_rw * v_rw)
     CX, CY, CN = coefficients(gamma, kind, A_F, A_L, x_L, L)
     return q * A_F * CX, q * A_L * CY, q * A_L * L * CN
+
+
+class HullWind:
+    """The ``wind`` group's wind on a 3-DOF plant's hull (module docstring), per replicate: mean
+    speed V [m/s], gust components (``wind.gusts``: frequencies f [Hz], amplitudes [m/s], phases
+    [rad], arrays (N, n)), the direction it blows towards theta [rad, from north] and the ship's
+    windage (``build.windage``)."""
+
+    def __init__(self, V: float, theta: float, gusts, windage: dict):
+        self.V, self.windage = V, windage
+        self.c, self.s = np.cos(theta), np.sin(theta)
+        self.f, self.amp, self.phi = gusts
+
+    def update(self, truth, X, t: float) -> None:
+        """Hold the loads at time t [s] and state X over the next step (``Truth.hold_loads``)."""
+        V = self.V + np.sum(self.amp * np.cos(2 * np.pi * self.f * t + self.phi), axis=-1)
+        psi, q = X[2], truth.states(X)
+        gx, gy = truth.velocity(psi, q)
+        rx, ry = gx - V * self.c, gy - V * self.s  # the ship against the air, over ground
+        c, s = np.cos(psi), np.sin(psi)
+        truth.hold_loads(*loads(rx * c + ry * s, -rx * s + ry * c, **self.windage))

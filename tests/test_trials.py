@@ -321,3 +321,31 @@ def test_the_trials_pipeline_identifies_a_known_ship_from_its_zigzags(tmp_path):
     df = pd.read_csv(tmp_path / "out" / "trials.csv")
     assert set(df.trial) == {"zz_0.3", "zz_0.45"}
     assert (df[df.plant == "identified"].heading_rms_deg < 0.2).all()
+
+
+@pytest.mark.parametrize("ship", ["yulong", "mariner", "frigate", "kvlcc2", "s175", "esso_osaka"])
+def test_the_rudder_as_a_fin_makes_clarkes_hulls_course_stable(ship):
+    """Clarke's regressions leave YULONG, KVLCC2 and the Esso Osaka model course-unstable; the
+    rudder's fin damping (``clarke_fin``) makes every hull stable, with K' and T' of a ship (the
+    Esso Osaka model's: 1.85x and 2.1x those identified from its measured zig-zags; the bounds
+    keep it from drifting further, they are no claim of accuracy)."""
+    tr = _truth(f"ship={ship}", "ship.model=clarke_fin")
+    n, s = tr.plant.nomoto(), tr.ship
+    K, T = n["K"] * s.L / s.U, n["T"] * s.U / s.L
+    assert n["stable"] and 0.5 < K < 5 and 0.5 < T < 5
+    if ship == "esso_osaka":
+        assert 0.5 < K / (s.K * s.L / s.U) < 2 and 0.5 < T / (s.T * s.U / s.L) < 2.5
+
+
+@pytest.mark.slow
+def test_the_wind_group_blows_on_a_3dof_hull_and_not_twice():
+    """On a 3-DOF plant the wind's loads come from the ship's own motion (windload.HullWind); its
+    yaw moment is then not also in the yaw forcing; a yaw-only plant keeps the yaw moment."""
+    three = build.build_loop(api.compose(["ship=kvlcc2", "wind=gusty"]), [0, 1])
+    assert three.hull_wind is not None and np.all(three.forcing.mean == 0)
+    one = build.build_loop(api.compose(["wind=gusty"]), [0, 1])
+    assert one.hull_wind is None and np.all(one.forcing.mean != 0)
+    run = ["ship=kvlcc2", "mc.runs=2", "sim.duration=300", "waves=calm", "sensors=ideal"]
+    calm, windy = shipmc.simulate([*run, "wind=none"]), shipmc.simulate([*run, "wind=gusty", "wind.gusts=false"])
+    assert (calm.status == "ok").all() and (windy.status == "ok").all()
+    assert (windy.drift_rms_deg > calm.drift_rms_deg + 0.1).all()  # a beam wind sets the hull sideways
