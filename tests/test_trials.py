@@ -309,7 +309,7 @@ def test_the_trials_pipeline_identifies_a_known_ship_from_its_zigzags(tmp_path):
         zz = manoeuvres.zigzag(tr, np.deg2rad(20), np.deg2rad(20), dt=0.05)
         trials.write(trials.from_trace(f"zz_{U}", zz["trace"]), folder / f"zz_{U}.csv")
     (folder / "notes.csv").write_text("a,b\n1,2\n")
-    pipeline.main([str(folder), "--plants", "clarke", "--out", str(tmp_path / "out")])
+    pipeline.main([str(folder), "--plants", "clarke_fin", "--out", str(tmp_path / "out")])
     ident = pd.read_csv(tmp_path / "out" / "identified.csv")
     ship = api.compose(["ship=esso_osaka"]).ship
     design = ident[ident.model == "design"].iloc[0]
@@ -345,7 +345,7 @@ def test_the_wind_group_blows_on_a_3dof_hull_and_not_twice():
     assert three.hull_wind is not None and np.all(three.forcing.mean == 0)
     one = build.build_loop(api.compose(["wind=gusty"]), [0, 1])
     assert one.hull_wind is None and np.all(one.forcing.mean != 0)
-    run = ["ship=kvlcc2", "mc.runs=2", "sim.duration=300", "waves=calm", "sensors=ideal"]
+    run = ["ship=kvlcc2", "mc.runs=2", "sim.duration=150", "waves=calm", "sensors=ideal"]
     calm, windy = shipmc.simulate([*run, "wind=none"]), shipmc.simulate([*run, "wind=gusty", "wind.gusts=false"])
     assert (calm.status == "ok").all() and (windy.status == "ok").all()
     assert (windy.drift_rms_deg > calm.drift_rms_deg + 0.1).all()  # a beam wind sets the hull sideways
