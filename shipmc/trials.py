@@ -24,13 +24,14 @@ The FRT-DS-ESSO files (Osaka University's free-running tests of the Esso Osaka m
 signs (checked: dx/dt = u cos psi - v sin psi, and a positive rudder turns psi positive); their
 rows with no values (a file's padding) are dropped.
 
-Where a trial starts and ends [choices]: the trial's rudder amplitude A is the median of |delta|
-over the samples above half its largest value; the execute is the first sample with |delta| >=
-A/2 (the rudder half-way to its first order: before it the pond's ship is being steered straight,
-after it the manoeuvre runs); a replay starts ``lead`` = 2 s before the execute from the measured
-state there and ends where the record does, or where the propeller is stopped (its rate below
-half the trial's, the end of a pond run).  The execute's position and heading are the origin and
-the original course of the trial's indices.
+Where a trial starts and ends [choices]: the rudder is *held* where its range over 3 s stays
+below 0.5 deg beyond 2 deg from zero (a trial's orders, not a helmsman steering the pond's ship
+straight before it); the trial's rudder amplitude A is the median |delta| where held; each order
+is the sample half-way (|delta - hold| < A/2, looked for up to 3 s back) to a hold at >= 0.8 A of
+a new sign, the first one the execute, the others the reversals; a replay starts ``LEAD`` = 2 s
+before the execute from the measured state there and ends where the record does, or where the
+propeller is stopped (its rate below half the trial's, the end of a pond run).  The execute's
+position and heading are the origin and the original course of the trial's indices.
 
 Replay: the plant is integrated by RK4 at the record's own step with the measured rudder angle
 (its mean over each step; ``servo=True`` sends it through the ship's servo as an order instead)
