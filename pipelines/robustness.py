@@ -1,7 +1,7 @@
 """Robustness study the paper did not run: python -m pipelines.robustness [--quick] [--out DIR].
 
 Every controller across wave heights, steering-gear rate limits, initial offsets and model
-uncertainty, on common random numbers (``--plant clarke|mmg``: on a 3-DOF truth plant instead of the
+uncertainty, on common random numbers (``--plant clarke|clarke_fin|mmg``: on a 3-DOF truth plant instead of the
 design model, without the K, T, alpha perturbation); per cell the failure rate (diverged replicates) and the
 rudder wear.  Writes ``cells.csv`` (one row per cell), ``failure_rate.{csv,md}``,
 ``rudder_travel.{csv,md}``, ``xte_steady.{csv,md}``, ``fig_failure_rate.png``,
@@ -173,7 +173,7 @@ def main(argv=None):
     p.add_argument(
         "--plant",
         default="norrbin",
-        choices=("norrbin", "clarke", "mmg"),
+        choices=("norrbin", "clarke", "clarke_fin", "mmg"),
         help="truth plant (ship.model); mmg runs KVLCC2. On a 3-DOF truth the mismatch is structural: "
         "no K, T, alpha perturbation",
     )
