@@ -177,11 +177,13 @@ def fig_spiral(sp, out):
 def main(argv=None):
     p = argparse.ArgumentParser(description="standard manoeuvres of every ship and truth plant")
     p.add_argument("--out", default="results/manoeuvres")
-    p.add_argument("--quick", action="store_true", help="KVLCC2 only, zig-zags in steps of 0.5 s (tests)")
+    p.add_argument(
+        "--quick", action="store_true", help="KVLCC2 on MMG and Norrbin only, zig-zags in steps of 0.5 s (tests)"
+    )
     args = p.parse_args(argv)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    plants = [pm for pm in PLANTS if pm[0] == "kvlcc2"] if args.quick else PLANTS
+    plants = [("kvlcc2", "mmg"), ("kvlcc2", "norrbin")] if args.quick else PLANTS
     man = pd.DataFrame([trials(s, m, zigzag_dt=0.5 if args.quick else 0.1) for s, m in plants])
     fit = pd.DataFrame([nomoto_row(s, m) for s, m in plants])
     deltas = [-20, -10, -5, -2, -1, 1, 2, 5, 10, 20]
