@@ -105,12 +105,9 @@ def design(ident: pd.DataFrame, leave_out: str | None = None) -> tuple[float, fl
 def ship_at(base, U: float, model: str, KT=None):
     """The ship config node at speed U [m/s] on truth plant ``model``; K, T from (K', T') if given."""
     c = OmegaConf.create(OmegaConf.to_container(base))
-    c.model, c.speed = model, None
-    c.U = float(U)
-    if KT is not None:
-        c.K, c.T, c.alpha = KT[0] * U / c.L, KT[1] * c.L / U, 0.0
-    else:
-        c.U, c.speed = base.U, float(U)  # the config's K, T scaled to U
+    c.model, c.speed = model, float(U)  # the config's K, T scaled to U
+    if KT is not None:  # or (K', T') at U
+        c.U, c.speed, c.K, c.T, c.alpha = float(U), None, KT[0] * U / c.L, KT[1] * c.L / U, 0.0
     return c
 
 

@@ -109,12 +109,11 @@ def windage(c) -> dict:
     """Blendermann's inputs (``shipmc.windload``) for the ship config ``c``: the ship type and the
     areas and centroid from the config, else from its ``mmg_data`` files, else the defaults
     (A_L = 0.1 L^2, A_F = A_L B / L, x_AL = 0)."""
-    files = osaka.windage(_mmg_folder(c)) if _mmg_folder(c) is not None else {}
+    folder = _mmg_folder(c)
+    files = osaka.windage(folder) if folder is not None else {}
     A_L = c.A_L if c.A_L is not None else files.get("A_L", 0.1 * c.L**2)
     A_F = c.A_F if c.A_F is not None else files.get("A_F", A_L * c.B / c.L)
     x_AL = c.x_AL if c.x_AL is not None else files.get("x_AL", 0.0)
-    if c.windage not in windload.TYPES:
-        raise ConfigError(f"ship.windage={c.windage!r}: allowed {', '.join(windload.TYPES)}")
     return {"kind": c.windage, "A_F": float(A_F), "A_L": float(A_L), "x_L": float(x_AL), "L": float(c.L)}
 
 

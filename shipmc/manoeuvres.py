@@ -42,7 +42,7 @@ from .vessel import Ship, Truth, ideal_rudder
 def initial_state(truth: Truth, N: int = 1, x0=None) -> np.ndarray:
     """The state rows (truth.rows, N) of a straight run (psi = 0, heading north, at the plant's
     approach speed), or of ``x0`` = (x, y, psi, u, v, r) [m, m, rad, m/s, m/s, rad/s] (each a
-    number or an array (N,)) with the rudder at ``delta0`` [rad] = 0; a yaw-only plant has no
+    number or an array (N,)) with the rudder amidships; a yaw-only plant has no
     (u, v) rows and moves at the ship's speed U."""
     X = np.zeros((truth.rows, N))
     if truth.ip:
@@ -111,7 +111,7 @@ def turning_indices(t, x, y, psi, r, u, v, U0: float, side: float = 1.0) -> dict
     full circle, so that a measured trial's noise averages out), the largest drift [deg]; NaN where
     the heading never reaches 180 deg (or 540 deg for the steady values)."""
     y, psi, r, v = side * y, side * psi, side * r, side * v
-    drift = float(np.rad2deg(np.abs(np.arctan2(-v, u)).max()))
+    drift = max_drift_deg({"u": u, "v": v})
     nan = {k: np.nan for k in ("advance_m", "transfer_m", "tactical_diameter_m", "time_90_s")}
     if psi[-1] < np.pi:
         return nan | {"max_drift_deg": drift}

@@ -261,13 +261,12 @@ class MMG:
         w [rad/s^2], the sway drift force Y [N] (or None) and an external surge force X [N] (or None)."""
         u, v = q[0], q[1]
         m, mx, my, xG = self.m, self.mx, self.my, self.p.x_G
-        Xext = X
-        X, Yf, N = self.forces(u, v, r, delta)
+        Xf, Yf, N = self.forces(u, v, r, delta)
         if Y is not None:
             Yf = Yf + Y
-        if Xext is not None:
-            X = X + Xext
-        u_dot = (X + (m + my) * v * r + xG * m * r * r) / (m + mx)
+        if X is not None:
+            Xf = Xf + X
+        u_dot = (Xf + (m + my) * v * r + xG * m * r * r) / (m + mx)
         # the sway-yaw pair is coupled through x_G m: solve the 2x2 system
         Fy, Fn = Yf - (m + mx) * u * r, N - xG * m * u * r
         A, B, C = m + my, xG * m, self.Iz

@@ -261,13 +261,13 @@ def replay(
     w = trial.window(i0, i1)
     dt, t0 = w.dt, w.t[0]
     run_truth = truth if servo else Truth(replace(truth.ship, T_E=0.0), truth.plant, truth.current)
+    held = lambda a: np.append(0.5 * (a[1:] + a[:-1]), a[-1])  # noqa: E731  (the mean over each step)
     d = w.delta
-    step = np.append(0.5 * (d[1:] + d[:-1]), d[-1])  # the rudder's mean over each step
+    step = held(d)
 
     def command(t, X):
         return np.full(X.shape[1], step[min(int(round(t / dt)), len(step) - 1)])
 
-    held = lambda a: np.append(0.5 * (a[1:] + a[:-1]), a[-1])  # noqa: E731  (the mean over each step)
     nstep = held(w.n) if w.n is not None and hasattr(truth.plant, "n") else None
     air = w.air_velocity() if windage is not None and truth.ip else None
     if air is not None:
@@ -278,10 +278,7 @@ def replay(
         if nstep is not None:
             truth.plant.n = nstep[i]
         if air is not None:
-            c, s = np.cos(X[2]), np.sin(X[2])
-            u, v = X[truth.ip.start], X[truth.ip.start + 1]
-            gx, gy = u * c - v * s - air[0][i], u * s + v * c - air[1][i]  # the ship against the air
-            run_truth.hold_loads(*windload.loads(gx * c + gy * s, -gx * s + gy * c, **windage))
+            windload.hold(run_truth, X, air[0][i], air[1][i], windage)
 
     x0 = (w.x[0], w.y[0], w.psi[0], w.u[0], w.v[0], w.r[0])
     n_saved = getattr(truth.plant, "n", None)

@@ -17,7 +17,7 @@ from pathlib import Path
 
 from omegaconf import DictConfig, ListConfig, OmegaConf
 
-from . import hydro
+from . import hydro, windload
 from .build import make_ship, make_spectrum, make_track, mmg_params, sensor_spec
 from .config import RENAMED
 from .errors import ConfigError
@@ -284,6 +284,7 @@ def _check_consistency(cfg: DictConfig) -> None:
         for k in ("table_K", "table_T", "table_n3"):
             t = sh.get(k)
             _check(t is None or len(t) == len(U), f"ship.{k}", t, f"one value per ship.table_U speed ({len(U)})")
+    _check(sh.windage in windload.TYPES, "ship.windage", sh.windage, ", ".join(windload.TYPES))
     # read once where the plant needs them: a missing coefficient file is one line now
     params = mmg_params(sh) if sh.model == "mmg" or sh.get("mmg") is not None else None
     if params is not None:

@@ -213,15 +213,15 @@ class Truth:
         """External loads on a 3-DOF plant, held over the next step (a replay's wind, ``shipmc.trials``):
         surge X [N] (passed to the plant as ``rates(..., X=)``), sway Y [N] (added to the drift
         force), yaw N [N m] (as the acceleration N / I_z, I_z the plant's ``Iz`` if it has one)."""
-        self.loads = (X, Y, N)
+        Iz = getattr(self.plant, "Iz", None) or self.ship.yaw_inertia
+        self.loads = (X, Y, N / Iz)
 
     def _plant_rates(self, q, r, delta, w):
         if self.loads is None:
             return self.plant.rates(q, r, delta, w, self.Y_drift)
-        X, Y, N = self.loads
-        Iz = getattr(self.plant, "Iz", None) or self.ship.yaw_inertia
+        X, Y, w_N = self.loads
         Yt = Y if self.Y_drift is None else self.Y_drift + Y
-        return self.plant.rates(q, r, delta, w + N / Iz, Yt, X=X)
+        return self.plant.rates(q, r, delta, w + w_N, Yt, X=X)
 
     def states(self, X):
         """A 3-DOF plant's rows of X (u, v, ...), or None."""

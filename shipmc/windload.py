@@ -81,6 +81,17 @@ def loads(u_rw, v_rw, kind: str, A_F: float, A_L: float, x_L: float, L: float):
     return q * A_F * CX, q * A_L * CY, q * A_L * L * CN
 
 
+def hold(truth, X, air_north, air_east, windage: dict) -> None:
+    """Hold on ``truth`` (``Truth.hold_loads``) the loads of the air moving at (air_north,
+    air_east) [m/s] over ground against the ship of state X (its velocity over ground, current
+    included), for the ship's ``windage`` (``build.windage``)."""
+    psi = X[2]
+    gx, gy = truth.velocity(psi, truth.states(X))
+    rx, ry = gx - air_north, gy - air_east  # the ship against the air, over ground
+    c, s = np.cos(psi), np.sin(psi)
+    truth.hold_loads(*loads(rx * c + ry * s, -rx * s + ry * c, **windage))
+
+
 class HullWind:
     """The ``wind`` group's wind on a 3-DOF plant's hull (module docstring), per replicate: mean
     speed V [m/s], gust components (``wind.gusts``: frequencies f [Hz], amplitudes [m/s], phases
@@ -95,8 +106,4 @@ class HullWind:
     def update(self, truth, X, t: float) -> None:
         """Hold the loads at time t [s] and state X over the next step (``Truth.hold_loads``)."""
         V = self.V + np.sum(self.amp * np.cos(2 * np.pi * self.f * t + self.phi), axis=-1)
-        psi, q = X[2], truth.states(X)
-        gx, gy = truth.velocity(psi, q)
-        rx, ry = gx - V * self.c, gy - V * self.s  # the ship against the air, over ground
-        c, s = np.cos(psi), np.sin(psi)
-        truth.hold_loads(*loads(rx * c + ry * s, -rx * s + ry * c, **self.windage))
+        hold(truth, X, V * self.c, V * self.s, self.windage)

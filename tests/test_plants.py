@@ -183,7 +183,10 @@ def test_batch_equals_single_runs_on_a_3dof_plant(cfg, model):
     "overrides, message",
     [
         (["ship.model=mmg"], "ship.model='mmg' is out of range: allowed mmg only for a ship with mmg parameters"),
-        (["ship.model=bogus"], "ship.model='bogus': allowed norrbin, clarke, clarke_fin, mmg or a node with a _target_"),
+        (
+            ["ship.model=bogus"],
+            "ship.model='bogus': allowed norrbin, clarke, clarke_fin, mmg or a node with a _target_",
+        ),
         (
             ["ship=kvlcc2", "mc.perturb.K_pct=10"],
             "mc.perturb.K_pct=10.0 is out of range: allowed 0 with ship.model=mmg",

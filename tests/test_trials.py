@@ -349,3 +349,9 @@ def test_the_wind_group_blows_on_a_3dof_hull_and_not_twice():
     calm, windy = shipmc.simulate([*run, "wind=none"]), shipmc.simulate([*run, "wind=gusty", "wind.gusts=false"])
     assert (calm.status == "ok").all() and (windy.status == "ok").all()
     assert (windy.drift_rms_deg > calm.drift_rms_deg + 0.1).all()  # a beam wind sets the hull sideways
+
+
+def test_an_unknown_windage_type_is_refused_before_anything_runs():
+    with pytest.raises(ConfigError, match=r"ship.windage='tankr'.*allowed.*tanker_loaded") as e:
+        api.compose(["ship.windage=tankr"])
+    assert "\n" not in str(e.value)
