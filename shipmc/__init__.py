@@ -1,14 +1,25 @@
 """shipmc: batch Monte-Carlo simulation of ship trajectory-tracking control.
 
 The Python API (``shipmc.api``): :func:`simulate`, :func:`trace`, :func:`sweep`, :func:`compare`,
-:func:`compose`; measured trials: :func:`read_trial`, :func:`replay`, :func:`identify`;
+:func:`compose`; measured trials: :func:`read_trial`, :func:`replay`, :func:`identify`, :func:`fit_mmg`;
 input errors raise :class:`ConfigError`.  The command line: ``shipmc`` or ``python -m shipmc``.
 """
 
 from .errors import ConfigError
 
 __version__ = "0.2.0"
-__all__ = ["ConfigError", "compare", "compose", "identify", "read_trial", "replay", "simulate", "sweep", "trace"]
+__all__ = [
+    "ConfigError",
+    "compare",
+    "compose",
+    "fit_mmg",
+    "identify",
+    "read_trial",
+    "replay",
+    "simulate",
+    "sweep",
+    "trace",
+]
 
 
 def __getattr__(name):

@@ -32,7 +32,7 @@ import pandas as pd
 from hydra.utils import get_class
 from omegaconf import DictConfig, OmegaConf
 
-from . import app, build, cli, comparison, manoeuvres, montecarlo, sea, trials
+from . import app, build, cli, comparison, manoeuvres, mmgfit, montecarlo, osaka, sea, trials
 from .batchmath import wrap
 from .errors import ConfigError
 from .outputs import JobOutputs
@@ -204,6 +204,25 @@ def replay(
     out = pd.DataFrame({k: sim[k][:, 0] for k in ("t", "x", "y", "psi", "r", "delta", "u", "v")})
     out.attrs["comparison"] = trials.compare(tr, sim, i0)
     return out
+
+
+def fit_mmg(records, run: Sequence[str] | DictConfig = (), names=mmgfit.FREE, bounds=None, wind: bool = True) -> dict:
+    """The MMG coefficients ``names`` of ``run``'s ship fitted to measured trials (``records``:
+    paths or :func:`read_trial` results; ``shipmc.mmgfit``: least squares on their open-loop
+    replays' heading and drift angle), from the ship's set without its ``ship.mmg_fit``, within
+    ``bounds`` ({name: (lo, hi)}; default: the authors' search bounds in its ``mmg_data`` files),
+    each replay feeling the measured wind where ``wind``.  Returns ``mmgfit.fit``'s dict (the
+    values, the objective before and after, ``at_bound``)."""
+    recs = [r if isinstance(r, trials.Trial) else trials.read(r) for r in records]
+    c = OmegaConf.create(OmegaConf.to_container(_config(run).ship) | {"model": "mmg", "mmg_fit": None})
+    if bounds is None:
+        folder = build.mmg_folder(c)
+        if folder is None:
+            msg = f"bounds: ship={c.name} has no mmg_data files to read them from; allowed: {{name: (lo, hi)}}"
+            raise ConfigError(msg)
+        bounds = osaka.bounds(folder, names)
+    windage = build.windage(c) if wind else None
+    return mmgfit.fit(build.make_ship(c), build.mmg_params(c), recs, dict(bounds), windage)
 
 
 def identify(trial, length: float, cubic: bool = False, scheduled: bool = False, bounds=None) -> dict:

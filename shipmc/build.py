@@ -10,6 +10,7 @@ adding a new random feature (a new stream) changes none of the existing draws.
 
 from __future__ import annotations
 
+from dataclasses import replace
 from functools import partial
 from pathlib import Path
 
@@ -90,7 +91,8 @@ def make_ship(c) -> Ship:
 PLANTS = ("norrbin", "clarke", "clarke_fin", "mmg")
 
 
-def _mmg_folder(c) -> Path | None:
+def mmg_folder(c) -> Path | None:
+    """The ship config's ``mmg_data`` folder (relative to the measured data unless absolute), or None."""
     if not c.get("mmg_data"):
         return None
     folder = Path(c.mmg_data)
@@ -98,18 +100,22 @@ def _mmg_folder(c) -> Path | None:
 
 
 def mmg_params(c) -> MMGParams | None:
-    """The ship config's MMG parameters: its ``mmg`` block, or the files of its ``mmg_data`` folder."""
+    """The ship config's MMG parameters: its ``mmg`` block, or the files of its ``mmg_data``
+    folder, with the coefficients of its ``mmg_fit`` in place of theirs."""
     if c.get("mmg") is not None:
-        return MMGParams(**OmegaConf.to_container(c.mmg, resolve=True))
-    folder = _mmg_folder(c)
-    return None if folder is None else MMGParams(**osaka.read(folder, c.L, c.d))
+        p = MMGParams(**OmegaConf.to_container(c.mmg, resolve=True))
+    else:
+        folder = mmg_folder(c)
+        p = None if folder is None else MMGParams(**osaka.read(folder, c.L, c.d))
+    fit = c.get("mmg_fit")
+    return p if p is None or not fit else replace(p, **OmegaConf.to_container(fit))
 
 
 def windage(c) -> dict:
     """Blendermann's inputs (``shipmc.windload``) for the ship config ``c``: the ship type and the
     areas and centroid from the config, else from its ``mmg_data`` files, else the defaults
     (A_L = 0.1 L^2, A_F = A_L B / L, x_AL = 0)."""
-    folder = _mmg_folder(c)
+    folder = mmg_folder(c)
     files = osaka.windage(folder) if folder is not None else {}
     A_L = c.A_L if c.A_L is not None else files.get("A_L", 0.1 * c.L**2)
     A_F = c.A_F if c.A_F is not None else files.get("A_F", A_L * c.B / c.L)

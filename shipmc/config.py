@@ -136,6 +136,9 @@ class ShipConf:
     # or the MMG coefficients in Osaka University's files (shipmc/osaka.py): a folder, relative to
     # the measured data (SHIPMC_DATA, default ../shared/data) unless absolute; read, not shipped
     mmg_data: str | None = None
+    # MMG coefficients that replace the set's (ship.mmg or mmg_data): a fit to measured trials
+    # (shipmc/mmgfit.py, python -m pipelines.trials --fit-mmg), {field of shipmc.mmg.MMGParams: value}
+    mmg_fit: A[dict[str, float] | None, finite(note="each within its shipmc.mmg.MMGParams field's range")] = None
     # the ship's own hydrodynamic database for the physical sea (s175 or an MSS vessel .mat file);
     # None: it has none, and waves.hydro=ship takes the Froude-scaled S175 (shipmc/hydro.py)
     hydro: str | None = None

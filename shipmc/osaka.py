@@ -26,8 +26,8 @@ Their model, and how it maps onto shipmc's MMG (``shipmc/mmg.py``) [choices stat
                gamma_R: theirs by the sign of v + x_R r (gammaP for >= 0), shipmc's by the sign of beta_R
                (gamma_R_minus for beta_R < 0, i.e. v + l_R r > 0): gamma_R_minus = gammaP_rudder,
                gamma_R_plus = gammaN_rudder
-    wind       Fujiwara's coefficients from the wind areas: not modelled (the pond's 1-2 m/s of wind
-               on a 0.2-0.5 m/s ship is missing from every replay)
+    wind       their wind areas (:func:`windage`) with Blendermann's coefficients (``shipmc.windload``)
+               in place of their Fujiwara's
 """
 
 from __future__ import annotations
@@ -110,6 +110,33 @@ def read(folder, L: float, d: float) -> dict:
         "gamma_R_minus": c["gammaP_rudder"],
         "gamma_R_plus": c["gammaN_rudder"],
     }
+
+
+#: the MMGParams fields that are one of the files' coefficients as they are: field -> file name
+DIRECT = {
+    "m_x": "massx_nd", "m_y": "massy_nd", "X_0F": "coeff_drag_fore", "X_0A": "coeff_drag_aft",
+    "X_vr": "xvr_nd", "Y_v": "yv_nd", "Y_r": "yr_nd", "N_v": "nv_nd", "N_r": "nr_nd",
+    "C_D": "coeff_drag_sway", "C_rY": "cry_cross_flow", "C_rN": "crn_cross_flow",
+    "t_P": "t_prop", "w_P0": "w_prop_zero", "tau_P": "tau_prop", "C_P": "coeff_cp_prop",
+    "t_R": "t_rudder", "a_H": "ah_rudder", "l_R": "lr_rudder_nd", "epsilon": "epsilon_rudder",
+    "gamma_R_minus": "gammaP_rudder", "gamma_R_plus": "gammaN_rudder",
+}  # fmt: skip
+
+
+def bounds(folder, names) -> dict:
+    """The authors' search bounds (the files' params_min, params_max) of the MMGParams fields
+    ``names`` (each in :data:`DIRECT`): {field: (lo, hi)}."""
+    path = Path(folder) / "MMG_params.csv"
+    x0, lo, hi = (_table(path, k) for k in ("params_init", "params_min", "params_max"))
+    out = {}
+    for n in names:
+        k = DIRECT.get(n)
+        # some of the files' bounds are of the magnitude (lr_rudder_nd -1.08 in [0.5, 1.5]): not a search space
+        if k is None or not lo[k] <= x0[k] <= hi[k]:
+            ok = [f for f, k in DIRECT.items() if lo[k] <= x0[k] <= hi[k]]
+            raise ConfigError(f"{n}: no search bounds in {path} that hold its starting value; allowed: {', '.join(ok)}")
+        out[n] = (lo[k], hi[k])
+    return out
 
 
 def windage(folder) -> dict:

@@ -249,13 +249,15 @@ def replay(
     end: int | None = None,
     servo: bool = False,
     windage: dict | None = None,
+    N: int = 1,
 ) -> dict:
     """The trial's rudder (and propeller rate) through ``truth`` from the measured state at
     ``start`` (default: :func:`replay_start`) to ``end`` (default: the trial's end); with
     ``windage`` (``build.windage``) and a record with wind, a 3-DOF plant also takes the wind's
     loads (``shipmc.windload``) from the measured air velocity and the simulated ship's motion,
-    held over each step.  Returns a :func:`shipmc.manoeuvres.run` trace (arrays (n, 1)) on the
-    trial's times."""
+    held over each step.  ``N``: the replicates ``truth`` is bound to (one replay each: the same
+    record through plants whose coefficients differ per replicate, ``shipmc.mmgfit``).  Returns a
+    :func:`shipmc.manoeuvres.run` trace (arrays (n, N)) on the trial's times."""
     i0 = replay_start(trial) if start is None else start
     i1 = trial.end if end is None else end
     w = trial.window(i0, i1)
@@ -283,7 +285,7 @@ def replay(
     x0 = (w.x[0], w.y[0], w.psi[0], w.u[0], w.v[0], w.r[0])
     n_saved = getattr(truth.plant, "n", None)
     try:
-        tr = mv.run(run_truth, command, (len(w.t) - 1) * dt, dt, x0=x0, before_step=before)
+        tr = mv.run(run_truth, command, (len(w.t) - 1) * dt, dt, N, x0=x0, before_step=before)
     finally:
         run_truth.loads = None
         if n_saved is not None:

@@ -21,7 +21,7 @@ from . import hydro, windload
 from .build import make_ship, make_spectrum, make_track, mmg_params, sensor_spec
 from .config import RENAMED
 from .errors import ConfigError
-from .mmg import MMG
+from .mmg import MMG, MMGParams
 from .observer import RK4_STABILITY
 from .ranges import range_of
 from .waves import encounter_frequency
@@ -133,10 +133,14 @@ def check_declared(node: DictConfig, path: str = "", checked: set | None = None)
             if child._is_missing() or child._is_none():
                 continue
             v = node[name]
-            values = list(v) if isinstance(v, ListConfig) else [v]
-            shown = OmegaConf.to_container(v) if isinstance(v, ListConfig) else v
-            for x in values:
-                _check(r.allows(x), f"{path}{name}", shown, r.text())
+            if isinstance(v, DictConfig):  # {key: number}: each value in the range
+                for k, x in v.items():
+                    _check(r.allows(x), f"{path}{name}.{k}", x, r.text())
+            else:
+                values = list(v) if isinstance(v, ListConfig) else [v]
+                shown = OmegaConf.to_container(v) if isinstance(v, ListConfig) else v
+                for x in values:
+                    _check(r.allows(x), f"{path}{name}", shown, r.text())
             checked.add(f"{path}{name}")
     for k in node.keys():
         child = node._get_node(k)
@@ -285,6 +289,14 @@ def _check_consistency(cfg: DictConfig) -> None:
             t = sh.get(k)
             _check(t is None or len(t) == len(U), f"ship.{k}", t, f"one value per ship.table_U speed ({len(U)})")
     _check(sh.windage in windload.TYPES, "ship.windage", sh.windage, ", ".join(windload.TYPES))
+    if sh.get("mmg_fit"):
+        hints = typing.get_type_hints(MMGParams, include_extras=True)
+        coefficients = [f"ship.mmg_fit.{k}" for k, h in hints.items() if range_of(h) is not None]
+        for k, v in sh.mmg_fit.items():
+            r = range_of(hints.get(k))
+            if r is None:  # a coefficient the plant does not have would be ignored silently
+                raise ConfigError(no_such_key(f"ship.mmg_fit.{k}", coefficients))
+            _check(r.allows(v), f"ship.mmg_fit.{k}", v, r.text())
     # read once where the plant needs them: a missing coefficient file is one line now
     params = mmg_params(sh) if sh.model == "mmg" or sh.get("mmg") is not None else None
     if params is not None:
