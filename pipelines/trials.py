@@ -10,7 +10,11 @@ propeller rate from the measured state 2 s before the execute, through:
   propeller's asymmetry and the pond's wind) taken off the measured rudder;
 - the ship config's truth plants named by ``--plants`` (default ``clarke``, the linear model from
   main dimensions, ``clarke_fin``, the same with the rudder's fin damping, and ``mmg``: for
-  ``ship=esso_osaka`` the authors' coefficient set on its cross-flow hull, ``shipmc/osaka.py``);
+  ``ship=esso_osaka`` the authors' coefficient set on its cross-flow hull, ``shipmc/osaka.py``,
+  with the config's ``mmg_fit`` in place of its hull coefficients, and as ``mmg, starting set``
+  without them);
+- with ``--fit-mmg``, ``mmg, leave one out``: each trial replayed with the hull coefficients
+  fitted to the *other* trials (``shipmc.mmgfit``), a prediction where ``mmg`` is in-sample;
 
 each at the trial's mean measured speed over the replay (a yaw-only plant holds it; Nomoto
 scaling); a 3-DOF plant feels the measured wind (``shipmc.windload``, Blendermann's loads on the
@@ -20,6 +24,10 @@ Identification: each measured zig-zag is fitted with Nomoto's first-order model 
 the same with the speed schedule of the trial (K', T' held), and Norrbin's cubic
 (``shipmc.manoeuvres.fit_nomoto``, unbounded in the damping: a course-unstable fit is reported,
 not clipped).  The design model is the median K', T' of the first-order fits over the zig-zags.
+
+``--fit-mmg`` fits ``shipmc.mmgfit.FREE`` from the starting set to all the trials and to all but
+each one (``--jobs`` at a time; some 25 min on 2 cores for the eight Esso Osaka trials) into
+mmg_fit.csv, and says so when the ship config's ``mmg_fit`` is not the fit to all of them.
 
 Writes into --out (default results/trials/): identified.csv (each fit and the pooled design
 model, with the files it came from), trials.csv (each trial x plant: RMS heading, yaw-rate, speed
@@ -33,6 +41,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -40,7 +49,7 @@ import pandas as pd
 from omegaconf import OmegaConf
 
 from pipelines.common import PAGE, cfg_of, figure, save
-from shipmc import api
+from shipmc import api, mmgfit
 from shipmc import manoeuvres as mv
 from shipmc import trials as tl
 from shipmc.build import make_truth, windage
@@ -111,14 +120,48 @@ def ship_at(base, U: float, model: str, KT=None):
     return c
 
 
+def _fit(args):
+    run, records, leave_out = args
+    used = [r for r in records if r.name != leave_out]
+    f = api.fit_mmg(used, run)
+    return {"fit": "all" if leave_out is None else f"without {leave_out}", "trials": len(used)} | f
+
+
+def fit_mmg(trials: list[tl.Trial], ship: str, jobs: int) -> pd.DataFrame:
+    """mmg_fit.csv: ``shipmc.mmgfit.FREE`` of ``ship`` fitted from its MMG set (its files'
+    values, without the config's ``mmg_fit``) to all the trials, and to all but each one (leave one
+    out), ``jobs`` fits at a time; a row per fit: the values, the objective before and after, the
+    coefficients on a bound of the authors' search, the evaluations."""
+    run = [f"ship={ship}"]
+    tasks = [(run, trials, None)] + [(run, trials, t.name) for t in trials]
+    with ProcessPoolExecutor(jobs) as pool:
+        fits = list(pool.map(_fit, tasks))
+    rows = []
+    for f in fits:
+        row = {"fit": f["fit"], "trials": f["trials"]} | f["values"]
+        row |= {"cost_start": f["cost_start"], "cost": f["cost"], "at_bound": " ".join(f["at_bound"])}
+        rows.append(row | {"nfev": f["nfev"], "status": f["status"]})
+    return pd.DataFrame(rows)
+
+
+def fitted(mfit: pd.DataFrame | None, row: str) -> dict | None:
+    """The coefficients of mmg_fit.csv's row ``row`` ("all", "without <trial>"), or None."""
+    if mfit is None or row not in set(mfit.fit):
+        return None
+    r = mfit[mfit.fit == row].iloc[0]
+    return {k: float(r[k]) for k in mmgfit.FREE}
+
+
 DRIFT_MAX = 60.0  #: deg: a replay whose drift angle goes beyond has left every plant's range: diverged
 
 
 def replay_all(
-    trials: list[tl.Trial], base, ident: pd.DataFrame, plants, wind: bool = True
+    trials: list[tl.Trial], base, ident: pd.DataFrame, plants, wind: bool = True, mfit: pd.DataFrame | None = None
 ) -> tuple[pd.DataFrame, dict]:
     """Each trial on each plant at the trial's mean measured speed over the replay; a 3-DOF plant
-    of a record with wind twice, with the measured wind and, as ``<plant>, no wind``, without."""
+    of a record with wind twice, with the measured wind and, as ``<plant>, no wind``, without.
+    On ``mmg`` with a ship whose config has an ``mmg_fit``, also ``mmg, starting set`` (without
+    it); with ``mfit`` (:func:`fit_mmg`), ``mmg, leave one out`` (the fit to the other trials)."""
     rows, traces = [], {}
     for tr in trials:
         i0 = tl.replay_start(tr)
@@ -130,6 +173,11 @@ def replay_all(
             runs[p] = (ship_at(base, U, p), 0.0, wind)
             if wind and tr.air_velocity() is not None:
                 runs[f"{p}, no wind"] = (ship_at(base, U, p), 0.0, False)
+        if "mmg" in plants and base.get("mmg_fit"):
+            runs["mmg, starting set"] = (OmegaConf.merge(ship_at(base, U, "mmg"), {"mmg_fit": None}), 0.0, wind)
+        loo = fitted(mfit, f"without {tr.name}")
+        if "mmg" in plants and loo is not None:
+            runs["mmg, leave one out"] = (OmegaConf.merge(ship_at(base, U, "mmg"), {"mmg_fit": loo}), 0.0, wind)
         for name, (c, d0, blow) in runs.items():
             given = tr.window(0, len(tr.t))
             given.delta = tr.delta - d0
@@ -181,6 +229,8 @@ def markdown(df: pd.DataFrame, ident: pd.DataFrame, folder: Path) -> str:
         "",
         "Generated: rewritten by every run. Open loop: the measured rudder and propeller rate from the",
         "measured state 2 s before the execute. `identified`: Nomoto K', T' of the other zig-zags.",
+        "`mmg`: the config's fitted hull coefficients (mmg_fit.csv, all trials: in-sample); `mmg, leave one",
+        "out`: those fitted to the other trials (a prediction); `mmg, starting set`: the authors' values.",
         "",
         "| " + " | ".join(cols + [c.replace("_error", " error") for c in idx]) + " |",
         "|" + "---|" * (len(cols) + len(idx)),
@@ -202,6 +252,12 @@ def main(argv=None):
     )
     ap.add_argument("--out", type=Path, default=Path("results/trials"))
     ap.add_argument("--no-wind", action="store_true", help="replay without the measured wind")
+    ap.add_argument(
+        "--fit-mmg",
+        action="store_true",
+        help="fit the MMG hull coefficients to the trials, and to each leave-one-out subset (mmg_fit.csv)",
+    )
+    ap.add_argument("--jobs", type=int, default=2, help="fits at a time with --fit-mmg")
     a = ap.parse_args(argv)
     if not a.folder.is_dir():
         ap.exit(2, f"{a.folder}: no such folder (the measured trials: ../shared/data/esso_osaka, or SHIPMC_DATA)\n")
@@ -211,8 +267,18 @@ def main(argv=None):
         ap.exit(2, f"{a.folder}: no zig-zag among {len(trials)} trials: nothing to identify the design model from\n")
     base = cfg_of(f"ship={a.ship}").ship
     ident = identify(zigzags, base.L)
-    df, traces = replay_all(trials, base, ident, a.plants, wind=not a.no_wind)
     a.out.mkdir(parents=True, exist_ok=True)
+    mfit = None
+    if a.fit_mmg:
+        mfit = fit_mmg(trials, a.ship, a.jobs)
+        write_csv(mfit, a.out / "mmg_fit.csv")
+        print(mfit.to_string(index=False))
+        held = base.get("mmg_fit")
+        new = fitted(mfit, "all")
+        if held is None or any(abs(held[k] / new[k] - 1) > 1e-3 for k in new):
+            values = ", ".join(f"{k}: {v:.4g}" for k, v in new.items())
+            print(f"ship={a.ship}'s mmg_fit is not this fit: set mmg_fit: {{{values}}}", file=sys.stderr)
+    df, traces = replay_all(trials, base, ident, a.plants, wind=not a.no_wind, mfit=mfit)
     write_csv(ident, a.out / "identified.csv")
     write_csv(df, a.out / "trials.csv")
     (a.out / "trials.md").write_text(markdown(df, ident, a.folder))

@@ -2,9 +2,12 @@
 trials, the MMG propeller at rest; and, where ../shared/data is present, the measured Esso Osaka
 trials (the tests that need them skip with the reason elsewhere)."""
 
+from pathlib import Path
+
 import numpy as np
 import pandas as pd
 import pytest
+from omegaconf import OmegaConf
 
 import shipmc
 from shipmc import api, build, manoeuvres, trials
@@ -235,7 +238,7 @@ def _osaka_folder(tmp_path):
 
 def test_an_osaka_coefficient_set_becomes_a_crossflow_mmg_plant(tmp_path):
     folder = _osaka_folder(tmp_path)
-    ship = ["ship=esso_osaka", "ship.model=mmg", f"ship.mmg_data={folder}"]
+    ship = ["ship=esso_osaka", "ship.model=mmg", f"ship.mmg_data={folder}", "ship.mmg_fit=null"]
     P = build.make_truth(api.compose(ship).ship).plant
     # their total yaw inertia about midship, (I_zz + J_z)' 1/2 rho L^4 d + x_G^2 m, is the plant's
     L, d = 3.0, 0.201
@@ -255,11 +258,42 @@ def test_an_osaka_coefficient_set_becomes_a_crossflow_mmg_plant(tmp_path):
 @needs_data
 @pytest.mark.slow
 def test_the_esso_osaka_mmg_follows_a_measured_20_20_zigzag():
-    """The authors' coefficient set on its own cross-flow hull, replayed open loop without wind:
-    6.9 deg heading RMS on this 20/20 zig-zag (docs/model.md, Measured trials; the outside check's
-    refit to the polynomial hull gave 7-8 deg)."""
-    df = shipmc.replay(ESSO / "zigzag" / "zigzag_31-Jul-2020_13_04_24.csv", ["ship=esso_osaka", "ship.model=mmg"])
+    """The authors' starting coefficient set on its own cross-flow hull, replayed open loop with
+    the measured wind: 8.5 deg heading RMS on this 20/20 zig-zag (docs/model.md, Measured trials;
+    the outside check's refit to the polynomial hull gave 7-8 deg without wind)."""
+    zz = ESSO / "zigzag" / "zigzag_31-Jul-2020_13_04_24.csv"
+    df = shipmc.replay(zz, ["ship=esso_osaka", "ship.model=mmg", "ship.mmg_fit=null"])
     assert df.attrs["comparison"]["heading_rms_deg"] < 10.0
+
+
+def test_the_esso_osaka_config_holds_the_mmg_fit_to_all_the_trials():
+    """conf/ship/esso_osaka.yaml's mmg_fit is results/trials/mmg_fit.csv's fit to all eight trials
+    (to the four digits the config keeps), and every coefficient it names is one the fit frees."""
+    from shipmc import mmgfit
+
+    held = api.compose(["ship=esso_osaka"]).ship.mmg_fit
+    row = pd.read_csv(Path(__file__).parents[1] / "results/trials/mmg_fit.csv").query("fit == 'all'").iloc[0]
+    assert set(held) == set(mmgfit.FREE) and row.trials == 8
+    assert {k: held[k] for k in held} == pytest.approx({k: row[k] for k in held}, rel=1e-3)
+
+
+@needs_data
+@pytest.mark.slow
+def test_the_fitted_esso_osaka_mmg_turns_like_the_measured_ship():
+    """A measured 35 deg turn replayed with the config's fitted hull coefficients: tactical
+    diameter within 10 % and steady drift angle within 30 % of the measured (-6 % and +21 %; the
+    fit had this turn, its leave-one-out prediction gives -6 % and +20 %); the authors' starting
+    set, the negative control, turns 53 % wide at less than half the drift."""
+    turn = ESSO / "turning" / "turn_14-Sep-2020_13_39_32.csv"
+    got = {}
+    for name, extra in (("fit", []), ("start", ["ship.mmg_fit=null"])):
+        c = shipmc.replay(turn, ["ship=esso_osaka", "ship.model=mmg", *extra]).attrs["comparison"]
+        got[name] = (
+            c["tactical_diameter_m_simulated"] / c["tactical_diameter_m_measured"] - 1,
+            c["steady_drift_deg_simulated"] / c["steady_drift_deg_measured"] - 1,
+        )
+    assert abs(got["fit"][0]) < 0.10 and abs(got["fit"][1]) < 0.30
+    assert got["start"][0] > 0.3 and got["start"][1] < -0.5
 
 
 def test_blendermanns_wind_loads_point_the_way_the_air_moves():
@@ -355,3 +389,47 @@ def test_an_unknown_windage_type_is_refused_before_anything_runs():
     with pytest.raises(ConfigError, match=r"ship.windage='tankr'.*allowed.*tanker_loaded") as e:
         api.compose(["ship.windage=tankr"])
     assert "\n" not in str(e.value)
+
+
+def _osaka_records(c, dt=0.2):
+    """A 20/20 zig-zag and a 35 deg turn to starboard of the ship config c, as trials; the rudder
+    through a 1 s servo, continuous as a measured one is (a replay takes each step's mean: an
+    ideal servo's jumps would be half a step off, 0.6 deg of heading here)."""
+    tr = build.make_truth(OmegaConf.merge(c, {"T_E": 1.0}))
+    zz = manoeuvres.zigzag(tr, np.deg2rad(20), np.deg2rad(20), dt=dt, reversals=2)["trace"]
+    turn = manoeuvres.run(tr, lambda t, X: np.full(X.shape[1], np.deg2rad(35) * (t >= 5.0)), 150.0, dt)
+    return [trials.from_trace(k, v, n=tr.plant.n) for k, v in (("zz", zz), ("turn", turn))]
+
+
+@pytest.mark.slow
+def test_the_mmg_fit_recovers_hull_coefficients_from_simulated_trials(tmp_path):
+    """Trials of a made-up cross-flow hull whose N_r and Y_v differ from the set's: the fit from
+    the set's values finds them; with a bound that excludes the true N_r it stops on that bound
+    and says so."""
+    from shipmc import mmgfit
+
+    c = api.compose(["ship=esso_osaka", "ship.model=mmg", f"ship.mmg_data={_osaka_folder(tmp_path)}"]).ship
+    c = OmegaConf.create(OmegaConf.to_container(c) | {"mmg_fit": None})
+    true = {"N_r": -0.03, "Y_v": -0.30}  # the set's: -0.05, -0.37
+    records = _osaka_records(OmegaConf.merge(c, {"mmg_fit": true}))
+    assert [r.kind for r in records] == ["zigzag", "turn"]
+    ship, start = build.make_ship(c), build.mmg_params(c)
+    f = mmgfit.fit(ship, start, records, {"N_r": (-1.0, 0.0), "Y_v": (-1.0, 0.0)})
+    assert f["values"] == pytest.approx(true, rel=1e-3) and f["at_bound"] == []
+    assert f["cost"] < 1e-6 * f["cost_start"]
+    held = mmgfit.fit(ship, start, records, {"N_r": (-1.0, -0.04), "Y_v": (-1.0, 0.0)})
+    assert held["at_bound"] == ["N_r"] and held["values"]["N_r"] == pytest.approx(-0.04, abs=1e-4)
+    assert held["cost"] > 10 * f["cost"]
+
+
+@pytest.mark.parametrize(
+    "override, message",
+    [
+        ("+ship.mmg_fit.Nr=0.1", "ship.mmg_fit.Nr: no such key; did you mean ship.mmg_fit.N_r?"),
+        ("ship.mmg_fit.N_r=20", "ship.mmg_fit.N_r=20.0 is out of range: allowed [-10, 10]"),
+    ],
+)
+def test_a_fitted_coefficient_the_plant_lacks_or_out_of_range_is_refused(override, message):
+    with pytest.raises(ConfigError) as e:
+        api.compose(["ship=esso_osaka", override])
+    assert str(e.value) == message
