@@ -821,16 +821,33 @@ def test_no_value_inside_a_declared_range_breaks_the_model(base, keys):
     plant, of the controller's for PID): refused in one line, or a run
     that ends without a traceback and with no replicate diverged at its first step (a ship cannot
     leave the track by 1 km or turn at 30 deg/s within 0.1 s: a divergence that fast is numerical)."""
+    import copy
+
+    from omegaconf import OmegaConf
+    from omegaconf.errors import OmegaConfBaseException
+
+    from shipmc import app
+
     tiny = ["mc.runs=2", "sim.duration=2", "record=none", "mc.workers=1"]
+    composed = shipmc.compose([*base, *tiny])
     broken = []
-    for key, value in _extremes(shipmc.compose([*base, *tiny])):
+    for key, value in _extremes(composed):
         if key.startswith(COST_KEYS) or not key.startswith(keys):  # another config's keys: the default's
             continue
-        over = [*base, *tiny, f"{key}={value!r}"]
+        # the value set on the composed config (as a Hydra override would, its type checked by the
+        # schema), then the checks shipmc.compose runs: composing anew each time cost 0.3 s a value
+        cfg = copy.deepcopy(composed)
         try:
-            df = shipmc.simulate(over)
-        except ConfigError:
+            OmegaConf.update(cfg, key, value, merge=False)
+            app.preflight(cfg)
+        except (ConfigError, OmegaConfBaseException):
             continue
+        except Exception as e:  # noqa: BLE001 (refused in one line, as compose would, or broken)
+            if app.input_error(e) is None:
+                broken.append(f"{key}={value!r}: {type(e).__name__}: {str(e)[:120]}")
+            continue
+        try:
+            df = shipmc.simulate(cfg)
         except Exception as e:  # noqa: BLE001 (every other failure is what this test looks for)
             broken.append(f"{key}={value!r}: {type(e).__name__}: {str(e)[:120]}")
             continue
