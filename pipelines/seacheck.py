@@ -76,11 +76,11 @@ def wear(df):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--quick", action="store_true", help="4 replicates of 200 s (a smoke run)")
+    ap.add_argument("--quick", action="store_true", help="4 replicates of 120 s (a smoke run)")
     ap.add_argument("--runs", type=int, default=16)
     ap.add_argument("--out", type=Path, default=OUT)
     a = ap.parse_args(argv)
-    runs, duration = (4, 200.0) if a.quick else (a.runs, 600.0)
+    runs, duration = (4, 120.0) if a.quick else (a.runs, 600.0)
     base = [f"mc.runs={runs}", f"sim.duration={duration}", f"metrics.steady_after={duration / 2}"]
     rows = []
     for name, over in CASES.items():

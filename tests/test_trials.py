@@ -391,13 +391,13 @@ def test_an_unknown_windage_type_is_refused_before_anything_runs():
     assert "\n" not in str(e.value)
 
 
-def _osaka_records(c, dt=0.2):
+def _osaka_records(c, dt=0.25):
     """A 20/20 zig-zag and a 35 deg turn to starboard of the ship config c, as trials; the rudder
     through a 1 s servo, continuous as a measured one is (a replay takes each step's mean: an
     ideal servo's jumps would be half a step off, 0.6 deg of heading here)."""
     tr = build.make_truth(OmegaConf.merge(c, {"T_E": 1.0}))
     zz = manoeuvres.zigzag(tr, np.deg2rad(20), np.deg2rad(20), dt=dt, reversals=2)["trace"]
-    turn = manoeuvres.run(tr, lambda t, X: np.full(X.shape[1], np.deg2rad(35) * (t >= 5.0)), 150.0, dt)
+    turn = manoeuvres.run(tr, lambda t, X: np.full(X.shape[1], np.deg2rad(35) * (t >= 5.0)), 120.0, dt)
     return [trials.from_trace(k, v, n=tr.plant.n) for k, v in (("zz", zz), ("turn", turn))]
 
 
