@@ -221,11 +221,11 @@ def fig_trial(tr: tl.Trial, traces: dict, out: Path) -> None:
     save(fig, out / f"fig_{tr.name}.png")
 
 
-def markdown(df: pd.DataFrame, ident: pd.DataFrame, folder: Path) -> str:
+def markdown(df: pd.DataFrame, ident: pd.DataFrame, command: str) -> str:
     cols = ["trial", "plant", "heading_rms_deg", "yaw_rate_rms_deg_s", "speed_rms_m_s", "position_rms_m"]
     idx = [c for c in df.columns if c.endswith("_error")]
     lines = [
-        f"# Measured trials replayed (`python -m pipelines.trials {folder}`)",
+        f"# Measured trials replayed (`{command}`)",
         "",
         "Generated: rewritten by every run. Open loop: the measured rudder and propeller rate from the",
         "measured state 2 s before the execute. `identified`: Nomoto K', T' of the other zig-zags.",
@@ -281,7 +281,8 @@ def main(argv=None):
     df, traces = replay_all(trials, base, ident, a.plants, wind=not a.no_wind, mfit=mfit)
     write_csv(ident, a.out / "identified.csv")
     write_csv(df, a.out / "trials.csv")
-    (a.out / "trials.md").write_text(markdown(df, ident, a.folder))
+    command = " ".join(["python -m pipelines.trials", *(argv if argv is not None else sys.argv[1:])])
+    (a.out / "trials.md").write_text(markdown(df, ident, command))
     for tr in trials:
         fig_trial(tr, traces, a.out)
     print(df[["trial", "plant", "heading_rms_deg", "position_rms_m"]].to_string(index=False))
