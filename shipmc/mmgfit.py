@@ -40,17 +40,12 @@ SAMPLE = 1.0  #: s: the residuals' sampling interval
 PENALTY = 10.0  #: rad: the residual of a diverged replay
 
 
-def _batched(params: MMGParams, names, thetas: np.ndarray) -> MMGParams:
-    """``params`` with the fields ``names`` set per replicate: column j of ``thetas`` (p, B)."""
-    return replace(params, **{n: thetas[i] for i, n in enumerate(names)})
-
-
 def residuals(ship: Ship, params: MMGParams, names, thetas: np.ndarray, records, windage=None) -> np.ndarray:
     """The residual vectors (m, B) of the coefficient sets ``thetas`` (p, B) over ``records``
     (trials), each replayed from its default start to its end with the wind where ``windage``."""
     B = thetas.shape[1]
     ones = np.ones(B)
-    plant = MMG(_batched(params, names, thetas))
+    plant = MMG(replace(params, **{n: thetas[i] for i, n in enumerate(names)}))  # column j: set j
     truth = Truth(ship, plant.bind(ship.perturbed(ones, ones, ones)))
     out = []
     for rec in records:
@@ -87,10 +82,10 @@ def fit(ship: Ship, params: MMGParams, records, bounds: dict, windage=None, max_
             cache[key] = R[:, 0], (R[:, 1:] - R[:, :1]) / h
         return cache[key]
 
+    r0 = evaluate(x0)[0]  # the start's residuals: least_squares' first call finds them cached
     res = least_squares(
         lambda x: evaluate(x)[0], x0, jac=lambda x: evaluate(x)[1], bounds=(lo, hi), method="trf", max_nfev=max_nfev
     )
-    r0 = residuals(ship, params, names, x0[:, None], records, windage)[:, 0]
     near = (res.x - lo <= 1e-4 * (hi - lo)) | (hi - res.x <= 1e-4 * (hi - lo))  # trf nears a bound, never on it
     return {
         "values": dict(zip(names, map(float, res.x))),
