@@ -307,14 +307,16 @@ def autopilot_inputs(cfg, ship, sea: SeaState, physical: bool, psi_course, seed,
     if kind == "notch":
         return sensors, NotchWaveFilter(w0, cfg.sim.Ts)
     noise = (cfg.sim.Ts, spec.heading_std, spec.rate_std)
+    f = cfg.wave_filter
+    design = dict(lam=f.damping, s_r=f.rate_noise, s_b=f.bias_noise)
     hull = hull_model(cfg, ship) if physical else None
     if cfg.wave_filter.model == "lowpass":
         psi_w_std = expected_loads(sea, ship, beta, hull=hull)["psi_w_std"] if physical else 0.0
-        return sensors, KalmanWaveFilter(ship.K, ship.T, w0, psi_w_std, *noise)
+        return sensors, KalmanWaveFilter(ship.K, ship.T, w0, psi_w_std, *noise, **design)
     # gain-scheduled over the relative wave direction, the design nearest to each replicate's
     betas = np.linspace(-np.pi, np.pi, SCHEDULE_POINTS, endpoint=False)
     w0s = np.maximum(np.abs(encounter_frequency(wp, ship.U, betas)), 0.1)
     stds = wf_yaw_std(sea, ship, betas, hull) if physical else np.zeros_like(betas)
     theta_w = np.deg2rad(cfg.waves.chi_deg)
-    kf = KalmanWaveFilter(ship.K, ship.T, w0s, stds, *noise, form="bandpass", beta_grid=betas, theta_w=theta_w)
+    kf = KalmanWaveFilter(ship.K, ship.T, w0s, stds, *noise, "bandpass", betas, theta_w, **design)
     return sensors, kf

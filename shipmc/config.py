@@ -195,6 +195,11 @@ class SensorsConf:
 class WaveFilterConf:
     kind: WaveFilterKind = WaveFilterKind.none
     model: WaveModel = WaveModel.lowpass  # kind=kalman
+    # kind=kalman, the design's noise model (shipmc/wavefilter.py): relative damping lam of the WF
+    # yaw model, intensity s_r of the yaw-rate noise, s_b of the rudder bias (null: the model's own)
+    damping: A[float, between(0.01, 2)] = 0.1
+    rate_noise: A[float, between(0, 1, "rad/s^2/sqrt(Hz)", lo_open=True)] = 1e-5
+    bias_noise: A[float | None, between(0, 1, "rad/sqrt(s)", "or null: the model's", lo_open=True)] = None
 
 
 @dataclass

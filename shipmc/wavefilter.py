@@ -103,7 +103,8 @@ class KalmanWaveFilter:
     """Steady-state Kalman wave filter (module doc) for design ship gain K [1/s], time constant
     T [s], peak encounter frequency w0 [rad/s], WF yaw std psi_w_std [rad], sample time Ts [s] and
     the sensors' noise stds (heading [rad], rate [rad/s]); ``form``: the WF model, ``lowpass`` or
-    ``bandpass`` (Fossen's).  ``w0`` and ``psi_w_std`` may be arrays over a grid of relative wave
+    ``bandpass`` (Fossen's); ``lam``, ``s_r``, ``s_b``: the design's WF damping and noise
+    intensities (None: the class's, module doc).  ``w0`` and ``psi_w_std`` may be arrays over a grid of relative wave
     directions ``beta_grid`` [rad]: the filter is then gain-scheduled, each replicate using the
     grid point nearest to the relative direction wrap(theta_w - psi_hat) of its own heading
     estimate (``theta_w`` [rad], the direction the waves travel towards)."""
@@ -111,9 +112,26 @@ class KalmanWaveFilter:
     lam, s_r = 0.1, 1e-5
     S_B = {"lowpass": 2e-3, "bandpass": BANDPASS_S_B}
 
-    def __init__(self, K, T, w0, psi_w_std, Ts, heading_std, rate_std, form="lowpass", beta_grid=None, theta_w=0.0):
+    def __init__(
+        self,
+        K,
+        T,
+        w0,
+        psi_w_std,
+        Ts,
+        heading_std,
+        rate_std,
+        form="lowpass",
+        beta_grid=None,
+        theta_w=0.0,
+        lam=None,
+        s_r=None,
+        s_b=None,
+    ):
         w0, psi_w_std = np.atleast_1d(w0), np.atleast_1d(psi_w_std)
-        self.s_b = self.S_B[form]
+        self.lam = self.lam if lam is None else lam
+        self.s_r = self.s_r if s_r is None else s_r
+        self.s_b = self.S_B[form] if s_b is None else s_b
         self.R = np.diag([max(heading_std, HEADING_FLOOR) ** 2, max(rate_std, RATE_FLOOR) ** 2])
         grid = [self._design(K, T, w, sd, Ts, form) for w, sd in zip(w0, psi_w_std, strict=True)]
         self.n_w = grid[0]["C"].shape[1] - 3  # WF states before psi, r, b

@@ -7,7 +7,7 @@ from scipy.stats import chi2
 from tests_support import yulong
 
 import shipmc
-from shipmc import build
+from shipmc import api, build
 from shipmc.batchmath import wrap
 from shipmc.sea import PhysicalSea, drift_geometry, ursell_reflection, waterline
 from shipmc.sensors import Sensors, SensorSpec
@@ -260,6 +260,21 @@ def test_the_band_pass_filter_removes_the_encounter_band_and_passes_slow_heading
     r = heading_response(kf, [0.02, 0.7 * we, we, 1.3 * we, 3.0], c.sim.Ts, design=j)
     assert abs(r[0] - 1) < 0.05
     assert r[1:4].max() < 0.1 and r[4] < 0.3
+
+
+def test_the_filters_design_settings_trade_wave_removal_for_slow_heading():
+    """wave_filter.rate_noise is the design's trust in the rate gyro: more of it lets the filter
+    follow the measured heading, at low frequency (less overshoot at 0.1 rad/s) and in the
+    encounter band alike (less of the waves removed); the configured defaults are the class's."""
+    band = np.linspace(0.7, 1.3, 7)
+    out = []
+    for s_r in (1e-5, 1e-4, 1e-3):
+        o = [f"wave_filter.rate_noise={s_r}"]
+        out.append((api.wave_filter_response(o, [0.1])[0], api.wave_filter_response(o, band, True).max()))
+    low, wave = np.array(out).T
+    assert (np.diff(low) < 0).all() and (np.diff(wave) > 0).all()
+    kf = build.build_loop(shipmc.compose([]), [0]).wave_filter
+    assert (kf.lam, kf.s_r, kf.s_b) == (KalmanWaveFilter.lam, KalmanWaveFilter.s_r, KalmanWaveFilter.S_B["bandpass"])
 
 
 @pytest.mark.slow
