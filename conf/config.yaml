@@ -12,12 +12,13 @@ defaults:
   - track: sinusoid
   - guidance: tanh
   - controller: eso_bftsm
-  - tuning: physical   # tuning=none: the controller's own gains (conf/tuning, conf/tuned)
   - waves: physical
   - wind: none
   - current: none
   - sensors: marine
   - wave_filter: kalman
+  # after wave_filter: tuning=notch sets the filter its gains were tuned with
+  - tuning: physical   # tuning=none: the controller's own gains (conf/tuning, conf/tuned)
   - record: save
   - _self_
   # after _self_, so that these presets can change what this file sets

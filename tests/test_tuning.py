@@ -118,6 +118,18 @@ def test_the_default_takes_the_tuned_preset_and_the_paper_its_own_gains(cfg):
     assert sweep["hydra"]["sweeper"]["params"]["controller"].split(",") == list(tune.CONTROLLERS)
 
 
+@pytest.mark.slow  # over 2 s
+def test_tuning_notch_is_pid_tuned_with_the_notch_and_that_filter(cfg):
+    """tuning=notch takes the filter its gains were tuned with, and gains other than the Kalman
+    filter's tuning; the preset says which override it was tuned under."""
+    text = (tune.ROOT / "conf/tuned/notch/pid.yaml").read_text()
+    assert "# Extra overrides: wave_filter=notch" in text
+    notch, kalman = cfg("controller=pid", "tuning=notch"), cfg("controller=pid")
+    assert (notch.wave_filter.kind, kalman.wave_filter.kind) == ("notch", "kalman")
+    preset = yaml.safe_load(text)
+    assert {k: notch.controller[k] for k in preset} == preset and notch.controller.wn != kalman.controller.wn
+
+
 def _trials(out, name):
     st = optuna.load_study(study_name=name, storage=tune.storage(out))
     done = [t for t in st.trials if t.state == optuna.trial.TrialState.COMPLETE]
