@@ -4,9 +4,11 @@ For the default job and for ``experiment=sea1`` (the first pass's sea, for compa
 tuned gains), on the same replicates: the wear the rudder does (travel, reversals, time at the
 rate limit, each with the failure fraction beside it), the wave-frequency part of the rudder
 angle, how slow the sway drift velocity is (the share of its variance below 0.05 rad/s, over four
-runs as long), calm water with the marine sensors against ideal ones, the wave filter's
-|psi_hat / psi| on the job's initial course (``shipmc.api.wave_filter_response``), PID with the
-notch against PID with the Kalman filter, waves at 45 deg (stern-quartering on the mean course)
+runs as long), calm water with the marine sensors against ideal ones and what sets its wear
+(``calm_figures``), the wave filter's |psi_hat / psi| on the job's initial course
+(``shipmc.api.wave_filter_response``) and the least low-frequency overshoot its structure reaches
+(``filter_structure_best``), PID with the notch against PID with the Kalman filter (each with the
+gains tuned with it), waves at 45 deg (stern-quartering on the mean course)
 with the box's encounter floor at 0.02 and 0.15 rad/s, and the mean drift at Hs 3 and 6 m
 (``shipmc.api.expected_loads``).  Writes results/seacheck/seacheck.csv and prints it.
 """
@@ -22,7 +24,8 @@ import pandas as pd
 from shipmc import api
 
 OUT = Path("results/seacheck")  #: the default output folder (--out)
-FILTERS = ("notch", "kalman")
+#: PID with each wave filter, each with the gains tuned with it (tuning=notch: conf/tuning/notch.yaml)
+FILTERS = {"notch": ["tuning=notch"], "kalman": ["wave_filter=kalman"]}
 CASES = {"default": [], "first pass": ["experiment=sea1"]}
 FLOORS = (0.02, 0.15)  #: rad/s, the box's encounter floors compared at 45 deg
 
@@ -36,19 +39,25 @@ def band_std(x, dt, lo, hi=np.inf):
     return float(np.sqrt(2 * np.sum(np.abs(X[keep]) ** 2) / x.size**2))
 
 
+#: rad/s: the lower edge of the WF yaw's encounter band on the default job's course (99 % of its
+#: variance above); between 0.3 rad/s and this the rudder answers the drift's difference frequencies
+WAVE_BAND = 0.5
+
+
 def trace_figures(over, replicates, steady_after):
-    """WF rudder std [deg] (above 0.3 rad/s) and the share of the sway drift velocity's variance
-    below 0.05 rad/s, over the replicates' steady part."""
+    """WF rudder std [deg] (above 0.3 rad/s, and above ``WAVE_BAND`` only) and the share of the
+    sway drift velocity's variance below 0.05 rad/s, over the replicates' steady part."""
     tr = api.trace(over, replicates=replicates)
-    wf, lo, tot = [], 0.0, 0.0
+    wf, wave, lo, tot = [], [], 0.0, 0.0
     for _, g in tr.groupby("replicate"):
         g = g[g.t > steady_after]
         dt = float(g.t.iloc[1] - g.t.iloc[0])
         wf.append(np.rad2deg(band_std(g.delta.to_numpy(), dt, 0.3)))
+        wave.append(np.rad2deg(band_std(g.delta.to_numpy(), dt, WAVE_BAND)))
         v = g.v.to_numpy()
         lo += band_std(v, dt, 1e-9, 0.05) ** 2
         tot += band_std(v, dt, 1e-9) ** 2
-    return float(np.mean(wf)), lo / tot if tot > 0 else np.nan
+    return float(np.mean(wf)), float(np.mean(wave)), lo / tot if tot > 0 else np.nan
 
 
 def filter_figures(over):
@@ -61,6 +70,44 @@ def filter_figures(over):
         "filter_max_we_30pct": api.wave_filter_response(over, np.linspace(0.7, 1.3, 25), relative=True).max(),
         "filter_at_3": at[1],
     }
+
+
+#: the Kalman filter's settings searched for its least low-frequency overshoot: WF damping lam,
+#: rate noise s_r, bias noise s_b (wave_filter.damping, .rate_noise, .bias_noise)
+STRUCTURE = [
+    (lam, s_r, s_b) for lam in (0.1, 0.3, 0.7) for s_r in (1e-5, 1e-4, 1e-3, 3e-3) for s_b in (2e-5, 2e-4, 2e-3)
+]
+
+
+def filter_structure_best(over, grid=STRUCTURE):
+    """The least largest |psi_hat/psi| below 0.3 rad/s over the filter settings ``grid`` that keep
+    the band omega_e +- 30 % at most 0.1 and 3 rad/s at most 0.3 (NaN if none does)."""
+    best = np.nan
+    for lam, s_r, s_b in grid:
+        o = [*over, f"wave_filter.damping={lam}", f"wave_filter.rate_noise={s_r}", f"wave_filter.bias_noise={s_b}"]
+        low = api.wave_filter_response(o, [*np.linspace(0.01, 0.3, 59), 3.0])
+        band = api.wave_filter_response(o, np.linspace(0.7, 1.3, 25), relative=True)
+        if band.max() <= 0.1 and low[-1] <= 0.3:
+            best = np.fmin(best, low[:-1].max())
+    return best
+
+
+def calm_figures(base, ideal):
+    """What sets calm water's wear and error: ideal sensors without the autopilot's deadbands, and
+    with them; compass and rate-gyro noise alone (no GNSS error, no deadbands); the slow GNSS error
+    alone (its cross-track RMS over that with ideal sensors, ``ideal``)."""
+    calm = [*base, "waves.Hs=0"]
+    no_db = ["autopilot.yaw_deadband_deg=0", "autopilot.rudder_deadband_deg=0"]
+    no_gnss = ["sensors.position_gm_std=0", "sensors.position_std=0"]
+    only_gm = ["sensors.heading_std_deg=0", "sensors.rate_std_deg_s=0", "sensors.position_std=0"]
+    cases = {"ideal_no_deadbands": ["sensors=ideal", *no_db], "compass_gyro_no_deadbands": [*no_gnss, *no_db]}
+    out = {}
+    for name, o in cases.items():
+        w = wear(api.simulate([*calm, *o], workers=2))
+        out[f"calm_{name}_travel_deg"], out[f"calm_{name}_reversals"] = w["rudder_travel_deg"], w["rudder_reversals"]
+        out[f"calm_{name}_xte_m"] = w["xte_rms_m"]
+    out["calm_gm_only_xte_over_ideal"] = wear(api.simulate([*calm, *only_gm], workers=2))["xte_rms_m"] / ideal
+    return out
 
 
 def wear(df):
@@ -76,7 +123,7 @@ def wear(df):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--quick", action="store_true", help="4 replicates of 120 s (a smoke run)")
+    ap.add_argument("--quick", action="store_true", help="4 replicates of 120 s, 2 filter settings (a smoke run)")
     ap.add_argument("--runs", type=int, default=16)
     ap.add_argument("--out", type=Path, default=OUT)
     a = ap.parse_args(argv)
@@ -87,16 +134,21 @@ def main(argv=None):
         row = {"case": name, "runs": runs, "duration_s": duration}
         sea = api.simulate([*base, *over], workers=2)
         row.update({f"sea_{k}": v for k, v in wear(sea).items()})
-        wf, _ = trace_figures([*base, *over], [0, 1, 2, 3], duration / 2)
+        wf, wave, _ = trace_figures([*base, *over], [0, 1, 2, 3], duration / 2)
         # the drift's spectrum needs a long record: 0.05 rad/s is a period of 126 s
-        _, slow = trace_figures([*over, f"sim.duration={4 * duration}"], [0, 1, 2, 3], duration / 2)
-        row["wf_rudder_std_deg"], row["drift_var_below_0.05"] = wf, slow
+        *_, slow = trace_figures([*over, f"sim.duration={4 * duration}"], [0, 1, 2, 3], duration / 2)
+        row["wf_rudder_std_deg"], row["wf_rudder_std_wave_band_deg"], row["drift_var_below_0.05"] = wf, wave, slow
         calm = wear(api.simulate([*base, *over, "waves.Hs=0"], workers=2))
         ideal = wear(api.simulate([*base, *over, "waves.Hs=0", "sensors=ideal"], workers=2))
         row.update({f"calm_{k}": v for k, v in calm.items()})
         row["calm_xte_over_ideal"] = calm["xte_rms_m"] / ideal["xte_rms_m"]
+        row["calm_ideal_travel_deg"] = ideal["rudder_travel_deg"]
+        row["calm_ideal_reversals"] = ideal["rudder_reversals"]
+        row.update(calm_figures([*base, *over], ideal["xte_rms_m"]))
         row.update(filter_figures([*base, *over]))
-        pid = {f: wear(api.simulate([*base, *over, "controller=pid", f"wave_filter={f}"], workers=2)) for f in FILTERS}
+        grid = STRUCTURE[:2] if a.quick else STRUCTURE
+        row["filter_structure_best_below_0.3"] = filter_structure_best([*base, *over], grid)
+        pid = {f: wear(api.simulate([*base, *over, "controller=pid", *o], workers=2)) for f, o in FILTERS.items()}
         row["pid_notch_over_kalman_xte"] = pid["notch"]["xte_rms_m"] / pid["kalman"]["xte_rms_m"]
         at45 = [[*base, *over, "waves.chi_deg=45", f"waves.omega_e_min={f}"] for f in FLOORS]
         xte45 = [wear(api.simulate(o, workers=2))["xte_rms_m"] for o in at45]
