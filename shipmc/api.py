@@ -32,7 +32,7 @@ import pandas as pd
 from hydra.utils import get_class
 from omegaconf import DictConfig, OmegaConf
 
-from . import app, build, cli, comparison, manoeuvres, mmgfit, montecarlo, osaka, sea, trials
+from . import app, build, cli, comparison, manoeuvres, mmgfit, montecarlo, osaka, sea, trials, validation
 from .batchmath import wrap
 from .errors import ConfigError
 from .outputs import JobOutputs
@@ -138,6 +138,14 @@ def wave_filter_response(run: Sequence[str] | DictConfig = (), omegas=(0.1, 3.0)
     if relative:
         omegas = omegas * abs(float(encounter_frequency(build.make_sea(cfg.waves).omega_p, loop.ship.U, beta)))
     return heading_response(kf, omegas, cfg.sim.Ts, design)
+
+
+def eso_bandwidth_limit(run: Sequence[str] | DictConfig = ()) -> float | None:
+    """The highest ESO bandwidth ``controller.w0`` [rad/s] that leaves the configuration's waves to
+    its wave filter: a third of the physical sea's peak encounter frequency on the track's initial
+    course (``shipmc.validation.eso_bandwidth_limit``); None on any other sea."""
+    cfg = _config(run)
+    return validation.eso_bandwidth_limit(cfg, float(build.build_loop(cfg, [0]).x0[2][0]))
 
 
 def expected_loads(run: Sequence[str] | DictConfig = (), chi_deg: float | None = None) -> dict:

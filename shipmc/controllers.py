@@ -263,7 +263,11 @@ class PID:
         return delta_E, d[None], {}
 
 
-def search_space(cls, params: dict) -> dict:
+def search_space(cls, params: dict, w0_max: float | None = None) -> dict:
     """The gains ``pipelines.tune`` searches for controller class ``cls`` configured with
-    ``params``: its ``SEARCH``, without the ESO bandwidth where no ESO is used."""
-    return {k: t for k, t in cls.SEARCH.items() if k != "w0" or params.get("use_eso", True)}
+    ``params``: its ``SEARCH``, without the ESO bandwidth where no ESO is used, and that bandwidth
+    at most ``w0_max`` [rad/s] if given (``validation.eso_bandwidth_limit``)."""
+    space = {k: t for k, t in cls.SEARCH.items() if k != "w0" or params.get("use_eso", True)}
+    if w0_max is not None and "w0" in space:
+        space["w0"] = Tune(space["w0"].lo, min(space["w0"].hi, w0_max), space["w0"].log)
+    return space

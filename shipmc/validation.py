@@ -248,22 +248,29 @@ def validate(cfg: DictConfig) -> None:
     )
 
 
+def eso_bandwidth_limit(cfg: DictConfig, psi0: float) -> float | None:
+    """On the physical sea, a third of its peak encounter frequency on the initial course (psi0 [rad]
+    the initial heading) [rad/s]: the highest ESO bandwidth ``controller.w0`` that leaves the
+    wave-frequency yaw to the wave filter (above it the observer takes the waves for a disturbance
+    to cancel, and the rudder answers them); None on any other sea."""
+    w = cfg.waves
+    if w.Hs <= 0 or w.yaw_model != "physical":
+        return None
+    beta = math.remainder(math.radians(w.chi_deg) - psi0, 2 * math.pi)
+    return abs(float(encounter_frequency(make_spectrum(w).peak_frequency, make_ship(cfg.ship).U, beta))) / 3
+
+
 def advisories(cfg: DictConfig, psi0: float) -> list[str]:
-    """Warnings (not refusals) on a valid config, psi0 [rad] the initial heading: on the physical sea
-    the ESO's bandwidth ``controller.w0`` above a third of the peak encounter frequency on the
-    initial course (the observer then takes the wave-frequency yaw for a disturbance to cancel, and
-    the rudder answers the waves); a ship faster than its hydrodynamic data."""
+    """Warnings (not refusals) on a valid config, psi0 [rad] the initial heading: the ESO's bandwidth
+    ``controller.w0`` above :func:`eso_bandwidth_limit`; a ship faster than its hydrodynamic data."""
     out, w, ship = [], cfg.waves, make_ship(cfg.ship)
-    w0 = cfg.controller.get("w0")
-    if w0 is not None and w.Hs > 0 and w.yaw_model == "physical":
-        beta = math.remainder(math.radians(w.chi_deg) - psi0, 2 * math.pi)
-        we = abs(float(encounter_frequency(make_spectrum(w).peak_frequency, ship.U, beta)))
-        if w0 > we / 3:
-            out.append(
-                f"controller.w0={w0:.3g} rad/s is above a third of the sea's peak encounter frequency on the "
-                f"initial course ({we:.3g} rad/s / 3 = {we / 3:.3g}): the ESO will take wave-frequency yaw for "
-                "a disturbance"
-            )
+    w0, limit = cfg.controller.get("w0"), eso_bandwidth_limit(cfg, psi0)
+    if w0 is not None and limit is not None and w0 > limit:
+        out.append(
+            f"controller.w0={w0:.3g} rad/s is above a third of the sea's peak encounter frequency on the "
+            f"initial course ({3 * limit:.3g} rad/s / 3 = {limit:.3g}): the ESO will take wave-frequency yaw for "
+            "a disturbance"
+        )
     name = hydro.resolve(w.hydro, cfg.ship.hydro)
     if name != "box" and w.yaw_model == "physical" and (beyond := hydro.load(name, ship).beyond):
         out.append(beyond)

@@ -16,6 +16,7 @@ from pipelines import tune
 from shipmc import api, controllers
 from shipmc.errors import ConfigError
 from shipmc.ranges import range_of
+from shipmc.waves import pm_peak_frequency
 
 LAWS = (controllers.EsoBftsm, controllers.EsoBntsm, controllers.Backstepping, controllers.PID)
 
@@ -33,6 +34,28 @@ def test_every_search_range_is_a_parameter_inside_its_declared_range(cls):
 def test_the_eso_bandwidth_is_searched_only_where_an_eso_is_used():
     assert "w0" in controllers.search_space(controllers.Backstepping, {"use_eso": True})
     assert "w0" not in controllers.search_space(controllers.Backstepping, {"use_eso": False})
+
+
+@pytest.mark.slow  # over 2 s: compositions
+def test_w0_below_waves_caps_the_eso_bandwidth_at_the_advisorys_limit():
+    """--w0-below-waves searches w0 up to the limit above which the default job warns: an
+    independent encounter frequency (omega_p + omega_p^2 U cos(chi - psi0) / g, chi - psi0 the
+    waves' direction to the initial heading) over three."""
+    from shipmc import validation
+
+    cfg = api.compose([])
+    psi0 = float(shipmc.build.build_loop(cfg, [0]).x0[2][0])
+    wp, U = pm_peak_frequency(cfg.waves.Hs), 7.2
+    we = wp - wp**2 / 9.81 * U * np.cos(np.deg2rad(cfg.waves.chi_deg) - psi0)
+    limit = api.eso_bandwidth_limit(cfg)
+    assert limit == pytest.approx(abs(we) / 3, rel=1e-3)
+    space = tune.problem("eso_bftsm", w0_below_waves=True)[2]
+    assert space["w0"].hi == limit and space["w0"].lo == controllers.Tune(0.05, 20.0).lo
+    assert tune.problem("eso_bftsm")[2]["w0"].hi == 20.0 and "w0" not in tune.problem("pid", w0_below_waves=True)[2]
+    for w0, warned in ((0.99 * limit, False), (1.01 * limit, True)):
+        c = api.compose([f"controller.w0={w0}"])
+        assert any("controller.w0" in a for a in validation.advisories(c, psi0)) == warned
+    assert api.eso_bandwidth_limit(["waves=calm"]) is None
 
 
 @pytest.mark.slow  # over 2 s: the fast tier stays under a minute
