@@ -1,14 +1,15 @@
 """The sea's second-pass figures (issue #26): python -m pipelines.seacheck [--quick] [--runs N]
 
-For the default job and for ``experiment=sea1`` (the first pass's sea, for comparison; the same
-tuned gains), on the same replicates: the wear the rudder does (travel, reversals, time at the
-rate limit, each with the failure fraction beside it), the wave-frequency part of the rudder
-angle, how slow the sway drift velocity is (the share of its variance below 0.05 rad/s, over four
-runs as long), calm water with the marine sensors against ideal ones and what sets its wear
-(``calm_figures``), the wave filter's |psi_hat / psi| on the job's initial course
-(``shipmc.api.wave_filter_response``) and the least low-frequency overshoot its structure reaches
-(``filter_structure_best``), PID with the notch against PID with the Kalman filter (each with the
-gains tuned with it), waves at 45 deg (stern-quartering on the mean course)
+For the default job, for ``experiment=sea1`` (the first pass's sea, for comparison; the same
+tuned gains) and for the default job with the gains of ``tuning=w0_below_waves`` (every ESO's
+bandwidth tuned below the waves; not in --quick), on the same replicates: the wear the rudder
+does (travel, reversals, time at the rate limit, each with the failure fraction beside it), the
+wave-frequency part of the rudder angle, how slow the sway drift velocity is (the share of its
+variance below 0.05 rad/s, over four runs as long), calm water with the marine sensors against
+ideal ones and what sets its wear (``calm_figures``), the wave filter's |psi_hat / psi| on the
+job's initial course (``shipmc.api.wave_filter_response``) and the least low-frequency overshoot
+its structure reaches (``filter_structure_best``), PID with the notch against PID with the Kalman
+filter (each with the gains tuned with it), waves at 45 deg (stern-quartering on the mean course)
 with the box's encounter floor at 0.02 and 0.15 rad/s, and the mean drift at Hs 3 and 6 m
 (``shipmc.api.expected_loads``).  Writes results/seacheck/seacheck.csv and prints it.
 """
@@ -26,7 +27,9 @@ from shipmc import api
 OUT = Path("results/seacheck")  #: the default output folder (--out)
 #: PID with each wave filter, each with the gains tuned with it (tuning=notch: conf/tuning/notch.yaml)
 FILTERS = {"notch": ["tuning=notch"], "kalman": ["wave_filter=kalman"]}
-CASES = {"default": [], "first pass": ["experiment=sea1"]}
+#: the cases, columns of the table: the default job; the first pass's sea; the default job with the
+#: gains tuned with every ESO's bandwidth below the waves (conf/tuning/w0_below_waves.yaml)
+CASES = {"default": [], "first pass": ["experiment=sea1"], "ESO below the waves": ["tuning=w0_below_waves"]}
 FLOORS = (0.02, 0.15)  #: rad/s, the box's encounter floors compared at 45 deg
 
 
@@ -39,8 +42,8 @@ def band_std(x, dt, lo, hi=np.inf):
     return float(np.sqrt(2 * np.sum(np.abs(X[keep]) ** 2) / x.size**2))
 
 
-#: rad/s: the lower edge of the WF yaw's encounter band on the default job's course (99 % of its
-#: variance above); between 0.3 rad/s and this the rudder answers the drift's difference frequencies
+#: rad/s: the lower edge of the waves' encounter band on the default job's course (its components
+#: start at 0.40 rad/s, its peak at 0.88); below it the rudder answers the drift's difference frequencies
 WAVE_BAND = 0.5
 
 
@@ -123,14 +126,14 @@ def wear(df):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--quick", action="store_true", help="4 replicates of 120 s, 2 filter settings (a smoke run)")
+    ap.add_argument("--quick", action="store_true", help="4 runs of 120 s, 2 filter settings, 2 cases: a smoke run")
     ap.add_argument("--runs", type=int, default=16)
     ap.add_argument("--out", type=Path, default=OUT)
     a = ap.parse_args(argv)
     runs, duration = (4, 120.0) if a.quick else (a.runs, 600.0)
     base = [f"mc.runs={runs}", f"sim.duration={duration}", f"metrics.steady_after={duration / 2}"]
     rows = []
-    for name, over in CASES.items():
+    for name, over in list(CASES.items())[: 2 if a.quick else None]:
         row = {"case": name, "runs": runs, "duration_s": duration}
         sea = api.simulate([*base, *over], workers=2)
         row.update({f"sea_{k}": v for k, v in wear(sea).items()})

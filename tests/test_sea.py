@@ -262,6 +262,7 @@ def test_the_band_pass_filter_removes_the_encounter_band_and_passes_slow_heading
     assert r[1:4].max() < 0.1 and r[4] < 0.3
 
 
+@pytest.mark.slow  # over 2 s: six compositions
 def test_the_filters_design_settings_trade_wave_removal_for_slow_heading():
     """wave_filter.rate_noise is the design's trust in the rate gyro: more of it lets the filter
     follow the measured heading, at low frequency (less overshoot at 0.1 rad/s) and in the
