@@ -6,8 +6,6 @@ import os
 # set before numpy loads, inherited by the jobs the tests start
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
-import shutil
-import subprocess
 from pathlib import Path
 
 import pytest
@@ -26,14 +24,3 @@ def make_cfg(*overrides):
 @pytest.fixture
 def cfg():
     return make_cfg
-
-
-def pytest_xdist_auto_num_workers(config):
-    """-n auto: a worker per core, and one more where a Slurm cluster answers. The live-Slurm tests
-    (one group on one worker, tests/test_slurm.py) mostly wait on the scheduler and on time limits
-    (about 4.5 of their 5 minutes): meanwhile the cores run the rest of the suite."""
-    n = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1
-    if shutil.which("scontrol") is None:
-        return n
-    ping = subprocess.run(["scontrol", "ping"], capture_output=True, text=True)
-    return n + 1 if "UP" in ping.stdout else n
