@@ -171,6 +171,15 @@ def test_compare_pipeline(tmp_path):
         assert (tmp_path / f).exists()
 
 
+def test_compare_pipeline_runs_the_tuning_it_is_given(tmp_path):
+    # tuning=notch has PID's preset only: the comparison runs PID alone, with the notch filter's gains
+    run("pipelines.compare", "--quick", "--tuning", "notch", "--out", str(tmp_path))
+    cells = pd.read_csv(tmp_path / "cells.csv")
+    assert set(cells.controller) == {"pid"}
+    text = (tmp_path / "finding.md").read_text()
+    assert "--tuning notch" in text and "results/tune/notch/tuning.md" in text and "no tuned preset" in text
+
+
 def test_the_benchmarks_scalar_baseline_is_the_same_closed_loop():
     """pipelines.bench's solve_ivp baseline is written without shipmc's code (plain floats): its
     metrics must be shipmc's to within the step error of shipmc at dt = 0.1 s (0.2 %, the accuracy
