@@ -262,6 +262,7 @@ def build_loop(cfg: DictConfig, indices, controller=None) -> Loop:
         navigation=navigation,
         yaw_deadband=np.deg2rad(cfg.autopilot.yaw_deadband_deg),
         rudder_deadband=np.deg2rad(cfg.autopilot.rudder_deadband_deg),
+        rudder_backlash=cfg.autopilot.rudder_deadband_kind == "backlash",
         hull_wind=hull_wind,
     )
 

@@ -51,6 +51,11 @@ class WaveFilterKind(StrEnum):  # shipmc/wavefilter.py
     notch = "notch"
 
 
+class RudderDeadband(StrEnum):  # how the order to the gear meets the rudder deadband (shipmc/integrator.py)
+    hold = "hold"  # held until the command is more than the deadband away, then the command
+    backlash = "backlash"  # moved only as far as keeps it within the deadband of the command
+
+
 class WaveModel(StrEnum):  # the Kalman wave filter's WF yaw model (shipmc/wavefilter.py)
     lowpass = "lowpass"  # psi_w in low-pass form, one design at the initial course
     bandpass = "bandpass"  # Fossen's band-pass form, gain-scheduled with the heading
@@ -256,6 +261,8 @@ class AutopilotConf:
     # order hysteresis: the order to the gear changes only when the controller's order differs
     # from it by more than this
     rudder_deadband_deg: A[float, between(0, 5, "deg")] = 0.0
+    # hold: the order then jumps to the command; backlash: it follows the command at this distance
+    rudder_deadband_kind: RudderDeadband = RudderDeadband.hold
 
 
 @dataclass

@@ -221,7 +221,10 @@ class Sampled(Scheme):
             sig = self._truth(sig, X, psi, r)
         db = loop.rudder_deadband
         if db > 0 and self.delta_E is not None:  # a new order to the gear only beyond the deadband
-            self.order = np.where(np.abs(sig.delta_E - self.delta_E) > db, sig.delta_E, self.delta_E)
+            if loop.rudder_backlash:  # moved no further than keeps it within db of the command
+                self.order = np.clip(self.delta_E, sig.delta_E - db, sig.delta_E + db)
+            else:  # held, then the command
+                self.order = np.where(np.abs(sig.delta_E - self.delta_E) > db, sig.delta_E, self.delta_E)
             if cl.ideal_servo:
                 sig.delta = ideal_rudder(self.order, loop.ship)
         else:

@@ -47,6 +47,7 @@ class Loop:
     navigation: object = None  #: ``navigation.PositionFilter`` (None: the fix, and the plant's velocity)
     yaw_deadband: float = 0.0  #: heading-error deadzone of the controller's e1 [rad] (sampled mode)
     rudder_deadband: float = 0.0  #: hysteresis of the order to the gear [rad] (sampled mode)
+    rudder_backlash: bool = False  #: the order follows the command at the deadband (else jumps to it)
     hull_wind: object = None  #: ``windload.HullWind``: the wind's loads on a 3-DOF plant (None: none)
     observer: LESO | None = field(default=None, init=False)
 

@@ -79,6 +79,24 @@ def test_the_rudder_deadband_holds_the_order_until_the_controller_asks_for_more_
 
 
 @pytest.mark.slow
+def test_a_backlash_deadband_moves_the_order_only_as_far_as_the_command_pushes_it():
+    db = 1.0
+    over = ["waves.Hs=0", "sim.duration=300", f"autopilot.rudder_deadband_deg={db}"]
+    over.append("autopilot.rudder_deadband_kind=backlash")
+    tr = shipmc.trace(over)
+    order = np.rad2deg(_reconstructed_order(tr, make_ship(shipmc.compose(over).ship)))
+    cmd = np.rad2deg(tr.delta_E.to_numpy())
+    ok = np.isfinite(order)
+    assert np.all(np.abs(order[ok] - cmd[ok]) <= db + 1e-6)
+    step = np.diff(order)
+    both = np.isfinite(step)
+    moved = both & (np.abs(step) > 1e-6)
+    assert moved.sum() > 10  # it moves, in steps no larger than the command's own
+    assert np.all(np.abs(step[moved]) <= np.abs(np.diff(cmd))[moved] + 1e-6)
+    assert np.allclose(np.abs(order[1:][moved] - cmd[1:][moved]), db, atol=1e-6)  # dragged at the band's edge
+
+
+@pytest.mark.slow
 def test_the_yaw_deadband_trades_tracking_for_rudder_activity():
     base = ["waves.Hs=0", "mc.runs=4", "sim.duration=300"]
     off = shipmc.simulate(base).mean(numeric_only=True)
