@@ -264,7 +264,9 @@ def advisories(cfg: DictConfig, psi0: float) -> list[str]:
     """Warnings (not refusals) on a valid config, psi0 [rad] the initial heading: the ESO's bandwidth
     ``controller.w0`` above :func:`eso_bandwidth_limit`; a ship faster than its hydrodynamic data."""
     out, w, ship = [], cfg.waves, make_ship(cfg.ship)
-    w0, limit = cfg.controller.get("w0"), eso_bandwidth_limit(cfg, psi0)
+    # a controller configured without its ESO (backstepping_noeso) keeps a w0 it does not use
+    w0 = cfg.controller.get("w0") if cfg.controller.get("use_eso", True) else None
+    limit = eso_bandwidth_limit(cfg, psi0)
     if w0 is not None and limit is not None and w0 > limit:
         out.append(
             f"controller.w0={w0:.3g} rad/s is above a third of the sea's peak encounter frequency on the "

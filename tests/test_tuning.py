@@ -56,6 +56,8 @@ def test_w0_below_waves_caps_the_eso_bandwidth_at_the_advisorys_limit():
         c = api.compose([f"controller.w0={w0}"])
         assert any("controller.w0" in a for a in validation.advisories(c, psi0)) == warned
     assert api.eso_bandwidth_limit(["waves=calm"]) is None
+    noeso = api.compose(["controller=backstepping_noeso", "controller.w0=100"])  # an ESO it does not use
+    assert not any("controller.w0" in a for a in validation.advisories(noeso, psi0))
 
 
 @pytest.mark.slow  # over 2 s: the fast tier stays under a minute
