@@ -67,11 +67,12 @@ def trace_figures(over, replicates, steady_after):
 def filter_figures(over):
     """|psi_hat/psi| of the job's wave filter on its initial course: at 0.1 rad/s, the largest
     below 0.3 rad/s, the largest across omega_e +- 30 %, at 3 rad/s."""
-    at = api.wave_filter_response(over, [0.1, 3.0])
+    cfg = api.compose(over)  # one composition for the three responses
+    at = api.wave_filter_response(cfg, [0.1, 3.0])
     return {
         "filter_at_0.1": at[0],
-        "filter_max_below_0.3": api.wave_filter_response(over, np.linspace(0.01, 0.3, 59)).max(),
-        "filter_max_we_30pct": api.wave_filter_response(over, np.linspace(0.7, 1.3, 25), relative=True).max(),
+        "filter_max_below_0.3": api.wave_filter_response(cfg, np.linspace(0.01, 0.3, 59)).max(),
+        "filter_max_we_30pct": api.wave_filter_response(cfg, np.linspace(0.7, 1.3, 25), relative=True).max(),
         "filter_at_3": at[1],
     }
 
@@ -89,8 +90,9 @@ def filter_structure_best(over, grid=STRUCTURE):
     best = np.nan
     for lam, s_r, s_b in grid:
         o = [*over, f"wave_filter.damping={lam}", f"wave_filter.rate_noise={s_r}", f"wave_filter.bias_noise={s_b}"]
-        low = api.wave_filter_response(o, [*np.linspace(0.01, 0.3, 59), 3.0])
-        band = api.wave_filter_response(o, np.linspace(0.7, 1.3, 25), relative=True)
+        cfg = api.compose(o)  # one composition for both responses
+        low = api.wave_filter_response(cfg, [*np.linspace(0.01, 0.3, 59), 3.0])
+        band = api.wave_filter_response(cfg, np.linspace(0.7, 1.3, 25), relative=True)
         if band.max() <= 0.1 and low[-1] <= 0.3:
             best = np.fmin(best, low[:-1].max())
     return best

@@ -311,7 +311,7 @@ def autopilot_inputs(cfg, ship, sea: SeaState, physical: bool, psi_course, seed,
     f = cfg.wave_filter
     design = dict(lam=f.damping, s_r=f.rate_noise, s_b=f.bias_noise)
     hull = hull_model(cfg, ship) if physical else None
-    if cfg.wave_filter.model == "lowpass":
+    if f.model == "lowpass":
         psi_w_std = expected_loads(sea, ship, beta, hull=hull)["psi_w_std"] if physical else 0.0
         return sensors, KalmanWaveFilter(ship.K, ship.T, w0, psi_w_std, *noise, **design)
     # gain-scheduled over the relative wave direction, the design nearest to each replicate's

@@ -29,6 +29,7 @@ from omegaconf import MISSING, OmegaConf
 from . import controllers, guidance, tracks, waves
 from .mmg import MMGParams
 from .ranges import at_least, between, finite, nonneg, positive
+from .wavefilter import KalmanWaveFilter
 
 CONF_MODULE = "shipmc.conf"
 
@@ -202,8 +203,8 @@ class WaveFilterConf:
     model: WaveModel = WaveModel.lowpass  # kind=kalman
     # kind=kalman, the design's noise model (shipmc/wavefilter.py): relative damping lam of the WF
     # yaw model, intensity s_r of the yaw-rate noise, s_b of the rudder bias (null: the model's own)
-    damping: A[float, between(0.01, 2)] = 0.1
-    rate_noise: A[float, between(0, 1, "rad/s^2/sqrt(Hz)", lo_open=True)] = 1e-5
+    damping: A[float, between(0.01, 2)] = KalmanWaveFilter.lam
+    rate_noise: A[float, between(0, 1, "rad/s^2/sqrt(Hz)", lo_open=True)] = KalmanWaveFilter.s_r
     bias_noise: A[float | None, between(0, 1, "rad/sqrt(s)", "or null: the model's", lo_open=True)] = None
 
 

@@ -37,7 +37,7 @@ w0         rad/s                        ESO bandwidth (paper 100)
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Annotated as A
 
 import numpy as np
@@ -269,5 +269,5 @@ def search_space(cls, params: dict, w0_max: float | None = None) -> dict:
     at most ``w0_max`` [rad/s] if given (``validation.eso_bandwidth_limit``)."""
     space = {k: t for k, t in cls.SEARCH.items() if k != "w0" or params.get("use_eso", True)}
     if w0_max is not None and "w0" in space:
-        space["w0"] = Tune(space["w0"].lo, min(space["w0"].hi, w0_max), space["w0"].log)
+        space["w0"] = replace(space["w0"], hi=min(space["w0"].hi, w0_max))
     return space

@@ -104,8 +104,8 @@ class KalmanWaveFilter:
     T [s], peak encounter frequency w0 [rad/s], WF yaw std psi_w_std [rad], sample time Ts [s] and
     the sensors' noise stds (heading [rad], rate [rad/s]); ``form``: the WF model, ``lowpass`` or
     ``bandpass`` (Fossen's); ``lam``, ``s_r``, ``s_b``: the design's WF damping and noise
-    intensities (None: the class's, module doc).  ``w0`` and ``psi_w_std`` may be arrays over a grid of relative wave
-    directions ``beta_grid`` [rad]: the filter is then gain-scheduled, each replicate using the
+    intensities (None: the class's, module doc).  ``w0`` and ``psi_w_std`` may be arrays over a
+    grid of relative wave directions ``beta_grid`` [rad]: the filter is then gain-scheduled, each replicate using the
     grid point nearest to the relative direction wrap(theta_w - psi_hat) of its own heading
     estimate (``theta_w`` [rad], the direction the waves travel towards)."""
 
