@@ -203,27 +203,41 @@ class PhysicalSea:
         p = x * self.c + y * self.s  # position along the direction of travel [m]
         if self.theta is None:
             self.theta = self.omega * t - self.k * p[:, None] + self.phi
+            # work arrays kept between steps: a fresh (N, n) array per operation cost a fifth of
+            # the sea's time in page faults
+            self._d, self._th = np.empty_like(self.theta), np.empty(self.theta.shape, np.float32)
+            self._cos, self._sin = np.empty_like(self._th), np.empty_like(self._th)
         else:  # the phase advances by the encounter: omega dt - k dp
-            self.theta += self.omega * (t - self.t_last) - self.k * (p - self.p_last)[:, None]
+            d = np.multiply(self.k, (p - self.p_last)[:, None], out=self._d)
+            self.theta += np.subtract(self.omega * (t - self.t_last), d, out=d)
         self.t_last, self.p_last = t, p
         if self.count % self.every == 0:
             # wrapped, so that single precision suffices for the trigonometry
             self.theta = wrap(self.theta)
             Hpsi, Hr = self.transfer(beta)
             drift = self.hull.drift_rows(beta)
-            self.Cc = np.stack([self.a, Hpsi.real, Hr.real, *drift], axis=1).astype(np.float32)
-            self.Cs = np.stack([-Hpsi.imag, -Hr.imag, *drift], axis=1).astype(np.float32)
+            self.Cc = _stack32(self.Cc, [self.a, Hpsi.real, Hr.real, *drift])
+            self.Cs = _stack32(self.Cs, [-Hpsi.imag, -Hr.imag, *drift])
         self.count += 1
         # single-precision cos and sin: 10 times faster than double, errors ~1e-7 of each sum
-        th = self.theta.astype(np.float32)
-        re = np.einsum("icj,ij->ic", self.Cc, np.cos(th)).astype(float)
-        im = np.einsum("icj,ij->ic", self.Cs, np.sin(th)).astype(float)
+        np.copyto(self._th, self.theta, casting="same_kind")
+        re = np.einsum("icj,ij->ic", self.Cc, np.cos(self._th, out=self._cos)).astype(float)
+        im = np.einsum("icj,ij->ic", self.Cs, np.sin(self._th, out=self._sin)).astype(float)
         self.eta = gain * re[:, 0]
         self.psi_w = gain * (re[:, 1] + im[:, 0])
         self.r_w = gain * (re[:, 2] + im[:, 1])
         self.Y_drift, N2 = self.hull.drift(re[:, 3:], im[:, 2:], beta, gain)
         self.w = N2 / self.I
         self.v_drift = self.Y_drift / self.Yv
+
+
+def _stack32(out, rows):
+    """The (N, n) rows stacked on axis 1 in single precision, written into ``out`` once it exists."""
+    if out is None:
+        out = np.empty((rows[0].shape[0], len(rows), rows[0].shape[1]), np.float32)
+    for i, row in enumerate(rows):
+        out[:, i] = row
+    return out
 
 
 def _spectral_sea(sea: SeaState, ship: Ship, n: int = 2000, hull=None) -> PhysicalSea:

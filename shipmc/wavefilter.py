@@ -139,11 +139,16 @@ class KalmanWaveFilter:
             setattr(self, name, grid[0][name])  # the design at the first grid point (the only one unscheduled)
         self.grid = grid if len(grid) > 1 else None
         self.beta_grid, self.theta_w = beta_grid, theta_w
-        if self.grid is not None:  # each design's matrices stacked once: (designs, rows, cols)
-            self._stacked = {k: np.stack([g[k] for g in grid]) for k in ("gain", "Phi", "Gamma")}
+        if self.grid is not None:  # each design's matrices stacked once, designs last: (rows, cols, designs)
+            self._stacked = {k: np.stack([g[k] for g in grid], axis=-1) for k in ("gain", "Phi", "Gamma")}
+            step = float(beta_grid[1] - beta_grid[0])
+            if not np.allclose(np.diff(beta_grid), step) or not np.isclose(len(beta_grid) * step, 2 * np.pi):
+                raise ValueError("beta_grid: the schedule's directions must be evenly spaced over the circle")
         self.x = None
         self.innovation = None
-        self._Phi = self._Gamma = None  # the scheduled replicates' transition, held from update to predict
+        # the scheduled replicates' (gain, Phi, Gamma), (rows, cols, N), and the designs they are of:
+        # held from update to predict, and from sample to sample while no replicate changes design
+        self._j = self._gain = self._Phi = self._Gamma = None
 
     def _design(self, K, T, w0, psi_w_std, Ts, form):
         Aw, Bw, c_psi, c_r = wave_model(form, w0, self.lam, psi_w_std)
@@ -168,13 +173,16 @@ class KalmanWaveFilter:
         return dict(Phi=Phi, Gamma=Gamma, Qd=Qd, C=C, P_prior=P, S=S, gain=gain, P_post=(np.eye(n) - gain @ C) @ P)
 
     def design_at(self, beta):
-        """Index of the design nearest to each relative wave direction of ``beta`` [rad]."""
-        beta = np.asarray(beta, float)
-        return np.abs(wrap(beta[..., None] - self.beta_grid)).argmin(axis=-1)
+        """Index of the design nearest to each relative wave direction of ``beta`` [rad] (the
+        grid's directions are evenly spaced over the circle)."""
+        g = self.beta_grid
+        steps = np.rint((np.asarray(beta, float) - g[0]) / (g[1] - g[0]))
+        # a diverged replicate (non-finite heading) takes the first design
+        return np.where(np.isfinite(steps), steps, 0).astype(int) % len(g)
 
     def _scheduled(self, name, j):
-        """Design ``name`` of each replicate's design index ``j``, (rows, cols, N)."""
-        return np.moveaxis(self._stacked[name][j], 0, -1)
+        """Design ``name`` of each replicate's design index ``j``, (rows, cols, N), contiguous."""
+        return self._stacked[name][..., j]
 
     def update(self, psi_m, r_m):
         """Correct with the measurements of this sample; returns (psi_hat, r_hat) (LF)."""
@@ -186,8 +194,10 @@ class KalmanWaveFilter:
         gain = self.gain
         if self.grid is not None:
             j = self.design_at(wrap(self.theta_w - self.x[i]))  # from the heading estimate
-            gain = self._scheduled("gain", j)
-            self._Phi, self._Gamma = self._scheduled("Phi", j), self._scheduled("Gamma", j)
+            if self._j is None or not np.array_equal(j, self._j):
+                self._j = j
+                self._gain, self._Phi, self._Gamma = (self._scheduled(k, j) for k in ("gain", "Phi", "Gamma"))
+            gain = self._gain
         self.innovation = y - matvec(self.C, self.x)
         self.x = self.x + matvec(gain, self.innovation)
         return self.x[i], self.x[i + 1]
