@@ -240,6 +240,9 @@ def test_a_scheduled_wave_filter_reads_the_same_states_in_every_design():
     assert list(j) == [3, 4]
     gains = kf._scheduled("gain", j)
     assert np.allclose(gains[..., 0], kf.grid[3]["gain"]) and np.allclose(gains[..., 1], kf.grid[4]["gain"])
+    # the index computed from the even spacing is the nearest design, by a brute-force search
+    beta = np.random.default_rng(0).uniform(-4 * np.pi, 4 * np.pi, 10_000)
+    assert np.array_equal(kf.design_at(beta), np.abs(wrap(beta[:, None] - betas)).argmin(axis=1))
 
 
 def test_the_band_pass_filter_removes_the_encounter_band_and_passes_slow_heading():
