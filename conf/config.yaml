@@ -35,11 +35,13 @@ sim:
 ship:
   rate_max_deg_s: 3.0   # every ship's gear at YULONG's 3 deg/s (the ship configs' own rates: ship.rate_max_deg_s=...)
 # the autopilot's deadbands, for every controller [choice, docs/model.md, Autopilot]: a 0.5 deg yaw
-# (weather) deadband and a 1 deg hysteresis on the rudder order (IMO MSC.64(67) Annex 3: minimum
-# operation of the steering gear); scenario=paper has none
+# (weather) deadband and a 1 deg deadband on the rudder order (IMO MSC.64(67) Annex 3: minimum
+# operation of the steering gear), as backlash: the order stops at the band's edge, as a follow-up
+# gear with on-off valves stops within its deadband of the order; scenario=paper has none
 autopilot:
   yaw_deadband_deg: 0.5
   rudder_deadband_deg: 1.0
+  rudder_deadband_kind: backlash
 
 # name of a multirun's folder under results/sweeps/ (the sweep presets set it)
 sweep_name: adhoc

@@ -6,8 +6,8 @@ bandwidth tuned below the waves; not in --quick), on the same replicates: the we
 does (travel, reversals, time at the rate limit, each with the failure fraction beside it), the
 wave-frequency part of the rudder angle, how slow the sway drift velocity is (the share of its
 variance below 0.05 rad/s, over four runs as long), calm water with the marine sensors against
-ideal ones and what sets its wear (``calm_figures``), the rudder deadband as backlash
-(``backlash_figures``), the wave filter's |psi_hat / psi| on the
+ideal ones and what sets its wear (``calm_figures``), the rudder deadband as hold instead of
+the default backlash (``hold_figures``), the wave filter's |psi_hat / psi| on the
 job's initial course (``shipmc.api.wave_filter_response``) and the least low-frequency overshoot
 its structure reaches (``filter_structure_best``), PID with the notch against PID with the Kalman
 filter (each with the gains tuned with it), waves at 45 deg (stern-quartering on the mean course)
@@ -116,14 +116,15 @@ def calm_figures(base, ideal):
     return out
 
 
-def backlash_figures(base):
-    """The rudder deadband as backlash (the order dragged at the band's edge, not held then jumped):
-    xte, travel and reversals in the sea and in calm water with the marine sensors."""
+def hold_figures(base):
+    """The rudder deadband as hold (the order held, then jumped to the command: the deadband's first
+    default, against the default backlash): xte, travel and reversals in the sea and in calm water
+    with the marine sensors."""
     out = {}
     for name, o in (("sea", []), ("calm", ["waves.Hs=0"])):
-        w = wear(api.simulate([*base, *o, "autopilot.rudder_deadband_kind=backlash"], workers=2))
+        w = wear(api.simulate([*base, *o, "autopilot.rudder_deadband_kind=hold"], workers=2))
         for k in ("xte_rms_m", "rudder_travel_deg", "rudder_reversals"):
-            out[f"{name}_backlash_{k}"] = w[k]
+            out[f"{name}_hold_{k}"] = w[k]
     return out
 
 
@@ -162,7 +163,7 @@ def main(argv=None):
         row["calm_ideal_travel_deg"] = ideal["rudder_travel_deg"]
         row["calm_ideal_reversals"] = ideal["rudder_reversals"]
         row.update(calm_figures([*base, *over], ideal["xte_rms_m"]))
-        row.update(backlash_figures([*base, *over]))
+        row.update(hold_figures([*base, *over]))
         row.update(filter_figures([*base, *over]))
         grid = STRUCTURE[:2] if a.quick else STRUCTURE
         row["filter_structure_best_below_0.3"] = filter_structure_best([*base, *over], grid)

@@ -66,6 +66,7 @@ def _reconstructed_order(tr, ship):
 def test_the_rudder_deadband_holds_the_order_until_the_controller_asks_for_more_than_it():
     db = 1.0
     over = ["waves.Hs=0", "sim.duration=300", f"autopilot.rudder_deadband_deg={db}"]
+    over.append("autopilot.rudder_deadband_kind=hold")
     tr = shipmc.trace(over)
     ship = make_ship(shipmc.compose(over).ship)
     order = np.rad2deg(_reconstructed_order(tr, ship))

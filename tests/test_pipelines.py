@@ -122,7 +122,7 @@ def test_sea_check_pipeline(tmp_path):
     assert (num.loc["filter_structure_best_below_0.3"].dropna() > 0.99).all()
     calm = [k for k in num.index if k.startswith("calm_") and "no_deadbands" in k] + ["calm_gm_only_xte_over_ideal"]
     assert len(calm) == 7 and np.isfinite(num.loc[calm]).all().all()
-    assert np.isfinite(num.loc[[k for k in num.index if "_backlash_" in k]]).all().all()
+    assert np.isfinite(num.loc[[k for k in num.index if "_hold_" in k]]).all().all()
     # the S175's mean drift is larger than the box's and rises with Hs
     for k in ("mean_yaw_drift_pct_authority", "mean_sway_drift_m_s"):
         assert num.at[f"{k}_hs6", "default"] > num.at[f"{k}_hs3", "default"] > num.at[f"{k}_hs3", "first pass"]

@@ -2,11 +2,11 @@
 # Objective: mean cross-track RMS and rudder travel, 16 replicates of mc.seed=1000;
 # any divergence infeasible; NSGA-II, 16 x 8 trials, seed 0; search ranges EsoBntsm.SEARCH.
 # Chosen: least held-out cross-track RMS with rudder travel <= 400 deg per run on 128 replicates of mc.seed=2000
-# Held out: cross-track RMS 7.6 m, rudder travel 356.9 deg, 0/128 diverged. Trial 55; commit a3d4f72+changes, 2026-12-17.
+# Held out: cross-track RMS 8.18 m, rudder travel 393.8 deg, 0/128 diverged. Trial 80; commit 654da2c+changes, 2026-12-24.
 anti_windup: true
-c1: 0.08024153633820633
+c1: 0.049237745646705654
 tau: 7.86563646943159
-w0: 1.0156999648921978
+w0: 1.6522697019107961
 beta: 0.04120571146962431
-k: 2.578799046883682e-06
-phi: 0.0004848587826742602
+k: 2.1614547337295512e-05
+phi: 0.0338140721213992
