@@ -15,7 +15,8 @@ pair per cell (Wilcoxon signed-rank, Benjamini-Hochberg FDR within each metric).
 ``results/tune/fronts.csv`` (held out) in one figure with the comparison's default-sea points.
 
 Writes ``cells.csv``, ``paired.csv``, ``table.md``, ``fig_fronts.png``, ``fig_vs_hs.png`` and
-``finding.md`` (generated: rewritten by every run) into ``--out`` (results/compare/).
+``finding.md`` (generated: rewritten by every run) into ``--out`` (results/compare/; with ``--tuning
+NAME`` results/compare/NAME/).
 """
 
 from __future__ import annotations
@@ -304,7 +305,7 @@ def table_md(table: pd.DataFrame) -> str:
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(prog="python -m pipelines.compare", description=__doc__.split("\n")[0])
     ap.add_argument("--runs", type=int, default=64, help="replicates per cell")
-    ap.add_argument("--out", type=Path, default=ROOT / "results" / "compare")
+    ap.add_argument("--out", type=Path, default=None, help="default: results/compare/, for --tuning NAME its NAME/")
     ap.add_argument("--fronts", type=Path, default=None, help="default: the tuning's results/tune/.../fronts.csv")
     ap.add_argument(
         "--tuning", default="physical", help="whose gains: a conf/tuning option with presets in conf/tuned/"
@@ -316,8 +317,11 @@ def main(argv=None) -> None:
     if args.quick:
         args.runs, extra = 6, ["sim.duration=30", "metrics.steady_after=15", *extra]
     presets = PRESETS.parent / args.tuning
+    sub = "" if args.tuning == "physical" else args.tuning  # another tuning's results beside, not over, the default's
+    if args.out is None:
+        args.out = ROOT / "results" / "compare" / sub
     if args.fronts is None:
-        args.fronts = ROOT / "results" / "tune" / ("" if args.tuning == "physical" else args.tuning) / "fronts.csv"
+        args.fronts = ROOT / "results" / "tune" / sub / "fronts.csv"
     ctrls = tuned(presets)
     if not ctrls:
         raise SystemExit(f"no tuned presets in {presets}: run python -m pipelines.tune first")
