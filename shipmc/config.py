@@ -263,6 +263,7 @@ class AutopilotConf:
     # from it by more than this
     rudder_deadband_deg: A[float, between(0, 5, "deg")] = 0.0
     # hold: the order then jumps to the command; backlash: it follows the command at this distance
+    # (conf/config.yaml's physical default)
     rudder_deadband_kind: RudderDeadband = RudderDeadband.hold
 
 
