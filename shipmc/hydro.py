@@ -175,7 +175,8 @@ class DataHull:
 
     def _at(self, table, beta):
         b = np.mod(beta, 2 * np.pi) / self.step
-        jb = np.minimum(b.astype(int), table.shape[1] - 2)
+        # a diverged replicate's non-finite direction reads column 0 and, through b, gets NaN back
+        jb = np.minimum(np.where(np.isfinite(b), b, 0.0).astype(int), table.shape[1] - 2)
         col = (table[:, jb] + (b - jb) * (table[:, jb + 1] - table[:, jb])).ravel()  # (frequencies + 1) x N
         # np.take on the flat columns: take_along_axis on their transpose took 2.5 times as long
         lo, hi = np.take(col, self.at), np.take(col, self.at + len(jb))

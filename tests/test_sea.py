@@ -281,16 +281,29 @@ def test_the_filters_design_settings_trade_wave_removal_for_slow_heading():
     assert (kf.lam, kf.s_r, kf.s_b) == (KalmanWaveFilter.lam, KalmanWaveFilter.s_r, KalmanWaveFilter.S_B["bandpass"])
 
 
+#: ESO-BFTSM's gains tuned with the held rudder deadband (conf/tuned/physical/eso_bftsm.yaml at d3ce1fc)
+HOLD_TUNED = dict(anti_windup=True, c1=0.07025290195409256, tau=8.707506928643388, w0=0.9333757312232802)
+HOLD_TUNED.update(beta=181.93680615009833, mu=0.004747968094930606, eta=5.510726741428085e-07)
+
+
 @pytest.mark.slow
 def test_the_band_pass_filter_moves_the_rudder_less_than_the_low_pass_one():
     """In the loop on the default sea (the same replicates): Fossen's scheduled band-pass filter
-    leaves less wave-frequency motion in the feedback than the low-pass form (measured 278 against
-    374 deg of travel per 600 s over 8 replicates), at a comparable tracking error."""
+    moves the rudder less than the low-pass form, at a comparable tracking error. How much less
+    depends on the gains: 278 against 374 deg of travel per 600 s over 8 replicates on the gains
+    tuned with the held rudder deadband, 309 against 327 deg (and 7.75 against 6.65 m) on those
+    tuned with backlash, the default since 2026-12-24, whose ESO-BFTSM has a third of the bandwidth
+    (w0 0.34 against 0.93 rad/s) and so takes less of the waves into its feedback either way."""
     over = ["mc.runs=4", "sim.duration=300"]
     lp, bp = shipmc.simulate([*over, "wave_filter.model=lowpass"]), shipmc.simulate(over)
     assert (bp.status == "ok").all()
-    assert bp.rudder_travel_deg.mean() < 0.9 * lp.rudder_travel_deg.mean()
+    assert bp.rudder_travel_deg.mean() < lp.rudder_travel_deg.mean()
     assert bp.xte_rms_m.mean() < 1.5 * lp.xte_rms_m.mean()
+    # on the gains tuned with the held deadband the margin was a quarter of the travel
+    held = ["tuning=none", "controller=eso_bftsm", *(f"controller.{k}={v}" for k, v in HOLD_TUNED.items())]
+    held += ["autopilot.rudder_deadband_kind=hold"]
+    lp, bp = shipmc.simulate([*over, *held, "wave_filter.model=lowpass"]), shipmc.simulate([*over, *held])
+    assert bp.rudder_travel_deg.mean() < 0.9 * lp.rudder_travel_deg.mean()
 
 
 @pytest.mark.slow
