@@ -35,12 +35,16 @@ FLOORS = (0.02, 0.15)  #: rad/s, the box's encounter floors compared at 45 deg
 
 
 def band_std(x, dt, lo, hi=np.inf):
-    """Standard deviation of the part of x between lo and hi [rad/s] (periodogram)."""
+    """Standard deviation of the part of x between lo and hi [rad/s]: the periodogram of the record
+    under a Hann window, its power corrected for the window's.  Without the window the record's
+    ends, which do not meet, leaked the rudder's low-frequency part (several degrees on a curved
+    track) into every band: 0.19-0.52 deg above 0.5 rad/s where the window gives 0.15-0.17."""
     x = x - x.mean()
-    X = np.fft.rfft(x)
+    win = np.hanning(x.size)
+    X = np.fft.rfft(x * win)
     w = 2 * np.pi * np.fft.rfftfreq(x.size, dt)
     keep = (w >= lo) & (w < hi)
-    return float(np.sqrt(2 * np.sum(np.abs(X[keep]) ** 2) / x.size**2))
+    return float(np.sqrt(2 * np.sum(np.abs(X[keep]) ** 2) / (x.size**2 * np.mean(win**2))))
 
 
 #: rad/s: the lower edge of the waves' encounter band on the default job's course (its components

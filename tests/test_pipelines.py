@@ -322,3 +322,15 @@ def test_the_profile_by_stage_adds_up_and_changes_no_number():
     assert t.calls["metrics"] == t.calls["monitor"] == steps + 1
     assert t.calls["plant"] == 4 * steps + steps + 1
     pd.testing.assert_frame_equal(result, montecarlo.run_batch(cfg, np.arange(8)))
+
+
+def test_the_sea_checks_band_std_recovers_a_sinusoid_beside_a_slow_trend():
+    """A 0.9 rad/s sinusoid's std (A / sqrt 2) above 0.5 rad/s, beside a trend five times its
+    amplitude whose ends do not meet (a curved track's rudder): the window keeps the trend out."""
+    from pipelines.seacheck import band_std
+
+    dt, A = 0.1, 0.01
+    t = np.arange(0, 300, dt)
+    x = A * np.sin(0.9 * t + 0.3) + 0.05 * np.sin(0.01 * t) + 0.02 * t / 300
+    assert band_std(x, dt, 0.5) == pytest.approx(A / np.sqrt(2), rel=1e-3)
+    assert band_std(x, dt, 0.5, 0.8) < 0.01 * A  # and nothing where there is nothing
