@@ -203,8 +203,8 @@ class PhysicalSea:
         p = x * self.c + y * self.s  # position along the direction of travel [m]
         if self.theta is None:
             self.theta = self.omega * t - self.k * p[:, None] + self.phi
-            # work arrays kept between steps: a fresh (N, n) array per operation cost a fifth of
-            # the sea's time in page faults
+            # work arrays kept between steps, not a fresh (N, n) array per operation: half the
+            # per-step time in isolation, within the scatter in the whole job (docs/performance.md)
             self._d, self._th = np.empty_like(self.theta), np.empty(self.theta.shape, np.float32)
             self._cos, self._sin = np.empty_like(self._th), np.empty_like(self._th)
         else:  # the phase advances by the encounter: omega dt - k dp
