@@ -1,4 +1,4 @@
-"""The sea's second-pass figures (issue #26): python -m pipelines.seacheck [--quick] [--runs N]
+"""The sea's second-pass figures (issue #26): python -m pipelines.seacheck [--quick] [--runs N] [--fronts DIR]
 
 For the default job, for ``experiment=sea1`` (the first pass's sea, for comparison; the same
 tuned gains) and for the default job with the gains of ``tuning=w0_below_waves`` (every ESO's
@@ -24,6 +24,7 @@ import numpy as np
 import pandas as pd
 
 from shipmc import api
+from shipmc.batchmath import wrap
 
 OUT = Path("results/seacheck")  #: the default output folder (--out)
 #: PID with each wave filter, each with the gains tuned with it (tuning=notch: conf/tuning/notch.yaml)
@@ -53,8 +54,9 @@ WAVE_BAND = 0.5
 
 
 def trace_figures(over, replicates, steady_after):
-    """WF rudder std [deg] (above 0.3 rad/s, and above ``WAVE_BAND`` only) and the share of the
-    sway drift velocity's variance below 0.05 rad/s, over the replicates' steady part."""
+    """WF rudder std [deg] (above 0.3 rad/s, and above ``WAVE_BAND`` only), the half-width of the
+    former's 95 % confidence interval over the replicates [deg], and the share of the sway drift
+    velocity's variance below 0.05 rad/s, over the replicates' steady part."""
     tr = api.trace(over, replicates=replicates)
     wf, wave, lo, tot = [], [], 0.0, 0.0
     for _, g in tr.groupby("replicate"):
@@ -65,7 +67,8 @@ def trace_figures(over, replicates, steady_after):
         v = g.v.to_numpy()
         lo += band_std(v, dt, 1e-9, 0.05) ** 2
         tot += band_std(v, dt, 1e-9) ** 2
-    return float(np.mean(wf)), float(np.mean(wave)), lo / tot if tot > 0 else np.nan
+    ci = 1.96 * float(np.std(wf, ddof=1)) / np.sqrt(len(wf)) if len(wf) > 1 else np.nan
+    return float(np.mean(wf)), float(np.mean(wave)), ci, lo / tot if tot > 0 else np.nan
 
 
 def filter_figures(over):
@@ -102,15 +105,41 @@ def filter_structure_best(over, grid=STRUCTURE):
     return best
 
 
+#: a Kalman design whose low-frequency part does not overshoot (|psi_hat/psi| <= 1.05 below
+#: 0.3 rad/s): a heading random walk beside the Nomoto model, trusting the model's rate and bias
+#: more (wave_filter.heading_noise, .rate_noise, .bias_noise); ``flat_filter_figures``
+FLAT = ["wave_filter.heading_noise=3e-4", "wave_filter.rate_noise=1e-6", "wave_filter.bias_noise=2e-6"]
+
+
+def flat_filter_figures(base):
+    """The ``FLAT`` design against the default one: its |psi_hat/psi| (as ``filter_figures``) and,
+    in the loop with the same gains, the sea's cross-track RMS and rudder travel and the heading
+    estimate's mean error [deg] over the steady part of four replicates (the bias it has no time to
+    learn: the mean drift moment)."""
+    out = {f"flat_{k}": v for k, v in filter_figures([*base, *FLAT]).items()}
+    w = wear(api.simulate([*base, *FLAT], workers=2))
+    out["flat_sea_xte_rms_m"], out["flat_sea_rudder_travel_deg"] = w["xte_rms_m"], w["rudder_travel_deg"]
+    for name, o in (("default", []), ("flat", FLAT)):
+        tr = api.trace([*base, *o], replicates=[0, 1, 2, 3])
+        tr = tr[tr.t > float(api.compose(base).metrics.steady_after)]
+        out[f"{name}_heading_estimate_bias_deg"] = float(np.rad2deg(wrap(tr.psi_hat - tr.psi).mean()))
+    return out
+
+
 def calm_figures(base, ideal):
     """What sets calm water's wear and error: ideal sensors without the autopilot's deadbands, and
-    with them; compass and rate-gyro noise alone (no GNSS error, no deadbands); the slow GNSS error
-    alone (its cross-track RMS over that with ideal sensors, ``ideal``)."""
+    with them; compass and rate-gyro noise alone (no GNSS error, no deadbands); the marine sensors
+    without the rudder deadband (the yaw deadband kept); the slow GNSS error alone (its cross-track
+    RMS over that with ideal sensors, ``ideal``)."""
     calm = [*base, "waves.Hs=0"]
     no_db = ["autopilot.yaw_deadband_deg=0", "autopilot.rudder_deadband_deg=0"]
     no_gnss = ["sensors.position_gm_std=0", "sensors.position_std=0"]
     only_gm = ["sensors.heading_std_deg=0", "sensors.rate_std_deg_s=0", "sensors.position_std=0"]
-    cases = {"ideal_no_deadbands": ["sensors=ideal", *no_db], "compass_gyro_no_deadbands": [*no_gnss, *no_db]}
+    cases = {
+        "ideal_no_deadbands": ["sensors=ideal", *no_db],
+        "compass_gyro_no_deadbands": [*no_gnss, *no_db],
+        "no_rudder_deadband": ["autopilot.rudder_deadband_deg=0"],
+    }
     out = {}
     for name, o in cases.items():
         w = wear(api.simulate([*calm, *o], workers=2))
@@ -132,6 +161,32 @@ def hold_figures(base):
     return out
 
 
+def calm_fronts(tune: Path, runs: int, duration: float) -> pd.DataFrame:
+    """Calm-water wear of every held-out Pareto point of the tuning in ``tune`` (its fronts.csv and
+    trials.csv): whether some tuning of some controller meets the calm-water travel target, and at
+    what tracking in the sea (the front's held-out cross-track RMS beside it)."""
+    from pipelines.tune import gains_of, problem
+
+    fronts, trials = pd.read_csv(tune / "fronts.csv"), pd.read_csv(tune / "trials.csv")
+    out = []
+    for name, front in fronts.groupby("controller", sort=False):
+        params = trials[trials.controller == name].set_index("trial").loc[front.trial]
+        _, _, _, fixed = problem(name)
+        over = [f"controller={name}", "tuning=none", *fixed, "waves.Hs=0"]
+        over += [f"mc.runs={runs}", f"sim.duration={duration}", f"metrics.steady_after={duration / 2}"]
+        rep = api.candidates([gains_of(r) for _, r in params.iterrows()], over)
+        calm = rep.groupby("candidate").agg(
+            calm_failure_fraction=("status", lambda s: float((s == "diverged").mean())),
+            calm_rudder_travel_deg=("rudder_travel_deg", "mean"),
+            calm_rudder_reversals=("rudder_reversals", "mean"),
+            calm_xte_rms_m=("xte_rms_m", "mean"),
+        )
+        keep = front[["controller", "trial", "xte_rms_m", "rudder_travel_deg", "failure_rate"]].reset_index(drop=True)
+        keep.columns = ["controller", "trial", "sea_xte_rms_m", "sea_rudder_travel_deg", "sea_failure_rate"]
+        out.append(pd.concat([keep, calm.reset_index(drop=True)], axis=1))
+    return pd.concat(out, ignore_index=True)
+
+
 def wear(df):
     ok = df[df.status != "diverged"]
     return {
@@ -148,18 +203,33 @@ def main(argv=None):
     ap.add_argument("--quick", action="store_true", help="4 runs of 120 s, 2 filter settings, 2 cases: a smoke run")
     ap.add_argument("--runs", type=int, default=16)
     ap.add_argument("--out", type=Path, default=OUT)
+    ap.add_argument(
+        "--fronts",
+        type=Path,
+        metavar="TUNE_DIR",
+        help="instead: calm-water wear of every Pareto point of that tuning (results/tune) -> calm_fronts.csv",
+    )
     a = ap.parse_args(argv)
     runs, duration = (4, 120.0) if a.quick else (a.runs, 600.0)
+    if a.fronts:
+        df = calm_fronts(a.fronts, runs, duration)
+        a.out.mkdir(parents=True, exist_ok=True)
+        df.to_csv(a.out / "calm_fronts.csv", index=False)
+        with pd.option_context("display.float_format", "{:.4g}".format, "display.width", 160, "display.max_rows", 500):
+            print(df)
+        print(f"wrote {a.out / 'calm_fronts.csv'}")
+        return
     base = [f"mc.runs={runs}", f"sim.duration={duration}", f"metrics.steady_after={duration / 2}"]
     rows = []
     for name, over in list(CASES.items())[: 2 if a.quick else None]:
         row = {"case": name, "runs": runs, "duration_s": duration}
         sea = api.simulate([*base, *over], workers=2)
         row.update({f"sea_{k}": v for k, v in wear(sea).items()})
-        wf, wave, _ = trace_figures([*base, *over], [0, 1, 2, 3], duration / 2)
+        wf, wave, ci, _ = trace_figures([*base, *over], list(range(runs)), duration / 2)
         # the drift's spectrum needs a long record: 0.05 rad/s is a period of 126 s
         *_, slow = trace_figures([*over, f"sim.duration={4 * duration}"], [0, 1, 2, 3], duration / 2)
-        row["wf_rudder_std_deg"], row["wf_rudder_std_wave_band_deg"], row["drift_var_below_0.05"] = wf, wave, slow
+        row["wf_rudder_std_deg"], row["wf_rudder_std_deg_ci95"], row["wf_rudder_std_wave_band_deg"] = wf, ci, wave
+        row["drift_var_below_0.05"] = slow
         calm = wear(api.simulate([*base, *over, "waves.Hs=0"], workers=2))
         ideal = wear(api.simulate([*base, *over, "waves.Hs=0", "sensors=ideal"], workers=2))
         row.update({f"calm_{k}": v for k, v in calm.items()})
@@ -169,6 +239,7 @@ def main(argv=None):
         row.update(calm_figures([*base, *over], ideal["xte_rms_m"]))
         row.update(hold_figures([*base, *over]))
         row.update(filter_figures([*base, *over]))
+        row.update(flat_filter_figures([*base, *over]))
         grid = STRUCTURE[:2] if a.quick else STRUCTURE
         row["filter_structure_best_below_0.3"] = filter_structure_best([*base, *over], grid)
         pid = {f: wear(api.simulate([*base, *over, "controller=pid", *o], workers=2)) for f, o in FILTERS.items()}

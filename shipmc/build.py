@@ -309,7 +309,7 @@ def autopilot_inputs(cfg, ship, sea: SeaState, physical: bool, psi_course, seed,
         return sensors, NotchWaveFilter(w0, cfg.sim.Ts)
     noise = (cfg.sim.Ts, spec.heading_std, spec.rate_std)
     f = cfg.wave_filter
-    design = dict(lam=f.damping, s_r=f.rate_noise, s_b=f.bias_noise)
+    design = dict(lam=f.damping, s_r=f.rate_noise, s_b=f.bias_noise, s_psi=f.heading_noise)
     hull = hull_model(cfg, ship) if physical else None
     if f.model == "lowpass":
         psi_w_std = expected_loads(sea, ship, beta, hull=hull)["psi_w_std"] if physical else 0.0

@@ -202,10 +202,12 @@ class WaveFilterConf:
     kind: WaveFilterKind = WaveFilterKind.none
     model: WaveModel = WaveModel.lowpass  # kind=kalman
     # kind=kalman, the design's noise model (shipmc/wavefilter.py): relative damping lam of the WF
-    # yaw model, intensity s_r of the yaw-rate noise, s_b of the rudder bias (null: the model's own)
+    # yaw model, intensity s_r of the yaw-rate noise, s_b of the rudder bias (null: the model's own),
+    # s_psi of a heading random walk beside the Nomoto model (0: none)
     damping: A[float, between(0.01, 2)] = KalmanWaveFilter.lam
     rate_noise: A[float, between(0, 1, "rad/s^2/sqrt(Hz)", lo_open=True)] = KalmanWaveFilter.s_r
     bias_noise: A[float | None, between(0, 1, "rad/sqrt(s)", "or null: the model's", lo_open=True)] = None
+    heading_noise: A[float, between(0, 1, "rad/sqrt(s)")] = KalmanWaveFilter.s_psi
 
 
 @dataclass

@@ -41,6 +41,11 @@ physical quantities in every design, so a change of design does not jump the est
 default job's course: |psi_hat/psi| = 0.013 at w0, 0.074 at 3 rad/s, but 1.72 at 0.1 rad/s (the
 LF part of the filter, Nomoto plus bias, overshoots; ``python -m pipelines.seacheck``).
 
+``wave_filter.heading_noise`` s_psi [rad/sqrt(s)] (0 by default, either form) adds a heading random
+walk beside the Nomoto model, psi' = r + s_psi w_psi.  With the model's rate and bias trusted more
+it removes that overshoot (1.02 below 0.3 rad/s), but the bias then learns the mean drift moment
+too slowly: the heading estimate is biased by degrees in waves (``pipelines.seacheck``, ``FLAT``).
+
 ``notch``: a notch at w0 (damping 0.1 of the zeros, 1 of the poles: 20 dB deep and wide, since
 the encounter frequency moves with the heading) in series with a first-order low-pass at 1.2 w0
 (``NOTCH_LOWPASS``) on heading and rate, discretised by Tustin's rule with prewarping at w0.
@@ -109,7 +114,7 @@ class KalmanWaveFilter:
     grid point nearest to the relative direction wrap(theta_w - psi_hat) of its own heading
     estimate (``theta_w`` [rad], the direction the waves travel towards)."""
 
-    lam, s_r = 0.1, 1e-5
+    lam, s_r, s_psi = 0.1, 1e-5, 0.0
     S_B = {"lowpass": 2e-3, "bandpass": BANDPASS_S_B}
 
     def __init__(
@@ -127,11 +132,13 @@ class KalmanWaveFilter:
         lam=None,
         s_r=None,
         s_b=None,
+        s_psi=None,
     ):
         w0, psi_w_std = np.atleast_1d(w0), np.atleast_1d(psi_w_std)
         self.lam = self.lam if lam is None else lam
         self.s_r = self.s_r if s_r is None else s_r
         self.s_b = self.S_B[form] if s_b is None else s_b
+        self.s_psi = self.s_psi if s_psi is None else s_psi
         self.R = np.diag([max(heading_std, HEADING_FLOOR) ** 2, max(rate_std, RATE_FLOOR) ** 2])
         grid = [self._design(K, T, w, sd, Ts, form) for w, sd in zip(w0, psi_w_std, strict=True)]
         self.n_w = grid[0]["C"].shape[1] - 3  # WF states before psi, r, b
@@ -161,8 +168,8 @@ class KalmanWaveFilter:
         A[i + 1, i + 1], A[i + 1, i + 2] = -1 / T, K / T
         B = np.zeros(n)
         B[i + 1] = K / T
-        G = np.zeros((n, 3))  # noise inputs: WF, yaw rate, bias
-        G[:nw, 0], G[i + 1, 1], G[i + 2, 2] = Bw, self.s_r, self.s_b
+        G = np.zeros((n, 4))  # noise inputs: WF, yaw rate, bias, heading
+        G[:nw, 0], G[i + 1, 1], G[i + 2, 2], G[i, 3] = Bw, self.s_r, self.s_b, self.s_psi
         Phi, Gamma, Qd = discretise(A, B, G @ G.T, Ts)
         C = np.zeros((2, n))
         C[0, :nw], C[0, i] = c_psi, 1.0

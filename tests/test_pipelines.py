@@ -104,6 +104,25 @@ def test_sea_study_pipeline(tmp_path):
         assert (tmp_path / f).exists()
 
 
+def test_sea_checks_calm_water_scan_of_a_tunings_fronts(tmp_path):
+    """--fronts: every front point of a tuning (here one PID point and one of ESO-BFTSM, in its own
+    files) run in calm water, its sea metrics beside."""
+    from pipelines.seacheck import calm_fronts
+
+    trials = pd.DataFrame(
+        {"controller": ["pid", "eso_bftsm"], "trial": [3, 7], "gain.wn": [0.05, np.nan], "gain.c1": [np.nan, 0.05]}
+    )
+    fronts = pd.DataFrame(
+        {"controller": ["pid", "eso_bftsm"], "trial": [3, 7], "xte_rms_m": [9.0, 8.0]}
+        | {"rudder_travel_deg": [300.0, 310.0], "failure_rate": [0.0, 0.0]}
+    )
+    trials.to_csv(tmp_path / "trials.csv", index=False)
+    fronts.to_csv(tmp_path / "fronts.csv", index=False)
+    df = calm_fronts(tmp_path, runs=2, duration=60.0)
+    assert list(df.controller) == ["pid", "eso_bftsm"] and list(df.sea_xte_rms_m) == [9.0, 8.0]
+    assert (df.calm_rudder_travel_deg > 0).all() and (df.calm_failure_fraction == 0).all()
+
+
 def test_sea_check_pipeline(tmp_path):
     run("pipelines.seacheck", "--quick", "--out", str(tmp_path))
     df = pd.read_csv(tmp_path / "seacheck.csv", index_col=0)
@@ -123,6 +142,12 @@ def test_sea_check_pipeline(tmp_path):
     calm = [k for k in num.index if k.startswith("calm_") and "no_deadbands" in k] + ["calm_gm_only_xte_over_ideal"]
     assert len(calm) == 7 and np.isfinite(num.loc[calm]).all().all()
     assert np.isfinite(num.loc[[k for k in num.index if "_hold_" in k]]).all().all()
+    assert np.isfinite(num.loc[["wf_rudder_std_deg_ci95", "calm_no_rudder_deadband_travel_deg"]]).all().all()
+    # the flat design passes slow heading without overshoot, and then has a heading bias it cannot learn
+    assert num.at["flat_filter_max_below_0.3", "default"] < min(1.05, num.at["filter_max_below_0.3", "default"])
+    assert abs(num.at["flat_heading_estimate_bias_deg", "default"]) > abs(
+        num.at["default_heading_estimate_bias_deg", "default"]
+    )
     # the S175's mean drift is larger than the box's and rises with Hs
     for k in ("mean_yaw_drift_pct_authority", "mean_sway_drift_m_s"):
         assert num.at[f"{k}_hs6", "default"] > num.at[f"{k}_hs3", "default"] > num.at[f"{k}_hs3", "first pass"]

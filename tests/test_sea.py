@@ -177,12 +177,14 @@ def _sqrtm(P):
     return V * np.sqrt(np.clip(w, 0, None))
 
 
-@pytest.mark.parametrize("form", ["lowpass", "bandpass"])
-def test_kalman_wave_filter_is_consistent_on_its_own_model(form):
+@pytest.mark.parametrize("form,s_psi", [("lowpass", None), ("bandpass", None), ("bandpass", 3e-4)])
+def test_kalman_wave_filter_is_consistent_on_its_own_model(form, s_psi):
     """Data from the filter's own discrete model, 4000 independent replicates: at several steps
     the replicate-averaged normalised estimation error (NEES, n dof) and innovation (NIS, 2 dof)
-    lie in their 99 % chi-square intervals."""
-    kf = KalmanWaveFilter(SHIP.K, SHIP.T, 0.8, np.deg2rad(0.3), 0.1, np.deg2rad(0.1), np.deg2rad(0.02), form=form)
+    lie in their 99 % chi-square intervals (also with a heading random walk in the model)."""
+    kf = KalmanWaveFilter(
+        SHIP.K, SHIP.T, 0.8, np.deg2rad(0.3), 0.1, np.deg2rad(0.1), np.deg2rad(0.02), form=form, s_psi=s_psi
+    )
     M, n = 4000, kf.Phi.shape[0]
     rng = np.random.default_rng(3)
     Lq, Lr = _sqrtm(kf.Qd), _sqrtm(kf.R)
@@ -265,6 +267,20 @@ def test_the_band_pass_filter_removes_the_encounter_band_and_passes_slow_heading
     assert r[1:4].max() < 0.1 and r[4] < 0.3
 
 
+def test_a_heading_random_walk_removes_the_filters_low_frequency_overshoot():
+    """The default design's low-frequency part (Nomoto plus bias) overshoots a slow heading motion
+    it cannot explain by the rudder; with a heading random walk beside the model (and the model's
+    rate and bias trusted more, pipelines.seacheck's FLAT design) it passes it within 5 %, and
+    still removes the encounter band (< 0.1) and 3 rad/s (< 0.3)."""
+    from pipelines.seacheck import FLAT
+
+    low, band = np.linspace(0.01, 0.3, 30), np.linspace(0.7, 1.3, 13)
+    default = api.wave_filter_response([], low).max()
+    flat = api.wave_filter_response(FLAT, [*low, 3.0])
+    assert default > 1.3 and flat[:-1].max() < 1.05 and flat[-1] < 0.3
+    assert api.wave_filter_response(FLAT, band, relative=True).max() < 0.1
+
+
 @pytest.mark.slow  # over 2 s: six compositions
 def test_the_filters_design_settings_trade_wave_removal_for_slow_heading():
     """wave_filter.rate_noise is the design's trust in the rate gyro: more of it lets the filter
@@ -278,7 +294,9 @@ def test_the_filters_design_settings_trade_wave_removal_for_slow_heading():
     low, wave = np.array(out).T
     assert (np.diff(low) < 0).all() and (np.diff(wave) > 0).all()
     kf = build.build_loop(shipmc.compose([]), [0]).wave_filter
-    assert (kf.lam, kf.s_r, kf.s_b) == (KalmanWaveFilter.lam, KalmanWaveFilter.s_r, KalmanWaveFilter.S_B["bandpass"])
+    assert (kf.lam, kf.s_r, kf.s_b, kf.s_psi) == (
+        KalmanWaveFilter.lam, KalmanWaveFilter.s_r, KalmanWaveFilter.S_B["bandpass"], KalmanWaveFilter.s_psi
+    )  # fmt: skip
 
 
 #: ESO-BFTSM's gains tuned with the held rudder deadband (conf/tuned/physical/eso_bftsm.yaml at d3ce1fc)
