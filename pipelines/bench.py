@@ -518,10 +518,11 @@ def main(argv=None):
         cfg = cfg_of(preset, *over, f"sim.duration={dur}", "mc.runs=4096", "mc.batch=4096")
         _, wall, thr = timed(cfg, 4096, repeat=3)
         add(preset, what, 4096, 1, thr, wall)
-    if not args.quick:
-        cfg = cfg_of("robust", "mc.runs=10000")  # the default mc.batch (4096): chunks of 2500, two rounds
-        _, wall, thr = timed(cfg, 10000, workers=cores)
-        add("robust", "10000 replicates x 600 s", cfg.mc.batch, cores, thr, wall)
+    if not args.quick:  # issue #31's figure for the default preset, and the robust one beside it
+        for preset in ("physical", "robust"):
+            cfg = cfg_of(preset, "mc.runs=10000")  # the default mc.batch (4096): chunks of 2500, two rounds
+            _, wall, thr = timed(cfg, 10000, workers=cores)
+            add(preset, "10000 replicates x 600 s", cfg.mc.batch, cores, thr, wall)
     df = pd.DataFrame(rows)
     OUT.mkdir(parents=True, exist_ok=True)
     df.to_csv(OUT / ("bench_quick.csv" if args.quick else "bench.csv"), index=False)
