@@ -13,6 +13,10 @@ its structure reaches (``filter_structure_best``), PID with the notch against PI
 filter (each with the gains tuned with it), waves at 45 deg (stern-quartering on the mean course)
 with the box's encounter floor at 0.02 and 0.15 rad/s, and the mean drift at Hs 3 and 6 m
 (``shipmc.api.expected_loads``).  Writes results/seacheck/seacheck.csv and prints it.
+
+``--fronts DIR`` instead runs every held-out Pareto point of the tuning in DIR (results/tune) in
+calm water (``calm_fronts``, calm_fronts.csv); with ``--every-trial`` every trial of its search
+that never diverged (calm_trials.csv).
 """
 
 from __future__ import annotations
@@ -161,15 +165,20 @@ def hold_figures(base):
     return out
 
 
-def calm_fronts(tune: Path, runs: int, duration: float) -> pd.DataFrame:
+def calm_fronts(tune: Path, runs: int, duration: float, every_trial: bool = False) -> pd.DataFrame:
     """Calm-water wear of every held-out Pareto point of the tuning in ``tune`` (its fronts.csv and
-    trials.csv): whether some tuning of some controller meets the calm-water travel target, and at
-    what tracking in the sea (the front's held-out cross-track RMS beside it)."""
+    trials.csv), the front's held-out sea metrics beside; with ``every_trial`` of every trial the
+    search ran that never diverged, its training sea metrics beside: whether some tuning of some
+    controller meets the calm-water travel target, and at what tracking in the sea."""
     from pipelines.tune import gains_of, problem
 
-    fronts, trials = pd.read_csv(tune / "fronts.csv"), pd.read_csv(tune / "trials.csv")
+    trials = pd.read_csv(tune / "trials.csv")
+    if every_trial:
+        points = trials[trials.n_diverged == 0].assign(failure_rate=0.0)
+    else:
+        points = pd.read_csv(tune / "fronts.csv")
     out = []
-    for name, front in fronts.groupby("controller", sort=False):
+    for name, front in points.groupby("controller", sort=False):
         params = trials[trials.controller == name].set_index("trial").loc[front.trial]
         _, _, _, fixed = problem(name)
         over = [f"controller={name}", "tuning=none", *fixed, "waves.Hs=0"]
@@ -183,6 +192,7 @@ def calm_fronts(tune: Path, runs: int, duration: float) -> pd.DataFrame:
         )
         keep = front[["controller", "trial", "xte_rms_m", "rudder_travel_deg", "failure_rate"]].reset_index(drop=True)
         keep.columns = ["controller", "trial", "sea_xte_rms_m", "sea_rudder_travel_deg", "sea_failure_rate"]
+        keep.insert(2, "sea_replicates", "training" if every_trial else "held-out")
         out.append(pd.concat([keep, calm.reset_index(drop=True)], axis=1))
     return pd.concat(out, ignore_index=True)
 
@@ -209,15 +219,19 @@ def main(argv=None):
         metavar="TUNE_DIR",
         help="instead: calm-water wear of every Pareto point of that tuning (results/tune) -> calm_fronts.csv",
     )
+    ap.add_argument(
+        "--every-trial", action="store_true", help="with --fronts: every trial, not only the fronts -> calm_trials.csv"
+    )
     a = ap.parse_args(argv)
     runs, duration = (4, 120.0) if a.quick else (a.runs, 600.0)
     if a.fronts:
-        df = calm_fronts(a.fronts, runs, duration)
+        df = calm_fronts(a.fronts, runs, duration, a.every_trial)
         a.out.mkdir(parents=True, exist_ok=True)
-        df.to_csv(a.out / "calm_fronts.csv", index=False)
-        with pd.option_context("display.float_format", "{:.4g}".format, "display.width", 160, "display.max_rows", 500):
+        path = a.out / ("calm_trials.csv" if a.every_trial else "calm_fronts.csv")
+        df.to_csv(path, index=False)
+        with pd.option_context("display.float_format", "{:.4g}".format, "display.width", 160, "display.max_rows", 40):
             print(df)
-        print(f"wrote {a.out / 'calm_fronts.csv'}")
+        print(f"wrote {path}")
         return
     base = [f"mc.runs={runs}", f"sim.duration={duration}", f"metrics.steady_after={duration / 2}"]
     rows = []

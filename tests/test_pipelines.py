@@ -106,11 +106,14 @@ def test_sea_study_pipeline(tmp_path):
 
 def test_sea_checks_calm_water_scan_of_a_tunings_fronts(tmp_path):
     """--fronts: every front point of a tuning (here one PID point and one of ESO-BFTSM, in its own
-    files) run in calm water, its sea metrics beside."""
+    files) run in calm water, its held-out sea metrics beside; --every-trial: every trial that never
+    diverged, its training sea metrics beside."""
     from pipelines.seacheck import calm_fronts
 
     trials = pd.DataFrame(
-        {"controller": ["pid", "eso_bftsm"], "trial": [3, 7], "gain.wn": [0.05, np.nan], "gain.c1": [np.nan, 0.05]}
+        {"controller": ["pid", "eso_bftsm", "pid"], "trial": [3, 7, 4], "gain.wn": [0.05, np.nan, 0.08]}
+        | {"gain.c1": [np.nan, 0.05, np.nan], "xte_rms_m": [9.5, 8.5, 12.0], "rudder_travel_deg": [290.0, 300.0, 250.0]}
+        | {"n_diverged": [0, 0, 1]}
     )
     fronts = pd.DataFrame(
         {"controller": ["pid", "eso_bftsm"], "trial": [3, 7], "xte_rms_m": [9.0, 8.0]}
@@ -121,6 +124,11 @@ def test_sea_checks_calm_water_scan_of_a_tunings_fronts(tmp_path):
     df = calm_fronts(tmp_path, runs=2, duration=60.0)
     assert list(df.controller) == ["pid", "eso_bftsm"] and list(df.sea_xte_rms_m) == [9.0, 8.0]
     assert (df.calm_rudder_travel_deg > 0).all() and (df.calm_failure_fraction == 0).all()
+    every = calm_fronts(tmp_path, runs=2, duration=60.0, every_trial=True)
+    assert list(every.trial) == [3, 7] and list(every.sea_xte_rms_m) == [9.5, 8.5]  # trial 4 diverged
+    assert set(every.sea_replicates) == {"training"}
+    # the same gains in the same calm water: the same calm figures either way
+    assert list(every.calm_rudder_travel_deg) == list(df.calm_rudder_travel_deg)
 
 
 def test_sea_check_pipeline(tmp_path):
