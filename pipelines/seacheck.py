@@ -58,21 +58,27 @@ WAVE_BAND = 0.5
 
 
 def trace_figures(over, replicates, steady_after):
-    """WF rudder std [deg] (above 0.3 rad/s, and above ``WAVE_BAND`` only), the half-width of the
-    former's 95 % confidence interval over the replicates [deg], and the share of the sway drift
-    velocity's variance below 0.05 rad/s, over the replicates' steady part."""
+    """Over the replicates' steady part: the WF rudder std [deg] above 0.3 rad/s (``wf``), the
+    half-width of its 95 % confidence interval over the replicates (``wf_ci95``), its part above
+    ``WAVE_BAND`` (``wave``), the share of the sway drift velocity's variance below 0.05 rad/s
+    (``slow``) and the heading estimate's mean error [deg] (``heading_bias``)."""
     tr = api.trace(over, replicates=replicates)
+    tr = tr[tr.t > steady_after]
     wf, wave, lo, tot = [], [], 0.0, 0.0
     for _, g in tr.groupby("replicate"):
-        g = g[g.t > steady_after]
         dt = float(g.t.iloc[1] - g.t.iloc[0])
         wf.append(np.rad2deg(band_std(g.delta.to_numpy(), dt, 0.3)))
         wave.append(np.rad2deg(band_std(g.delta.to_numpy(), dt, WAVE_BAND)))
         v = g.v.to_numpy()
         lo += band_std(v, dt, 1e-9, 0.05) ** 2
         tot += band_std(v, dt, 1e-9) ** 2
-    ci = 1.96 * float(np.std(wf, ddof=1)) / np.sqrt(len(wf)) if len(wf) > 1 else np.nan
-    return float(np.mean(wf)), float(np.mean(wave)), ci, lo / tot if tot > 0 else np.nan
+    return {
+        "wf": float(np.mean(wf)),
+        "wf_ci95": 1.96 * float(np.std(wf, ddof=1)) / np.sqrt(len(wf)) if len(wf) > 1 else np.nan,
+        "wave": float(np.mean(wave)),
+        "slow": lo / tot if tot > 0 else np.nan,
+        "heading_bias": float(np.rad2deg(wrap(tr.psi_hat.to_numpy() - tr.psi.to_numpy()).mean())),
+    }
 
 
 def filter_figures(over):
@@ -115,18 +121,14 @@ def filter_structure_best(over, grid=STRUCTURE):
 FLAT = ["wave_filter.heading_noise=3e-4", "wave_filter.rate_noise=1e-6", "wave_filter.bias_noise=2e-6"]
 
 
-def flat_filter_figures(base):
-    """The ``FLAT`` design against the default one: its |psi_hat/psi| (as ``filter_figures``) and,
-    in the loop with the same gains, the sea's cross-track RMS and rudder travel and the heading
-    estimate's mean error [deg] over the steady part of four replicates (the bias it has no time to
-    learn: the mean drift moment)."""
+def flat_filter_figures(base, replicates, steady_after):
+    """The ``FLAT`` design: its |psi_hat/psi| (as ``filter_figures``) and, in the loop with the same
+    gains, the sea's cross-track RMS and rudder travel and the heading estimate's mean error [deg]
+    over the replicates' steady part (the bias it has no time to learn: the mean drift moment)."""
     out = {f"flat_{k}": v for k, v in filter_figures([*base, *FLAT]).items()}
     w = wear(api.simulate([*base, *FLAT], workers=2))
     out["flat_sea_xte_rms_m"], out["flat_sea_rudder_travel_deg"] = w["xte_rms_m"], w["rudder_travel_deg"]
-    for name, o in (("default", []), ("flat", FLAT)):
-        tr = api.trace([*base, *o], replicates=[0, 1, 2, 3])
-        tr = tr[tr.t > float(api.compose(base).metrics.steady_after)]
-        out[f"{name}_heading_estimate_bias_deg"] = float(np.rad2deg(wrap(tr.psi_hat - tr.psi).mean()))
+    out["flat_heading_estimate_bias_deg"] = trace_figures([*base, *FLAT], replicates, steady_after)["heading_bias"]
     return out
 
 
@@ -239,11 +241,11 @@ def main(argv=None):
         row = {"case": name, "runs": runs, "duration_s": duration}
         sea = api.simulate([*base, *over], workers=2)
         row.update({f"sea_{k}": v for k, v in wear(sea).items()})
-        wf, wave, ci, _ = trace_figures([*base, *over], list(range(runs)), duration / 2)
+        tf = trace_figures([*base, *over], list(range(runs)), duration / 2)
         # the drift's spectrum needs a long record: 0.05 rad/s is a period of 126 s
-        *_, slow = trace_figures([*over, f"sim.duration={4 * duration}"], [0, 1, 2, 3], duration / 2)
-        row["wf_rudder_std_deg"], row["wf_rudder_std_deg_ci95"], row["wf_rudder_std_wave_band_deg"] = wf, ci, wave
-        row["drift_var_below_0.05"] = slow
+        slow = trace_figures([*over, f"sim.duration={4 * duration}"], [0, 1, 2, 3], duration / 2)["slow"]
+        row["wf_rudder_std_deg"], row["wf_rudder_std_deg_ci95"] = tf["wf"], tf["wf_ci95"]
+        row["wf_rudder_std_wave_band_deg"], row["drift_var_below_0.05"] = tf["wave"], slow
         calm = wear(api.simulate([*base, *over, "waves.Hs=0"], workers=2))
         ideal = wear(api.simulate([*base, *over, "waves.Hs=0", "sensors=ideal"], workers=2))
         row.update({f"calm_{k}": v for k, v in calm.items()})
@@ -253,7 +255,8 @@ def main(argv=None):
         row.update(calm_figures([*base, *over], ideal["xte_rms_m"]))
         row.update(hold_figures([*base, *over]))
         row.update(filter_figures([*base, *over]))
-        row.update(flat_filter_figures([*base, *over]))
+        row["default_heading_estimate_bias_deg"] = tf["heading_bias"]
+        row.update(flat_filter_figures([*base, *over], list(range(runs)), duration / 2))
         grid = STRUCTURE[:2] if a.quick else STRUCTURE
         row["filter_structure_best_below_0.3"] = filter_structure_best([*base, *over], grid)
         pid = {f: wear(api.simulate([*base, *over, "controller=pid", *o], workers=2)) for f, o in FILTERS.items()}
