@@ -76,7 +76,14 @@ def distributions(space: dict):
 
 
 def base_overrides(name: str, args, fixed) -> list[str]:
+    """The tuning problem of controller ``name``, without its replicates (``training`` and
+    ``held_out`` add theirs)."""
     return [f"controller={name}", "tuning=none", *fixed, *args.overrides]
+
+
+def training_overrides(name: str, args, fixed) -> list[str]:
+    """What every candidate is trained on: the problem on ``--runs`` replicates of ``--train-seed``."""
+    return [*base_overrides(name, args, fixed), f"mc.runs={args.runs}", f"mc.seed={args.train_seed}"]
 
 
 def objectives(df: pd.DataFrame) -> pd.DataFrame:
@@ -125,7 +132,10 @@ def study(name: str, args) -> pd.DataFrame:
         sampler=sampler(args, name, 0),
         load_if_exists=True,
     )
-    want = settings_of(args)
+    base = training_overrides(name, args, fixed)
+    # what the candidates run: a journal of trials trained otherwise (before --runs and --train-seed
+    # reached them, say) cannot be resumed into this study
+    want = {**settings_of(args), "training": base}
     have = st.user_attrs.get("settings")
     if have is None:
         st.set_user_attr("settings", want)
@@ -134,7 +144,6 @@ def study(name: str, args) -> pd.DataFrame:
         raise SystemExit(f"{args.out}/optuna.journal holds a {name} study with other settings ({diff}): another --out")
     for t in st.get_trials(deepcopy=False, states=(TrialState.RUNNING, TrialState.WAITING)):
         st.tell(t.number, state=TrialState.FAIL)  # cut off by an interruption: its generation is re-asked
-    base = base_overrides(name, args, fixed)
     t0, done0 = time.perf_counter(), None
     total = args.population * args.generations
     while (n_done := len(st.get_trials(deepcopy=False, states=(TrialState.COMPLETE,)))) < total:
@@ -377,26 +386,53 @@ def on_slurm(jobs, args):
     return [t.result() for t in tasks]
 
 
-def main(argv=None) -> None:
+def count(lo: int):
+    """An argparse type: a whole number >= ``lo``."""
+
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r}: expected a whole number >= {lo}") from None
+        if value < lo:
+            raise argparse.ArgumentTypeError(f"{value}: expected a whole number >= {lo}")
+        return value
+
+    return parse
+
+
+def positive(text: str) -> float:
+    """An argparse type: a finite number > 0."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r}: expected a number > 0") from None
+    if not np.isfinite(value) or value <= 0:
+        raise argparse.ArgumentTypeError(f"{value:g}: expected a finite number > 0")
+    return value
+
+
+def parse_args(argv=None) -> argparse.Namespace:
+    """The tuning's settings from the command line; ``--quick`` expanded."""
     ap = argparse.ArgumentParser(prog="python -m pipelines.tune", description=__doc__.split("\n")[0])
     ap.add_argument("--controllers", nargs="+", default=list(CONTROLLERS))
-    ap.add_argument("--population", type=int, default=16, help="candidates per NSGA-II generation")
-    ap.add_argument("--generations", type=int, default=8)
-    ap.add_argument("--runs", type=int, default=16, help="training replicates")
-    ap.add_argument("--train-seed", type=int, default=1000)
-    ap.add_argument("--heldout-runs", type=int, default=128)
-    ap.add_argument("--heldout-seed", type=int, default=2000)
-    ap.add_argument("--budget", type=float, default=400.0, help="rudder travel budget [deg per run]")
-    ap.add_argument("--seed", type=int, default=0, help="the samplers' seed")
+    ap.add_argument("--population", type=count(1), default=16, help="candidates per NSGA-II generation")
+    ap.add_argument("--generations", type=count(1), default=8)
+    ap.add_argument("--runs", type=count(1), default=16, help="training replicates")
+    ap.add_argument("--train-seed", type=count(0), default=1000)
+    ap.add_argument("--heldout-runs", type=count(1), default=128)
+    ap.add_argument("--heldout-seed", type=count(0), default=2000)
+    ap.add_argument("--budget", type=positive, default=400.0, help="rudder travel budget [deg per run]")
+    ap.add_argument("--seed", type=count(0), default=0, help="the samplers' seed")
     ap.add_argument(
         "--w0-below-waves",
         action="store_true",
         help="search every ESO's bandwidth only up to a third of the peak encounter frequency (the advisory's limit)",
     )
-    ap.add_argument("--workers", type=int, default=CORES, help="controllers' studies in parallel (local)")
+    ap.add_argument("--workers", type=count(1), default=CORES, help="controllers' studies in parallel (local)")
     ap.add_argument("--launcher", choices=("local", "slurm"), default="local", help="slurm: one array task a study")
     ap.add_argument("--partition", default=None, help="Slurm partition (default: the cluster's)")
-    ap.add_argument("--slurm-timeout", type=int, default=240, help="minutes per Slurm task")
+    ap.add_argument("--slurm-timeout", type=count(1), default=240, help="minutes per Slurm task")
     ap.add_argument("--out", type=Path, default=ROOT / "results" / "tune")
     ap.add_argument("--presets", type=Path, default=PRESETS, help="where the tuned presets go")
     ap.add_argument("--quick", action="store_true", help="a tiny tuning (60 s runs, 4 x 2 trials): a check")
@@ -407,9 +443,21 @@ def main(argv=None) -> None:
     )
     ap.add_argument("overrides", nargs="*", help="shipmc overrides applied to every run (e.g. waves.Hs=5)")
     args = ap.parse_args(argv)
+    for o in args.overrides:  # the replicates are the tuning's own settings, not an override's
+        key = o.split("=", 1)[0].lstrip("+~")
+        if key in ("mc.runs", "mc.seed"):
+            ap.error(
+                f"{o}: the training replicates are set by --runs and --train-seed, the held-out ones by "
+                "--heldout-runs and --heldout-seed"
+            )
     if args.quick:
         args.population, args.generations, args.runs, args.heldout_runs = 4, 2, 2, 4
         args.overrides = ["sim.duration=60", *args.overrides]
+    return args
+
+
+def main(argv=None) -> None:
+    args = parse_args(argv)
     if args.from_csv:  # the report of a finished tuning again (new labels, say), nothing re-run
         trials, heldout, selected = (pd.read_csv(args.out / f) for f in ("trials.csv", "fronts.csv", "selected.csv"))
         report_files(trials, heldout, selected, args)

@@ -161,6 +161,38 @@ def _trials(out, name):
     return [(t.params, t.values) for t in done]
 
 
+def _trained(tmp_path, seed: int) -> pd.DataFrame:
+    """Two PID trials trained on 3 replicates of ``seed``, 20 s each."""
+    argv = ["--population", "2", "--generations", "1", "--runs", "3", "--train-seed", str(seed)]
+    args = tune.parse_args([*argv, "--out", str(tmp_path / f"s{seed}"), "sim.duration=20"])
+    args.out.mkdir()
+    return tune.study("pid", args)
+
+
+def test_a_trial_is_trained_on_the_runs_and_seed_it_records(tmp_path):
+    a, b = _trained(tmp_path, 5), _trained(tmp_path, 6)
+    gains = [tune.gains_of(r) for _, r in a.iterrows()]
+    assert gains == [tune.gains_of(r) for _, r in b.iterrows()]  # the sampler's seed, not the training's
+    fixed = tune.problem("pid")[3]
+    for seed, trials in ((5, a), (6, b)):
+        direct = api.candidates(
+            gains, ["controller=pid", "tuning=none", *fixed, "mc.runs=3", f"mc.seed={seed}", "sim.duration=20"]
+        )
+        assert direct.groupby("candidate").size().tolist() == [3, 3]
+        want = tune.objectives(direct)
+        np.testing.assert_array_equal(trials[list(tune.OBJECTIVES)].to_numpy(), want[list(tune.OBJECTIVES)].to_numpy())
+    assert not np.array_equal(a.xte_rms_m, b.xte_rms_m)
+
+
+def test_the_tuner_refuses_replicates_given_as_overrides_and_counts_below_one(capsys):
+    for argv in (["mc.seed=3"], ["--runs", "0"], ["--population", "-1"], ["--budget", "-10"]):
+        with pytest.raises(SystemExit) as e:
+            tune.parse_args(argv)
+        assert e.value.code == 2
+    err = capsys.readouterr().err
+    assert "--runs and --train-seed" in err and "expected a whole number >= 1" in err and "number > 0" in err
+
+
 TINY = ["--controllers", "pid", "--population", "4", "--generations", "2", "--runs", "2", "--heldout-runs", "2"]
 TINY += ["--workers", "1", "sim.duration=20"]
 
