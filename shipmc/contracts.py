@@ -77,6 +77,56 @@ class Signals:
     psi_w: Any = None  #: the wave-frequency part of the true heading [rad] (physical sea)
 
 
+#: the fields of :class:`Signals` the autopilot decides at a sample (guidance, estimates, law,
+#: order), as against the kinematics of the pose it was computed at: what the metrics' signals on
+#: the true pose take over from the autopilot's (``integrator.Sampled``)
+DECISIONS = ("psi_d", "psi_d_dot", "dg", "r_hat", "h_hat", "delta_E", "dc", "extras", "delta")
+
+
+@dataclass(slots=True)
+class Loads:
+    """The environment's loads on the truth plant (the sea through the hull, the wind on it), held
+    over one integration step: what :meth:`shipmc.vessel.Truth.rates` takes beside the rudder and
+    the yaw forcing.  Arrays (N,); None where no source gives that load."""
+
+    w: Any = None  #: yaw load as an acceleration [rad/s^2] (each source divides by its own inertia)
+    Y: Any = None  #: sway force [N] (a plant with a sway state)
+    X: Any = None  #: surge force [N] (passed to a 3-DOF plant as ``rates(..., X=)``)
+    v_drift: Any = None  #: quasi-static drift velocity across the heading [m/s] (a yaw-only plant)
+
+    def __add__(self, other: Loads) -> Loads:
+        """Both sources' loads, field by field (a field None on one side is the other's)."""
+
+        def plus(a, b):
+            return b if a is None else a if b is None else a + b
+
+        return Loads(
+            plus(self.w, other.w), plus(self.Y, other.Y), plus(self.X, other.X), plus(self.v_drift, other.v_drift)
+        )
+
+
+@runtime_checkable
+class Sea(Protocol):
+    """A sea that acts through the hull (``waves.sea``; ``shipmc.sea.PhysicalSea``): per step the
+    loads on the ship at its state and the wave-frequency (WF) motion added to the low-frequency one.
+
+    Built by ``shipmc.build`` with keyword arguments ``real`` (``waves.Realisation``), ``ship``
+    (the nominal ``vessel.Ship``), ``theta_w`` [rad] (the direction the waves travel towards) and
+    ``dt`` [s], beside its config node's own parameters."""
+
+    psi_w: Any  #: WF yaw [rad] at the last update, (N,)
+    r_w: Any  #: WF yaw rate [rad/s]
+    eta: Any  #: wave elevation at the ship [m]
+
+    def update(self, X, t: float, gain) -> Loads:
+        """The loads at the state X (rows x, y, psi, ...) and time t [s], the sea's build-up
+        ``gain`` [-] applied; updates ``psi_w``, ``r_w`` and ``eta``."""
+
+    def wf_yaw_std(self, sea, betas):
+        """Standard deviation [rad] of the WF yaw of the sea state ``sea`` (``waves.SeaState``)
+        at each relative wave direction of ``betas`` [rad]: what the wave filter's design needs."""
+
+
 @runtime_checkable
 class Controller(Protocol):
     """Heading controller: delta_E from the desired heading and the measured or estimated state.
@@ -175,9 +225,10 @@ class ManoeuvringModel(Protocol):
 
     def rates(self, q, r, delta, w, Y) -> tuple[np.ndarray, np.ndarray]:
         """(q' (n_states, N), r' [rad/s^2]) from the plant states q, r [rad/s], delta [rad], the yaw
-        disturbance w [rad/s^2] and the sway drift force Y [N] (None when there is none).  Only a
-        replay with wind (``Truth.hold_loads``) passes an external surge force as the keyword
-        ``X`` [N]: a plant that takes it moves with the wind's drag too."""
+        disturbance w [rad/s^2] (the loads' yaw included) and the sway force Y [N] of the
+        environment's :class:`Loads` (None when there is none).  Where the loads have a surge
+        force (the wind on the hull) it is passed as the keyword ``X`` [N]: a plant that takes it
+        moves with the wind's drag too."""
 
 
 @runtime_checkable

@@ -27,21 +27,10 @@ class Forcing:
         self.active = self.c.size > 0 and np.any(self.c != 0)
         self.half, self.ramp, self.k = 0.5 * dt, ramp, 0
         self._cached = (-1, None)
-        self._extra = None
 
     def gain(self):
         t = self.k * self.half
         return 0.5 * (1 - np.cos(np.pi * t / self.ramp)) if t < self.ramp else 1.0
-
-    @property
-    def extra(self):
-        """A load added to w, held until set again (the physical sea's drift) [rad/s^2]."""
-        return self._extra
-
-    @extra.setter
-    def extra(self, v):
-        self._extra = v
-        self._cached = (-1, None)
 
     def value(self):
         """w at the current half step, computed once per half step (stage 4 and the next
@@ -49,8 +38,6 @@ class Forcing:
         if self._cached[0] != self.k:
             g = self.gain()
             w = g * self.mean if not self.active else g * (self.mean + np.einsum("ij,ij->i", self.c, self.Z.real))
-            if self._extra is not None:
-                w = w + self._extra
             self._cached = (self.k, w)
         return self._cached[1]
 

@@ -15,11 +15,12 @@ and ``sim.scheme``:
     the scheme runs in its stiff, order-reduced regime: it converges, but not at fourth order
     (``python -m pipelines.bench --accuracy`` measures it against a fine reference).
 ``Sampled`` (``mode=sampled``)
-    a digital autopilot at sample time Ts (a whole multiple of dt): position, heading, yaw rate
-    and rudder angle are sampled, the command is held (zero-order hold) between samples, the ESO
-    is the discrete current-estimator ESO (``observer``), guidance and controller states advance
-    by forward Euler over Ts; the plant is integrated by RK4 at dt between samples.
+    a digital autopilot (``shipmc.autopilot``) at sample time Ts (a whole multiple of dt): it
+    samples the sensors, decides the order and holds it (zero-order hold) between samples; the
+    plant is integrated by RK4 at dt between samples.
 
+The environment's loads on the hull (``contracts.Loads``: the sea's through the hull, the wind's
+on a 3-DOF hull) are evaluated once per step at its start and held over it (:func:`loads_at`).
 Signals at t_k (for metrics and traces) come from the first RK4 stage of step k, so they cost
 nothing extra.  A replicate that the metrics flag (diverged or done) is frozen in one place
 (:func:`simulate`): its state is reset to a finite one and its increments are zeroed, so it can
@@ -30,15 +31,16 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
+from .autopilot import Autopilot, total_motion
 from .batchmath import matvec, wrap
+from .contracts import DECISIONS
 from .forcing import Forcing
 from .loop import ClosedLoop, Loop
-from .observer import LESO
-from .vessel import ideal_rudder, servo
+from .vessel import servo
 
 
 @dataclass
@@ -63,10 +65,10 @@ class Settings:
 
 
 class Scheme:
-    """One time-stepping scheme. ``sample(X, w, n)`` returns the signals at step n when it is a
-    sample instant (else None); ``hold(X, sig, live)`` applies the autopilot's update after the
-    metrics have seen a sample; ``step(X, F, live)`` advances X by dt in place, increments scaled by
-    ``live`` (0 for frozen replicates)."""
+    """One time-stepping scheme. ``sample(X, w, n, loads)`` returns the signals at step n when it
+    is a sample instant (else None); ``hold(X, sig, live)`` applies the autopilot's update after
+    the metrics have seen a sample; ``step(X, F, live, loads)`` advances X by dt in place,
+    increments scaled by ``live`` (0 for frozen replicates), the environment's ``loads`` held."""
 
     error_coordinates = False
 
@@ -88,27 +90,27 @@ class Scheme:
         (the scheme owns every warm start; a frozen replicate's state is its initial one)."""
         self.cl.sigma = np.where(stop, self.sigma_init, self.cl.sigma)
 
-    def sample(self, X, w, n):
-        return self.cl.rhs(X, w, self.k[0])
+    def sample(self, X, w, n, loads=None):
+        return self.cl.rhs(X, w, self.k[0], loads)
 
     def hold(self, X, sig, live):
         pass
 
-    def step(self, X, F, live):
+    def step(self, X, F, live, loads=None):
         raise NotImplementedError
 
 
 class RK4(Scheme):
     """Classical RK4 on every row (continuous-time control)."""
 
-    def step(self, X, F, live):
+    def step(self, X, F, live, loads=None):
         cl, k, h = self.cl, self.k, self.h
         F.half_step()
         wm = F.value()
-        cl.rhs(X + (0.5 * h) * k[0], wm, k[1])
-        cl.rhs(X + (0.5 * h) * k[1], wm, k[2])
+        cl.rhs(X + (0.5 * h) * k[0], wm, k[1], loads)
+        cl.rhs(X + (0.5 * h) * k[1], wm, k[2], loads)
         F.half_step()
-        cl.rhs(X + h * k[2], F.value(), k[3])
+        cl.rhs(X + h * k[2], F.value(), k[3], loads)
         X += (k[0] + 2 * k[1] + 2 * k[2] + k[3]) * ((h / 6) * live)
 
 
@@ -127,7 +129,7 @@ class ETDRK4(Scheme):
         X[self.cl.iz] -= np.stack((X[2], X[3], 0 * X[3]))  # z -> eps
         return X
 
-    def step(self, X, F, live):
+    def step(self, X, F, live, loads=None):
         cl, k, h, C, iz = self.cl, self.k, self.h, self.C, self.cl.iz
         z = X[iz]
         Ez = matvec(C["E2"], z)
@@ -135,14 +137,14 @@ class ETDRK4(Scheme):
         wm = F.value()
         Xa = X + (0.5 * h) * k[0]
         za = Xa[iz] = Ez + matvec(C["P2"], k[0][iz])
-        cl.rhs(Xa, wm, k[1])
+        cl.rhs(Xa, wm, k[1], loads)
         Xb = X + (0.5 * h) * k[1]
         Xb[iz] = Ez + matvec(C["P2"], k[1][iz])
-        cl.rhs(Xb, wm, k[2])
+        cl.rhs(Xb, wm, k[2], loads)
         F.half_step()
         Xc = X + h * k[2]
         Xc[iz] = matvec(C["E2"], za) + matvec(C["P2"], 2 * k[2][iz] - k[0][iz])
-        cl.rhs(Xc, F.value(), k[3])
+        cl.rhs(Xc, F.value(), k[3], loads)
         znew = (
             matvec(C["E"], z)
             + matvec(C["F1"], k[0][iz])
@@ -154,22 +156,21 @@ class ETDRK4(Scheme):
 
 
 class Sampled(Scheme):
-    """Digital autopilot at Ts = m dt, zero-order hold; RK4 on the plant rows between samples.
+    """The digital autopilot (``autopilot.Autopilot``) at Ts = m dt, its order held on the gear;
+    RK4 on the plant rows between samples.
 
     With sensors or a physical sea the autopilot sees the measured (and wave-filtered) pose; the
     signals returned for the metrics are then the truth: the true position's track frame and the
-    total heading psi + psi_w, with the autopilot's desired heading, command and estimates."""
+    total heading psi + psi_w, with the autopilot's decisions (``contracts.DECISIONS``)."""
 
     def __init__(self, loop, st):
         super().__init__(loop, st)
-        self.m, self.Ts = st.substeps, st.Ts
+        self.m = st.substeps
         self.sample_dt = self.m * st.dt
-        obs = loop.observer
-        self.Phi, self.Gamma, self.Lobs = obs.discretise(st.Ts) if obs else (None,) * 3
+        self.pilot = Autopilot(self.cl, st.Ts)
         self.rows = self.cl.truth.rows  # plant rows: x, y, psi, r, delta (u, v, ...)
         self.Xa = np.empty((self.rows, loop.N))
-        self.delta_E = self.order = None  #: the order held on the gear, and this sample's
-        self.measured = any(v is not None for v in (loop.sensors, loop.sea, loop.wave_filter, loop.navigation))
+        self.order = None  #: this sample's order to the gear
         self.sigma_true = None  #: the warm start of the true pose's projection (the autopilot's is cl.sigma)
 
     def start(self):
@@ -181,85 +182,51 @@ class Sampled(Scheme):
         super().reset_warm_starts(stop)
         self.sigma_true = np.where(stop, self.sigma_init, self.sigma_true)
 
-    def _autopilot_view(self, X):
-        """X with the pose rows replaced by what the autopilot estimates, its estimate of the
-        ground velocity (None: the plant's), the true total heading and yaw rate."""
-        loop, sea = self.loop, self.loop.sea
-        psi, r = (X[2] + sea.psi_w, X[3] + sea.r_w) if sea is not None else (X[2], X[3])
-        x, y, psi_m, r_m = loop.sensors.measure(X[0], X[1], psi, r) if loop.sensors else (X[0], X[1], psi, r)
-        self.psi_meas = psi_m  # kept for the trace: the compass, before the wave filter
-        if loop.wave_filter is not None:
-            psi_m, r_m = loop.wave_filter.update(psi_m, r_m)
-        velocity = None
-        if loop.navigation is not None:
-            fresh = loop.sensors.fresh if loop.sensors else True
-            x, y, *velocity = loop.navigation.update(x, y, psi_m, fresh)
-        Xa = X.copy()
-        Xa[0], Xa[1], Xa[2], Xa[3] = x, y, psi_m, r_m
-        return Xa, velocity, psi, r
-
-    def _truth(self, sig, X, psi, r):
-        cl = self.cl
-        true = cl.geometry(X[0], X[1], psi, r, sig.w, self.sigma_true, cl.truth.states(X))
+    def _truth(self, sig, X, loads):
+        """The metrics' signals: the true pose's track frame and kinematics, the autopilot's decisions."""
+        cl, sea = self.cl, self.loop.sea
+        psi, r = total_motion(X, sea)
+        true = cl.geometry(X[0], X[1], psi, r, sig.w, self.sigma_true, cl.truth.states(X), loads=loads)
         self.sigma_true = true.frame.sigma
-        for f in ("psi_d", "psi_d_dot", "dg", "r_hat", "h_hat", "delta_E", "dc", "extras", "delta"):
-            setattr(true, f, getattr(sig, f))
-        true.e1 = wrap(psi - sig.psi_d)
-        sea = self.loop.sea
-        true.psi_meas, true.psi_hat, true.psi_w = self.psi_meas, sig.psi, sea.psi_w if sea is not None else None
-        return true
+        return replace(
+            true,
+            **{f: getattr(sig, f) for f in DECISIONS},
+            e1=wrap(psi - sig.psi_d),
+            psi_meas=self.pilot.psi_meas,
+            psi_hat=sig.psi,
+            psi_w=sea.psi_w if sea is not None else None,
+        )
 
-    def sample(self, X, w, n):
+    def sample(self, X, w, n, loads=None):
         if n % self.m:
             return None
-        cl, loop = self.cl, self.loop
-        Xa, velocity, psi, r = self._autopilot_view(X) if self.measured else (X, None, None, None)
-        if loop.observer:
-            X[cl.iz] = Xa[cl.iz] = LESO.correct(X[cl.iz], Xa[2], self.Lobs)
-        sig = cl.signals(Xa, w, velocity=velocity)
-        if self.measured:
-            sig = self._truth(sig, X, psi, r)
-        db = loop.rudder_deadband
-        if db > 0 and self.delta_E is not None:  # a new order to the gear only beyond the deadband
-            if loop.rudder_backlash:  # moved no further than keeps it within db of the command
-                self.order = np.clip(self.delta_E, sig.delta_E - db, sig.delta_E + db)
-            else:  # held, then the command
-                self.order = np.where(np.abs(sig.delta_E - self.delta_E) > db, sig.delta_E, self.delta_E)
-            if cl.ideal_servo:
-                sig.delta = ideal_rudder(self.order, loop.ship)
-        else:
-            self.order = sig.delta_E
-        sig.r_dot = cl.truth.yaw_accel(X, sig.delta, w)
-        sig.delta_dot = None if cl.ideal_servo else servo(X[4], self.order, loop.ship)
+        cl = self.cl
+        sig, self.order = self.pilot.sample(X, w, loads)
+        if self.pilot.measured:
+            sig = self._truth(sig, X, loads)
+        sig.r_dot = cl.truth.yaw_accel(X, sig.delta, w, loads)
+        sig.delta_dot = None if cl.ideal_servo else servo(X[4], self.order, self.loop.ship)
         return sig
 
     def hold(self, X, sig, live):
-        # the autopilot's own update: ESO prediction, guidance and controller forward Euler
-        cl = self.cl
-        X[cl.ig] += self.Ts * sig.dg * live
-        X[cl.ic] += self.Ts * sig.dc * live
-        if self.loop.observer:
-            X[cl.iz] = LESO.predict(X[cl.iz], sig.delta, self.Phi, self.Gamma)
-        if self.loop.wave_filter is not None:
-            self.loop.wave_filter.predict(sig.delta)
-        self.delta_E = self.order  # the order the gear follows until the next sample
+        self.pilot.hold(X, sig, self.order, live)
 
-    def step(self, X, F, live):
-        cl, k, h, Xa, dE, p = self.cl, self.k, self.h, self.Xa, self.delta_E, self.rows
+    def step(self, X, F, live, loads=None):
+        cl, k, h, Xa, dE, p = self.cl, self.k, self.h, self.Xa, self.pilot.delta_E, self.rows
         Xp = X[:p]
-        cl.truth.rates(Xp, dE, F.value(), k[0])
+        cl.truth.rates(Xp, dE, F.value(), k[0], loads)
         F.half_step()
         wm = F.value()
         np.multiply(k[0][:p], 0.5 * h, out=Xa)
         Xa += Xp
-        cl.truth.rates(Xa, dE, wm, k[1])
+        cl.truth.rates(Xa, dE, wm, k[1], loads)
         np.multiply(k[1][:p], 0.5 * h, out=Xa)
         Xa += Xp
-        cl.truth.rates(Xa, dE, wm, k[2])
+        cl.truth.rates(Xa, dE, wm, k[2], loads)
         F.half_step()
         np.multiply(k[2][:p], h, out=Xa)
         Xa += Xp
-        cl.truth.rates(Xa, dE, F.value(), k[3])
+        cl.truth.rates(Xa, dE, F.value(), k[3], loads)
         X[:p] += (k[0][:p] + 2 * k[1][:p] + 2 * k[2][:p] + k[3][:p]) * ((h / 6) * live)
 
 
@@ -268,6 +235,17 @@ def scheme(loop: Loop, st: Settings) -> Scheme:
     if st.mode == "sampled":
         return Sampled(loop, st)
     return ETDRK4(loop, st) if st.scheme == "etdrk4" and loop.observer is not None else RK4(loop, st)
+
+
+def loads_at(loop: Loop, truth, X, t: float, gain):
+    """The environment's loads on the hull at the state X and time t [s], to be held over the
+    step: the wind's on a 3-DOF hull and the sea's through the hull (``gain``: its build-up)
+    summed; None where there is neither."""
+    loads = loop.hull_wind.loads(truth, X, t) if loop.hull_wind is not None else None
+    if loop.sea is not None:
+        sea = loop.sea.update(X, t, gain)
+        loads = sea if loads is None else sea + loads
+    return loads
 
 
 def simulate(
@@ -285,16 +263,10 @@ def simulate(
     n_steps = st.n_steps
     report = max(1, n_steps // 10)
     t0 = time.perf_counter()
-    sea, hull_wind = loop.sea, loop.hull_wind
+    sea, truth = loop.sea, sch.cl.truth
     for n in range(n_steps + 1):
-        if hull_wind is not None:
-            hull_wind.update(sch.cl.truth, X, n * st.dt)
-        if sea is not None:
-            # the sea at the ship now; its drift loads are held over the step
-            sea.update(X, n * st.dt, F.gain())
-            F.extra = sea.w
-            sch.cl.truth.hold_drift(sea.v_drift, sea.Y_drift)
-        sig = sch.sample(X, F.value(), n)
+        loads = loads_at(loop, truth, X, n * st.dt, F.gain())
+        sig = sch.sample(X, F.value(), n, loads)
         if sig is not None:
             sig.t = n * st.dt
             if trace is not None:
@@ -312,7 +284,7 @@ def simulate(
             sch.hold(X, sig, live)
         if n == n_steps or not live.any():
             break
-        sch.step(X, F, live)
+        sch.step(X, F, live, loads)
         if progress and (n + 1) % report == 0:
             progress((n + 1) / n_steps, time.perf_counter() - t0)
     if trace is not None:

@@ -99,15 +99,16 @@ class ClosedLoop:
         X[self.ic] = contracts.check_states(lp.controller, "controller", lp.controller.init(sig), lp.N)
         return X
 
-    def geometry(self, x, y, psi, r, w, sigma, q=None, velocity=None) -> Signals:
+    def geometry(self, x, y, psi, r, w, sigma, q=None, velocity=None, loads=None) -> Signals:
         """The track frame and kinematics at a pose, the projection warm-started at ``sigma`` (the
         caller keeps ``frame.sigma`` as its next warm start); q: a 3-DOF plant's states (u, v
         first), whose body velocities set the ground velocity; ``velocity``: the ground velocity
-        (north, east) [m/s] if given (the autopilot's estimate, ``navigation``)."""
+        (north, east) [m/s] if given (the autopilot's estimate, ``navigation``); ``loads``: the
+        environment's (``contracts.Loads``), whose drift velocity moves a yaw-only plant."""
         lp = self.loop
         fr = lp.track.project(x, y, sigma)
         tx, ty = fr.tx, fr.ty
-        vx, vy = self.truth.velocity(psi, q) if velocity is None else velocity
+        vx, vy = self.truth.velocity(psi, q, loads) if velocity is None else velocity
         s_dot = (vx * tx + vy * ty) / (1 - fr.kappa * fr.dy)
         sig = Signals(
             frame=fr,
@@ -127,16 +128,16 @@ class ClosedLoop:
         )
         if q is not None:
             sig.u, sig.v = q[0], q[1]
-        else:
-            sig.v_drift = self.truth.v_drift
+        elif loads is not None:
+            sig.v_drift = loads.v_drift
         return sig
 
-    def signals(self, X, w, init=False, velocity=None) -> Signals:
+    def signals(self, X, w, init=False, velocity=None, loads=None) -> Signals:
         """Everything the autopilot computes from the state, without the derivatives.
         ``init``: before the guidance and controller states exist (psi_d = psi_p); ``velocity``:
-        the autopilot's estimate of the ground velocity (None: the plant's)."""
+        the autopilot's estimate of the ground velocity (None: the plant's, with ``loads``)."""
         psi, r = X[2], X[3]
-        sig = self.geometry(X[0], X[1], psi, r, w, self.sigma, self.truth.states(X), velocity)
+        sig = self.geometry(X[0], X[1], psi, r, w, self.sigma, self.truth.states(X), velocity, loads)
         self.sigma = sig.frame.sigma
         if init:
             sig.psi_d, sig.psi_d_dot = sig.psi_p, sig.psi_p_dot
@@ -166,10 +167,11 @@ class ClosedLoop:
         sig.delta_E, sig.dc, sig.extras = lp.controller(sig, X[self.ic])
         sig.delta = ideal_rudder(sig.delta_E, lp.ship) if self.ideal_servo else X[4]
 
-    def rhs(self, X, w, out) -> Signals:
-        """Full continuous-mode derivative into ``out``; returns the signals."""
-        sig = self.signals(X, w)
-        sig.delta = self.truth.rates(X, sig.delta_E, w, out, (sig.vx, sig.vy))
+    def rhs(self, X, w, out, loads=None) -> Signals:
+        """Full continuous-mode derivative into ``out`` with the environment's ``loads`` held over
+        the step; returns the signals."""
+        sig = self.signals(X, w, loads=loads)
+        sig.delta = self.truth.rates(X, sig.delta_E, w, out, loads, (sig.vx, sig.vy))
         # views of the stage's rows: read (metrics, trace) before the next step rewrites them
         sig.r_dot = out[3]
         sig.delta_dot = None if self.ideal_servo else out[4]

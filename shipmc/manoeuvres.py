@@ -58,7 +58,8 @@ def initial_state(truth: Truth, N: int = 1, x0=None) -> np.ndarray:
 def run(truth: Truth, command, duration: float, dt: float, N: int = 1, x0=None, before_step=None) -> dict:
     """Integrate ``truth`` for ``duration`` [s] from :func:`initial_state` (a straight run, or ``x0``).
     ``command(t, X)`` gives the rudder command delta_E [rad] (N,) at the start of each step;
-    ``before_step(t, X)``, if given, sets what else the step holds (a replay's propeller rate and wind).
+    ``before_step(t, X)``, if given, sets what else the step holds (a replay's propeller rate) and
+    returns the environment's loads held over it (``contracts.Loads``, a replay's wind) or None.
     Returns arrays (n_t, N): t [s], x, y [m], psi [rad] (unwrapped), r [rad/s], delta [rad], u, v [m/s]."""
     X = initial_state(truth, N, x0)
     n = int(round(duration / dt))
@@ -72,15 +73,14 @@ def run(truth: Truth, command, duration: float, dt: float, N: int = 1, x0=None, 
         out["v"][i] = q[1] if q is not None else 0.0
         if i == n:
             break
-        if before_step is not None:
-            before_step(i * dt, X)
+        loads = before_step(i * dt, X) if before_step is not None else None
         dE = command(i * dt, X)
         if truth.ideal_servo:  # the step's rudder is the command itself: no servo row to hold it
             out["delta"][i] = ideal_rudder(dE, truth.ship)
-        truth.rates(X, dE, 0.0, k[0])
-        truth.rates(X + 0.5 * dt * k[0], dE, 0.0, k[1])
-        truth.rates(X + 0.5 * dt * k[1], dE, 0.0, k[2])
-        truth.rates(X + dt * k[2], dE, 0.0, k[3])
+        truth.rates(X, dE, 0.0, k[0], loads)
+        truth.rates(X + 0.5 * dt * k[0], dE, 0.0, k[1], loads)
+        truth.rates(X + 0.5 * dt * k[1], dE, 0.0, k[2], loads)
+        truth.rates(X + dt * k[2], dE, 0.0, k[3], loads)
         X = X + (k[0] + 2 * k[1] + 2 * k[2] + k[3]) * (dt / 6)
     if truth.ideal_servo:
         out["delta"][n] = out["delta"][n - 1] if n else 0.0

@@ -64,6 +64,7 @@ from scipy.special import i1, k1
 
 from .batchmath import wrap
 from .clarke import sway_damping
+from .contracts import Loads
 from .vessel import RHO_WATER, Ship
 from .waves import G, Realisation, SeaState, fk_box_yaw_moment_rao
 
@@ -190,12 +191,14 @@ class PhysicalSea:
         """Time-mean (sway force [N], yaw moment [N m]) of the drift at beta (N,) [rad]."""
         return self.hull.mean_drift(beta)
 
-    def update(self, X, t, gain):
-        if not self.active:
-            return
-        # a replicate whose state went non-finite gets non-finite loads: the metrics flag it
-        with np.errstate(invalid="ignore"):
-            self._update(X, t, gain)
+    def update(self, X, t, gain) -> Loads:
+        """The loads at the state X and time t [s] (``contracts.Loads``: the drift's yaw
+        acceleration, sway force and quasi-static drift velocity), to be held over the next step."""
+        if self.active:
+            # a replicate whose state went non-finite gets non-finite loads: the metrics flag it
+            with np.errstate(invalid="ignore"):
+                self._update(X, t, gain)
+        return Loads(w=self.w, Y=self.Y_drift, v_drift=self.v_drift)
 
     def _update(self, X, t, gain):
         x, y, psi = X[0], X[1], X[2]

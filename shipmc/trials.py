@@ -279,15 +279,13 @@ def replay(
         i = min(int(round(t / dt)), len(d) - 1)
         if nstep is not None:
             truth.plant.n = nstep[i]
-        if air is not None:
-            windload.hold(run_truth, X, air[0][i], air[1][i], windage)
+        return windload.air_loads(run_truth, X, air[0][i], air[1][i], windage) if air is not None else None
 
     x0 = (w.x[0], w.y[0], w.psi[0], w.u[0], w.v[0], w.r[0])
     n_saved = getattr(truth.plant, "n", None)
     try:
         tr = mv.run(run_truth, command, (len(w.t) - 1) * dt, dt, N, x0=x0, before_step=before)
     finally:
-        run_truth.loads = None
         if n_saved is not None:
             truth.plant.n = n_saved
     tr["t"] = tr["t"] + t0

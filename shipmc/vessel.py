@@ -185,14 +185,20 @@ def ideal_rudder(delta_E, ship: Ship):
     return np.clip(ship.K_E * delta_E, -ship.delta_max, ship.delta_max)
 
 
+def _with_yaw_load(w, loads):
+    """The yaw forcing w [rad/s^2] plus the loads' yaw acceleration, if any."""
+    return w if loads is None or loads.w is None else w + loads.w
+
+
 class Truth:
     """The truth plant's derivatives: servo, yaw (or surge-sway-yaw) dynamics and kinematics.
 
     Rows of the state: x, y, psi, r, delta, then a 3-DOF plant's own rows (u, v first;
     ``contracts.ManoeuvringModel``).  A yaw-only plant (``ShipBatch`` or ``contracts.PlantModel``)
-    moves at U along the heading, plus the physical sea's drift velocity ``v_drift`` across it; a
-    3-DOF plant moves with R(psi) (u, v), its sway driven by the drift force ``Y_drift``.  Both
-    are held per step by the integrator (None: no physical sea)."""
+    moves at U along the heading, plus the sea's drift velocity ``loads.v_drift`` across it; a
+    3-DOF plant moves with R(psi) (u, v), its sway driven by the sway force ``loads.Y``.  The
+    environment's loads (``contracts.Loads``: the sea's, the wind's on the hull) come in as one
+    argument, held over a step by the caller (None: none)."""
 
     def __init__(self, ship: Ship, plant, current=(0.0, 0.0)):
         self.ship, self.plant, self.current = ship, plant, current
@@ -200,57 +206,49 @@ class Truth:
         self.ip = slice(5, 5 + p) if p else None  #: a 3-DOF plant's rows (u, v, ...)
         self.rows = 5 + p
         self.ideal_servo = ship.T_E <= 0
-        self.v_drift = None  #: sway drift velocity across the heading [m/s] (yaw-only plants)
-        self.Y_drift = None  #: sway drift force [N] (3-DOF plants)
-        self.loads = None  #: external (X, Y, N) [N, N, N m] on a 3-DOF plant (a replay's wind), or None
 
-    def hold_drift(self, v_drift, Y_drift) -> None:
-        """The physical sea's drift loads, held over the next step (``integrator.simulate``):
-        v_drift [m/s] (yaw-only plants) and Y_drift [N] (3-DOF plants), arrays (N,)."""
-        self.v_drift, self.Y_drift = v_drift, Y_drift
+    @property
+    def yaw_inertia(self) -> float:
+        """I_z [kg m^2] that turns an external yaw moment into ``Loads.w``: the plant's ``Iz`` if it
+        has one, else the ship's (rigid plus added, ``Ship.yaw_inertia``)."""
+        return getattr(self.plant, "Iz", None) or self.ship.yaw_inertia
 
-    def hold_loads(self, X, Y, N) -> None:
-        """External loads on a 3-DOF plant, held over the next step (a replay's wind, ``shipmc.trials``):
-        surge X [N] (passed to the plant as ``rates(..., X=)``), sway Y [N] (added to the drift
-        force), yaw N [N m] (as the acceleration N / I_z, I_z the plant's ``Iz`` if it has one)."""
-        Iz = getattr(self.plant, "Iz", None) or self.ship.yaw_inertia
-        self.loads = (X, Y, N / Iz)
-
-    def _plant_rates(self, q, r, delta, w):
-        if self.loads is None:
-            return self.plant.rates(q, r, delta, w, self.Y_drift)
-        X, Y, w_N = self.loads
-        Yt = Y if self.Y_drift is None else self.Y_drift + Y
-        return self.plant.rates(q, r, delta, w + w_N, Yt, X=X)
+    def _plant_rates(self, q, r, delta, w, loads):
+        if loads is None:
+            return self.plant.rates(q, r, delta, w, None)
+        w = _with_yaw_load(w, loads)
+        if loads.X is None:
+            return self.plant.rates(q, r, delta, w, loads.Y)
+        return self.plant.rates(q, r, delta, w, loads.Y, X=loads.X)
 
     def states(self, X):
         """A 3-DOF plant's rows of X (u, v, ...), or None."""
         return X[self.ip] if self.ip else None
 
-    def velocity(self, psi, q=None):
+    def velocity(self, psi, q=None, loads=None):
         """Ground velocity (north, east) [m/s]: a 3-DOF plant's R(psi) (u, v) plus the current; on a
-        yaw-only plant surge U along psi plus the current, plus the wave drift velocity across the
-        heading where the sea is physical."""
+        yaw-only plant surge U along psi plus the current, plus the drift velocity across the
+        heading of ``loads`` where it has one."""
         cur, U = self.current, self.ship.U
         c, s = np.cos(psi), np.sin(psi)
         if q is not None:
             u, v = q[0], q[1]
             return u * c - v * s + cur[0], u * s + v * c + cur[1]
-        if self.v_drift is None:
+        if loads is None or loads.v_drift is None:
             return U * c + cur[0], U * s + cur[1]
-        v = self.v_drift
+        v = loads.v_drift
         return U * c - v * s + cur[0], U * s + v * c + cur[1]
 
-    def yaw_accel(self, X, delta, w):
+    def yaw_accel(self, X, delta, w, loads=None):
         """r' [rad/s^2] at the state X and rudder angle delta [rad]."""
         if self.ip:
-            return self._plant_rates(X[self.ip], X[3], delta, w)[1]
-        return self.plant.yaw_accel(X[3], delta, w)
+            return self._plant_rates(X[self.ip], X[3], delta, w, loads)[1]
+        return self.plant.yaw_accel(X[3], delta, _with_yaw_load(w, loads))
 
-    def rates(self, X, delta_E, w, out, v=None):
+    def rates(self, X, delta_E, w, out, loads=None, v=None):
         """Derivatives of the plant rows into out; returns the rudder angle acting [rad].
-        delta_E: the command [rad]; w: yaw disturbance [rad/s^2]; v: the ground velocity if the
-        caller has it already."""
+        delta_E: the command [rad]; w: the yaw forcing [rad/s^2]; loads: the environment's
+        (``contracts.Loads`` or None); v: the ground velocity if the caller has it already."""
         psi, r = X[2], X[3]
         if self.ideal_servo:
             delta = ideal_rudder(delta_E, self.ship)
@@ -260,10 +258,10 @@ class Truth:
             out[4] = servo(delta, delta_E, self.ship)
         if self.ip:
             q = X[self.ip]
-            out[self.ip], out[3] = self._plant_rates(q, r, delta, w)
+            out[self.ip], out[3] = self._plant_rates(q, r, delta, w, loads)
             out[0], out[1] = v if v is not None else self.velocity(psi, q)
         else:
-            out[0], out[1] = v if v is not None else self.velocity(psi)
-            out[3] = self.plant.yaw_accel(r, delta, w)
+            out[0], out[1] = v if v is not None else self.velocity(psi, None, loads)
+            out[3] = self.plant.yaw_accel(r, delta, _with_yaw_load(w, loads))
         out[2] = r
         return delta

@@ -34,6 +34,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .contracts import Loads
+
 RHO_AIR = 1.224  #: kg/m^3 (MSS blendermann94.m)
 
 #: Blendermann's (1994) table via MSS: (C_Dt, C_Dl,AF bow, C_Dl,AF stern, delta) per ship type
@@ -81,15 +83,16 @@ def loads(u_rw, v_rw, kind: str, A_F: float, A_L: float, x_L: float, L: float):
     return q * A_F * CX, q * A_L * CY, q * A_L * L * CN
 
 
-def hold(truth, X, air_north, air_east, windage: dict) -> None:
-    """Hold on ``truth`` (``Truth.hold_loads``) the loads of the air moving at (air_north,
-    air_east) [m/s] over ground against the ship of state X (its velocity over ground, current
-    included), for the ship's ``windage`` (``build.windage``)."""
+def air_loads(truth, X, air_north, air_east, windage: dict) -> Loads:
+    """The loads (``contracts.Loads``) of the air moving at (air_north, air_east) [m/s] over ground
+    on the ship of state X (its velocity over ground, current included), for the ship's
+    ``windage`` (``build.windage``): surge and sway forces, the yaw moment over ``truth.yaw_inertia``."""
     psi = X[2]
     gx, gy = truth.velocity(psi, truth.states(X))
     rx, ry = gx - air_north, gy - air_east  # the ship against the air, over ground
     c, s = np.cos(psi), np.sin(psi)
-    truth.hold_loads(*loads(rx * c + ry * s, -rx * s + ry * c, **windage))
+    Xw, Yw, Nw = loads(rx * c + ry * s, -rx * s + ry * c, **windage)
+    return Loads(w=Nw / truth.yaw_inertia, Y=Yw, X=Xw)
 
 
 class HullWind:
@@ -103,7 +106,7 @@ class HullWind:
         self.c, self.s = np.cos(theta), np.sin(theta)
         self.f, self.amp, self.phi = gusts
 
-    def update(self, truth, X, t: float) -> None:
-        """Hold the loads at time t [s] and state X over the next step (``Truth.hold_loads``)."""
+    def loads(self, truth, X, t: float) -> Loads:
+        """The loads at time t [s] and state X, to be held over the next step."""
         V = self.V + np.sum(self.amp * np.cos(2 * np.pi * self.f * t + self.phi), axis=-1)
-        hold(truth, X, V * self.c, V * self.s, self.windage)
+        return air_loads(truth, X, V * self.c, V * self.s, self.windage)
