@@ -173,14 +173,14 @@ def floor_note() -> str:
     """How to read the 45-deg cell: with the box's closed forms its wave response is the encounter
     floor's; the hull data need none."""
     cfg = api.compose([])
-    if hydro.resolve(cfg.waves.hydro, cfg.ship.hydro) == "box":
+    if hydro.resolve(cfg.waves.sea.hydro, cfg.ship.hydro) == "box":
         return (
             "Read the direction sweep with #26 in mind: at 45 deg (following and stern-quartering seas) the sea's "
             "encounter-frequency floor still sets the wave response (docs/model.md), so those cells say little "
             "about the controllers."
         )
     return (
-        "The sea's wave response comes from the hull's data (waves.hydro, docs/model.md), which need no "
+        "The sea's wave response comes from the hull's data (waves.sea.hydro, docs/model.md), which need no "
         "encounter-frequency floor: the 45-deg cell (following and stern-quartering seas) is as physical as the others."
     )
 

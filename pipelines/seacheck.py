@@ -261,7 +261,7 @@ def main(argv=None):
         row["filter_structure_best_below_0.3"] = filter_structure_best([*base, *over], grid)
         pid = {f: wear(api.simulate([*base, *over, "controller=pid", *o], workers=2)) for f, o in FILTERS.items()}
         row["pid_notch_over_kalman_xte"] = pid["notch"]["xte_rms_m"] / pid["kalman"]["xte_rms_m"]
-        at45 = [[*base, *over, "waves.chi_deg=45", f"waves.omega_e_min={f}"] for f in FLOORS]
+        at45 = [[*base, *over, "waves.chi_deg=45", f"waves.sea.omega_e_min={f}"] for f in FLOORS]
         xte45 = [wear(api.simulate(o, workers=2))["xte_rms_m"] for o in at45]
         wf45 = [np.rad2deg(api.expected_loads(o)["psi_w_std"]) for o in at45]
         row.update({"chi45_wf_yaw_deg": wf45[0], "chi45_wf_yaw_floor_ratio": wf45[1] / wf45[0]})

@@ -151,13 +151,16 @@ def eso_bandwidth_limit(run: Sequence[str] | DictConfig = ()) -> float | None:
 def expected_loads(run: Sequence[str] | DictConfig = (), chi_deg: float | None = None) -> dict:
     """What the configuration's sea does on average to its ship, waves at ``chi_deg`` [deg] to the
     heading (None: ``waves.chi_deg``), from the spectrum on a fine grid (no simulation,
-    ``shipmc.sea.expected_loads`` with the configured hull): ``psi_w_std`` [rad] of the WF yaw, mean
-    yaw drift ``w`` [rad/s^2] and its share of the rudder's authority ``w_over_authority`` [-],
-    mean sway drift ``v`` [m/s]."""
+    ``shipmc.sea.HullSea.expected_loads``, so a sea through the hull of that plug-in): ``psi_w_std``
+    [rad] of the WF yaw, mean yaw drift ``w`` [rad/s^2] and its share of the rudder's authority
+    ``w_over_authority`` [-], mean sway drift ``v`` [m/s]."""
     cfg = _config(run)
     ship = build.make_ship(cfg.ship)
     beta = np.deg2rad(cfg.waves.chi_deg if chi_deg is None else chi_deg)
-    e = sea.expected_loads(build.make_sea(cfg.waves), ship, float(beta), hull=build.hull_model(cfg, ship))
+    model = build.make_sea_model(cfg.waves)
+    if not isinstance(model, sea.HullSea):
+        raise ConfigError("expected_loads: waves.sea is not the hull's sea (waves=physical, waves/sea=hull)")
+    e = model.expected_loads(build.make_sea(cfg.waves), ship, float(beta))
     return {**e, "w_over_authority": e["w"] / (ship.b * ship.delta_max)}
 
 

@@ -11,7 +11,6 @@ adding a new random feature (a new stream) changes none of the existing draws.
 from __future__ import annotations
 
 from dataclasses import replace
-from functools import partial
 from pathlib import Path
 
 import numpy as np
@@ -19,7 +18,7 @@ from hydra.errors import InstantiationException
 from hydra.utils import instantiate
 from omegaconf import DictConfig, OmegaConf
 
-from . import contracts, hydro, osaka, windload
+from . import contracts, osaka, windload
 from .batchmath import wrap
 from .clarke import ClarkeLinear, DriftSway
 from .errors import ConfigError
@@ -28,7 +27,6 @@ from .loop import Loop
 from .metrics import MetricSettings, steady_after
 from .mmg import MMG, MMGParams
 from .navigation import PositionFilter
-from .sea import BoxHull, PhysicalSea, expected_loads, wf_yaw_std
 from .sensors import Sensors, SensorSpec
 from .trials import data_dir
 from .vessel import Ship, Truth, ship_from_table
@@ -59,9 +57,9 @@ def rngs(seed: int, indices, stream: int):
     return [gen(pcg(ss([seed, int(i), stream]))) for i in indices]
 
 
-def make_track(c):
-    """The track of config group ``track`` (an input error in it, e.g. a bad route file, as the
-    :class:`ConfigError` it is, not wrapped in Hydra's instantiation error)."""
+def _instantiate(c):
+    """``instantiate(c)``, an input error inside the constructor (a bad route file, a hull database
+    that is not there) as the :class:`ConfigError` it is, not wrapped in Hydra's instantiation error."""
     try:
         return instantiate(c)
     except InstantiationException as e:
@@ -73,6 +71,17 @@ def make_track(c):
         raise cause from None
 
 
+def make_track(c):
+    """The track of config group ``track``."""
+    return _instantiate(c)
+
+
+def make_sea_model(c):
+    """The sea acting through the hull of the ``waves`` config ``c`` (``waves.sea``, a
+    ``contracts.SeaModel``), or None: a calibrated sea, the waves acting as a yaw forcing."""
+    return None if c.get("sea") is None else contracts.check(_instantiate(c.sea), "waves.sea")
+
+
 def make_ship(c) -> Ship:
     servo = dict(
         K_E=c.K_E,
@@ -81,7 +90,7 @@ def make_ship(c) -> Ship:
         rate_max=np.deg2rad(c.rate_max_deg_s),
         beta=c.norrbin_beta,
     )
-    hull = dict(L=c.L, B=c.B, d=c.d, Cb=c.Cb)
+    hull = dict(L=c.L, B=c.B, d=c.d, Cb=c.Cb, hydro=c.hydro)
     speed = c.U if c.speed is None else c.speed
     if c.table_U:
         return ship_from_table(c.name, speed, c.table_U, c.table_K, c.table_T, c.table_n3, **hull, **servo)
@@ -201,16 +210,16 @@ def build_loop(cfg: DictConfig, indices, controller=None) -> Loop:
     plant = ship.perturbed(1 + p.K_pct / 100 * u[0], 1 + p.T_pct / 100 * u[1], 1 + p.alpha_pct / 100 * u[2])
     sea = make_sea(cfg.waves)
     real = realise(sea, ship.U, rngs(seed, indices, STREAM_WAVES))
-    ym = cfg.waves.yaw_model
-    ym = ym if isinstance(ym, str) else contracts.check(instantiate(ym), "waves.yaw_model")
-    physical = ym == "physical"
-    if physical:  # the sea acts through the hull (PhysicalSea, below), not as a calibrated yaw forcing
+    model = make_sea_model(cfg.waves)
+    if model is not None:  # the sea acts through the hull (its batch, below), not as a calibrated yaw forcing
         empty = np.zeros((N, 0))
         forcing = YawForcing(np.zeros(N), empty, Realisation(empty, empty, empty, empty))
     else:
+        ym = cfg.waves.yaw_model
+        ym = ym if isinstance(ym, str) else contracts.check(instantiate(ym), "waves.yaw_model")
         forcing = yaw_forcing(ym, real, sea, ship, plant.b, cfg.waves.rudder_deg_per_m)
     plant = make_plant(cfg.ship, plant)
-    if physical and cfg.waves.sway_inertia and not getattr(plant, "n_states", 0):
+    if model is not None and model.sway_inertia and not getattr(plant, "n_states", 0):
         plant = DriftSway().bind(plant, ship)  # a yaw-only plant: the drift moves it sideways with inertia
     cur = cfg.current
     current = (cur.speed * np.cos(np.deg2rad(cur.direction_deg)), cur.speed * np.sin(np.deg2rad(cur.direction_deg)))
@@ -238,11 +247,8 @@ def build_loop(cfg: DictConfig, indices, controller=None) -> Loop:
         )
         A_L = cfg.ship.A_L if cfg.ship.A_L is not None else 0.1 * ship.L**2
         forcing = combine(forcing, wind_forcing(wind, ship, A_L, rngs(seed, indices, STREAM_WIND)))
-    ocean = None
-    if physical:
-        every = max(1, round(cfg.waves.transfer_update / cfg.sim.dt))
-        ocean = PhysicalSea(real, ship, np.deg2rad(cfg.waves.chi_deg), every, hull_model(cfg, ship))
-    sensors, wave_filter = autopilot_inputs(cfg, ship, sea, physical, psi_p, seed, indices)
+    ocean = None if model is None else model.bind(real, ship, np.deg2rad(cfg.waves.chi_deg), cfg.sim.dt)
+    sensors, wave_filter = autopilot_inputs(cfg, ship, sea, model, psi_p, seed, indices)
     navigation = None
     if cfg.sensors.position_filter_wn > 0:
         dt_p = sensor_spec(cfg).position_every * cfg.sim.Ts
@@ -267,15 +273,6 @@ def build_loop(cfg: DictConfig, indices, controller=None) -> Loop:
     )
 
 
-def hull_model(cfg, ship):
-    """The physical sea's hull model of ``waves.hydro``, ``hull(omega, a)``: the database's tables
-    (``hydro.DataHull``) or the closed forms with ``waves.omega_e_min`` (``sea.BoxHull``)."""
-    name = hydro.resolve(cfg.waves.hydro, cfg.ship.hydro)
-    if name == "box":
-        return partial(BoxHull, ship, omega_e_min=cfg.waves.omega_e_min)
-    return partial(hydro.DataHull, hydro.load(name, ship))
-
-
 def sensor_spec(c) -> SensorSpec:
     s = c.sensors
     every = max(1, round(s.position_period / c.sim.Ts)) if s.position_period > 0 else 1
@@ -290,10 +287,11 @@ def sensor_spec(c) -> SensorSpec:
     )
 
 
-def autopilot_inputs(cfg, ship, sea: SeaState, physical: bool, psi_course, seed, indices):
+def autopilot_inputs(cfg, ship, sea: SeaState, model, psi_course, seed, indices):
     """(Sensors or None, wave filter or None) of the ``sensors`` and ``wave_filter`` groups.  The
     wave filter is tuned to the sea on the course psi_course [rad] (the track's start tangent):
-    its peak encounter frequency and, on a physical sea, its WF yaw variance."""
+    its peak encounter frequency and, on a sea acting through the hull (``model``, a
+    ``contracts.SeaModel``), its WF yaw variance."""
     spec = sensor_spec(cfg)
     sensors = None
     if spec.noisy:
@@ -310,14 +308,13 @@ def autopilot_inputs(cfg, ship, sea: SeaState, physical: bool, psi_course, seed,
     noise = (cfg.sim.Ts, spec.heading_std, spec.rate_std)
     f = cfg.wave_filter
     design = dict(lam=f.damping, s_r=f.rate_noise, s_b=f.bias_noise, s_psi=f.heading_noise)
-    hull = hull_model(cfg, ship) if physical else None
     if f.model == "lowpass":
-        psi_w_std = expected_loads(sea, ship, beta, hull=hull)["psi_w_std"] if physical else 0.0
+        psi_w_std = float(model.wf_yaw_std(sea, ship, [beta])[0]) if model is not None else 0.0
         return sensors, KalmanWaveFilter(ship.K, ship.T, w0, psi_w_std, *noise, **design)
     # gain-scheduled over the relative wave direction, the design nearest to each replicate's
     betas = np.linspace(-np.pi, np.pi, SCHEDULE_POINTS, endpoint=False)
     w0s = np.maximum(np.abs(encounter_frequency(wp, ship.U, betas)), 0.1)
-    stds = wf_yaw_std(sea, ship, betas, hull) if physical else np.zeros_like(betas)
+    stds = model.wf_yaw_std(sea, ship, betas) if model is not None else np.zeros_like(betas)
     theta_w = np.deg2rad(cfg.waves.chi_deg)
     kf = KalmanWaveFilter(ship.K, ship.T, w0s, stds, *noise, "bandpass", betas, theta_w, **design)
     return sensors, kf

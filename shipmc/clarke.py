@@ -170,7 +170,7 @@ class ClarkeLinear:
 
 class DriftSway:
     """A yaw-only plant (the Norrbin ``vessel.ShipBatch``) with a sway state that the physical sea's
-    drift force drives through Clarke's sway inertia and damping (``waves.sway_inertia=true``)::
+    drift force drives through Clarke's sway inertia and damping (``waves.sea.sway_inertia=true``)::
 
         (m - Y_vdot) v' = Y_v v + Y_d,   r' = the yaw-only plant's,   u = U
 

@@ -26,7 +26,7 @@ from typing import Any
 from hydra.core.config_store import ConfigStore
 from omegaconf import MISSING, OmegaConf
 
-from . import controllers, guidance, tracks, waves
+from . import controllers, guidance, sea, tracks, waves
 from .mmg import MMGParams
 from .ranges import at_least, between, finite, nonneg, positive
 from .wavefilter import KalmanWaveFilter
@@ -146,7 +146,7 @@ class ShipConf:
     # (shipmc/mmgfit.py, python -m pipelines.trials --fit-mmg), {field of shipmc.mmg.MMGParams: value}
     mmg_fit: A[dict[str, float] | None, finite(note="each within its shipmc.mmg.MMGParams field's range")] = None
     # the ship's own hydrodynamic database for the physical sea (s175 or an MSS vessel .mat file);
-    # None: it has none, and waves.hydro=ship takes the Froude-scaled S175 (shipmc/hydro.py)
+    # None: it has none, and waves.sea.hydro=ship takes the Froude-scaled S175 (shipmc/hydro.py)
     hydro: str | None = None
     source: str = ""  # where the data come from (a citation): provenance kept in every job's config.yaml
 
@@ -160,22 +160,14 @@ class WavesConf:
     n_components: A[int, between(0, 4096)] = 64  # 4096: about 100 MB per 1024 replicates
     f_lo: A[float, positive(note="x omega_p")] = 0.5
     f_hi: A[float, positive(note="x omega_p")] = 5.0
-    # physical (the sea acting through the hull, shipmc/sea.py) | equivalent_rudder | froude_krylov |
-    # mean_drift | none, or a _target_ node (contracts.YawModel)
+    # a calibrated sea, the waves acting as a yaw forcing: equivalent_rudder | froude_krylov |
+    # mean_drift | none, or a _target_ node (contracts.YawModel); none where waves.sea is set
     yaw_model: Any = "equivalent_rudder"
     rudder_deg_per_m: A[float, nonneg("deg/m")] = 6.0  # equivalent rudder per m of elevation
     ramp: A[float, nonneg("s")] = 60.0  # smooth build-up of the sea from rest
-    # physical sea: period of re-evaluating the heading-dependent transfer
-    transfer_update: A[float, positive("s")] = 2.0
-    # physical sea on a yaw-only plant: the drift force drives a sway state with inertia
-    # (clarke.DriftSway, T_v = (m - Y_vdot)/|Y_v|); false: the quasi-static v = Y_d/|Y_v|
-    sway_inertia: bool = False
-    # physical sea: the hull's first-order yaw response and mean drift: box (closed forms of L, B, d,
-    # Cb) | ship (ship.hydro, else the S175) | s175 (Fossen's MSS ShipX data of the S175,
-    # Froude-scaled) | an MSS vessel .mat file (shipmc/hydro.py)
-    hydro: str = "box"
-    # waves.hydro=box: the floor of |omega_e| in the WF response 1 / (I omega_e^2) (sea.BoxHull)
-    omega_e_min: A[float, positive("rad/s")] = 0.05
+    # the sea acting through the hull: group waves/sea (hull: sea.HullSea, what waves=physical runs),
+    # or a _target_ node of a contracts.SeaModel; None: a calibrated sea (yaw_model)
+    sea: Any = None
 
 
 @dataclass
@@ -351,6 +343,14 @@ RENAMED = {
     "metrics.steady_after_s": "metrics.steady_after",
 }
 
+#: input keys moved into a plug-in's own node: old -> new
+MOVED = {
+    "waves.hydro": "waves.sea.hydro",
+    "waves.transfer_update": "waves.sea.transfer_update",
+    "waves.sway_inertia": "waves.sea.sway_inertia",
+    "waves.omega_e_min": "waves.sea.omega_e_min",
+}
+
 _HS = "${..Hs}"  # a spectrum's Hs follows waves.Hs
 
 SCHEMAS = {
@@ -371,6 +371,7 @@ SCHEMAS = {
     ("waves/spectrum", "pm_schema"): builds(waves.PiersonMoskowitz, Hs=_HS),
     ("waves/spectrum", "jonswap_schema"): builds(waves.Jonswap, Hs=_HS),
     ("waves/spectrum", "ittc_schema"): builds(waves.ITTC, Hs=_HS),
+    ("waves/sea", "hull_schema"): builds(sea.HullSea),
     ("wind", "wind_schema"): WindConf,
     ("current", "current_schema"): CurrentConf,
     ("sensors", "sensors_schema"): SensorsConf,

@@ -18,7 +18,9 @@ track              ``track``            :class:`Track` (subclass ``shipmc.tracks
 sea spectrum       ``waves.spectrum``   :class:`Spectrum`
 plant (truth)      ``ship.model``       :class:`PlantModel` (yaw only) or :class:`ManoeuvringModel`
                                         (3-DOF: owns u, v and so the ground velocity)
-yaw disturbance    ``waves.yaw_model``  :class:`YawModel`
+yaw disturbance    ``waves.yaw_model``  :class:`YawModel` (a calibrated sea: the waves as a yaw forcing)
+sea through hull   ``waves.sea``        :class:`SeaModel`, whose batches are :class:`Sea` (loads on
+                                        the hull as :class:`Loads`, the WF motion)
 =================  ===================  ==============================================================
 """
 
@@ -107,12 +109,9 @@ class Loads:
 
 @runtime_checkable
 class Sea(Protocol):
-    """A sea that acts through the hull (``waves.sea``; ``shipmc.sea.PhysicalSea``): per step the
-    loads on the ship at its state and the wave-frequency (WF) motion added to the low-frequency one.
-
-    Built by ``shipmc.build`` with keyword arguments ``real`` (``waves.Realisation``), ``ship``
-    (the nominal ``vessel.Ship``), ``theta_w`` [rad] (the direction the waves travel towards) and
-    ``dt`` [s], beside its config node's own parameters."""
+    """A sea acting through the hull, one batch of it (what :meth:`SeaModel.bind` returns): per
+    step the loads on the ship at its state, and the wave-frequency (WF) motion added to the
+    low-frequency one (what the sensors see)."""
 
     psi_w: Any  #: WF yaw [rad] at the last update, (N,)
     r_w: Any  #: WF yaw rate [rad/s]
@@ -122,9 +121,25 @@ class Sea(Protocol):
         """The loads at the state X (rows x, y, psi, ...) and time t [s], the sea's build-up
         ``gain`` [-] applied; updates ``psi_w``, ``r_w`` and ``eta``."""
 
-    def wf_yaw_std(self, sea, betas):
-        """Standard deviation [rad] of the WF yaw of the sea state ``sea`` (``waves.SeaState``)
-        at each relative wave direction of ``betas`` [rad]: what the wave filter's design needs."""
+
+@runtime_checkable
+class SeaModel(Protocol):
+    """The ``waves.sea`` plug-in (``shipmc.sea.HullSea``, the default sea's): built from its config
+    node, then bound to each batch.  ``sway_inertia``: a yaw-only plant gets a sway state that the
+    loads' sway force drives (``clarke.DriftSway``).  Optional: ``advisories(ship) -> list[str]``,
+    warnings on a valid config (a ship faster than the hull's data)."""
+
+    sway_inertia: bool
+
+    def bind(self, real, ship, theta_w: float, dt: float) -> Sea:
+        """The sea of one batch: the realisation ``real`` (``waves.Realisation``, one row per
+        replicate) on the nominal ``ship`` (``vessel.Ship``), the waves travelling towards theta_w
+        [rad, from north], integration step dt [s]."""
+
+    def wf_yaw_std(self, sea, ship, betas):
+        """Standard deviation [rad] of the WF yaw of the sea state ``sea`` (``waves.SeaState``) on
+        ``ship`` at each relative wave direction of ``betas`` [rad]: what the wave filter's design
+        needs."""
 
 
 @runtime_checkable
@@ -248,6 +263,7 @@ KINDS = {
     "waves.spectrum": Spectrum,
     "ship.model": PlantModel,
     "waves.yaw_model": YawModel,
+    "waves.sea": SeaModel,
 }
 
 

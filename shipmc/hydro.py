@@ -2,7 +2,7 @@ r"""Hull hydrodynamic data: a vessel database in MSS's format, Froude-scaled to 
 
 The physical sea (``shipmc.sea``) needs, per wave frequency omega and relative direction beta
 (0 following, pi head seas, positive: waves running towards starboard) at the ship's speed U,
-the first-order yaw response and the mean second-order drift.  ``waves.hydro`` names where they
+the first-order yaw response and the mean second-order drift.  ``waves.sea.hydro`` names where they
 come from:
 
 * ``box`` (the fallback): closed forms of the ship's L, B, d, Cb (``sea.BoxHull``);
@@ -67,7 +67,7 @@ BUILT_IN = ("box", "ship", "s175")
 
 
 def resolve(waves_hydro: str, ship_hydro: str | None) -> str:
-    """The database ``waves.hydro`` means: ``ship`` is the ship's own (``ship.hydro``), else s175."""
+    """The database ``waves.sea.hydro`` means: ``ship`` is the ship's own (``ship.hydro``), else s175."""
     return (ship_hydro or "s175") if waves_hydro == "ship" else waves_hydro
 
 
@@ -77,7 +77,7 @@ def data_file(name: str) -> Path:
         return Path(str(resources.files("shipmc") / "data" / "mss" / "s175.mat"))
     p = Path(name).expanduser()
     if not p.is_file():
-        raise ConfigError(f"waves.hydro='{name}' is out of range: allowed box, s175 or an MSS vessel .mat file")
+        raise ConfigError(f"waves.sea.hydro='{name}' is out of range: allowed box, s175 or an MSS vessel .mat file")
     return p
 
 
@@ -119,11 +119,11 @@ def load(name: str, ship: Ship) -> HullTables:
     try:
         v = loadmat(path, squeeze_me=True, struct_as_record=False)["vessel"]
     except (KeyError, ValueError, OSError) as e:
-        raise ConfigError(f"waves.hydro='{name}': not an MSS vessel file ({e})") from None
+        raise ConfigError(f"waves.sea.hydro='{name}': not an MSS vessel file ({e})") from None
     heads = np.rad2deg(np.asarray(v.headings, float))
     half = np.flatnonzero(heads <= 180 + 1e-6)
     if not np.allclose(heads[half], np.arange(0, 181, 10)):
-        raise ConfigError(f"waves.hydro='{name}': needs tables at 0, 10, ... 180 deg")
+        raise ConfigError(f"waves.sea.hydro='{name}': needs tables at 0, 10, ... 180 deg")
     speeds = np.atleast_1d(np.asarray(v.velocities, float))
     lam = ship.L / float(v.main.Lpp)
     rho = RHO_WATER / float(v.main.rho)
@@ -147,7 +147,7 @@ def load(name: str, ship: Ship) -> HullTables:
         Y2=mirror(at_U(v.driftfrc.amp[1])) * lam * rho,
         N2=mirror(at_U(v.driftfrc.amp[2])) * lam**2 * rho,
         beyond=(
-            f"the ship's speed {ship.U:g} m/s is beyond waves.hydro='{name}' ({top:.2f} m/s at its scale): "
+            f"the ship's speed {ship.U:g} m/s is beyond waves.sea.hydro='{name}' ({top:.2f} m/s at its scale): "
             f"its tables at {top:.2f} m/s are used"
         )
         if ship.U > top

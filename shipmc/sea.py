@@ -11,10 +11,10 @@ the sensors see (``shipmc.sensors``).  Loads and motions (SI units)::
     relative wave direction            beta = wrap(theta_w - psi)    (0: following, pi: head seas)
     encounter frequency                omega_e,i = omega_i - k_i U cos(beta),  k_i = omega_i^2 / g
 
-    The hull model (``waves.hydro``) gives each component's WF yaw per unit amplitude and its drift
+    The hull model (``waves.sea.hydro``) gives each component's WF yaw per unit amplitude and its drift
     coefficient: the hull's data (``hydro.DataHull``: the ship's or the S175's yaw motion RAO and
     drift coefficients, Froude-scaled, ``shipmc/hydro.py``; the default sea), or the closed forms
-    of the box below (``BoxHull``, ``waves.hydro=box``).  Box:
+    of the box below (``BoxHull``, ``waves.sea.hydro=box``).  Box:
 
     WF yaw      psi_w = Re sum_i a_i N_i(beta) H(omega_e,i) e^{i Theta_i}              [rad]
                 r_w   = Re sum_i i omega_e,i a_i N_i(beta) H(omega_e,i) e^{i Theta_i}  [rad/s]
@@ -36,7 +36,7 @@ the sensors see (``shipmc.sensors``).  Loads and motions (SI units)::
                 (the data: the same form for the positive and the negative parts of each coefficient,
                 ``hydro.DataHull.drift``)
     into the LF model   yaw:  w = N_2 / I_z [rad/s^2];   sway: the force F_2y drives a sway state
-                through the hull's inertia on a yaw-only plant (``waves.sway_inertia``, the default,
+                through the hull's inertia on a yaw-only plant (``waves.sea.sway_inertia``, the default,
                 ``clarke.DriftSway``), or a quasi-static drift velocity v_d = F_2y / |Y_v| [m/s]
                 (Clarke's (1983) linear sway damping Y_v = -1/2 rho L^2 U pi (d/L)^2 (1 + 0.4 Cb B/d),
                 ``clarke.sway_damping``) added to the kinematics across the heading; on a 3-DOF plant
@@ -47,7 +47,7 @@ WF sway motion, the surge drift (added resistance) and the Munk moment are negle
 sea builds up with the same ramp as the calibrated sea (second-order loads with its square).
 The phases are exact at every step (the encounter follows the ship's position and heading);
 the heading-dependent transfer N_i(beta) H(omega_e,i) is re-evaluated every ``transfer_every``
-steps (``waves.transfer_update``, 2 s by default): the heading turns by at most 0.3 deg/s on the
+steps (``waves.sea.transfer_update``, 2 s by default): the heading turns by at most 0.3 deg/s on the
 built-in tracks, so beta moves by less than a degree between updates (and it costs a fifth of a
 step's time at 1 s).
 The drift loads are held over an integration step.  The phases are accumulated in double
@@ -58,18 +58,23 @@ precision (relative error about 1e-7 of every load and motion, far below the mod
 from __future__ import annotations
 
 from functools import partial
+from pathlib import Path
+from typing import Annotated as A
 
 import numpy as np
 from scipy.special import i1, k1
 
+from . import hydro as hydro_data
 from .batchmath import wrap
 from .clarke import sway_damping
 from .contracts import Loads
+from .errors import ConfigError
+from .ranges import positive
 from .vessel import RHO_WATER, Ship
 from .waves import G, Realisation, SeaState, fk_box_yaw_moment_rao
 
 #: rad/s, the box's default floor of |omega_e| in the WF response (components almost riding with the
-#: ship; ``waves.omega_e_min``)
+#: ship; ``waves.sea.omega_e_min``)
 OMEGA_E_MIN = 0.05
 
 
@@ -114,7 +119,7 @@ def drift_geometry(xs, ys, beta):
 
 
 class BoxHull:
-    """The closed forms of the ship's L, B, d, Cb (the fallback ``waves.hydro=box``): the WF yaw of
+    """The closed forms of the ship's L, B, d, Cb (the fallback ``waves.sea.hydro=box``): the WF yaw of
     the first-order Froude-Krylov moment on the box through the yaw inertia (module doc), |omega_e|
     floored at OMEGA_E_MIN; the drift of Faltinsen's waterline integrals times Ursell's reflection.
     Valid: the FK moment is the long- and medium-wave limit of the excitation (within 4-13 % of
@@ -232,6 +237,67 @@ class PhysicalSea:
         self.Y_drift, N2 = self.hull.drift(re[:, 3:], im[:, 2:], beta, gain)
         self.w = N2 / self.I
         self.v_drift = self.Y_drift / self.Yv
+
+
+class HullSea:
+    """The physical sea as the ``waves.sea`` plug-in (``contracts.SeaModel``; ``waves=physical``):
+    the realised sea acting through the hull (module doc), one :class:`PhysicalSea` per batch.
+
+    ``hydro``: where the hull's first-order yaw response and mean drift come from: ``box`` (the
+    closed forms of L, B, d, Cb, :class:`BoxHull`), ``ship`` (the ship's own database,
+    ``ship.hydro``, else the S175), ``s175`` (Fossen's MSS ShipX data of the S175, Froude-scaled)
+    or an MSS vessel .mat file (``shipmc/hydro.py``); ``transfer_update`` [s]: the period of
+    re-evaluating the heading-dependent transfer; ``sway_inertia``: on a yaw-only plant the drift
+    force drives a sway state through the hull's inertia (``clarke.DriftSway``, T_v = (m - Y_vdot)
+    / |Y_v|), else the quasi-static v = Y_d / |Y_v|; ``omega_e_min`` [rad/s]: the box's floor of
+    |omega_e| in its WF response."""
+
+    def __init__(
+        self,
+        hydro: str = "ship",
+        transfer_update: A[float, positive("s")] = 2.0,
+        sway_inertia: bool = True,
+        omega_e_min: A[float, positive("rad/s")] = OMEGA_E_MIN,
+    ):
+        if not (hydro in hydro_data.BUILT_IN or Path(hydro).expanduser().is_file()):
+            raise ConfigError(
+                f"waves.sea.hydro={hydro!r} is out of range: allowed {', '.join(hydro_data.BUILT_IN)} or an "
+                "existing MSS vessel .mat file"
+            )
+        self.hydro, self.transfer_update = hydro, transfer_update
+        self.sway_inertia, self.omega_e_min = sway_inertia, omega_e_min
+
+    def database(self, ship: Ship) -> str:
+        """The database ``hydro`` means for ``ship``: box, s175 or a file."""
+        return hydro_data.resolve(self.hydro, ship.hydro)
+
+    def hull(self, ship: Ship):
+        """The hull model ``hull(omega, a)`` of the components: the database's tables
+        (``hydro.DataHull``) or the closed forms (:class:`BoxHull`)."""
+        name = self.database(ship)
+        if name == "box":
+            return partial(BoxHull, ship, omega_e_min=self.omega_e_min)
+        return partial(hydro_data.DataHull, hydro_data.load(name, ship))
+
+    def bind(self, real: Realisation, ship: Ship, theta_w: float, dt: float) -> PhysicalSea:
+        """The sea of one batch: the realisation ``real`` on ``ship``, waves travelling towards
+        theta_w [rad], integration step dt [s]."""
+        every = max(1, round(self.transfer_update / dt))
+        return PhysicalSea(real, ship, theta_w, every, self.hull(ship))
+
+    def wf_yaw_std(self, sea: SeaState, ship: Ship, betas) -> np.ndarray:
+        """:func:`wf_yaw_std` on this hull."""
+        return wf_yaw_std(sea, ship, betas, self.hull(ship))
+
+    def expected_loads(self, sea: SeaState, ship: Ship, beta: float) -> dict:
+        """:func:`expected_loads` on this hull."""
+        return expected_loads(sea, ship, beta, hull=self.hull(ship))
+
+    def advisories(self, ship: Ship) -> list[str]:
+        """A ship faster than its hydrodynamic data."""
+        name = self.database(ship)
+        beyond = hydro_data.load(name, ship).beyond if name != "box" else None
+        return [beyond] if beyond else []
 
 
 def _stack32(out, rows):

@@ -17,9 +17,9 @@ from pathlib import Path
 
 from omegaconf import DictConfig, ListConfig, OmegaConf
 
-from . import hydro, windload
-from .build import make_ship, make_spectrum, make_track, mmg_params, sensor_spec
-from .config import RENAMED
+from . import windload
+from .build import make_sea_model, make_ship, make_spectrum, make_track, mmg_params, sensor_spec
+from .config import MOVED, RENAMED
 from .errors import ConfigError
 from .mmg import MMG, MMGParams
 from .observer import RK4_STABILITY
@@ -41,7 +41,10 @@ def _finite(v) -> bool:
 
 
 #: options that are gone, and what says the same now
-REMOVED_OPTIONS = {"scenario=physical": "the physical sea is the default (conf/config.yaml): leave scenario out"}
+REMOVED_OPTIONS = {
+    "scenario=physical": "the physical sea is the default (conf/config.yaml): leave scenario out",
+    "waves.yaw_model=physical": "the sea acting through the hull is waves.sea (waves=physical sets it)",
+}
 
 
 def refuse_renamed(overrides) -> None:
@@ -52,6 +55,8 @@ def refuse_renamed(overrides) -> None:
         if line in REMOVED_OPTIONS:
             raise ConfigError(f"{line}: no such option; {REMOVED_OPTIONS[line]}")
         key = re.split(r"[=]", str(o), maxsplit=1)[0].lstrip("+~")
+        if key in MOVED:
+            raise ConfigError(f"{key} moved to {MOVED[key]} (the physical sea's own settings, waves/sea=hull)")
         if key in RENAMED:
             raise ConfigError(
                 f"{key} was renamed {RENAMED[key]} (SI units are implicit in key names; "
@@ -231,8 +236,14 @@ def validate(cfg: DictConfig) -> None:
             s.dt,
             f"<= {RK4_STABILITY / w0:.4g} s for the ESO bandwidth controller.w0 = {w0} rad/s (or sim.scheme=etdrk4)",
         )
+    _check(
+        w.get("sea") is None or w.yaw_model == "none",
+        "waves.yaw_model",
+        w.yaw_model,
+        "none with waves.sea (the sea acts through the hull; waves.sea=null for a calibrated sea)",
+    )
     measured = (
-        w.yaw_model == "physical"
+        w.get("sea") is not None
         or cfg.wave_filter.kind != "none"
         or sensor_spec(cfg).noisy
         or cfg.sensors.position_filter_wn > 0
@@ -254,7 +265,7 @@ def eso_bandwidth_limit(cfg: DictConfig, psi0: float) -> float | None:
     wave-frequency yaw to the wave filter (above it the observer takes the waves for a disturbance
     to cancel, and the rudder answers them); None on any other sea."""
     w = cfg.waves
-    if w.Hs <= 0 or w.yaw_model != "physical":
+    if w.Hs <= 0 or w.get("sea") is None:
         return None
     beta = math.remainder(math.radians(w.chi_deg) - psi0, 2 * math.pi)
     return abs(float(encounter_frequency(make_spectrum(w).peak_frequency, make_ship(cfg.ship).U, beta))) / 3
@@ -273,9 +284,9 @@ def advisories(cfg: DictConfig, psi0: float) -> list[str]:
             f"initial course ({3 * limit:.3g} rad/s / 3 = {limit:.3g}): the ESO will take wave-frequency yaw for "
             "a disturbance"
         )
-    name = hydro.resolve(w.hydro, cfg.ship.hydro)
-    if name != "box" and w.yaw_model == "physical" and (beyond := hydro.load(name, ship).beyond):
-        out.append(beyond)
+    model = make_sea_model(w)
+    if model is not None and hasattr(model, "advisories"):
+        out += model.advisories(ship)
     return out
 
 
@@ -318,13 +329,12 @@ def _check_consistency(cfg: DictConfig) -> None:
         )
     if sh.model == "mmg" and params is not None:  # a propeller that cannot push: one line now
         MMG(params).bind(make_ship(sh))
-    for key, h, names in (("waves.hydro", cfg.waves.hydro, hydro.BUILT_IN), ("ship.hydro", sh.hydro, ("s175",))):
-        if h is not None:
-            ok = h in names or Path(h).expanduser().is_file()
-            _check(ok, key, h, f"{', '.join(names)} or an existing MSS vessel .mat file")
-    name = hydro.resolve(cfg.waves.hydro, sh.hydro)
-    if name != "box" and cfg.waves.yaw_model == "physical":
-        hydro.load(name, make_ship(sh))  # a file that is no vessel: one line now
+    if sh.hydro is not None:
+        ok = sh.hydro == "s175" or Path(sh.hydro).expanduser().is_file()
+        _check(ok, "ship.hydro", sh.hydro, "s175 or an existing MSS vessel .mat file")
+    model = make_sea_model(cfg.waves)  # a bad node, or a hull database that is none, is one line now
+    if model is not None and hasattr(model, "hull"):
+        model.hull(make_ship(sh))  # a file that is no vessel: one line now
     # the track now (a bad route file of one swept value is found before any job runs), and one
     # at least as long as the ship: a route given in degrees or a vanishing lap ends at once
     track = make_track(cfg.track)

@@ -69,6 +69,7 @@ class Ship:
     delta_max: float  #: rudder angle limit [rad]
     rate_max: float  #: rudder rate limit [rad/s]
     beta: float | None = None  #: Norrbin's linear coefficient of H(r) [-]; None: 1/K, so a1 = 1/T
+    hydro: str | None = None  #: the ship's own hydrodynamic database (``ship.hydro``; ``shipmc.hydro``)
 
     @property
     def a1(self) -> float:

@@ -292,5 +292,5 @@ def yaw_forcing(model, real: Realisation, sea: SeaState, ship: Ship, b, rudder_d
         )
         return YawForcing(N_mean / ship.yaw_inertia, np.zeros_like(real.a), real)
     raise ConfigError(
-        f"waves.yaw_model: unknown '{model}'; allowed: physical, equivalent_rudder, froude_krylov, mean_drift, none"
+        f"waves.yaw_model: unknown '{model}'; allowed: equivalent_rudder, froude_krylov, mean_drift, none"
     )

@@ -18,12 +18,14 @@ def test_the_default_is_the_physical_sea_and_scenario_paper_the_paper(cfg):
     c = cfg()
     assert (c.ship.name, c.ship.U, c.ship.K, c.ship.T) == ("yulong", 7.2, 0.478, 216.0)
     assert c.waves.Hs == 3.0 and c.mc.runs == 64
-    assert c.waves.yaw_model == "physical" and c.wave_filter.kind == "kalman" and c.sensors.heading_std_deg > 0
+    assert c.waves.sea._target_ == "shipmc.sea.HullSea" and c.waves.yaw_model == "none"
+    assert c.wave_filter.kind == "kalman" and c.sensors.heading_std_deg > 0
     assert c.sim.mode == "sampled" and c.ship.rate_max_deg_s == 3.0
     tuned = yaml.safe_load((ROOT / "conf/tuned/physical/eso_bftsm.yaml").read_text())
     assert c.controller._target_.endswith("EsoBftsm") and c.controller.c1 == tuned["c1"]  # tuned alike
     p = cfg("scenario=paper")
-    assert p.waves.yaw_model == "equivalent_rudder" and p.wave_filter.kind == "none" and p.sensors.heading_std_deg == 0
+    assert p.waves.yaw_model == "equivalent_rudder" and p.waves.sea is None
+    assert p.wave_filter.kind == "none" and p.sensors.heading_std_deg == 0
     assert p.sim.mode == "continuous" and p.ship.rate_max_deg_s == 10.0
     assert p.controller._target_.endswith("EsoBftsm") and p.controller.c1 == 1.0 and p.controller.w0 == 100.0
 

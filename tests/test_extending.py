@@ -69,6 +69,7 @@ def _steady_rudder(*over):
     # the hand-tuned ESO-BFTSM (w0 = 1 rad/s) settles within the window; the tuned default's slower
     # loop (docs/compare.md) does not in 300 s
     c = _cfg(
+        "waves.sea=null",  # the waves as a yaw forcing, not through the hull
         "waves.yaw_model={_target_:mylab.SteadyMoment,w:2e-4}",
         "sim.duration=300",
         "track=straight",
@@ -107,3 +108,19 @@ def test_a_plant_model_replaces_the_truth_and_keeps_the_design_model():
     # rudder settles where the weaker rudder balances the moment, delta = -w / (0.7 b)
     delta, b = _steady_rudder("ship.model={_target_:mylab.WeakRudder,factor:0.7}")
     assert delta == pytest.approx(-2e-4 / (0.7 * b), rel=0.01)
+
+
+def test_a_user_sea_acting_through_the_hull():
+    # a steady sway force on the yaw-only plant's sway state: (m - Y_vdot) v' = Y_v v + Y settles
+    # at v = Y / |Y_v| (Clarke's damping), whatever the controller does with the heading
+    import shipmc
+    from shipmc.build import make_ship
+    from shipmc.clarke import sway_damping
+
+    sea = ["waves.sea=null", "waves.sea={_target_:mylab.SteadySway,Y:2e5}"]  # null first: not the hull's node
+    c = _cfg(*sea, "sim.duration=400", "track=straight", "sensors=ideal")
+    tr = shipmc.trace(c, replicates=[0])
+    v_end = tr.v.to_numpy()[-1]
+    assert v_end == pytest.approx(2e5 / sway_damping(make_ship(c.ship)), rel=1e-3)
+    with pytest.raises(shipmc.ConfigError, match=r"waves.sea .*SteadyMoment: missing bind, sway_inertia, wf_yaw_std"):
+        shipmc.compose(["waves.sea=null", "waves.sea={_target_:mylab.SteadyMoment}"])

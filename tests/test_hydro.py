@@ -150,7 +150,8 @@ def test_the_s175_nomoto_indices_are_son_and_nomotos_linear_model():
 @pytest.mark.parametrize(
     "over, msg",
     [
-        (["waves.hydro=/no/such.mat"], "waves.hydro='/no/such.mat' is out of range"),
+        (["waves.sea.hydro=/no/such.mat"], "waves.sea.hydro='/no/such.mat' is out of range"),
+        (["waves.hydro=s175"], "waves.hydro moved to waves.sea.hydro"),
         (["ship.hydro=box"], "ship.hydro='box' is out of range"),
     ],
 )
@@ -162,7 +163,7 @@ def test_a_bad_database_is_one_line_before_the_run(over, msg):
 def test_a_ship_faster_than_its_data_gets_the_top_speeds_tables_and_a_warning():
     top = float(RAW.velocities[-1]) * np.sqrt(126 / 175)
     fast = hydro.load("s175", dataclasses.replace(SHIP, U=top + 2))
-    assert "beyond waves.hydro='s175'" in fast.beyond and not hydro.load("s175", SHIP).beyond
+    assert "beyond waves.sea.hydro='s175'" in fast.beyond and not hydro.load("s175", SHIP).beyond
     assert np.array_equal(fast.psi, hydro.load("s175", dataclasses.replace(SHIP, U=top)).psi)
-    cfg = shipmc.compose(["waves.hydro=s175", f"ship.speed={top + 2}"])
+    cfg = shipmc.compose(["waves.sea.hydro=s175", f"ship.speed={top + 2}"])
     assert any("beyond" in a for a in validation.advisories(cfg, 0.0))

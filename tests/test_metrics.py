@@ -95,7 +95,7 @@ def test_the_catalogue_names_every_metric_a_job_writes():
     from shipmc.aggregation import STATUS_COLUMNS
     from shipmc.metrics import CATALOGUE
 
-    yaw = montecarlo.run_batch(make_cfg("debug=default", "sim.duration=5", "waves.sway_inertia=false"), [0])
+    yaw = montecarlo.run_batch(make_cfg("debug=default", "sim.duration=5", "waves.sea.sway_inertia=false"), [0])
     sway = montecarlo.run_batch(make_cfg("debug=default", "sim.duration=5", "ship.model=clarke"), [0])
     cols = [c for c in sway.columns if c not in STATUS_COLUMNS]
     assert cols == list(CATALOGUE)

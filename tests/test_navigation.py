@@ -139,11 +139,11 @@ def test_drift_with_inertia_keeps_the_mean_and_moves_the_variance_below_the_sway
     1 + (0.5 T_v)^2, and most of what is left is slow.  (Its DC gain, the mean drift velocity, is
     the step response's, checked above: 900 s means of a drift this slow scatter by 10-20 %.)"""
     # the box's drift (the test was measured on it; the lag does not depend on the hull)
-    over = ["sim.duration=1200", "waves.Hs=4", "waves.chi_deg=90", "sensors=ideal", "waves.hydro=box"]
+    over = ["sim.duration=1200", "waves.Hs=4", "waves.chi_deg=90", "sensors=ideal", "waves.sea.hydro=box"]
     T_v = DriftSway().bind(make_ship(shipmc.compose(over).ship)).T_v
     low, wf = {}, {}
     for inertia in (False, True):
-        tr = shipmc.trace([*over, f"waves.sway_inertia={str(inertia).lower()}"], replicates=[0, 1, 2, 3])
+        tr = shipmc.trace([*over, f"waves.sea.sway_inertia={str(inertia).lower()}"], replicates=[0, 1, 2, 3])
         P_lo = P_wf = P_all = 0.0
         for _, g in tr.groupby("replicate"):
             t, v = g.t.to_numpy(), g.v.to_numpy()

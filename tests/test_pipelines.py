@@ -181,7 +181,7 @@ def test_plant_study_pipeline(tmp_path):
         ("kvlcc2", "mmg"),
     }
     # every plant sideslips: the 3-DOF ones by their own sway, the Norrbin one by the drift's sway
-    # inertia (waves.sway_inertia, the default sea)
+    # inertia (waves.sea.sway_inertia, the default sea)
     assert cells.drift_rms_deg.gt(0).all()
     assert len(pd.read_csv(tmp_path / "plant_effect.csv")) == 2
 

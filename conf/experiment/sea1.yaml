@@ -4,8 +4,9 @@
 # low-pass wave filter, no autopilot deadbands, YULONG's cubic term read as 30 s^3. The controllers
 # keep the gains tuned on the default sea: a comparison of seas, not a ranking of controllers.
 waves:
-  sway_inertia: false
-  hydro: box
+  sea:
+    sway_inertia: false
+    hydro: box
 sensors:
   position_std: 1.5
   position_gm_std: 0.0

@@ -2,6 +2,7 @@
 
 import numpy as np
 
+from shipmc.contracts import Loads
 from shipmc.tracks import Track
 from shipmc.waves import YawForcing
 
@@ -65,3 +66,26 @@ class SteadyMoment:
     def __call__(self, real, sea, ship, b):
         N = real.a.shape[0]
         return YawForcing(np.full(N, self.w), np.zeros_like(real.a), real)
+
+
+class SteadySway:
+    """A sea acting through the hull as a constant sway force Y [N] (``contracts.SeaModel``), with
+    no wave-frequency motion: a steady beam wind or current load, say. ``sway_inertia``: a yaw-only
+    plant gets the sway state the force drives."""
+
+    sway_inertia = True
+
+    def __init__(self, Y: float = 1e5):
+        self.Y = Y
+
+    def bind(self, real, ship, theta_w, dt):  # the batch: one row of the realisation per replicate
+        N = real.a.shape[0]
+        self.psi_w = self.r_w = self.eta = np.zeros(N)
+        self.force = np.full(N, self.Y)
+        return self
+
+    def update(self, X, t, gain):
+        return Loads(Y=gain * self.force)
+
+    def wf_yaw_std(self, sea, ship, betas):  # no wave-frequency yaw for the wave filter to remove
+        return np.zeros(np.size(betas))
