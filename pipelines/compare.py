@@ -30,7 +30,7 @@ import pandas as pd
 from pipelines import tune
 from pipelines.common import COLOURS, LABELS, PAGE, cell_table, cfg_of, figure, run_cells, save
 from pipelines.tune import CONTROLLERS, PRESETS, ROOT
-from shipmc import aggregation, api, hydro
+from shipmc import aggregation, api, files, hydro
 from shipmc.metrics import label as metric_label
 
 HS = (1.0, 2.0, 3.0, 4.0, 5.0, 6.0)
@@ -333,7 +333,7 @@ def main(argv=None) -> None:
     table = cell_table(rep, ["cell", "controller"], METRICS)
     table.to_csv(args.out / "cells.csv", index=False)
     paired = aggregation.paired_comparisons(rep, ["cell", "controller"])
-    paired.to_csv(args.out / "paired.csv", index=False)
+    paired.to_csv(args.out / files.PAIRED, index=False)
     (args.out / "table.md").write_text(table_md(table))
     fronts = pd.read_csv(args.fronts) if args.fronts.exists() else pd.DataFrame(columns=["controller", "n_diverged"])
     default_cell = f"Hs 3 m, {DEFAULT_CHI:g} deg"

@@ -25,7 +25,7 @@ import numpy as np
 import pandas as pd
 
 from pipelines.common import COLUMN, LABELS, figure, save
-from shipmc import aggregation, labels
+from shipmc import aggregation, files, labels
 
 STYLES = ("-", "--", ":", "-.")
 MARKERS = ("o", "s", "^", "D")
@@ -142,17 +142,17 @@ def _plot(ax, s, x, hue, style, names=None):
 
 def figures(sweep_dir) -> list[Path]:
     d = Path(sweep_dir)
-    if not (d / "summary.csv").exists() or not (d / "replicates.csv").exists():
+    if not (d / files.SUMMARY).exists() or not (d / files.REPLICATES).exists():
         aggregation.aggregate(d)
-    rep = pd.read_csv(d / "replicates.csv")
-    summary = pd.read_csv(d / "summary.csv")
-    f = d / "controllers.csv"
+    rep = pd.read_csv(d / files.REPLICATES)
+    summary = pd.read_csv(d / files.SUMMARY)
+    f = d / files.CONTROLLERS
     names = {r.controller: (r.label, r.colour) for r in pd.read_csv(f).itertuples()} if f.exists() else {}
     swept = [c for c in summary.columns if c not in STATS]
     x, hue, style, rest = layout(swept, summary)
     if x is None and hue:  # a controllers-only sweep: the controllers on a categorical axis
         x, hue = "controller", None
-    out = d / "figures"
+    out = d / files.FIGURES
     out.mkdir(exist_ok=True)
     written = []
     panels = [dict(zip(rest, v, strict=True)) for v in itertools.product(*(sorted(summary[k].unique()) for k in rest))]

@@ -28,7 +28,7 @@ from hydra.utils import instantiate
 from omegaconf import OmegaConf
 
 from pipelines.common import PAGE, deg, figure, save
-from shipmc import api, labels
+from shipmc import api, files, labels
 
 PERCENTILES = (5, 25, 50, 75, 95)
 
@@ -71,7 +71,7 @@ def replicate_figure(cfg, k: int, run_dir: Path) -> tuple[list[Path], pd.DataFra
     rud.set(xlabel="t [s]", ylabel="rudder [deg]", ylim=(-1.1 * delta_max, 1.1 * delta_max))
     rud.legend(loc="best")
     fig.suptitle(f"replicate {k}: {_name(cfg, run_dir)}, Hs = {cfg.waves.Hs:g} m", fontsize=8)
-    return save(fig, run_dir / "figures" / f"replicate_{k:03d}.png"), a
+    return save(fig, run_dir / files.FIGURES / f"replicate_{k:03d}.png"), a
 
 
 def ensemble_figure(cfg, n: int, run_dir: Path, every: int) -> list[Path]:
@@ -91,7 +91,7 @@ def ensemble_figure(cfg, n: int, run_dir: Path, every: int) -> list[Path]:
     xte.legend(loc="best")
     diverged = n - int((a.groupby("replicate").t.max() >= t.max()).sum())
     fig.suptitle(f"{n} replicates ({diverged}/{n} diverged, left out after it): {_name(cfg, run_dir)}", fontsize=8)
-    return save(fig, run_dir / "figures" / "ensemble.png")
+    return save(fig, run_dir / files.FIGURES / "ensemble.png")
 
 
 def main(argv=None) -> int:
@@ -101,7 +101,7 @@ def main(argv=None) -> int:
     p.add_argument("--ensemble", type=int, default=0, metavar="N", help="also the bands of replicates 0..N-1")
     p.add_argument("--every", type=int, default=10, help="keep every n-th sample in the ensemble")
     args = p.parse_args(argv)
-    f = args.run_dir / "config.yaml"
+    f = args.run_dir / files.CONFIG
     if not f.exists():
         print(f"error: {f} does not exist: not a job folder", file=sys.stderr)
         return 2
@@ -115,9 +115,9 @@ def main(argv=None) -> int:
                 f"error: {name}={value} is out of range: allowed 0 to {top} (mc.runs = {cfg.mc.runs})", file=sys.stderr
             )
             return 2
-    (args.run_dir / "figures").mkdir(exist_ok=True)
+    (args.run_dir / files.FIGURES).mkdir(exist_ok=True)
     written, a = replicate_figure(cfg, args.replicate, args.run_dir)
-    metrics = args.run_dir / "metrics.csv"
+    metrics = args.run_dir / files.METRICS
     if metrics.exists():
         m = pd.read_csv(metrics).set_index("replicate").loc[args.replicate]
         rms = np.sqrt(np.mean(a.dy**2))

@@ -18,7 +18,7 @@ import pandas as pd
 import yaml
 from omegaconf import OmegaConf
 
-from . import labels, manifest, tables
+from . import files, labels, manifest, tables
 from .files import write_csv
 from .metrics import CATALOGUE
 from .tables import TABLE_METRICS
@@ -102,14 +102,14 @@ def collect(sweep_dir) -> pd.DataFrame:
     written before manifests existed (no manifest.json in any job) is read as it is."""
     sweep_dir = Path(sweep_dir)
     frames, overrides, damaged, configs = [], [], [], []
-    jobs = sorted(m.parent for m in sweep_dir.glob("*/metrics.csv"))
+    jobs = files.job_folders(sweep_dir)
     legacy = jobs and not any((j / manifest.NAME).exists() for j in jobs)
     for job in jobs:
         if not legacy and manifest.state(job) != "finished":
             damaged.append(job.name)
             log.warning("%s: damaged (metrics.csv does not match its manifest, or has none): left out", job)
             continue
-        df = pd.read_csv(job / "metrics.csv")
+        df = files.read_metrics(job)
         if legacy and (why := _not_whole(job, df)):
             damaged.append(job.name)
             log.warning("%s: damaged (%s): left out", job, why)
@@ -117,7 +117,7 @@ def collect(sweep_dir) -> pd.DataFrame:
         df.insert(0, "job", job_number(job.name))
         frames.append(df)
         overrides.append(job_overrides(job))
-        configs.append(job / "config.yaml")
+        configs.append(job / files.CONFIG)
     if not frames:
         raise FileNotFoundError(f"{sweep_dir}: no finished job (no */metrics.csv with its manifest)")
     # a metric a job has no column for does not apply to it (no sliding variable, no ESO)
@@ -179,7 +179,7 @@ def _not_whole(job: Path, df: pd.DataFrame) -> str:
         return f"no column {', '.join(missing)}"
     if not df["status"].isin(STATUSES).all():
         return f"row {int((~df['status'].isin(STATUSES)).to_numpy().argmax()) + 1} has no known status"
-    cfg = next((f for f in (job / "config.yaml", job / ".hydra" / "config.yaml") if f.exists()), None)
+    cfg = next((f for f in (job / files.CONFIG, job / ".hydra" / files.CONFIG) if f.exists()), None)
     runs = OmegaConf.load(cfg).mc.runs if cfg is not None else len(df)
     if sorted(df["replicate"].tolist()) != list(range(runs)):
         return f"{len(df)} rows for the {runs} replicates of mc.runs"
@@ -302,9 +302,9 @@ def aggregate(sweep_dir) -> dict:
     summary = cell_summary(rep, swept)
     paper = tables.paper_tables(summary, swept, targets=rep.attrs.get("targets"))
     paired = paired_comparisons(rep, swept)
-    write_csv(rep, sweep_dir / "replicates.csv")
-    write_csv(summary, sweep_dir / "summary.csv")
-    tdir = sweep_dir / "tables"
+    write_csv(rep, sweep_dir / files.REPLICATES)
+    write_csv(summary, sweep_dir / files.SUMMARY)
+    tdir = sweep_dir / files.TABLES
     tdir.mkdir(exist_ok=True)
     for stale in (set(TABLE_METRICS) | {"comparison"}) - set(paper):  # a table an earlier aggregate wrote
         for ext in ("csv", "tex", "md"):
@@ -315,11 +315,11 @@ def aggregate(sweep_dir) -> dict:
         (tdir / f"{name}.tex").write_text(tables.to_latex(t, caption, f"tab:{name}"))
         (tdir / f"{name}.md").write_text(tables.to_markdown(t, caption))
     if not paired.empty:
-        write_csv(paired, sweep_dir / "paired.csv")
+        write_csv(paired, sweep_dir / files.PAIRED)
     if "controller" in rep:  # names, colours and order of the controllers, for the figures
-        write_csv(tables.controller_names(rep["controller"], rep.attrs.get("targets")), sweep_dir / "controllers.csv")
+        write_csv(tables.controller_names(rep["controller"], rep.attrs.get("targets")), sweep_dir / files.CONTROLLERS)
     # jobs the launcher saw end without results (shipmc.launching): reported, never dropped silently
-    path = sweep_dir / "missing.csv"
+    path = sweep_dir / files.MISSING
     missing = pd.read_csv(path) if path.exists() else pd.DataFrame()
     for m in missing.itertuples():
         slurm = f" (Slurm {m.slurm_job})" if "slurm_job" in missing else ""

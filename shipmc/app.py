@@ -128,13 +128,13 @@ def run_job(cfg: DictConfig, out: Path, label: str = "", overrides=(), controlle
             df = montecarlo.run(cfg, workers=workers(cfg), progress=progress, outputs=JobOutputs(out))
         finally:
             progress.close()
-        files.write_atomic(out / "config.yaml", lambda tmp: tmp.write_text(text))
+        files.write_text(out / files.CONFIG, text)
         # the replicates first, then the manifest that says they are complete: a kill during the
         # summary costs only the summary (resume writes it)
-        files.write_csv(df, out / "metrics.csv")
+        files.write_csv(df, out / files.METRICS)
         manifest.write(out, text, overrides, len(df))
         summary = aggregation.summarise(df)
-        files.write_csv(summary, out / "summary.csv")
+        files.write_csv(summary, out / files.SUMMARY)
     elapsed = time.perf_counter() - t0
     show = summary[summary.metric.isin(aggregation.HEADLINE)].set_index("metric")
     n_ok, n_div = int(show.n_ok.iloc[0]), int(show.n_diverged.iloc[0])
@@ -150,7 +150,7 @@ def run_job(cfg: DictConfig, out: Path, label: str = "", overrides=(), controlle
             f"WARNING: {n_div} of {len(df)} replicates diverged ({', '.join(f'{k} {v}' for k, v in reasons.items())}): "
             f"the means above are over the {n_ok} that did not"
         )
-    rrds = sorted(out.glob("*.rrd"))
+    rrds = files.recordings(out)
     if rrds:
         print(f"recordings: rerun {rrds[0]}" + (f" (and {len(rrds) - 1} more)" if len(rrds) > 1 else ""))
     print(f"results: {out}")
@@ -167,9 +167,9 @@ def _resumed(cfg: DictConfig, out: Path, text: str) -> pd.DataFrame | None:
         return None
     manifest.refuse_other_config(out, text)
     log.info("resume: %s is complete, skipped", out)
-    df = pd.read_csv(out / "metrics.csv")
-    if not (out / "summary.csv").exists():  # killed between the manifest and the summary
-        files.write_csv(aggregation.summarise(df), out / "summary.csv")
+    df = files.read_metrics(out)
+    if not (out / files.SUMMARY).exists():  # killed between the manifest and the summary
+        files.write_csv(aggregation.summarise(df), out / files.SUMMARY)
     return df
 
 

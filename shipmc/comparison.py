@@ -15,13 +15,12 @@ import re
 from pathlib import Path
 
 import numpy as np
-import pandas as pd
 import rerun as rr
 import rerun.blueprint as rrb
 from hydra.utils import instantiate
 from omegaconf import OmegaConf
 
-from . import drawing, labels
+from . import drawing, files, labels
 from .aggregation import HEADLINE, job_overrides
 from .batchmath import wrap
 from .build import make_ship
@@ -178,7 +177,7 @@ def compare_sweep(sweep_dir, replicate: int) -> list[Path]:
     jobs kept (``compare_NNN.npz``): one recording per combination of the swept keys other than
     the controller, comparing the controllers (or, if the controller is not swept, every job)."""
     d = Path(sweep_dir)
-    jobs = sorted(p.parent for p in d.glob(f"*/compare_{replicate:03d}.npz") if (p.parent / "metrics.csv").exists())
+    jobs = files.jobs_with_kept_trace(d, replicate)
     over = {j: job_overrides(j) for j in jobs}
     keys = sorted({k for o in over.values() for k in o} - {"sweep", "resume"})
     swept = [k for k in keys if len({o.get(k) for o in over.values()}) > 1]
@@ -191,16 +190,16 @@ def compare_sweep(sweep_dir, replicate: int) -> list[Path]:
     written = []
     for values, members in groups.items():
         runs = []
-        targets = {key: (OmegaConf.load(j / "config.yaml").controller or {}).get("_target_") for key, j in members}
+        targets = {key: (files.read_config(j).controller or {}).get("_target_") for key, j in members}
         palette = labels.colours(targets, targets)  # in the one order (controllers), as in the tables
         folder = dict(members)
         for key, colour in palette.items():
             j = folder[key]
-            with np.load(j / f"compare_{replicate:03d}.npz") as z:
+            with np.load(files.kept_trace(j, replicate)) as z:
                 arrays = dict(z)
-            metrics = pd.read_csv(j / "metrics.csv")
+            metrics = files.read_metrics(j)
             row = metrics[metrics.replicate == replicate].iloc[0].to_dict()
             runs.append(_run(key, colour, arrays, row, targets[key]))
         name = "compare" + "".join(f"_{entity_name(k)}-{entity_name(str(v))}" for k, v in zip(by, values, strict=True))
-        written.append(_write(d / f"{name}.rrd", runs, OmegaConf.load(members[0][1] / "config.yaml"), replicate))
+        written.append(_write(files.comparison_recording(d, name), runs, files.read_config(members[0][1]), replicate))
     return written

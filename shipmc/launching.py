@@ -107,7 +107,7 @@ def report_missing(sweep_dir: Path, missing: list[dict], n: int) -> None:
     """The end of a sweep that lost jobs: ``missing.csv`` lists them (``job``, ``state``,
     ``reason``, ``overrides`` and what else a launcher knows), the finished jobs are aggregated,
     one line says so, exit code 3.  Without lost jobs an old ``missing.csv`` is removed."""
-    path = sweep_dir / "missing.csv"
+    path = sweep_dir / files.MISSING
     if not missing:
         path.unlink(missing_ok=True)
         return

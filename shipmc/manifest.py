@@ -35,9 +35,9 @@ from pathlib import Path
 from omegaconf import OmegaConf
 
 from .errors import ConfigError
-from .files import write_atomic
+from .files import CONFIG, LOCK, MANIFEST, METRICS, write_atomic
 
-NAME = "manifest.json"
+NAME = MANIFEST
 
 
 def sha256(path: Path) -> str:
@@ -62,7 +62,7 @@ def write(job_dir: Path, config_text: str, overrides, rows: int) -> dict:
         "config_sha256": config_sha256(config_text),
         "overrides": list(overrides),
         "rows": int(rows),
-        "metrics_sha256": sha256(job_dir / "metrics.csv"),
+        "metrics_sha256": sha256(job_dir / METRICS),
         "shipmc": _version(),
     }
     write_atomic(job_dir / NAME, lambda tmp: tmp.write_text(json.dumps(m, indent=1) + "\n"))
@@ -76,10 +76,10 @@ def read(job_dir: Path) -> dict | None:
     job_dir = Path(job_dir)
     try:
         m = json.loads((job_dir / NAME).read_text())
-        metrics = job_dir / "metrics.csv"
+        metrics = job_dir / METRICS
         if sha256(metrics) != m["metrics_sha256"] or _rows(metrics) != m["rows"]:
             return None
-        if config_sha256((job_dir / "config.yaml").read_text()) != m["config_sha256"]:
+        if config_sha256((job_dir / CONFIG).read_text()) != m["config_sha256"]:
             return None
         return m
     except (OSError, ValueError, KeyError):
@@ -98,7 +98,7 @@ def state(job_dir: Path) -> str:
     job_dir = Path(job_dir)
     if read(job_dir) is not None:
         return "finished"
-    return "damaged" if (job_dir / "metrics.csv").exists() or (job_dir / NAME).exists() else "missing"
+    return "damaged" if (job_dir / METRICS).exists() or (job_dir / NAME).exists() else "missing"
 
 
 #: settings that change how fast a job runs, never its numbers (same seed, same numbers whatever
@@ -162,7 +162,7 @@ def lock(folder: Path):
     file it locked and takes the lock again on the new one."""
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
-    path = folder / ".lock"
+    path = folder / LOCK
     while True:
         f = open(path, "a+")
         try:

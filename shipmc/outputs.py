@@ -6,7 +6,7 @@ and closes them with the batch's metrics.  The runner itself opens no file and n
 
 - the Rerun recording of the replicates of ``record.replicates`` in the batch (``shipmc.recording``);
 - with ``record.compare``, the kept trace of the job's first recorded replicate, saved as
-  ``compare_NNN.npz`` in the job folder (``shipmc.comparison.compare_sweep`` makes the sweep's
+  in the job folder (``files.kept_trace``) (``shipmc.comparison.compare_sweep`` makes the sweep's
   comparison recording of these, without rerunning anything).
 """
 
@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from . import recording
-from .files import write_atomic
+from .files import kept_trace, write_atomic
 from .tracing import Trace
 
 
@@ -64,7 +64,7 @@ class BatchOutputs:
             self.rec.finish([df.iloc[p].to_dict() for p in self.rec.trace.idx])
         if self.kept:
             write_atomic(
-                Path(self.job.out) / f"compare_{cfg.record.replicates[0]:03d}.npz",
+                kept_trace(self.job.out, cfg.record.replicates[0]),
                 lambda tmp: np.savez(tmp, **self.kept.arrays()),
             )
 

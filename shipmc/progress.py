@@ -17,6 +17,8 @@ import threading
 import time
 from pathlib import Path
 
+from . import files
+
 log = logging.getLogger("shipmc")
 
 
@@ -86,12 +88,12 @@ class SweepWatcher(threading.Thread):
         self.dir, self.total, self.every = Path(sweep_dir), total, every
         self.done = threading.Event()
         self.t0 = time.perf_counter()
-        self.seen = len(list(self.dir.glob("*/manifest.json")))  # a resumed sweep's finished jobs
+        self.seen = len(files.finished_jobs(self.dir))  # a resumed sweep's finished jobs
 
     def run(self) -> None:
         start = self.seen
         while not self.done.wait(self.every):
-            k = len(list(self.dir.glob("*/manifest.json")))
+            k = len(files.finished_jobs(self.dir))
             if k > self.seen:
                 self.seen = k
                 elapsed = time.perf_counter() - self.t0

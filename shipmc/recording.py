@@ -41,6 +41,7 @@ import rerun as rr
 import rerun.blueprint as rrb
 from omegaconf import OmegaConf
 
+from . import files
 from .drawing import (
     MARKER_RADIUS,
     layout,
@@ -139,7 +140,7 @@ class Recorder:
             # unique per job and replicate, so that recordings of different jobs open side by side
             rec = rr.RecordingStream("shipmc", recording_id=f"{run_id}-replicate_{rep:03d}")
             if sink == "save":
-                path = Path(out) / f"replicate_{rep:03d}.rrd"
+                path = files.recording(out, rep)
                 rec.save(path, default_blueprint=blueprint(ship.L, duration))
                 self.paths.append(path)
             elif sink == "spawn":
