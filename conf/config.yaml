@@ -28,8 +28,7 @@ defaults:
   - debug: null        # debug=default: a tiny run
   - override hydra/launcher: local    # multiruns in parallel, one job per core (shipmc/launching.py)
 
-sim:
-  mode: sampled   # a 10 Hz digital autopilot (zero-order hold); the step is its sample time
+sim:   # a 10 Hz digital autopilot (zero-order hold; the schema's sim.mode=sampled), its sample time the step
   Ts: 0.1
   dt: 0.1
 ship:
@@ -40,8 +39,7 @@ ship:
 # gear with on-off valves stops within its deadband of the order; scenario=paper has none
 autopilot:
   yaw_deadband_deg: 0.5
-  rudder_deadband_deg: 1.0
-  rudder_deadband_kind: backlash
+  rudder_deadband_deg: 1.0   # as backlash (the schema's rudder_deadband_kind)
 
 # name of a multirun's folder under results/sweeps/ (the sweep presets set it)
 sweep_name: adhoc

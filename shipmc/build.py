@@ -302,19 +302,19 @@ def autopilot_inputs(cfg, ship, sea: SeaState, model, psi_course, seed, indices)
         return sensors, None
     beta = float(wrap(np.deg2rad(cfg.waves.chi_deg) - psi_course))
     wp = sea.omega_p if sea.omega_p > 0 else 1.0
-    w0 = max(abs(float(encounter_frequency(wp, ship.U, beta))), 0.1)
+    omega_e = max(abs(float(encounter_frequency(wp, ship.U, beta))), 0.1)
     if kind == "notch":
-        return sensors, NotchWaveFilter(w0, cfg.sim.Ts)
+        return sensors, NotchWaveFilter(omega_e, cfg.sim.Ts)
     noise = (cfg.sim.Ts, spec.heading_std, spec.rate_std)
     f = cfg.wave_filter
     design = dict(lam=f.damping, s_r=f.rate_noise, s_b=f.bias_noise, s_psi=f.heading_noise)
     if f.model == "lowpass":
         psi_w_std = float(model.wf_yaw_std(sea, ship, [beta])[0]) if model is not None else 0.0
-        return sensors, KalmanWaveFilter(ship.K, ship.T, w0, psi_w_std, *noise, **design)
+        return sensors, KalmanWaveFilter(ship.K, ship.T, omega_e, psi_w_std, *noise, **design)
     # gain-scheduled over the relative wave direction, the design nearest to each replicate's
     betas = np.linspace(-np.pi, np.pi, SCHEDULE_POINTS, endpoint=False)
-    w0s = np.maximum(np.abs(encounter_frequency(wp, ship.U, betas)), 0.1)
+    omega_es = np.maximum(np.abs(encounter_frequency(wp, ship.U, betas)), 0.1)
     stds = model.wf_yaw_std(sea, ship, betas) if model is not None else np.zeros_like(betas)
     theta_w = np.deg2rad(cfg.waves.chi_deg)
-    kf = KalmanWaveFilter(ship.K, ship.T, w0s, stds, *noise, "bandpass", betas, theta_w, **design)
+    kf = KalmanWaveFilter(ship.K, ship.T, omega_es, stds, *noise, "bandpass", betas, theta_w, **design)
     return sensors, kf

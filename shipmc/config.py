@@ -191,8 +191,8 @@ class SensorsConf:
 
 @dataclass
 class WaveFilterConf:
-    kind: WaveFilterKind = WaveFilterKind.none
-    model: WaveModel = WaveModel.lowpass  # kind=kalman
+    kind: WaveFilterKind = WaveFilterKind.none  # each wave_filter option sets it; conf/config.yaml takes kalman
+    model: WaveModel = WaveModel.bandpass  # kind=kalman
     # kind=kalman, the design's noise model (shipmc/wavefilter.py): relative damping lam of the WF
     # yaw model, intensity s_r of the yaw-rate noise, s_b of the rudder bias (null: the model's own),
     # s_psi of a heading random walk beside the Nomoto model (0: none)
@@ -232,7 +232,7 @@ class InitConf:
 class SimConf:
     duration: A[float, positive("s")] = 600.0
     dt: A[float, positive("s")] = 0.1  # integration step
-    mode: SimMode = SimMode.continuous
+    mode: SimMode = SimMode.sampled  # the 10 Hz digital autopilot; scenario=paper: continuous
     scheme: Scheme = Scheme.etdrk4  # continuous mode
     Ts: A[float, positive("s")] = 0.1  # autopilot sample time (sampled mode)
     # below these limits every replicate would count as diverged at its first step
@@ -256,9 +256,8 @@ class AutopilotConf:
     # order hysteresis: the order to the gear changes only when the controller's order differs
     # from it by more than this
     rudder_deadband_deg: A[float, between(0, 5, "deg")] = 0.0
-    # hold: the order then jumps to the command; backlash: it follows the command at this distance
-    # (conf/config.yaml's physical default)
-    rudder_deadband_kind: RudderDeadband = RudderDeadband.hold
+    # backlash: the order follows the command at this distance; hold: it then jumps to the command
+    rudder_deadband_kind: RudderDeadband = RudderDeadband.backlash
 
 
 @dataclass

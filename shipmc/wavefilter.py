@@ -7,38 +7,38 @@ low-frequency estimates the guidance, the ESO and the controller use.
 
 ``kalman``: the Kalman wave filter on the linear wave-response + Nomoto + bias model::
 
-    xi_1' = xi_2,   xi_2' = -w0^2 xi_1 - 2 lam w0 xi_2 + s_w w_w       (WF yaw xi_1 [rad], rate xi_2)
+    xi_1' = xi_2,   xi_2' = -omega_e^2 xi_1 - 2 lam omega_e xi_2 + s_w w_w       (WF yaw xi_1 [rad], rate xi_2)
     psi'  = r,      r' = -r / T + (K / T)(delta + b) + s_r w_r          (Nomoto, the design model)
     b'    = s_b w_b                                                     (rudder bias: slow loads)
     y     = (psi + xi_1 + v_psi,  r + xi_2 + v_r)                        (compass, rate gyro)
 
 discretised exactly at the sample time (zero-order hold on delta, Van Loan for the process
-noise) with the steady-state gain of the discrete Riccati equation.  w0 [rad/s] is the peak
+noise) with the steady-state gain of the discrete Riccati equation.  omega_e [rad/s] is the peak
 encounter frequency of the sea on the nominal course, lam = 0.1, s_w is set so that the model's
-WF yaw variance s_w^2 / (4 lam w0^3) equals the sea's (``sea`` transfer at the nominal
+WF yaw variance s_w^2 / (4 lam omega_e^3) equals the sea's (``sea`` transfer at the nominal
 direction); s_r = 1e-5 rad/s^2/sqrt(Hz) and s_b = 2e-3 rad/sqrt(s) [choices]: the bias has to
 follow the slowly varying wave drift (periods of minutes, a few degrees of rudder), and with
 s_b = 1e-5 the filter learns it so slowly that its heading estimate lags by degrees (measured:
 heading error RMS 3.7 deg instead of 0.6 deg at Hs = 3 m).  The measurement noises are the
-sensors' (floored at 0.01 deg, 0.001 deg/s).  This is ``wave_filter.model=lowpass`` (the default):
-its WF yaw xi_1 is the low-pass form, DC gain s_w / w0^2, so the model claims WF power at low
+sensors' (floored at 0.01 deg, 0.001 deg/s).  This is ``wave_filter.model=lowpass`` (the first pass's):
+its WF yaw xi_1 is the low-pass form, DC gain s_w / omega_e^2, so the model claims WF power at low
 frequency too (|psi_hat/psi| = 1.50 at 0.1 rad/s, 0.71 at 3 rad/s on the default job's course).
 
-``wave_filter.model=bandpass``: Fossen's band-pass WF yaw (Fossen 2011, ch. 8, the linear wave
-response approximation K_w s / (s^2 + 2 lam w0 s + w0^2)), with a first-order roll-off at
-w_c = 3 w0 [choice] so that the WF yaw rate is a state too, consistent with the rate gyro (third
+``wave_filter.model=bandpass`` (the default): Fossen's band-pass WF yaw (Fossen 2011, ch. 8, the linear wave
+response approximation K_w s / (s^2 + 2 lam omega_e s + omega_e^2)), with a first-order roll-off at
+w_c = 3 omega_e [choice] so that the WF yaw rate is a state too, consistent with the rate gyro (third
 order)::
 
-    psi_w = k s / ((s^2 + 2 lam w0 s + w0^2)(1 + s / w_c)) w_w,   states (int psi_w dt, psi_w, r_w)
+    psi_w = k s / ((s^2 + 2 lam omega_e s + omega_e^2)(1 + s / w_c)) w_w,   states (int psi_w dt, psi_w, r_w)
     y     = (psi + psi_w + v_psi,  r + r_w + v_r)
 
 k from the stationary variance (continuous Lyapunov equation) so that std(psi_w) is the sea's.  No
 WF power at DC: the bias can be slow, s_b = 2e-4 rad/sqrt(s) [choice].  Gain-scheduled: a design
-for each of 24 relative wave directions beta (15 deg apart; w0 = |omega_e(omega_p, U, beta)|, at
+for each of 24 relative wave directions beta (15 deg apart; omega_e the encounter frequency of the peak at beta, at
 least 0.1 rad/s, and the sea's WF yaw std at beta), and each replicate at each sample uses the
 design nearest to wrap(theta_w - psi_hat) of its own heading estimate; the states are the same
 physical quantities in every design, so a change of design does not jump the estimate.  On the
-default job's course: |psi_hat/psi| = 0.013 at w0, 0.074 at 3 rad/s, but 1.72 at 0.1 rad/s (the
+default job's course: |psi_hat/psi| = 0.013 at omega_e, 0.074 at 3 rad/s, but 1.72 at 0.1 rad/s (the
 LF part of the filter, Nomoto plus bias, overshoots; ``python -m pipelines.seacheck``).
 
 ``wave_filter.heading_noise`` s_psi [rad/sqrt(s)] (0 by default, either form) adds a heading random
@@ -46,9 +46,9 @@ walk beside the Nomoto model, psi' = r + s_psi w_psi.  With the model's rate and
 it removes that overshoot (1.02 below 0.3 rad/s), but the bias then learns the mean drift moment
 too slowly: the heading estimate is biased by degrees in waves (``pipelines.seacheck``, ``FLAT``).
 
-``notch``: a notch at w0 (damping 0.1 of the zeros, 1 of the poles: 20 dB deep and wide, since
-the encounter frequency moves with the heading) in series with a first-order low-pass at 1.2 w0
-(``NOTCH_LOWPASS``) on heading and rate, discretised by Tustin's rule with prewarping at w0.
+``notch``: a notch at omega_e (damping 0.1 of the zeros, 1 of the poles: 20 dB deep and wide, since
+the encounter frequency moves with the heading) in series with a first-order low-pass at 1.2 omega_e
+(``NOTCH_LOWPASS``) on heading and rate, discretised by Tustin's rule with prewarping at omega_e.
 
 ``none`` (no filter object): the measurements as they are.
 """
@@ -62,11 +62,11 @@ from .batchmath import matvec, wrap
 
 HEADING_FLOOR = np.deg2rad(0.01)  #: rad
 RATE_FLOOR = np.deg2rad(0.001)  #: rad/s
-BANDPASS_WC = 3.0  #: the band-pass model's roll-off corner, x w0
+BANDPASS_WC = 3.0  #: the band-pass model's roll-off corner, x omega_e
 BANDPASS_S_B = 2e-4  #: its rudder-bias noise [rad/sqrt(s)]
-#: the notch's low-pass corner, x w0: above the notch, so that it adds little phase lag in the
-#: autopilot's band (at w0 / 3, the old value, PID tracked 2.8x worse with the notch than with the
-#: Kalman filter); issue #26 asks for at least 1.2 w0
+#: the notch's low-pass corner, x omega_e: above the notch, so that it adds little phase lag in the
+#: autopilot's band (at omega_e / 3, the old value, PID tracked 2.8x worse with the notch than with the
+#: Kalman filter); issue #26 asks for at least 1.2 omega_e
 NOTCH_LOWPASS = 1.2
 
 
@@ -84,17 +84,17 @@ def discretise(A, B, Qc, Ts):
     return Phi, Gamma, 0.5 * (Qd + Qd.T)
 
 
-def wave_model(form: str, w0: float, lam: float, psi_w_std: float):
+def wave_model(form: str, omega_e: float, lam: float, psi_w_std: float):
     """The WF yaw model of the Kalman filter: (A_w, B_w, c_psi, c_r), with xi' = A_w xi + B_w w
     (w unit white noise), psi_w = c_psi xi [rad] and r_w = c_r xi [rad/s] (module doc).  Its
     intensity is set so that the model's stationary psi_w variance is psi_w_std^2."""
     if form == "lowpass":
-        A = np.array([[0.0, 1.0], [-(w0**2), -2 * lam * w0]])
-        s_w = max(psi_w_std, 1e-6) * np.sqrt(4 * lam * w0**3)
+        A = np.array([[0.0, 1.0], [-(omega_e**2), -2 * lam * omega_e]])
+        s_w = max(psi_w_std, 1e-6) * np.sqrt(4 * lam * omega_e**3)
         return A, np.array([0.0, s_w]), np.array([1.0, 0.0]), np.array([0.0, 1.0])
-    # band-pass: psi_w = s / ((s^2 + 2 lam w0 s + w0^2)(1 + s / wc)) w, in companion form
-    wc = BANDPASS_WC * w0
-    a2, a1, a0 = 2 * lam * w0 + wc, w0**2 + 2 * lam * w0 * wc, w0**2 * wc
+    # band-pass: psi_w = s / ((s^2 + 2 lam omega_e s + omega_e^2)(1 + s / wc)) w, in companion form
+    wc = BANDPASS_WC * omega_e
+    a2, a1, a0 = 2 * lam * omega_e + wc, omega_e**2 + 2 * lam * omega_e * wc, omega_e**2 * wc
     A = np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [-a0, -a1, -a2]])
     B = np.array([0.0, 0.0, 1.0])
     P = solve_continuous_lyapunov(A, -np.outer(B, B))
@@ -106,10 +106,10 @@ def wave_model(form: str, w0: float, lam: float, psi_w_std: float):
 
 class KalmanWaveFilter:
     """Steady-state Kalman wave filter (module doc) for design ship gain K [1/s], time constant
-    T [s], peak encounter frequency w0 [rad/s], WF yaw std psi_w_std [rad], sample time Ts [s] and
+    T [s], peak encounter frequency omega_e [rad/s], WF yaw std psi_w_std [rad], sample time Ts [s] and
     the sensors' noise stds (heading [rad], rate [rad/s]); ``form``: the WF model, ``lowpass`` or
     ``bandpass`` (Fossen's); ``lam``, ``s_r``, ``s_b``: the design's WF damping and noise
-    intensities (None: the class's, module doc).  ``w0`` and ``psi_w_std`` may be arrays over a
+    intensities (None: the class's, module doc).  ``omega_e`` and ``psi_w_std`` may be arrays over a
     grid of relative wave directions ``beta_grid`` [rad]: the filter is then gain-scheduled, each replicate using the
     grid point nearest to the relative direction wrap(theta_w - psi_hat) of its own heading
     estimate (``theta_w`` [rad], the direction the waves travel towards)."""
@@ -121,7 +121,7 @@ class KalmanWaveFilter:
         self,
         K,
         T,
-        w0,
+        omega_e,
         psi_w_std,
         Ts,
         heading_std,
@@ -134,13 +134,13 @@ class KalmanWaveFilter:
         s_b=None,
         s_psi=None,
     ):
-        w0, psi_w_std = np.atleast_1d(w0), np.atleast_1d(psi_w_std)
+        omega_e, psi_w_std = np.atleast_1d(omega_e), np.atleast_1d(psi_w_std)
         self.lam = self.lam if lam is None else lam
         self.s_r = self.s_r if s_r is None else s_r
         self.s_b = self.S_B[form] if s_b is None else s_b
         self.s_psi = self.s_psi if s_psi is None else s_psi
         self.R = np.diag([max(heading_std, HEADING_FLOOR) ** 2, max(rate_std, RATE_FLOOR) ** 2])
-        grid = [self._design(K, T, w, sd, Ts, form) for w, sd in zip(w0, psi_w_std, strict=True)]
+        grid = [self._design(K, T, w, sd, Ts, form) for w, sd in zip(omega_e, psi_w_std, strict=True)]
         self.n_w = grid[0]["C"].shape[1] - 3  # WF states before psi, r, b
         for name in ("Phi", "Gamma", "Qd", "C", "P_prior", "S", "gain", "P_post"):
             setattr(self, name, grid[0][name])  # the design at the first grid point (the only one unscheduled)
@@ -157,8 +157,8 @@ class KalmanWaveFilter:
         # held from update to predict, and from sample to sample while no replicate changes design
         self._j = self._gain = self._Phi = self._Gamma = None
 
-    def _design(self, K, T, w0, psi_w_std, Ts, form):
-        Aw, Bw, c_psi, c_r = wave_model(form, w0, self.lam, psi_w_std)
+    def _design(self, K, T, omega_e, psi_w_std, Ts, form):
+        Aw, Bw, c_psi, c_r = wave_model(form, omega_e, self.lam, psi_w_std)
         nw = Aw.shape[0]
         n = nw + 3
         A = np.zeros((n, n))
@@ -268,12 +268,13 @@ def tustin_lowpass(wc, Ts, w_warp):
 
 
 class NotchWaveFilter:
-    """Notch at w0 [rad/s] and a first-order low-pass at NOTCH_LOWPASS w0 on heading and rate
+    """Notch at omega_e [rad/s] and a first-order low-pass at NOTCH_LOWPASS omega_e on heading and rate
     (module doc)."""
 
-    def __init__(self, w0, Ts):
-        notch = ((1.0, 2 * 0.1 * w0, w0 * w0), (1.0, 2 * 1.0 * w0, w0 * w0))
-        self.chains = [[tustin(*notch, Ts, w0), tustin_lowpass(NOTCH_LOWPASS * w0, Ts, w0)] for _ in range(2)]
+    def __init__(self, omega_e, Ts):
+        notch = ((1.0, 2 * 0.1 * omega_e, omega_e * omega_e), (1.0, 2 * 1.0 * omega_e, omega_e * omega_e))
+        chain = lambda: [tustin(*notch, Ts, omega_e), tustin_lowpass(NOTCH_LOWPASS * omega_e, Ts, omega_e)]  # noqa: E731
+        self.chains = [chain() for _ in range(2)]  # heading and rate
 
     def update(self, psi_m, r_m):
         out = []

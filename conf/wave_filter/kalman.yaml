@@ -3,5 +3,4 @@
 defaults:
   - /schema/wave_filter/wave_filter_schema@_here_
   - _self_
-kind: kalman
-model: bandpass
+kind: kalman   # the band-pass model (the schema's wave_filter.model)
