@@ -39,13 +39,15 @@ from scipy.integrate import solve_ivp
 
 from pipelines import common, fused, stages
 from shipmc import build, montecarlo
+from shipmc.metrics import STEP_INVARIANT
 
 PRESETS = {
     "paper": ["scenario=paper"],
     "robust": ["scenario=paper", "experiment=robust_10hz"],
     "physical": [],  # the default config
 }
-HEADLINE = ("xte_rms_m", "rudder_travel_deg", "rudder_max_deg")
+#: the metrics of the throughput runs' step check (``accuracy``)
+STEP_CHECKED = ("xte_rms_m", "rudder_travel_deg", "rudder_max_deg")
 OUT = Path("results/bench")
 
 
@@ -216,12 +218,10 @@ def accuracy(cfg, preset, n):
         cfg_of(preset, f"sim.duration={cfg.sim.duration}", f"mc.runs={n}", *ref_over), workers=os.cpu_count() or 1
     )
     run = montecarlo.run(cfg, workers=os.cpu_count() or 1)
-    return {m: float(np.max(np.abs(run[m] - ref[m]) / np.abs(ref[m]))) for m in HEADLINE}
+    return {m: float(np.max(np.abs(run[m] - ref[m]) / np.abs(ref[m]))) for m in STEP_CHECKED}
 
 
-#: metrics the step must not change (counts such as rudder reversals and threshold times such as
-#: settling time jump by whole units with any change and are left out)
-ACCURACY_METRICS = ("xte_rms_m", "xte_max_m", "heading_err_rms_deg", "rudder_max_deg", "rudder_travel_deg")
+ACCURACY_METRICS = STEP_INVARIANT
 TOLERANCE = 0.01  # worst-replicate relative difference allowed against the fine reference
 #: the accuracy study's cases: name -> (overrides, candidate steps [s], replicates, duration [s]).
 #: Continuous control (the paper preset with each of its controllers) any step the scheme takes;

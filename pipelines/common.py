@@ -33,10 +33,9 @@ matplotlib.rcParams.update(
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
-from scipy.stats import norm  # noqa: E402
 
 import shipmc  # noqa: E402
-from shipmc import aggregation, api, labels  # noqa: E402
+from shipmc import api, labels  # noqa: E402
 from shipmc.progress import eta  # noqa: E402
 
 CORES = os.cpu_count() or 1
@@ -93,36 +92,6 @@ def save(fig, path, tight: bool = True):
 
 def deg(a):
     return np.rad2deg(a)
-
-
-def wilson(k: int, n: int, z: float = norm.ppf(0.975)):
-    """Wilson score interval of a binomial proportion k / n."""
-    if n == 0:
-        return np.nan, np.nan
-    p = k / n
-    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
-    half = z * np.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
-    return centre - half, centre + half
-
-
-def cell_table(rep: pd.DataFrame, keys, metrics) -> pd.DataFrame:
-    """One row per cell (the ``keys`` columns): n, diverged count, failure rate with its Wilson 95 %
-    interval, and over the replicates that did not diverge the mean and 95 % bootstrap CI of each
-    metric (NaN where the metric does not apply)."""
-    rows = []
-    for key, g in rep.groupby(list(keys), sort=False):
-        n, k = len(g), int((g.status == "diverged").sum())
-        lo, hi = wilson(k, n)
-        row = dict(zip(keys, key, strict=True))
-        row.update(n=n, n_diverged=k, failure_rate=k / n, failure_ci_lo=lo, failure_ci_hi=hi)
-        ok = g[g.status != "diverged"]
-        for m in metrics:
-            v = ok[m].to_numpy(float) if m in ok else np.array([])
-            v = v[np.isfinite(v)]
-            clo, chi_ = aggregation.bootstrap_ci(v)
-            row.update({m: v.mean() if v.size else np.nan, f"{m}_ci_lo": clo, f"{m}_ci_hi": chi_})
-        rows.append(row)
-    return pd.DataFrame(rows)
 
 
 def run_cells(fn, jobs) -> pd.DataFrame:

@@ -28,15 +28,17 @@ import numpy as np
 import pandas as pd
 
 from pipelines import tune
-from pipelines.common import COLOURS, LABELS, PAGE, cell_table, cfg_of, figure, run_cells, save
+from pipelines.common import COLOURS, LABELS, PAGE, cfg_of, figure, run_cells, save
 from pipelines.tune import CONTROLLERS, PRESETS, ROOT
 from shipmc import aggregation, api, files, hydro
+from shipmc.aggregation import cell_table
+from shipmc.metrics import TRACKING_AND_WEAR
 from shipmc.metrics import label as metric_label
 
 HS = (1.0, 2.0, 3.0, 4.0, 5.0, 6.0)
 DIRECTIONS = (45.0, 90.0, 135.0, 180.0)  # deg, towards which the waves travel (0 following, 180 head)
 DEFAULT_CHI = 135.0
-METRICS = ("xte_rms_m", "rudder_travel_deg", "rudder_reversals", "frac_rate_limit", "heading_err_rms_deg")
+METRICS = TRACKING_AND_WEAR
 #: the robustness cells, at Hs 3 m and the default direction: name -> overrides
 ROBUSTNESS = {
     "start 20 deg / 100 m off": ["start=offset"],

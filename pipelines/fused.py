@@ -25,6 +25,7 @@ import numpy as np
 from shipmc import build
 from shipmc.controllers import EsoBftsm
 from shipmc.integrator import ETDRK4
+from shipmc.metrics import STEP_INVARIANT
 from shipmc.tracks import Sinusoid
 
 try:
@@ -38,7 +39,7 @@ except ImportError:  # the same code as plain Python
         return f
 
 
-METRICS = ("xte_rms_m", "xte_max_m", "heading_err_rms_deg", "rudder_max_deg", "rudder_travel_deg")
+METRICS = STEP_INVARIANT
 
 
 @njit

@@ -17,9 +17,9 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from pipelines.common import COLOURS, COLUMN, LABELS, PAGE, cfg_of, figure, run_cells, save, wilson
+from pipelines.common import COLOURS, COLUMN, LABELS, PAGE, cfg_of, figure, run_cells, save
 from shipmc import api, tables
-from shipmc.aggregation import bootstrap_ci
+from shipmc.aggregation import bootstrap_ci, wilson
 
 CONTROLLERS = ("eso_bftsm", "eso_bftsm_robust", "eso_bntsm", "backstepping", "pid")
 HS = (1.0, 3.0, 5.0)

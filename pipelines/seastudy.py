@@ -23,12 +23,13 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from pipelines.common import COLOURS, CORES, LABELS, PAGE, cell_table, cfg_of, figure, run_cells, save
+from pipelines.common import COLOURS, CORES, LABELS, PAGE, cfg_of, figure, run_cells, save
 
 # every controller with the gains pipelines.tune gave it on the default sea (the same tuning effort,
 # docs/compare.md); the hand-tuned eso_bftsm_robust and the paper's gains are not ranked here
 from pipelines.tune import CONTROLLERS
 from shipmc import aggregation, api, metrics
+from shipmc.aggregation import cell_table
 
 FILTERS = ("kalman", "none")
 HS = (1.0, 2.0, 3.0, 4.0, 5.0, 6.0)

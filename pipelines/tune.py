@@ -43,13 +43,15 @@ import pandas as pd
 from hydra.utils import get_class
 from omegaconf import OmegaConf
 
-from pipelines.common import COLOURS, CORES, LABELS, PAGE, cell_table, figure, save
+from pipelines.common import COLOURS, CORES, LABELS, PAGE, figure, save
 from shipmc import api, controllers
+from shipmc.aggregation import cell_table
+from shipmc.metrics import TRACKING_AND_WEAR
 from shipmc.progress import eta
 
 CONTROLLERS = ("eso_bftsm", "eso_bntsm", "backstepping", "backstepping_noeso", "pid")
 OBJECTIVES = ("xte_rms_m", "rudder_travel_deg")
-REPORTED = ("xte_rms_m", "rudder_travel_deg", "rudder_reversals", "frac_rate_limit", "heading_err_rms_deg")
+REPORTED = TRACKING_AND_WEAR
 ROOT = Path(__file__).resolve().parents[1]
 PRESETS = ROOT / "conf" / "tuned" / "physical"
 #: settings of one tuning (stored with each study: a resumed study must have the same)

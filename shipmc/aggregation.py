@@ -223,6 +223,45 @@ def cell_summary(rep: pd.DataFrame, swept) -> pd.DataFrame:
     return in_order(pd.DataFrame(rows))
 
 
+def wilson(k: int, n: int):
+    """Wilson score interval (:data:`CONFIDENCE`) of a binomial proportion k / n; NaN for n = 0."""
+    from scipy.stats import norm
+
+    if n == 0:
+        return np.nan, np.nan
+    z = norm.ppf(0.5 + CONFIDENCE / 2)
+    p = k / n
+    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
+    half = z * np.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
+    return centre - half, centre + half
+
+
+def cell_table(rep: pd.DataFrame, keys, metrics) -> pd.DataFrame:
+    """:func:`cell_summary` of ``metrics`` laid out one row per cell (the ``keys`` columns, in the
+    order they first appear): n (replicates), n_diverged, the failure rate with its Wilson interval
+    (:func:`wilson`), and each metric's mean and CI over the replicates that did not diverge as
+    ``m``, ``m_ci_lo``, ``m_ci_hi`` (NaN where the metric does not apply)."""
+    keys = list(keys)
+    present = [m for m in metrics if m in rep]
+    stats = cell_summary(rep[[*keys, "status", *present]], keys).set_index([*keys, "metric"])
+    rows = []
+    for key, g in rep.groupby(keys, sort=False):
+        key = key if isinstance(key, tuple) else (key,)
+        n, k = len(g), int((g.status == "diverged").sum())
+        lo, hi = wilson(k, n)
+        row = dict(zip(keys, key, strict=True))
+        row.update(n=n, n_diverged=k, failure_rate=k / n, failure_ci_lo=lo, failure_ci_hi=hi)
+        for m in metrics:
+            s = stats.loc[(*key, m)] if (*key, m) in stats.index else None
+            row.update(
+                {m: np.nan, f"{m}_ci_lo": np.nan, f"{m}_ci_hi": np.nan}
+                if s is None
+                else {m: s["mean"], f"{m}_ci_lo": s["ci_lo"], f"{m}_ci_hi": s["ci_hi"]}
+            )
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
 def in_order(df: pd.DataFrame, col: str = "controller") -> pd.DataFrame:
     """``df``'s rows with its controllers in the one order (``labels.order``), stable otherwise."""
     if col not in df or df.empty:

@@ -66,6 +66,14 @@ CATALOGUE = {
 }
 
 
+#: the catalogue's named selections: the tracking and rudder-wear metrics the tuning reports and
+#: the comparison tables (pipelines.tune, compare); the metrics the integration step must not change
+#: (pipelines.bench --accuracy, fused: counts and threshold times jump by whole units with any
+#: change and are left out)
+TRACKING_AND_WEAR = ("xte_rms_m", "rudder_travel_deg", "rudder_reversals", "frac_rate_limit", "heading_err_rms_deg")
+STEP_INVARIANT = ("xte_rms_m", "xte_max_m", "heading_err_rms_deg", "rudder_max_deg", "rudder_travel_deg")
+
+
 def label(metric: str) -> str:
     """The metric's label with its unit (the name itself for a column not in the catalogue)."""
     return CATALOGUE[metric][0] if metric in CATALOGUE else metric
