@@ -49,19 +49,26 @@ class Autopilot:
         self.delta_E = None  #: the order held on the gear (None before the first sample)
         self.psi_meas = None  #: the compass's last reading [rad], before the wave filter
 
-    def _view(self, X):
+    def _view(self, X, loads):
         """X with the pose rows replaced by what the autopilot estimates, and its estimate of the
         ground velocity (None: the plant's)."""
-        loop = self.loop
+        loop, cl = self.loop, self.cl
         psi, r = total_motion(X, loop.sea)
-        x, y, psi_m, r_m = loop.sensors.measure(X[0], X[1], psi, r) if loop.sensors else (X[0], X[1], psi, r)
+        sensors = loop.sensors
+        if sensors is None:
+            x, y, psi_m, r_m = X[0], X[1], psi, r
+        elif sensors.spec.velocity:  # the receiver's ground velocity, the true one's measurement
+            x, y, psi_m, r_m = sensors.measure(X[0], X[1], psi, r, *cl.truth.velocity(X[2], cl.truth.states(X), loads))
+        else:
+            x, y, psi_m, r_m = sensors.measure(X[0], X[1], psi, r)
         self.psi_meas = psi_m
         if loop.wave_filter is not None:
             psi_m, r_m = loop.wave_filter.update(psi_m, r_m)
         velocity = None
         if loop.navigation is not None:
-            fresh = loop.sensors.fresh if loop.sensors else True
-            x, y, *velocity = loop.navigation.update(x, y, psi_m, fresh)
+            fresh = sensors.fresh if sensors else True
+            aid = (sensors.v,) if sensors is not None and sensors.spec.velocity else ()
+            x, y, *velocity = loop.navigation.update(x, y, psi_m, fresh, *aid)
         Xa = X.copy()
         Xa[0], Xa[1], Xa[2], Xa[3] = x, y, psi_m, r_m
         return Xa, velocity
@@ -70,7 +77,7 @@ class Autopilot:
         """(signals, order): the autopilot's signals at this sample (on its own estimates of the
         pose) and the order [rad] it gives the gear.  Corrects the ESO rows of X in place."""
         cl = self.cl
-        Xa, velocity = self._view(X) if self.measured else (X, None)
+        Xa, velocity = self._view(X, loads) if self.measured else (X, None)
         if self.loop.observer:
             X[cl.iz] = Xa[cl.iz] = LESO.correct(X[cl.iz], Xa[2], self.Lobs)
         sig = cl.signals(Xa, w, velocity=velocity, loads=loads)

@@ -26,7 +26,7 @@ from .integrator import Settings
 from .loop import Loop
 from .metrics import MetricSettings, steady_after
 from .mmg import MMG, MMGParams
-from .navigation import PositionFilter
+from .navigation import PositionFilter, VelocityAidedFilter
 from .sensors import Sensors, SensorSpec
 from .trials import data_dir
 from .vessel import Ship, Truth, ship_from_table
@@ -48,6 +48,7 @@ SPECTRA = {"pm": PiersonMoskowitz, "jonswap": Jonswap, "ittc": ITTC}
 SCHEDULE_POINTS = 24  #: relative wave directions of the scheduled wave filter's designs (15 deg apart)
 
 STREAM_WAVES, STREAM_PLANT, STREAM_INIT, STREAM_WIND, STREAM_SENSORS, STREAM_GNSS = 0, 1, 2, 3, 4, 5
+STREAM_GNSS_VELOCITY = 6
 
 
 def rngs(seed: int, indices, stream: int):
@@ -249,9 +250,13 @@ def build_loop(cfg: DictConfig, indices, controller=None) -> Loop:
         forcing = combine(forcing, wind_forcing(wind, ship, A_L, rngs(seed, indices, STREAM_WIND)))
     ocean = None if model is None else model.bind(real, ship, np.deg2rad(cfg.waves.chi_deg), cfg.sim.dt)
     sensors, wave_filter = autopilot_inputs(cfg, ship, sea, model, psi_p, seed, indices)
-    navigation = None
-    if cfg.sensors.position_filter_wn > 0:
-        dt_p = sensor_spec(cfg).position_every * cfg.sim.Ts
+    navigation, spec = None, sensor_spec(cfg)
+    dt_p = spec.position_every * cfg.sim.Ts
+    if cfg.sensors.position_filter_wn > 0 and spec.velocity:
+        sigma_p = float(np.hypot(spec.position_std, spec.position_gm_std))
+        sigma_v = float(np.hypot(spec.velocity_std, spec.velocity_gm_std))
+        navigation = VelocityAidedFilter(ship.U, cfg.sim.Ts, dt_p, sigma_p, sigma_v)
+    elif cfg.sensors.position_filter_wn > 0:
         navigation = PositionFilter(ship.U, cfg.sim.Ts, dt_p, cfg.sensors.position_filter_wn)
     return Loop(
         ship=ship,
@@ -284,6 +289,9 @@ def sensor_spec(c) -> SensorSpec:
         position_every=every,
         position_gm_std=s.position_gm_std,
         position_gm_phi=float(np.exp(-every * c.sim.Ts / s.position_gm_tau)),
+        velocity_std=s.velocity_std,
+        velocity_gm_std=s.velocity_gm_std,
+        velocity_gm_phi=float(np.exp(-every * c.sim.Ts / s.velocity_gm_tau)),
     )
 
 
@@ -296,7 +304,8 @@ def autopilot_inputs(cfg, ship, sea: SeaState, model, psi_course, seed, indices)
     sensors = None
     if spec.noisy:
         gm = rngs(seed, indices, STREAM_GNSS) if spec.position_gm_std > 0 else None
-        sensors = Sensors(spec, rngs(seed, indices, STREAM_SENSORS), gm)
+        vel = rngs(seed, indices, STREAM_GNSS_VELOCITY) if spec.velocity else None
+        sensors = Sensors(spec, rngs(seed, indices, STREAM_SENSORS), gm, vel)
     kind = cfg.wave_filter.kind
     if kind == "none":
         return sensors, None

@@ -184,8 +184,14 @@ class SensorsConf:
     # the slow GNSS error: a first-order Gauss-Markov process per axis (shipmc/sensors.py)
     position_gm_std: A[float, nonneg("m")] = 0.0
     position_gm_tau: A[float, positive("s")] = 300.0  # its correlation time
-    # the autopilot's position filter (shipmc/navigation.py): its bandwidth; 0: none (the guidance
-    # takes the fix as it is and the plant's true ground velocity)
+    # the receiver's Doppler ground velocity (speed and course over ground), white and slow parts
+    # per axis (shipmc/sensors.py); both 0: a receiver of positions only
+    velocity_std: A[float, between(0, 10, "m/s")] = 0.0
+    velocity_gm_std: A[float, between(0, 10, "m/s")] = 0.0
+    velocity_gm_tau: A[float, positive("s")] = 60.0
+    # the autopilot's position filter (shipmc/navigation.py): its bandwidth without the velocity (with
+    # it, the Kalman gain); 0: none (the guidance takes the fix as it is and the plant's true ground
+    # velocity)
     position_filter_wn: A[float, between(0, 1, "rad/s", "0: no filter")] = 0.0
 
 

@@ -16,6 +16,21 @@ smoothed; the slow (Gauss-Markov) GNSS error is not: it moves the estimate as it
 Modelling choices: the speed through the water is the nominal U (a speed log); the estimate
 starts at the first fix with c^ = 0, so a current or drift is learnt over about 2/omega_n.
 
+With a receiver that outputs its Doppler ground velocity (``sensors.velocity_std`` > 0,
+:class:`VelocityAidedFilter`), the set is measured at every fix, z_v - U (cos psi^, sin psi^), and
+the filter is a steady-state Kalman filter per axis on the state (p, c) with both measurements::
+
+    p(t + dt_p) = p + dt_p (U (cos psi^, sin psi^) + c) + w_p,   c(t + dt_p) = c + w_c
+    z_p = p + n_p,   z_v - U (cos psi^, sin psi^) = c + n_v
+
+Q = dt_p diag(q_p^2, q_c^2), R = diag(sigma_p^2, sigma_v^2) with sigma_p^2, sigma_v^2 the fixes'
+white and slow variances summed; q_c = 0.005 m/s/sqrt(s) [choice: the set's change along the
+paper's track, the wave drift's 0.1 -> 0.43 m/s over about 350 s] and q_p = 0.1 m/sqrt(s) [choice:
+what the dead reckoning misses between fixes, the speed log's error and the WF sway]; the gain is
+the discrete Riccati equation's at dt_p.  With the default sensors the set's estimate lags by
+about 10 s (sigma_v sqrt(dt_p) / q_c), against 2/omega_n = 40 s without the velocity.  The
+estimate starts at the first fix, with c^ from the first velocity.
+
 =========  ======  ==========================================
 name       unit    meaning
 =========  ======  ==========================================
@@ -23,12 +38,19 @@ U          m/s     nominal speed through the water
 omega_n    rad/s   filter bandwidth (``sensors.position_filter_wn``)
 dt_p       s       GNSS update period (``sensors.position_period``)
 Ts         s       autopilot sample time (``sim.Ts``)
+sigma_p    m       the fix's position error, white and slow (``sensors.position_std``, ``position_gm_std``)
+sigma_v    m/s     the fix's velocity error, white and slow (``sensors.velocity_std``, ``velocity_gm_std``)
+q_p, q_c           the model's position and set random walks [m/sqrt(s), m/s/sqrt(s)]
 =========  ======  ==========================================
 """
 
 from __future__ import annotations
 
 import numpy as np
+from scipy.linalg import solve_discrete_are
+
+#: the velocity-aided filter's model: random walks of the position [m/sqrt(s)] and the set [m/s/sqrt(s)]
+Q_POSITION, Q_SET = 0.1, 0.05
 
 
 class PositionFilter:
@@ -51,5 +73,36 @@ class PositionFilter:
                 nu = np.stack([x_m, y_m]) - self.p
                 self.p = self.p + self.k_p * nu
                 self.c = self.c + (self.k_c / self.dt_p) * nu
+        v = dr + self.c
+        return self.p[0], self.p[1], v[0], v[1]
+
+
+class VelocityAidedFilter:
+    """The position filter with the receiver's ground velocity (module doc): a steady-state Kalman
+    filter per axis on position and set, from the position fix and the velocity fix."""
+
+    def __init__(self, U: float, Ts: float, dt_p: float, sigma_p: float, sigma_v: float):
+        self.U, self.Ts = U, Ts
+        Phi = np.array([[1.0, dt_p], [0.0, 1.0]])
+        Q = dt_p * np.diag([Q_POSITION**2, Q_SET**2])
+        R = np.diag([max(sigma_p, 1e-3) ** 2, max(sigma_v, 1e-4) ** 2])
+        P = solve_discrete_are(Phi.T, np.eye(2), Q, R)  # the prior's steady covariance
+        self.K = P @ np.linalg.inv(P + R)  #: gain on the innovations (position, set)
+        self.p = self.c = None  #: estimated position and set, (2, N) [m], [m/s]
+
+    def update(self, x_m, y_m, psi_hat, fresh: bool, v_m):
+        """(x^, y^, vx^, vy^) at this autopilot sample from the held fix (x_m, y_m) [m] and its
+        ground velocity ``v_m`` (vx_m, vy_m) [m/s], ``fresh`` if they arrived at this sample, and
+        the autopilot's heading psi_hat [rad]."""
+        dr = self.U * np.stack([np.cos(psi_hat), np.sin(psi_hat)])
+        if self.p is None:
+            self.p, self.c = np.stack([x_m, y_m]), np.stack(v_m) - dr
+        else:
+            self.p = self.p + self.Ts * (dr + self.c)
+            if fresh:
+                nu_p, nu_c = np.stack([x_m, y_m]) - self.p, np.stack(v_m) - dr - self.c
+                K = self.K
+                self.p = self.p + K[0, 0] * nu_p + K[0, 1] * nu_c
+                self.c = self.c + K[1, 0] * nu_p + K[1, 1] * nu_c
         v = dr + self.c
         return self.p[0], self.p[1], v[0], v[1]

@@ -4,6 +4,8 @@ r"""Sensors: what a gyrocompass, a rate gyro and a GNSS receiver deliver at each
     yaw rate  r_m   = r + r_w + v_r,                 v_r ~ N(0, rate_std^2)        [rad/s]
     position  (x_m, y_m) = (x, y) + b_p + v_p,       v_p ~ N(0, position_std^2 I)  [m]
               b_p(t_k+1) = phi b_p(t_k) + sqrt(1 - phi^2) position_gm_std n_k,  phi = exp(-dt_p / tau)
+    velocity  (vx_m, vy_m) = (vx, vy) + b_v + v_v,   v_v ~ N(0, velocity_std^2 I)  [m/s]
+              b_v as b_p, with velocity_gm_std and velocity_gm_tau
 
 b_p: the slow part of the GNSS error, a first-order Gauss-Markov (Ornstein-Uhlenbeck) process per
 axis with standard deviation ``position_gm_std`` and correlation time ``position_gm_tau`` (dt_p: the
@@ -12,6 +14,14 @@ error is mostly slow: it is correlated over minutes, and a white-noise model of 
 overstates its fast part (Soundy et al. 2020, Sensors 20(21) 6050, fit an Ornstein-Uhlenbeck
 process to days of stationary L1 GPS positions; Wilson's measured autocorrelation of horizontal
 errors bends near one minute and decays over tens of minutes, www.erols.com/dlwilson/gpscorr.htm).
+
+The velocity is the receiver's Doppler ground velocity (the speed and course over ground of NMEA
+RMC/VTG), at the fixes' rate.  Velocity accuracy of a current single-frequency receiver: 0.05 m/s
+(u-blox NEO-M8 data sheet, UBX-15031086, "velocity accuracy 0.05 m/s", 50 % at 30 m/s; 0.1 kn =
+0.05 m/s for marine receivers' SOG): ``sensors=marine`` takes 0.05 m/s white per axis and a slow
+part of 0.02 m/s over 60 s [choice: multipath and the atmosphere change the Doppler bias slowly;
+no figure for it is published beside the total].  ``velocity_std = velocity_gm_std = 0``: no
+velocity output (a receiver of positions only).
 
 psi, r: the low-frequency state; psi_w, r_w: the wave-frequency yaw motion (``sea``); b_psi: a
 constant compass bias per replicate, b_psi ~ N(0, heading_bias_std^2) (0 by default).  The
@@ -40,6 +50,14 @@ class SensorSpec:
     position_every: int  #: GNSS update every n autopilot samples
     position_gm_std: float = 0.0  #: stationary std of the slow (Gauss-Markov) GNSS error per axis [m]
     position_gm_phi: float = 0.0  #: its correlation from one GNSS update to the next, exp(-dt_p/tau) [-]
+    velocity_std: float = 0.0  #: GNSS (Doppler) velocity white noise per axis [m/s]
+    velocity_gm_std: float = 0.0  #: its slow (Gauss-Markov) part per axis [m/s]
+    velocity_gm_phi: float = 0.0  #: its correlation from one update to the next [-]
+
+    @property
+    def velocity(self) -> bool:
+        """Whether the receiver outputs a ground velocity."""
+        return self.velocity_std > 0 or self.velocity_gm_std > 0
 
     @property
     def noisy(self) -> bool:
@@ -49,6 +67,7 @@ class SensorSpec:
             or self.position_std > 0
             or self.heading_bias_std > 0
             or self.position_gm_std > 0
+            or self.velocity
         )
 
 
@@ -71,37 +90,54 @@ class NormalBlocks:
         return v
 
 
+class GaussMarkov:
+    """A first-order Gauss-Markov error (2, N) per axis of stationary std ``std``, correlation
+    ``phi`` from one update to the next, started stationary; ``rngs``: one Generator per replicate."""
+
+    def __init__(self, std: float, phi: float, rngs):
+        self.std, self.phi = std, phi
+        self.b = std * np.stack([g.standard_normal(2) for g in rngs], axis=1)
+        self.noise = NormalBlocks(rngs, 2)
+
+    def step(self):
+        """The error at this update, then advanced to the next."""
+        b = self.b
+        self.b = self.phi * b + np.sqrt(1 - self.phi**2) * self.std * self.noise.next().T
+        return b
+
+
 class Sensors:
     """Measurements of a batch; ``rngs``: one Generator per replicate (the sensor stream)."""
 
-    def __init__(self, spec: SensorSpec, rngs, gm_rngs=None):
-        """``gm_rngs``: one Generator per replicate for the Gauss-Markov error (a stream of its own,
-        so that the white noise is the same with and without it)."""
+    def __init__(self, spec: SensorSpec, rngs, gm_rngs=None, velocity_rngs=None):
+        """``gm_rngs``: one Generator per replicate for the Gauss-Markov position error, and
+        ``velocity_rngs`` for the velocity's errors (streams of their own, so that the other noises
+        are the same with and without them)."""
         self.spec = spec
         self.bias = spec.heading_bias_std * np.array([g.standard_normal() for g in rngs])
         self.white, self.count = NormalBlocks(rngs, 4), 0
-        self.xy, self.fresh = None, False
-        self.gm = None
-        if spec.position_gm_std > 0:
-            self.gm = spec.position_gm_std * np.stack([g.standard_normal(2) for g in gm_rngs], axis=1)
-            self.gm_noise = NormalBlocks(gm_rngs, 2)
+        self.xy, self.v, self.fresh = None, None, False
+        self.gm = GaussMarkov(spec.position_gm_std, spec.position_gm_phi, gm_rngs) if spec.position_gm_std > 0 else None
+        self.v_gm = self.v_white = None
+        if spec.velocity:
+            # the white part first on the stream, then the Gauss-Markov one's start and steps
+            self.v_white = NormalBlocks(velocity_rngs, 2)
+            self.v_gm = GaussMarkov(spec.velocity_gm_std, spec.velocity_gm_phi, velocity_rngs)
 
-    def _gm_step(self):
-        """The Gauss-Markov error (2, N) [m] at this GNSS update, then advanced to the next."""
-        s, b = self.spec, self.gm
-        n = self.gm_noise.next().T
-        self.gm = s.position_gm_phi * b + np.sqrt(1 - s.position_gm_phi**2) * s.position_gm_std * n
-        return b
-
-    def measure(self, x, y, psi, r):
-        """(x_m, y_m, psi_m, r_m) of the true total position [m], heading [rad], rate [rad/s]."""
+    def measure(self, x, y, psi, r, vx=None, vy=None):
+        """(x_m, y_m, psi_m, r_m) of the true total position [m], heading [rad], rate [rad/s]; with
+        a velocity output the fix's ground velocity (vx_m, vy_m) [m/s] of the true (vx, vy) is
+        ``self.v`` after the call, held between fixes like the position."""
         s = self.spec
         v = self.white.next()
         self.fresh = self.count % s.position_every == 0  # a new fix at this sample
         if self.fresh:
             self.xy = (x + s.position_std * v[:, 0], y + s.position_std * v[:, 1])
             if self.gm is not None:
-                b = self._gm_step()
+                b = self.gm.step()
                 self.xy = (self.xy[0] + b[0], self.xy[1] + b[1])
+            if self.v_gm is not None:
+                n, b = self.v_white.next(), self.v_gm.step()
+                self.v = (vx + s.velocity_std * n[:, 0] + b[0], vy + s.velocity_std * n[:, 1] + b[1])
         self.count += 1
         return (*self.xy, psi + self.bias + s.heading_std * v[:, 2], r + s.rate_std * v[:, 3])

@@ -9,7 +9,7 @@ import pytest
 import shipmc
 from shipmc.build import make_ship, rngs
 from shipmc.clarke import DriftSway, derivatives
-from shipmc.navigation import PositionFilter
+from shipmc.navigation import Q_POSITION, Q_SET, PositionFilter, VelocityAidedFilter
 from shipmc.sensors import Sensors, SensorSpec
 from shipmc.vessel import RHO_WATER
 
@@ -51,6 +51,56 @@ def test_the_position_filter_learns_a_set_and_smooths_the_fix_noise():
     assert np.mean(yh - y) == pytest.approx(0.0, abs=0.1)
     # noise above omega_n is smoothed: the estimate's error is a fraction of the fix's
     assert np.std(yh - y) < 0.5 * 1.5
+
+
+def test_the_gnss_velocity_has_its_white_and_slow_errors_on_a_stream_of_its_own():
+    n_rep, white, gm, tau = 4000, 0.05, 0.02, 60.0
+    phi = np.exp(-1.0 / tau)
+    spec = SensorSpec(0.0, 0.0, 0.3, 0.0, 1, velocity_std=white, velocity_gm_std=gm, velocity_gm_phi=phi)
+    s = Sensors(spec, rngs(0, range(n_rep), 4), None, rngs(0, range(n_rep), 6))
+    plain = Sensors(SensorSpec(0.0, 0.0, 0.3, 0.0, 1), rngs(0, range(n_rep), 4))
+    z, v = np.zeros(n_rep), np.full(n_rep, 3.0)
+    err, pos = [], []
+    for _ in range(121):
+        pos.append(s.measure(z, z, z, z, v, -v)[0] - plain.measure(z, z, z, z)[0])
+        err.append(s.v[0] - 3.0)
+    err = np.array(err)  # (fix, replicate) [m/s]
+    assert np.abs(pos).max() == 0.0  # the position's noise is the same draws with and without the velocity
+    total = np.hypot(white, gm)
+    for k in (0, 60, 120):  # stationary from the start
+        assert abs(err[k].std() - total) < 4 * total * np.sqrt(2 / n_rep)
+    for lag in (10, 60):  # only the slow part is correlated over whole fixes
+        rho = np.mean(err[0] * err[lag]) / total**2
+        assert rho == pytest.approx(gm**2 / total**2 * phi**lag, abs=4 / np.sqrt(n_rep))
+
+
+def test_the_velocity_aided_filter_is_the_kalman_filter_of_its_model():
+    # its gain against the Kalman recursion of the same model iterated to convergence by hand
+    dt_p, sp, sv = 1.0, 1.43, 0.054
+    f = VelocityAidedFilter(5.0, 0.1, dt_p, sp, sv)
+    Phi, Q, R = np.array([[1.0, dt_p], [0, 1]]), dt_p * np.diag([Q_POSITION**2, Q_SET**2]), np.diag([sp**2, sv**2])
+    P = np.eye(2)
+    for _ in range(5000):
+        K = P @ np.linalg.inv(P + R)
+        P = Phi @ (np.eye(2) - K) @ P @ Phi.T + Q
+    np.testing.assert_allclose(f.K, P @ np.linalg.inv(P + R), rtol=1e-9)
+
+
+def test_the_velocity_aided_filter_learns_a_set_within_seconds():
+    # U = 5 m/s north, a set of 0.3 m/s east from the start; fixes at 1 Hz: 1.5 m and 0.05 m/s noise
+    U, Ts, set_e, N = 5.0, 0.1, 0.3, 2000
+    g = np.random.default_rng(1)
+    aided, plain = VelocityAidedFilter(U, Ts, 1.0, 1.5, 0.05), PositionFilter(U, Ts, 1.0, omega_n=0.05)
+    psi = np.zeros(N)
+    for k in range(300):  # 30 s
+        t = k * Ts
+        if k % 10 == 0:
+            fix = (U * t + 1.5 * g.standard_normal(N), set_e * t + 1.5 * g.standard_normal(N))
+            vel = (U + 0.05 * g.standard_normal(N), set_e + 0.05 * g.standard_normal(N))
+        _, _, _, vy = aided.update(*fix, psi, k % 10 == 0, vel)
+        _, _, _, vy_plain = plain.update(*fix, psi, k % 10 == 0)
+    assert np.mean(vy) == pytest.approx(set_e, abs=0.005) and np.std(vy) < 0.05
+    assert np.mean(vy_plain) < 0.8 * set_e  # the position filter alone is still learning it (2/omega_n = 40 s)
 
 
 def _reconstructed_order(tr, ship):
