@@ -220,3 +220,25 @@ def test_tuning_is_deterministic_and_an_interrupted_study_resumes_to_the_same_tr
     assert (a / "presets" / "pid.yaml").read_text() == (b / "presets" / "pid.yaml").read_text()
     with pytest.raises(SystemExit, match="other settings"):
         tune.main([*TINY[:-1], "sim.duration=30", "--out", str(b), "--presets", str(b / "presets")])
+
+
+def test_every_tuned_preset_records_a_clean_commit_of_this_history():
+    """A preset's provenance names the commit it was tuned at, from a tree without other changes
+    (``tune.commit``), and that commit is in the history: the tuning can be rerun exactly."""
+    import shutil
+    import subprocess
+
+    presets = sorted((tune.ROOT / "conf" / "tuned").glob("*/*.yaml"))
+    assert presets
+    commits = {}
+    for p in presets:
+        m = re.search(r"commit (\S+?),", p.read_text())
+        assert m, f"{p}: no commit in its provenance"
+        commits[p] = m.group(1)
+    dirty = {str(p): c for p, c in commits.items() if not re.fullmatch(r"[0-9a-f]{7,40}", c)}
+    assert not dirty, f"presets tuned from a changed tree or outside git: {dirty}"
+    if shutil.which("git") is None or not (tune.ROOT / ".git").exists():
+        pytest.skip("not a git checkout: the commits cannot be looked up")
+    for p, c in commits.items():
+        found = subprocess.run(["git", "-C", str(tune.ROOT), "cat-file", "-e", f"{c}^{{commit}}"], capture_output=True)
+        assert found.returncode == 0, f"{p}: commit {c} is not in this history"

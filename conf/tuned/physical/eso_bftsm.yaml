@@ -2,11 +2,11 @@
 # Objective: mean cross-track RMS and rudder travel, 16 replicates of mc.seed=1000;
 # any divergence infeasible; NSGA-II, 16 x 8 trials, seed 0; search ranges EsoBftsm.SEARCH.
 # Chosen: least held-out cross-track RMS with rudder travel <= 400 deg per run on 128 replicates of mc.seed=2000
-# Held out: cross-track RMS 7.81 m, rudder travel 312.6 deg, 0/128 diverged. Trial 97; commit 654da2c+changes, 2026-12-24.
+# Held out: cross-track RMS 7.59 m, rudder travel 311.1 deg, 0/128 diverged. Trial 96; commit d6d3328, 2026-12-24.
 anti_windup: true
-c1: 0.07025290195409256
+c1: 0.08696679281680152
 tau: 11.760200517863376
-w0: 0.339670102040501
+w0: 0.9333757312232802
 beta: 904.6137440525139
-mu: 1.1302188567644377e-07
-eta: 0.0038575258993138214
+mu: 0.0001208237123006687
+eta: 0.003616239763244057

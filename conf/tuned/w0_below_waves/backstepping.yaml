@@ -2,7 +2,7 @@
 # Objective: mean cross-track RMS and rudder travel, 16 replicates of mc.seed=1000;
 # any divergence infeasible; NSGA-II, 16 x 8 trials, seed 0; search ranges Backstepping.SEARCH.
 # Chosen: least held-out cross-track RMS with rudder travel <= 400 deg per run on 128 replicates of mc.seed=2000
-# Held out: cross-track RMS 7.53 m, rudder travel 337.9 deg, 0/128 diverged. Trial 1; commit 654da2c+changes, 2026-12-24.
+# Held out: cross-track RMS 7.53 m, rudder travel 337.9 deg, 0/128 diverged. Trial 1; commit d6d3328, 2026-12-24.
 # The ESO's bandwidth searched only up to a third of the peak encounter frequency
 c1: 0.06074641000256599
 tau: 1.029430259063383
