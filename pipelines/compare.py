@@ -5,12 +5,16 @@ objective, training seeds and selection rule for all; docs/compare.md; ``--tunin
 the tuning with every ESO's bandwidth below the waves, its fronts from results/tune/<NAME>/) on the default sea, on
 seeds the tuning never saw (``mc.seed`` 0, the default job's; tuning used 1000 and 2000): over the
 paper's Table 1 wave heights (waves at 135 deg, the default), over four wave directions at
-Hs = 3 m, and in the robustness cells at Hs = 3 m (a 20 deg / 100 m start offset; +-20 % model
-uncertainty on K, T and alpha).  Common random numbers: replicate i meets the same sea, sensor
-noise, start and perturbed ship under every controller.
+Hs = 3 m, on two other tracks at Hs = 3 m (a straight leg, and a passage plan's waypoint route of
+legs joined by 800 m turns, ``track=route``), and in the robustness cells at Hs = 3 m (a 20 deg /
+100 m start offset; +-20 % model uncertainty on K, T and alpha).  Common random numbers:
+replicate i meets the same sea, sensor noise, start and perturbed ship under every controller.
 
 Per cell: failure rate with its Wilson 95 % interval, and over the replicates that did not
-diverge the mean and 95 % bootstrap CI of each metric.  Paired differences of every controller
+diverge the mean and 95 % bootstrap CI of each metric; the cross-track error split into its
+track-locked part (the ensemble mean over the cell's replicates at each instant: what the track,
+the sea's mean drift along it and the start-up do to every replicate alike) and its random part
+(``aggregation.xte_split``, on a 1 s grid of the whole run).  Paired differences of every controller
 pair per cell (Wilcoxon signed-rank, Benjamini-Hochberg FDR within each metric).  The fronts of
 ``results/tune/fronts.csv`` (held out) in one figure with the comparison's default-sea points.
 
@@ -38,7 +42,11 @@ from shipmc.metrics import label as metric_label
 HS = (1.0, 2.0, 3.0, 4.0, 5.0, 6.0)
 DIRECTIONS = (45.0, 90.0, 135.0, 180.0)  # deg, towards which the waves travel (0 following, 180 head)
 DEFAULT_CHI = 135.0
-METRICS = TRACKING_AND_WEAR
+#: the cross-track error's track-locked and random parts (aggregation.xte_split) [m]
+SPLIT = ("xte_locked_m", "xte_random_m")
+METRICS = (*TRACKING_AND_WEAR, *SPLIT)
+#: other tracks, at Hs 3 m and the default direction: name -> overrides
+GEOMETRY = {"straight leg": ["track=straight"], "route": ["track=route"]}
 #: the robustness cells, at Hs 3 m and the default direction: name -> overrides
 ROBUSTNESS = {
     "start 20 deg / 100 m off": ["start=offset"],
@@ -55,6 +63,8 @@ def cells(quick: bool = False) -> dict:
     out = {f"Hs {h:g} m, {DEFAULT_CHI:g} deg": (h, DEFAULT_CHI, [f"waves.Hs={h}"]) for h in hs}
     for chi in dirs:
         out.setdefault(f"Hs 3 m, {chi:g} deg", (3.0, chi, ["waves.Hs=3", f"waves.chi_deg={chi}"]))
+    for name, over in GEOMETRY.items() if not quick else ():
+        out[f"Hs 3 m, {DEFAULT_CHI:g} deg, {name}"] = (3.0, DEFAULT_CHI, ["waves.Hs=3", *over])
     for name, over in ((k, ROBUSTNESS[k]) for k in rob):
         out[f"Hs 3 m, {DEFAULT_CHI:g} deg, {name}"] = (3.0, DEFAULT_CHI, ["waves.Hs=3", *over])
     return out
@@ -67,7 +77,10 @@ def tuned(presets: Path = PRESETS) -> list[str]:
 
 def run_cell(job):
     ctrl, name, over, runs, extra, tuning = job
-    df = api.simulate(cfg_of(f"controller={ctrl}", f"tuning={tuning}", f"mc.runs={runs}", *over, *extra), workers=1)
+    df, a = api.ensemble(cfg_of(f"controller={ctrl}", f"tuning={tuning}", f"mc.runs={runs}", *over, *extra))
+    df["xte_locked_m"], df["xte_random_m"] = aggregation.xte_split(
+        a["dy"], a["live"], (df.status != "diverged").to_numpy()
+    )
     df.insert(0, "cell", name)
     df.insert(0, "controller", ctrl)
     return df
@@ -219,6 +232,7 @@ def finding(table, paired, fronts, ctrls, args) -> str:
         + ", ".join(f"{lab(c)} {int((table[table.controller == c].n_diverged > 0).sum())}/{len(names)}" for c in ctrls)
         + "."
     )
+    lines += ["", split_note(table)]
     lines.append("")
     if "eso_bftsm" not in ctrls:
         lines.append(
@@ -284,10 +298,24 @@ def finding(table, paired, fronts, ctrls, args) -> str:
     return "\n".join(lines) + "\n"
 
 
+def split_note(table: pd.DataFrame) -> str:
+    """How much of each cell's cross-track error every replicate shares (the track-locked part):
+    the range over the controllers of its share of the mean square, per cell."""
+    share = table.xte_locked_m**2 / (table.xte_locked_m**2 + table.xte_random_m**2)
+    per = table.assign(share=share).groupby("cell", sort=False).share.agg(["min", "max"])
+    cells = "; ".join(f"{c} {100 * r['min']:.0f}-{100 * r['max']:.0f} %" for c, r in per.iterrows())
+    return (
+        "The track-locked part of the cross-track error (the ensemble mean over a cell's replicates at each "
+        "instant: what the track, the sea's mean drift along it and the start-up do to every replicate alike; "
+        f"table.md), as a share of the mean square over the controllers: {cells}."
+    )
+
+
 def table_md(table: pd.DataFrame) -> str:
     lines = [
-        "| cell | controller | failed | cross-track RMS [m] | rudder travel [deg] | reversals | time at rate limit |",
-        "|---|---|---|---|---|---|---|",
+        "| cell | controller | failed | cross-track RMS [m] | track-locked [m] | random [m] | rudder travel [deg] "
+        "| reversals | time at rate limit |",
+        "|---|---|---|---|---|---|---|---|---|",
     ]
     for _, r in table.iterrows():
 
@@ -298,7 +326,8 @@ def table_md(table: pd.DataFrame) -> str:
 
         lines.append(
             f"| {r.cell} | {LABELS.get(r.controller, r.controller)} | {int(r.n_diverged)}/{int(r.n)} | "
-            f"{ci('xte_rms_m', '.2f')} | {ci('rudder_travel_deg', '.0f')} | {ci('rudder_reversals', '.0f')} | "
+            f"{ci('xte_rms_m', '.2f')} | {r.xte_locked_m:.2f} | {ci('xte_random_m', '.2f')} | "
+            f"{ci('rudder_travel_deg', '.0f')} | {ci('rudder_reversals', '.0f')} | "
             f"{ci('frac_rate_limit', '.3f')} |"
         )
     return "\n".join(lines) + "\n"

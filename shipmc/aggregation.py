@@ -223,6 +223,26 @@ def cell_summary(rep: pd.DataFrame, swept) -> pd.DataFrame:
     return in_order(pd.DataFrame(rows))
 
 
+def xte_split(dy: np.ndarray, live: np.ndarray, counted: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Each replicate's cross-track error split into its track-locked part, the ensemble mean over
+    the counted replicates at each instant m(t) (what every replicate of the cell does alike: the
+    track's geometry, the sea's mean drift along it, the start-up), and its random part, dy_i(t) -
+    m(t).  ``dy`` (n_t, n) [m] on a common time grid, ``live`` (n_t, n) 1 while a replicate was
+    integrated, ``counted`` (n,) the replicates that did not diverge.  Returns per replicate the RMS
+    over its live instants of m and of dy_i - m [m] (NaN where not counted).  Over the counted
+    replicates, live throughout, the mean of the squares of the two parts is the mean square dy
+    exactly (at each instant mean_i dy_i^2 = m^2 + mean_i (dy_i - m)^2)."""
+    use = (live > 0) & counted[None, :]
+    n = use.sum(axis=1)
+    m = np.where(n > 0, np.where(use, dy, 0.0).sum(axis=1) / np.maximum(n, 1), np.nan)
+    k = use.sum(axis=0)
+
+    def rms(e):
+        return np.where(k > 0, np.sqrt(np.where(use, e * e, 0.0).sum(axis=0) / np.maximum(k, 1)), np.nan)
+
+    return rms(np.broadcast_to(m[:, None], dy.shape)), rms(dy - m[:, None])
+
+
 def wilson(k: int, n: int):
     """Wilson score interval (:data:`CONFIDENCE`) of a binomial proportion k / n; NaN for n = 0."""
     from scipy.stats import norm

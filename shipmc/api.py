@@ -122,6 +122,17 @@ def trace(run: Sequence[str] | DictConfig = (), replicates: Sequence[int] = (0,)
     return pd.concat(frames, ignore_index=True)
 
 
+def ensemble(run: Sequence[str] | DictConfig = (), every_s: float = 1.0) -> tuple[pd.DataFrame, dict]:
+    """Every replicate's metrics (as :func:`simulate`) and its time series on a common grid of
+    ``every_s`` [s] (the sample instants nearest to it): ``(metrics, {signal: array (n_t, mc.runs)})``
+    with the signals of ``shipmc.tracing.SIGNALS``, simulated once, in this process."""
+    cfg = _config(run)
+    step = cfg.sim.Ts if cfg.sim.mode == "sampled" else cfg.sim.dt
+    tr = Trace(range(cfg.mc.runs), every=max(1, round(every_s / step)))
+    df = montecarlo.run_batch(cfg, list(range(cfg.mc.runs)), trace=tr)
+    return df, tr.arrays()
+
+
 def wave_filter_response(run: Sequence[str] | DictConfig = (), omegas=(0.1, 3.0), relative: bool = False) -> np.ndarray:
     """|psi_hat / psi| of the configuration's Kalman wave filter on the track's initial course, at
     the frequencies ``omegas`` [rad/s] (multiples of the peak encounter frequency there if

@@ -129,3 +129,24 @@ def test_a_metric_a_controller_does_not_have_is_no_column():
     smc = montecarlo.run_batch(make_cfg("sim.duration=20", "mc.runs=1"), [0])
     assert {"s_conv_time_s", "eso_err_rms"} <= set(smc.columns)
     assert not {"s_conv_time_s", "eso_err_rms"} & set(pid.columns)
+
+
+def test_the_xte_split_is_an_orthogonal_decomposition_of_each_replicates_mean_square():
+    from shipmc.aggregation import xte_split
+
+    g = np.random.default_rng(4)
+    t = np.linspace(0, 600, 601)
+    common = 5 * np.sin(2 * np.pi * t / 300)  # locked to the track: the same in every replicate
+    dy = common[:, None] + g.standard_normal((601, 200)) * 2.0
+    live = np.ones_like(dy)
+    live[300:, 7] = 0  # replicate 7 finished half-way: its later samples are not its motion
+    counted = np.ones(200, bool)
+    counted[3] = False  # replicate 3 diverged: in neither part, nor in the ensemble mean
+    dy[:, 3] = 1e6
+    locked, random = xte_split(dy, live, counted)
+    assert np.isnan(locked[3]) and np.isnan(random[3])
+    assert locked[0] == pytest.approx(5 / np.sqrt(2), rel=0.02) and np.nanmean(random) == pytest.approx(2.0, rel=0.02)
+    # over replicates live throughout, the parts' mean squares add up to the mean square exactly
+    full = counted & (live > 0).all(axis=0)
+    l2, r2 = xte_split(dy[:, full], live[:, full], np.ones(full.sum(), bool))
+    assert np.mean(l2**2) + np.mean(r2**2) == pytest.approx(np.mean(dy[:, full] ** 2), rel=1e-12)
