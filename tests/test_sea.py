@@ -345,3 +345,60 @@ def test_the_physical_sea_moves_the_heading_by_a_fraction_of_a_degree_at_wave_fr
         ps.append(loop.sea.psi_w.copy())
     std = np.rad2deg(np.std(ps, axis=0))
     assert np.all((0.02 < std) & (std < 1.0))
+
+
+def _drift_slow_shares(over, T=6000.0, dt=0.25, N=12, corner=0.05):
+    """On a straight course at constant heading, the sway drift velocity (the hull's sway inertia
+    and damping, ``clarke.DriftSway``, integrated exactly over each held step) from the sea's own
+    Newman force: the share of its variance below ``corner`` [rad/s] from the record's periodogram,
+    and the same share by hand from the force's pair terms, 2 M_ij cos(Theta_i - Theta_j) at the
+    difference of the encounter frequencies, through |H_v|^2 = 1 / (m_v^2 Delta^2 + Y_v^2)."""
+    from shipmc.clarke import DriftSway
+
+    cfg = shipmc.compose(["mc.runs=1", *over])
+    ship = build.make_ship(cfg.ship)
+    model = build.make_sea_model(cfg.waves)
+    state = build.make_sea(cfg.waves)
+    real = build.realise(state, ship.U, build.rngs(0, range(N), build.STREAM_WAVES))
+    theta = np.deg2rad(cfg.waves.chi_deg)
+    sea = model.bind(real, ship, theta, dt)
+    sway = DriftSway().bind(ship.perturbed(np.ones(N), np.ones(N), np.ones(N)), ship)
+    n = int(T / dt)
+    F = np.empty((n, N))
+    for k in range(n):  # heading north (psi = 0), moving at U
+        t = k * dt
+        F[k] = sea.update(np.stack([np.full(N, ship.U * t), np.zeros(N), np.zeros(N)]), t, 1.0).Y
+    a = np.exp(-dt / sway.T_v)
+    v = np.empty_like(F)
+    v[0] = F[: int(200 / dt)].mean(axis=0) / -sway.Y_v
+    for k in range(1, n):
+        v[k] = a * v[k - 1] + (1 - a) * F[k - 1] / -sway.Y_v
+    v = v[int(200 / dt) :]  # after the start's transient (T_v = 23 s)
+    P = np.abs(np.fft.rfft(v - v.mean(axis=0), axis=0)) ** 2
+    w = 2 * np.pi * np.fft.rfftfreq(len(v), dt)
+    sim = (P[(w > 0) & (w < corner)].sum(axis=0) / P[w > 0].sum(axis=0)).mean()
+    beta = np.array([theta])
+    rows = sea.hull.drift_rows(np.full(N, theta))
+    hand = []
+    for i in range(N):
+        if len(rows) == 1:  # the box: F = 1/2 rho g G_y |sum a R e^{i Theta}|^2
+            Gy = np.interp(beta, sea.hull.grid, sea.hull.Gy)[0]
+            M = 0.5 * RHO_WATER * G * Gy * np.outer(rows[0][i], rows[0][i])
+        else:  # the data: |sum a sqrt(T+) e^{i Theta}|^2 - |sum a sqrt(T-) e^{i Theta}|^2 (sway rows)
+            M = np.outer(rows[0][i], rows[0][i]) - np.outer(rows[1][i], rows[1][i])
+        we = real.omega[i] - real.omega[i] ** 2 / G * ship.U * np.cos(theta)  # encounter, heading north
+        iu = np.triu_indices(len(we), 1)
+        d = np.abs(we[:, None] - we[None, :])[iu]
+        var = (2 * M[iu]) ** 2 / 2 / (sway.m_v**2 * d**2 + sway.Y_v**2)
+        hand.append(var[d < corner].sum() / var.sum())
+    return sim, float(np.mean(hand))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("hull", ["ship", "box"])
+def test_the_drift_velocitys_slow_share_is_its_force_spectrum_through_the_sway_inertia(hull):
+    """Simulated and by hand from the same Newman force agree (about 0.3 below 0.05 rad/s on a
+    straight course: the sea check's 0.82 on the sinusoid adds the slow swing of the mean drift
+    with the heading, which is locked to the track)."""
+    sim, hand = _drift_slow_shares([f"waves.sea.hydro={hull}"])
+    assert sim == pytest.approx(hand, abs=0.03)
