@@ -1,8 +1,10 @@
 # Typical merchant-ship sensors [choice, docs/model.md, Sensors]: gyrocompass 0.1 deg (1 sigma white
 # noise), rate gyro 0.02 deg/s; GNSS at 1 Hz whose error is mostly slow: a Gauss-Markov 1.4 m per
 # axis over 300 s plus 0.3 m white (about 1.5 m in all; shipmc/sensors.py: Soundy et al. 2020,
-# Wilson's measured autocorrelations); no compass bias. The autopilot filters the position before
-# its guidance (position_filter_wn, shipmc/navigation.py) and takes the ground velocity from it.
+# Wilson's measured autocorrelations), and its Doppler ground velocity (speed and course over
+# ground) to 0.05 m/s white plus 0.02 m/s over 60 s per axis (u-blox NEO-M8 data sheet; the slow
+# part a choice); no compass bias. The autopilot fuses position and velocity in its position filter
+# (a Kalman filter, shipmc/navigation.py) and takes the ground velocity from it.
 defaults:
   - /schema/sensors/sensors_schema@_here_
   - _self_
@@ -13,3 +15,6 @@ position_period: 1.0
 position_gm_std: 1.4
 position_gm_tau: 300.0
 position_filter_wn: 0.05
+velocity_std: 0.05
+velocity_gm_std: 0.02
+velocity_gm_tau: 60.0
