@@ -24,11 +24,11 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
-from hydra.utils import instantiate
 from omegaconf import OmegaConf
 
 from pipelines.common import PAGE, deg, figure, save
-from shipmc import api, files, labels
+from shipmc import api, build, files, labels
+from shipmc.errors import ConfigError
 
 PERCENTILES = (5, 25, 50, 75, 95)
 
@@ -54,7 +54,7 @@ def replicate_figure(cfg, k: int, run_dir: Path) -> tuple[list[Path], pd.DataFra
     fig, ax = figure(PAGE, 5.0, nrows=2, ncols=2)
     (path, xte), (head, rud) = ax
     # the track over the stretch the ship covered (its path parameter sigma), from the track's curve
-    tx, ty = instantiate(cfg.track).curve(np.linspace(a.sigma.min(), a.sigma.max(), 1000))[:2]
+    tx, ty = build.make_track(cfg.track).curve(np.linspace(a.sigma.min(), a.sigma.max(), 1000))[:2]
     path.plot(ty, tx, "k--", lw=0.8, label="track")
     path.plot(a.y, a.x, color="C0", label="ship")
     path.set(xlabel="east y [m]", ylabel="north x [m]")
@@ -116,7 +116,11 @@ def main(argv=None) -> int:
             )
             return 2
     (args.run_dir / files.FIGURES).mkdir(exist_ok=True)
-    written, a = replicate_figure(cfg, args.replicate, args.run_dir)
+    try:  # the folder's plug-ins are checked before anything of theirs is called (build.plugin)
+        written, a = replicate_figure(cfg, args.replicate, args.run_dir)
+    except ConfigError as e:
+        print(f"error: {f}: {e}", file=sys.stderr)
+        return 2
     metrics = args.run_dir / files.METRICS
     if metrics.exists():
         m = pd.read_csv(metrics).set_index("replicate").loc[args.replicate]

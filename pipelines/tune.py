@@ -34,18 +34,19 @@ from __future__ import annotations
 import argparse
 import datetime
 import subprocess
+import sys
 import time
 import zlib
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
-from hydra.utils import get_class
 from omegaconf import OmegaConf
 
 from pipelines.common import COLOURS, CORES, LABELS, PAGE, figure, save
-from shipmc import api, controllers
+from shipmc import api, build, controllers
 from shipmc.aggregation import cell_table
+from shipmc.errors import ConfigError
 from shipmc.metrics import TRACKING_AND_WEAR
 from shipmc.progress import eta
 
@@ -64,7 +65,7 @@ def problem(name: str, extra=(), w0_below_waves: bool = False):
     ``w0_below_waves`` the ESO bandwidth searched only up to ``api.eso_bandwidth_limit``."""
     cfg = api.compose([f"controller={name}", "tuning=none", *extra])
     params = OmegaConf.to_container(cfg.controller, resolve=True)
-    cls = get_class(params["_target_"])
+    cls = build.plugin_class(cfg.controller, "controller")
     fixed = [f"controller.{k}={str(v).lower()}" for k, v in cls.TUNING_FIXED.items()]
     # the ESO's bandwidth below the waves, which are then the wave filter's alone to remove
     w0_max = api.eso_bandwidth_limit(cfg) if w0_below_waves and "w0" in params else None
@@ -503,5 +504,22 @@ def report_files(trials, heldout, selected, args) -> None:
     print((args.out / "tuning.md").read_text())
 
 
+def run(argv=None) -> int:
+    """``main`` with its errors as one line: an input error (exit 2), a disk that fails (exit 1), an
+    interruption (exit 130); the journal keeps every finished trial, and a rerun resumes."""
+    try:
+        main(argv)
+    except ConfigError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    except OSError as e:
+        print(f"error: {e.filename or ''}: {e.strerror or e}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        print("interrupted: the journal keeps the finished trials; the same command resumes", file=sys.stderr)
+        return 130
+    return 0
+
+
 if __name__ == "__main__":
-    main()
+    sys.exit(run())

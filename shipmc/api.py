@@ -29,7 +29,6 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
-from hydra.utils import get_class
 from omegaconf import DictConfig, OmegaConf
 
 from . import app, build, cli, comparison, manoeuvres, mmgfit, montecarlo, osaka, sea, trials, validation
@@ -82,7 +81,8 @@ def candidates(gains: Sequence[Mapping[str, float]], overrides: Sequence[str] = 
     ESO bandwidths ``w0`` need ``sim.mode=sampled`` (the discrete ESO)."""
     cfg = compose(overrides)
     params = OmegaConf.to_container(cfg.controller, resolve=True)
-    cls = get_class(params.pop("_target_"))
+    cls = build.plugin_class(cfg.controller, "controller")
+    params.pop("_target_")
     params.pop("_convert_", None)
     hints = typing.get_type_hints(cls.__init__, include_extras=True)
     for g in gains:

@@ -10,13 +10,15 @@ adding a new random feature (a new stream) changes none of the existing draws.
 
 from __future__ import annotations
 
+import importlib
+import inspect
 from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 from hydra.errors import InstantiationException
 from hydra.utils import instantiate
-from omegaconf import DictConfig, OmegaConf
+from omegaconf import DictConfig, ListConfig, OmegaConf
 
 from . import contracts, osaka, windload
 from .batchmath import wrap
@@ -58,6 +60,60 @@ def rngs(seed: int, indices, stream: int):
     return [gen(pcg(ss([seed, int(i), stream]))) for i in indices]
 
 
+def locate(path: str):
+    """The object a dotted ``_target_`` names, by importing its module (no call)."""
+    parts = str(path).split(".")
+    for i in range(len(parts) - 1, 0, -1):
+        try:
+            obj = importlib.import_module(".".join(parts[:i]))
+        except ImportError:
+            continue
+        for name in parts[i:]:
+            obj = getattr(obj, name, None)
+        if obj is not None:
+            return obj
+    return None
+
+
+def plugin_class(c, kind: str):
+    """The class the plug-in node ``c`` of ``kind`` (a ``contracts.KINDS`` key) names, checked
+    before anything is called: its ``_target_`` is a class (a function such as ``builtins.open``
+    is refused) that defines the methods of its kind's Protocol, and no ``_target_`` is nested in
+    its parameters (they are passed as they are, never called)."""
+    target = c.get("_target_") if isinstance(c, DictConfig | dict) else None
+    cls = locate(target) if target else None
+    if not inspect.isclass(cls):
+        what = "no _target_" if not target else f"_target_={target} is not an importable class"
+        raise ConfigError(
+            f"{kind}: {what}; allowed: a class meeting the shipmc.contracts {contracts.KINDS[kind].__name__} contract"
+        )
+    proto = contracts.protocol_of(cls, kind)
+    missing = sorted(m for m in contracts.methods(proto) if not callable(getattr(cls, m, None)))
+    if missing:
+        raise ConfigError(
+            f"{kind} {target}: missing {', '.join(missing)} (the {proto.__name__} contract in shipmc.contracts)"
+        )
+    nested = [k for k, v in c.items() if k != "_target_" and _has_target(v)]
+    if nested:
+        raise ConfigError(f"{kind}.{nested[0]}: a _target_ inside a plug-in's parameters; allowed: plain values")
+    return cls
+
+
+def _has_target(v) -> bool:
+    if isinstance(v, DictConfig | dict):
+        return "_target_" in v or any(_has_target(x) for x in v.values())
+    if isinstance(v, ListConfig | list | tuple):
+        return any(_has_target(x) for x in v)
+    return False
+
+
+def plugin(c, kind: str):
+    """The plug-in of node ``c`` (:func:`plugin_class` first), built and checked against its
+    contract (``contracts.check``)."""
+    plugin_class(c, kind)
+    return contracts.check(_instantiate(c), kind)
+
+
 def _instantiate(c):
     """``instantiate(c)``, an input error inside the constructor (a bad route file, a hull database
     that is not there) as the :class:`ConfigError` it is, not wrapped in Hydra's instantiation error."""
@@ -74,13 +130,13 @@ def _instantiate(c):
 
 def make_track(c):
     """The track of config group ``track``."""
-    return _instantiate(c)
+    return plugin(c, "track")
 
 
 def make_sea_model(c):
     """The sea acting through the hull of the ``waves`` config ``c`` (``waves.sea``, a
     ``contracts.SeaModel``), or None: a calibrated sea, the waves acting as a yaw forcing."""
-    return None if c.get("sea") is None else contracts.check(_instantiate(c.sea), "waves.sea")
+    return None if c.get("sea") is None else plugin(c.sea, "waves.sea")
 
 
 def make_ship(c) -> Ship:
@@ -146,7 +202,7 @@ def make_plant(c, batch):
     elif isinstance(m, str):
         raise ConfigError(f"ship.model={m!r}: allowed {', '.join(PLANTS)} or a node with a _target_")
     else:
-        plant = instantiate(m)
+        plant = plugin(m, "ship.model")
     return contracts.check(plant, "ship.model").bind(batch)
 
 
@@ -170,7 +226,7 @@ def make_spectrum(c):
         if c.spectrum not in SPECTRA:
             raise ConfigError(f"waves.spectrum={c.spectrum!r}: allowed {', '.join(SPECTRA)} or a node with a _target_")
         return SPECTRA[c.spectrum](c.Hs)
-    return contracts.check(instantiate(c.spectrum), "waves.spectrum")
+    return plugin(c.spectrum, "waves.spectrum")
 
 
 def make_sea(c) -> SeaState:
@@ -203,8 +259,8 @@ def build_loop(cfg: DictConfig, indices, controller=None) -> Loop:
     N, seed = len(indices), cfg.mc.seed
     ship = make_ship(cfg.ship)
     track = make_track(cfg.track)
-    guidance = instantiate(cfg.guidance)
-    controller = instantiate(cfg.controller) if controller is None else controller
+    guidance = plugin(cfg.guidance, "guidance")
+    controller = plugin(cfg.controller, "controller") if controller is None else controller
     # model uncertainty: uniform factors, fixed draw order within the stream
     p = cfg.mc.perturb
     u = np.stack([g.uniform(-1, 1, 3) for g in rngs(seed, indices, STREAM_PLANT)]).T
@@ -217,7 +273,7 @@ def build_loop(cfg: DictConfig, indices, controller=None) -> Loop:
         forcing = YawForcing(np.zeros(N), empty, Realisation(empty, empty, empty, empty))
     else:
         ym = cfg.waves.yaw_model
-        ym = ym if isinstance(ym, str) else contracts.check(instantiate(ym), "waves.yaw_model")
+        ym = ym if isinstance(ym, str) else plugin(ym, "waves.yaw_model")
         forcing = yaw_forcing(ym, real, sea, ship, plant.b, cfg.waves.rudder_deg_per_m)
     plant = make_plant(cfg.ship, plant)
     if model is not None and model.sway_inertia and not getattr(plant, "n_states", 0):

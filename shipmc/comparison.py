@@ -17,13 +17,12 @@ from pathlib import Path
 import numpy as np
 import rerun as rr
 import rerun.blueprint as rrb
-from hydra.utils import instantiate
 from omegaconf import OmegaConf
 
 from . import drawing, files, labels
 from .aggregation import HEADLINE, job_overrides
 from .batchmath import wrap
-from .build import make_ship
+from .build import make_ship, make_track
 from .montecarlo import run_batch
 from .recording import DEG
 from .tracing import Trace
@@ -152,7 +151,7 @@ def _write(path, runs, cfg, replicate) -> Path:
         path,
         runs,
         ship,
-        instantiate(cfg.track),
+        make_track(cfg.track),
         extent=1.2 * ship.U * cfg.sim.duration,
         duration=cfg.sim.duration,
         config_yaml=text + OmegaConf.to_yaml(cfg, resolve=True),

@@ -274,20 +274,28 @@ def _name(obj) -> str:
 
 def _members(proto) -> set:
     """The attributes and methods a Protocol declares (typing's own list is private in 3.11)."""
-    methods = {k for k, v in vars(proto).items() if callable(v) and (not k.startswith("_") or k == "__call__")}
-    return set(proto.__annotations__) | methods
+    return set(proto.__annotations__) | methods(proto)
 
 
 def _is_real_array(v) -> bool:
     return isinstance(v, np.ndarray) and v.ndim == 1 and np.issubdtype(v.dtype, np.floating)
 
 
+def methods(proto) -> set:
+    """The methods a Protocol declares (what a class must define itself, before any instance)."""
+    return {k for k, v in vars(proto).items() if callable(v) and (not k.startswith("_") or k == "__call__")}
+
+
+def protocol_of(cls_or_obj, kind: str):
+    """The Protocol a plug-in of ``kind`` must meet (a plant with ``n_states`` is a 3-DOF one)."""
+    proto = KINDS[kind]
+    return ManoeuvringModel if kind == "ship.model" and hasattr(cls_or_obj, "n_states") else proto
+
+
 def check(obj, kind: str):
     """Refuse ``obj`` as a plug-in of ``kind`` (a key of :data:`KINDS`) unless it has every
     member of the Protocol, with one line naming both; returns obj."""
-    proto = KINDS[kind]
-    if kind == "ship.model" and hasattr(obj, "n_states"):
-        proto = ManoeuvringModel
+    proto = protocol_of(obj, kind)
     missing = sorted(m for m in _members(proto) if not hasattr(obj, m))
     if missing:
         raise ConfigError(

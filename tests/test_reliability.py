@@ -1113,3 +1113,36 @@ def test_every_failure_of_the_aggregate_exits_non_zero(tmp_path, monkeypatch, ca
     last = capsys.readouterr().err.strip().splitlines()[-1]
     assert says in last and last.endswith(f"finish with: python -m pipelines.aggregate {tmp_path}")
     assert not (tmp_path / ".lock").exists()  # the sweep's lock goes with it
+
+
+@pytest.mark.slow  # subprocesses
+def test_a_plug_in_target_must_be_a_contract_class_before_anything_is_called(tmp_path):
+    """A _target_ that is a function (builtins.open would empty the file) or a class without the
+    contract's methods, or a _target_ nested in a plug-in's parameters, is refused before anything
+    it names is called: on the command line, through the API and in a results folder's config."""
+    f = tmp_path / "F"
+    f.write_text("precious")
+    opener = f"{{_target_:builtins.open,file:{f},mode:w}}"
+    for over, says in (
+        (f"ship.model={opener}", "ship.model: _target_=builtins.open is not an importable class"),
+        ("ship.model={_target_:pathlib.Path}", "ship.model pathlib.Path: missing bind, yaw_accel"),
+        (f"ship.model={{_target_:shipmc.mmg.MMG,p:{opener}}}", "ship.model.p: a _target_ inside a plug-in"),
+        (f"waves.spectrum={opener}", "waves.spectrum: _target_=builtins.open"),
+    ):
+        with pytest.raises(ConfigError, match=re.escape(says)):
+            shipmc.compose(["debug=default", *(["waves.spectrum=null"] if "spectrum" in over else []), over])
+    p = cli("debug=default", f"ship.model={opener}", f"hydra.run.dir={tmp_path / 'job'}")
+    assert p.returncode == 2 and p.stderr.strip().splitlines() == [
+        "error: ship.model: _target_=builtins.open is not an importable class; allowed: a class meeting the "
+        "shipmc.contracts PlantModel contract"
+    ]
+    assert cli("debug=default", f"hydra.run.dir={tmp_path / 'ok'}").returncode == 0
+    cfg = tmp_path / "ok" / "config.yaml"
+    cfg.write_text(
+        cfg.read_text().replace("  model: norrbin", f"  model: {{_target_: builtins.open, file: {f}, mode: w}}")
+    )
+    plot = subprocess.run(
+        [sys.executable, "-m", "pipelines.plot", str(tmp_path / "ok")], cwd=ROOT, capture_output=True, text=True
+    )
+    assert plot.returncode == 2 and "ship.model: _target_=builtins.open" in plot.stderr
+    assert f.read_text() == "precious"
