@@ -2,7 +2,10 @@ r"""Measured trials: the trial file format, a reader for the FRT-DS-ESSO files, 
 trial's rudder and propeller through a plant, open loop, and the measured-against-simulated figures.
 
 Trial file (shipmc's format, CSV with a header row naming the columns, any order, SI units, one
-row per sample on a uniform time step)::
+row per sample on a uniform time step; a unit in brackets after a name, ``psi [deg]``, is
+converted where :data:`UNITS` lists it and refused where not; a file that is not a regular file
+or larger than :data:`MAX_BYTES`, a non-finite value, or a track that contradicts the heading and
+velocities is refused with one line)::
 
     t         s      time
     x, y      m      position of midship, x north, y east (any fixed origin)
@@ -46,6 +49,7 @@ drift).
 from __future__ import annotations
 
 import os
+import stat
 from dataclasses import dataclass, replace
 from pathlib import Path
 
@@ -191,22 +195,95 @@ class Trial:
         return {k: getattr(self, k) for k in COLUMNS + OPTIONAL}
 
 
+#: units a header may name per column (``name [unit]``), each with the factor to shipmc's SI unit;
+#: a header without a unit is read in the SI unit
+UNITS = {
+    "t": {"s": 1.0, "ms": 1e-3},
+    "x": {"m": 1.0},
+    "y": {"m": 1.0},
+    "psi": {"rad": 1.0, "deg": np.pi / 180},
+    "u": {"m/s": 1.0, "kn": 1852 / 3600},
+    "v": {"m/s": 1.0, "kn": 1852 / 3600},
+    "r": {"rad/s": 1.0, "deg/s": np.pi / 180},
+    "delta": {"rad": 1.0, "deg": np.pi / 180},
+    "n": {"1/s": 1.0, "rps": 1.0, "rpm": 1 / 60},
+    "wind_speed": {"m/s": 1.0, "kn": 1852 / 3600},
+    "wind_dir": {"rad": 1.0, "deg": np.pi / 180},
+    "wind_true_speed": {"m/s": 1.0, "kn": 1852 / 3600},
+    "wind_true_dir": {"rad": 1.0, "deg": np.pi / 180},
+}
+MAX_BYTES = 256 * 2**20  #: the largest trial file read [bytes]: 256 MiB, some 3 million samples
+
+
+def _file(path: Path) -> None:
+    """Refuse what is not a regular file of a trial's size before reading it (a FIFO would block,
+    a link to /dev/zero never end)."""
+    try:
+        st = path.stat()  # follows a link to what it names
+    except OSError as e:
+        raise ConfigError(f"trial {path}: cannot be read ({e.strerror})") from None
+    if not stat.S_ISREG(st.st_mode):
+        raise ConfigError(f"trial {path}: not a regular file; allowed: a CSV file")
+    if st.st_size > MAX_BYTES:
+        raise ConfigError(f"trial {path}: {st.st_size / 2**20:.0f} MiB; allowed: at most {MAX_BYTES // 2**20} MiB")
+
+
+def _split_header(path: Path, header: str) -> tuple[str, str | None]:
+    """(name, unit) of a column header ``name [unit]``."""
+    name, _, rest = header.partition("[")
+    unit = rest.split("]")[0].strip() if rest else None
+    return name.strip(), unit or None
+
+
+def _kinematics(path: Path, t, x, y, psi, u, v) -> None:
+    """Refuse a record whose track contradicts its heading and velocities: dx/dt = u cos psi - v
+    sin psi, dy/dt = u sin psi + v cos psi (a heading in degrees read as radians, swapped axes or
+    signs).  Allowed: a residual under half the speed's RMS (measurement noise and the differences'
+    own error stay far below it)."""
+    if len(t) < 5:
+        return
+    dt = np.gradient(t)
+    vx, vy = np.gradient(x) / dt, np.gradient(y) / dt
+    ex, ey = u * np.cos(psi) - v * np.sin(psi), u * np.sin(psi) + v * np.cos(psi)
+    speed = np.sqrt(np.mean(ex**2 + ey**2))
+    resid = np.sqrt(np.mean((vx - ex) ** 2 + (vy - ey) ** 2))
+    if speed > 0.05 and resid > 0.5 * speed:
+        raise ConfigError(
+            f"trial {path}: the track does not follow its heading and velocities (d(x, y)/dt differs from "
+            f"R(psi) (u, v) by {resid:.3g} m/s RMS at {speed:.3g} m/s); allowed: psi in rad clockwise from x "
+            "north, u, v in m/s at midship (a header's unit converts: psi [deg])"
+        )
+
+
 def read(path) -> Trial:
-    """A trial from a CSV in shipmc's format or FRT-DS-ESSO's (told apart by the column names)."""
+    """A trial from a CSV in shipmc's format or FRT-DS-ESSO's (told apart by the column names),
+    in SI units: a header's unit (``psi [deg]``, :data:`UNITS`) is converted, one not listed
+    refused; non-finite values are refused with their line, and a record whose track contradicts
+    its heading and velocities (:func:`_kinematics`)."""
     path = Path(path)
+    _file(path)
     try:
         df = pd.read_csv(path)
-    except (OSError, pd.errors.ParserError, UnicodeDecodeError) as e:
+    except (OSError, pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as e:
         raise ConfigError(f"trial {path}: not a readable CSV ({e})") from None
-    df.columns = [c.split("[")[0].strip() for c in df.columns]
+    heads = [_split_header(path, c) for c in df.columns]
+    df.columns = [n for n, _ in heads]
     if "x_position_mid" in df.columns:
         df = df.rename(columns=ESSO)
+        heads = [(ESSO.get(n, n), u) for n, u in heads]
     missing = [c for c in COLUMNS if c not in df.columns]
     if missing:
         raise ConfigError(
             f"trial {path}: no column {', '.join(missing)}; allowed: shipmc's trial format "
             f"({', '.join(COLUMNS)}[, {', '.join(OPTIONAL)}]) or FRT-DS-ESSO's"
         )
+    factor = {}
+    for name, unit in heads:
+        if name not in UNITS:
+            continue
+        if unit is not None and unit not in UNITS[name]:
+            raise ConfigError(f"trial {path}: column {name} in [{unit}]; allowed: {', '.join(UNITS[name])}")
+        factor[name] = UNITS[name][unit] if unit is not None else 1.0
     keep = [c for c in COLUMNS + OPTIONAL if c in df.columns]
     df = df[keep].apply(pd.to_numeric, errors="coerce").dropna(how="all")
     bad = df[list(COLUMNS)].isna().any(axis=1)
@@ -215,11 +292,16 @@ def read(path) -> Trial:
         raise ConfigError(
             f"trial {path}: line {row} has no number in a required column; allowed: numbers in {', '.join(COLUMNS)}"
         )
-    t = df["t"].to_numpy()
+    inf = np.isinf(df.to_numpy(float)).any(axis=1)
+    if inf.any():
+        row = int(np.argmax(inf)) + 2
+        raise ConfigError(f"trial {path}: line {row} has an infinite value; allowed: finite numbers")
+    arr = {c: df[c].to_numpy(float) * factor.get(c, 1.0) if c in df.columns else None for c in COLUMNS + OPTIONAL}
+    t = arr["t"]
     if len(t) < 3 or not np.allclose(np.diff(t), t[1] - t[0], rtol=1e-3, atol=1e-9) or t[1] <= t[0]:
         raise ConfigError(f"trial {path}: t must rise on a uniform step (>= 3 samples); allowed: a uniform time grid")
-    arr = {c: df[c].to_numpy(float) if c in df.columns else None for c in COLUMNS + OPTIONAL}
     arr["psi"] = np.unwrap(arr["psi"])
+    _kinematics(path, t, arr["x"], arr["y"], arr["psi"], arr["u"], arr["v"])
     return Trial(path.stem, **arr)
 
 

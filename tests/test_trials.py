@@ -2,6 +2,7 @@
 trials, the MMG propeller at rest; and, where ../shared/data is present, the measured Esso Osaka
 trials (the tests that need them skip with the reason elsewhere)."""
 
+import os
 from pathlib import Path
 
 import numpy as np
@@ -433,3 +434,41 @@ def test_a_fitted_coefficient_the_plant_lacks_or_out_of_range_is_refused(overrid
     with pytest.raises(ConfigError) as e:
         api.compose(["ship=esso_osaka", override])
     assert str(e.value) == message
+
+
+def test_a_trial_files_units_are_converted_or_refused(tmp_path):
+    rec = _recorded_zigzag("mariner")
+    path = trials.write(rec, tmp_path / "zz.csv")
+    si = pd.read_csv(path)
+    other = si.assign(t=si.t * 1e3, psi=np.rad2deg(si.psi), delta=np.rad2deg(si.delta), r=np.rad2deg(si.r))
+    other = other.rename(columns={"t": "t [ms]", "psi": "psi [deg]", "delta": "delta [deg]", "r": "r [deg/s]"})
+    other.to_csv(tmp_path / "deg.csv", index=False)
+    back = trials.read(tmp_path / "deg.csv")
+    for k in ("t", "psi", "delta", "r"):
+        assert np.allclose(getattr(back, k), getattr(rec, k), rtol=1e-9, atol=1e-9), k
+    si.rename(columns={"psi": "psi [grad]"}).to_csv(tmp_path / "grad.csv", index=False)
+    with pytest.raises(ConfigError, match=r"column psi in \[grad\]; allowed: rad, deg"):
+        trials.read(tmp_path / "grad.csv")
+    # degrees without their unit: the track then contradicts the heading
+    si.assign(psi=np.rad2deg(si.psi)).to_csv(tmp_path / "bare.csv", index=False)
+    with pytest.raises(ConfigError, match=r"the track does not follow its heading and velocities"):
+        trials.read(tmp_path / "bare.csv")
+
+
+def test_a_trial_file_with_an_infinite_value_or_of_the_wrong_kind_is_refused(tmp_path):
+    path = trials.write(_recorded_zigzag("mariner"), tmp_path / "zz.csv")
+    df = pd.read_csv(path)
+    df.loc[4, "delta"] = np.inf
+    df.to_csv(tmp_path / "inf.csv", index=False)
+    with pytest.raises(ConfigError, match=r"line 6 has an infinite value"):
+        trials.read(tmp_path / "inf.csv")
+    fifo = tmp_path / "fifo.csv"
+    os.mkfifo(fifo)
+    with pytest.raises(ConfigError, match=r"not a regular file"):
+        trials.read(fifo)  # refused without opening it: reading would block
+    (tmp_path / "zero.csv").symlink_to("/dev/zero")
+    with pytest.raises(ConfigError, match=r"not a regular file"):
+        trials.read(tmp_path / "zero.csv")
+    (tmp_path / "empty.csv").write_text("")
+    with pytest.raises(ConfigError, match=r"not a readable CSV"):
+        trials.read(tmp_path / "empty.csv")
