@@ -128,13 +128,19 @@ def study(name: str, args) -> pd.DataFrame:
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     _, _, space, fixed = problem(name, args.overrides, args.w0_below_waves)
     dists = distributions(space)
-    st = optuna.create_study(
-        study_name=name,
-        storage=storage(args.out),
-        directions=["minimize", "minimize"],
-        sampler=sampler(args, name, 0),
-        load_if_exists=True,
-    )
+    try:
+        st = optuna.create_study(
+            study_name=name,
+            storage=storage(args.out),
+            directions=["minimize", "minimize"],
+            sampler=sampler(args, name, 0),
+            load_if_exists=True,
+        )
+    except (ValueError, UnicodeDecodeError) as e:  # a truncated or foreign journal (JSONDecodeError is a ValueError)
+        raise ConfigError(
+            f"{args.out / 'optuna.journal'}: not a readable Optuna journal ({type(e).__name__}); allowed: a journal "
+            "this tuner wrote, or another --out"
+        ) from None
     base = training_overrides(name, args, fixed)
     # what the candidates run: a journal of trials trained otherwise (before --runs and --train-seed
     # reached them, say) cannot be resumed into this study

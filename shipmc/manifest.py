@@ -12,6 +12,8 @@ manifest is written last, atomically, and holds:
                        later run into the same folder, so they are not read)
 ``rows``               the number of replicates in metrics.csv
 ``metrics_sha256``     SHA-256 of metrics.csv
+``recordings``         the recordings the job wrote (``replicate_NNN.rrd``): a folder that lost one
+                       is not finished
 ``shipmc``             the package version that wrote it
 =====================  =========================================================================
 
@@ -35,7 +37,7 @@ from pathlib import Path
 from omegaconf import OmegaConf
 
 from .errors import ConfigError
-from .files import CONFIG, LOCK, MANIFEST, METRICS, write_atomic
+from .files import CONFIG, LOCK, MANIFEST, METRICS, recordings, write_atomic
 
 NAME = MANIFEST
 
@@ -63,6 +65,7 @@ def write(job_dir: Path, config_text: str, overrides, rows: int) -> dict:
         "overrides": list(overrides),
         "rows": int(rows),
         "metrics_sha256": sha256(job_dir / METRICS),
+        "recordings": [p.name for p in recordings(job_dir)],
         "shipmc": _version(),
     }
     write_atomic(job_dir / NAME, lambda tmp: tmp.write_text(json.dumps(m, indent=1) + "\n"))
@@ -81,6 +84,8 @@ def read(job_dir: Path) -> dict | None:
             return None
         if config_sha256((job_dir / CONFIG).read_text()) != m["config_sha256"]:
             return None
+        if not all((job_dir / name).is_file() for name in m.get("recordings", [])):
+            return None  # a recording the job wrote is gone: resume writes it again
         return m
     except (OSError, ValueError, KeyError):
         return None

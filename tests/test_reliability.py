@@ -15,7 +15,7 @@ import pytest
 from conftest import make_cfg
 
 import shipmc
-from shipmc import build, montecarlo
+from shipmc import build, manifest, montecarlo
 from shipmc.cli import precheck
 from shipmc.errors import ConfigError
 from shipmc.outputs import JobOutputs
@@ -1146,3 +1146,17 @@ def test_a_plug_in_target_must_be_a_contract_class_before_anything_is_called(tmp
     )
     assert plot.returncode == 2 and "ship.model: _target_=builtins.open" in plot.stderr
     assert f.read_text() == "precious"
+
+
+@pytest.mark.slow  # subprocesses
+def test_a_job_that_lost_its_recording_is_not_finished_and_resume_writes_it_again(tmp_path):
+    out = tmp_path / "job"
+    run = ["debug=default", "record=save", f"hydra.run.dir={out}"]
+    assert cli(*run).returncode == 0
+    rec = out / "replicate_000.rrd"
+    assert manifest.state(out) == "finished"
+    rec.unlink()
+    assert manifest.state(out) == "damaged"
+    again = cli(*run, "resume=true")
+    assert again.returncode == 0 and "complete, skipped" not in again.stderr + again.stdout
+    assert rec.stat().st_size > 0 and manifest.state(out) == "finished"  # recorded again (the viewer's ids differ)

@@ -242,3 +242,14 @@ def test_every_tuned_preset_records_a_clean_commit_of_this_history():
     for p, c in commits.items():
         found = subprocess.run(["git", "-C", str(tune.ROOT), "cat-file", "-e", f"{c}^{{commit}}"], capture_output=True)
         assert found.returncode == 0, f"{p}: commit {c} is not in this history"
+
+
+def test_a_damaged_journal_or_a_bad_setting_is_one_line_and_exit_2(tmp_path, capsys):
+    (tmp_path / "optuna.journal").write_bytes(b'{"op_code": 0, "worker_id"\n\x00\xff')
+    argv = ["--controllers", "pid", "--population", "2", "--generations", "1", "--runs", "1", "--heldout-runs", "1"]
+    assert tune.run([*argv, "--out", str(tmp_path), "--presets", str(tmp_path / "p"), "sim.duration=5"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == [f"error: {tmp_path / 'optuna.journal'}: not a readable Optuna journal (JSONDecodeError); allowed: "
+                   "a journal this tuner wrote, or another --out"]  # fmt: skip
+    assert tune.run([*argv, "--out", str(tmp_path / "b"), "waves.Hs=-1"]) == 2
+    assert "waves.Hs=-1" in capsys.readouterr().err
