@@ -201,10 +201,28 @@ def compose_or_refuse(overrides):
         raise ConfigError(_null_block(list(overrides))) from None
 
 
+def _group_option(line: str) -> str | None:
+    """``waves.spectrum=jonswap`` where ``waves/spectrum`` is a config group with that option: the
+    message naming the group's form, else None."""
+    key, _, value = line.partition("=")
+    if "." not in key:  # a group chosen as groups are (debug=default)
+        return None
+    group = Path(config.conf_dir()) / key.lstrip("+~").replace(".", "/")
+    if group.is_dir() and (group / f"{value}.yaml").is_file():
+        options = ", ".join(sorted(p.stem for p in group.glob("*.yaml")))
+        name = key.lstrip("+~").replace(".", "/")
+        return f"{line}: {name} is a config group, chosen with a slash: {name}={value} (its options: {options})"
+    return None
+
+
 def _null_block(overrides) -> str:
     """The override that OmegaConf fails on without a message of its own (an assertion or an
-    attribute error): one that sets keys inside a block this config has as null (``ship.mmg`` of a
-    ship without MMG coefficients), found by composing the overrides one more at a time."""
+    attribute error): a config group's option given as a key (``waves.spectrum=jonswap``), or one
+    that sets keys inside a block this config has as null (``ship.mmg`` of a ship without MMG
+    coefficients), found by composing the overrides one more at a time."""
+    for line in overrides:
+        if (why := _group_option(line)) is not None:
+            return why
     for i, line in enumerate(overrides):
         try:
             compose(overrides[: i + 1])

@@ -98,6 +98,8 @@ def _slow(*cases):
         ("wave_filter.kind=kalmann", "wave_filter.kind='kalmann' is out of range: allowed none, kalman, notch"),
         ("sim.scheme=euler", "sim.scheme='euler' is out of range: allowed etdrk4, rk4"),
         ("record.sink=file", "record.sink='file' is out of range: allowed save, spawn, connect, none"),
+        ("waves.spectrum=jonswap", "waves/spectrum is a config group, chosen with a slash: waves/spectrum=jonswap"),
+        ("waves.hydro=box", "waves.hydro moved to waves.sea.hydro"),
     ]
     + _slow(
         *COMPOSITION_ERRORS,
