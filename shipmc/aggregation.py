@@ -31,8 +31,13 @@ STATUS_COLUMNS = ("replicate", "status", "diverged_reason", "t_diverged_s", "dur
 HEADLINE = tuple(m for m, (_, headline) in CATALOGUE.items() if headline)
 
 
+#: columns of a sweep's replicates that label a row, not measure it
+LABEL_COLUMNS = ("job",)
+
+
 def metric_columns(df: pd.DataFrame):
-    return [c for c in df.columns if c not in STATUS_COLUMNS and pd.api.types.is_numeric_dtype(df[c])]
+    skip = (*STATUS_COLUMNS, *LABEL_COLUMNS)
+    return [c for c in df.columns if c not in skip and pd.api.types.is_numeric_dtype(df[c])]
 
 
 def summarise(df: pd.DataFrame) -> pd.DataFrame:

@@ -73,6 +73,7 @@ def test_waves_sweep_writes_jobs_and_aggregates(launcher_sweeps):
     columns = {"waves.Hs", "metric", "n", "n_diverged", "mean", "std", "ci_lo", "ci_hi", "p5", "p50", "p95"}
     assert columns <= set(summ.columns)
     assert len(summ[summ.metric == "xte_rms_m"]) == 6
+    assert not summ.metric.isin(["job", "replicate"]).any()  # labels of a row, not metrics
     t = pd.read_csv(out / "tables" / "rudder_max_deg.csv", index_col=0)
     assert list(t.index) == [1, 2, 3, 4, 5, 6]
     tex = (out / "tables" / "rudder_max_deg.tex").read_text()
