@@ -354,12 +354,11 @@ def main(argv=None) -> None:
     if args.fronts is None:
         args.fronts = ROOT / "results" / "tune" / sub / "fronts.csv"
     ctrls = tuned(presets)
+    if not ctrls:
+        raise SystemExit(f"error: no tuned presets in {presets}: run python -m pipelines.tune first")
     missing = [c for c in CONTROLLERS if c not in ctrls]
-    if missing:  # a comparison of fewer controllers than were tuned alike would say nothing of them
-        raise SystemExit(
-            f"error: no tuned preset for {', '.join(missing)} in {presets}; allowed: a tuning of every controller "
-            f"({' '.join(CONTROLLERS)}): python -m pipelines.tune"
-        )
+    if missing:  # said here and in the finding, never left out silently
+        print(f"note: no tuned preset for {', '.join(missing)} in {presets}: left out of the comparison", flush=True)
     cs = cells(args.quick)
     jobs = [(c, name, over, args.runs, extra, args.tuning) for name, (_, _, over) in cs.items() for c in ctrls]
     print(f"comparing {len(ctrls)} tuned controllers in {len(cs)} cells, {args.runs} replicates each", flush=True)

@@ -178,11 +178,11 @@ class SensorsConf:
     # beyond these a sensor measures nothing (and the wave filter's design has no solution)
     heading_std_deg: A[float, between(0, 30, "deg")] = 0.0  # gyrocompass
     rate_std_deg_s: A[float, between(0, 10, "deg/s")] = 0.0  # rate gyro
-    position_std: A[float, nonneg("m")] = 0.0  # GNSS, per axis
+    position_std: A[float, between(0, 1e4, "m")] = 0.0  # GNSS, per axis; beyond 10 km a fix says nothing
     heading_bias_std_deg: A[float, nonneg("deg")] = 0.0  # spread of a constant compass bias per replicate
     position_period: A[float, between(0, 3600, "s", "0: every autopilot sample")] = 0.0  # GNSS update period
     # the slow GNSS error: a first-order Gauss-Markov process per axis (shipmc/sensors.py)
-    position_gm_std: A[float, nonneg("m")] = 0.0
+    position_gm_std: A[float, between(0, 1e4, "m")] = 0.0
     position_gm_tau: A[float, positive("s")] = 300.0  # its correlation time
     # the receiver's Doppler ground velocity (speed and course over ground), white and slow parts
     # per axis (shipmc/sensors.py); both 0: a receiver of positions only

@@ -195,29 +195,21 @@ class Trial:
         return {k: getattr(self, k) for k in COLUMNS + OPTIONAL}
 
 
-#: units a header may name per column (``name [unit]``), each with the factor to shipmc's SI unit;
-#: a header without a unit is read in the SI unit
+_DEG, _KN = {"rad": 1.0, "deg": np.pi / 180}, {"m/s": 1.0, "kn": 1852 / 3600}
+#: units a header may name (``name [unit]``), each with its factor to the SI unit (none: SI)
 UNITS = {
+    **dict.fromkeys(("x", "y"), {"m": 1.0}),
+    **dict.fromkeys(("psi", "delta", "wind_dir", "wind_true_dir"), _DEG),
+    **dict.fromkeys(("u", "v", "wind_speed", "wind_true_speed"), _KN),
     "t": {"s": 1.0, "ms": 1e-3},
-    "x": {"m": 1.0},
-    "y": {"m": 1.0},
-    "psi": {"rad": 1.0, "deg": np.pi / 180},
-    "u": {"m/s": 1.0, "kn": 1852 / 3600},
-    "v": {"m/s": 1.0, "kn": 1852 / 3600},
     "r": {"rad/s": 1.0, "deg/s": np.pi / 180},
-    "delta": {"rad": 1.0, "deg": np.pi / 180},
     "n": {"1/s": 1.0, "rps": 1.0, "rpm": 1 / 60},
-    "wind_speed": {"m/s": 1.0, "kn": 1852 / 3600},
-    "wind_dir": {"rad": 1.0, "deg": np.pi / 180},
-    "wind_true_speed": {"m/s": 1.0, "kn": 1852 / 3600},
-    "wind_true_dir": {"rad": 1.0, "deg": np.pi / 180},
 }
 MAX_BYTES = 256 * 2**20  #: the largest trial file read [bytes]: 256 MiB, some 3 million samples
 
 
 def _file(path: Path) -> None:
-    """Refuse what is not a regular file of a trial's size before reading it (a FIFO would block,
-    a link to /dev/zero never end)."""
+    """Refuse a FIFO (it would block), a link to /dev/zero (never ends) or a huge file, unread."""
     try:
         st = path.stat()  # follows a link to what it names
     except OSError as e:
@@ -228,18 +220,14 @@ def _file(path: Path) -> None:
         raise ConfigError(f"trial {path}: {st.st_size / 2**20:.0f} MiB; allowed: at most {MAX_BYTES // 2**20} MiB")
 
 
-def _split_header(path: Path, header: str) -> tuple[str, str | None]:
-    """(name, unit) of a column header ``name [unit]``."""
-    name, _, rest = header.partition("[")
-    unit = rest.split("]")[0].strip() if rest else None
-    return name.strip(), unit or None
+def _split_header(header: str) -> tuple[str, str | None]:
+    name, _, rest = header.partition("[")  # name [unit]
+    return name.strip(), (rest.split("]")[0].strip() or None) if rest else None
 
 
 def _kinematics(path: Path, t, x, y, psi, u, v) -> None:
-    """Refuse a record whose track contradicts its heading and velocities: dx/dt = u cos psi - v
-    sin psi, dy/dt = u sin psi + v cos psi (a heading in degrees read as radians, swapped axes or
-    signs).  Allowed: a residual under half the speed's RMS (measurement noise and the differences'
-    own error stay far below it)."""
+    """Refuse a track that contradicts its heading and velocities, d(x, y)/dt = R(psi) (u, v) (a
+    heading in degrees, swapped axes or signs): a residual over half the speed's RMS."""
     if len(t) < 5:
         return
     dt = np.gradient(t)
@@ -256,17 +244,15 @@ def _kinematics(path: Path, t, x, y, psi, u, v) -> None:
 
 
 def read(path) -> Trial:
-    """A trial from a CSV in shipmc's format or FRT-DS-ESSO's (told apart by the column names),
-    in SI units: a header's unit (``psi [deg]``, :data:`UNITS`) is converted, one not listed
-    refused; non-finite values are refused with their line, and a record whose track contradicts
-    its heading and velocities (:func:`_kinematics`)."""
+    """A trial from a CSV in shipmc's format or FRT-DS-ESSO's (told apart by the column names), in
+    SI units, checked as the module doc says."""
     path = Path(path)
     _file(path)
     try:
         df = pd.read_csv(path)
     except (OSError, pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as e:
         raise ConfigError(f"trial {path}: not a readable CSV ({e})") from None
-    heads = [_split_header(path, c) for c in df.columns]
+    heads = [_split_header(c) for c in df.columns]
     df.columns = [n for n, _ in heads]
     if "x_position_mid" in df.columns:
         df = df.rename(columns=ESSO)

@@ -79,6 +79,8 @@ def _steady_rudder(*over):
         "autopilot.yaw_deadband_deg=0",
         "autopilot.rudder_deadband_deg=0",
         "sensors.position_gm_std=0",
+        "sensors.velocity_std=0",  # nor the velocity's noise, which the 50 s mean would keep a little of
+        "sensors.velocity_gm_std=0",
         *over,
     )
     loop = build.build_loop(c, [0])
@@ -122,5 +124,5 @@ def test_a_user_sea_acting_through_the_hull():
     tr = shipmc.trace(c, replicates=[0])
     v_end = tr.v.to_numpy()[-1]
     assert v_end == pytest.approx(2e5 / sway_damping(make_ship(c.ship)), rel=1e-3)
-    with pytest.raises(shipmc.ConfigError, match=r"waves.sea .*SteadyMoment: missing bind, sway_inertia, wf_yaw_std"):
+    with pytest.raises(shipmc.ConfigError, match=r"waves.sea .*SteadyMoment: missing bind, wf_yaw_std"):
         shipmc.compose(["waves.sea=null", "waves.sea={_target_:mylab.SteadyMoment}"])

@@ -267,8 +267,9 @@ def test_wind_moment_vanishes_along_the_ship_and_is_odd_across():
 @pytest.mark.slow
 def test_current_is_held_with_the_crab_angle():
     """Across-track current on a straight leg: the track is held with heading -asin(Vc/U), the set
-    estimated by the position filter from white GNSS noise (no slow GNSS error, which the ship would
-    follow, and no deadbands, which would let it settle off the track)."""
+    estimated by the position filter from white GNSS position noise (no velocity output, no slow
+    GNSS error, which the ship would follow, and no deadbands, which would let it settle off the
+    track)."""
     from tests_support import Recorder, measured, metric_settings
 
     from shipmc.integrator import simulate
@@ -278,6 +279,8 @@ def test_current_is_held_with_the_crab_angle():
         "current=uniform",
         "waves=calm",
         "sensors.position_gm_std=0",
+        "sensors.velocity_std=0",  # the position filter of the fixes alone: its set from them
+        "sensors.velocity_gm_std=0",
         "autopilot.yaw_deadband_deg=0",
         "autopilot.rudder_deadband_deg=0",
         "controller=eso_bftsm_robust",
