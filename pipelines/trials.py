@@ -157,12 +157,13 @@ DRIFT_MAX = 60.0  #: deg: a replay whose drift angle goes beyond has left every 
 
 def replay_all(
     trials: list[tl.Trial], base, ident: pd.DataFrame, plants, wind: bool = True, mfit: pd.DataFrame | None = None
-) -> tuple[pd.DataFrame, dict]:
+) -> tuple[pd.DataFrame, dict, list]:
     """Each trial on each plant at the trial's mean measured speed over the replay; a 3-DOF plant
     of a record with wind twice, with the measured wind and, as ``<plant>, no wind``, without.
     On ``mmg`` with a ship whose config has an ``mmg_fit``, also ``mmg, starting set`` (without
-    it); with ``mfit`` (:func:`fit_mmg`), ``mmg, leave one out`` (the fit to the other trials)."""
-    rows, traces = [], {}
+    it); with ``mfit`` (:func:`fit_mmg`), ``mmg, leave one out`` (the fit to the other trials).
+    Returns the rows, the traces and the (trial, plant) replays that could not run."""
+    rows, traces, skipped = [], {}, []
     for tr in trials:
         i0 = tl.replay_start(tr)
         U = float(np.hypot(tr.u[i0 : tr.end], tr.v[i0 : tr.end]).mean())
@@ -188,6 +189,7 @@ def replay_all(
                 sim = tl.replay(truth, given, start=i0, windage=windage(c) if blow else None)
             except ConfigError as e:
                 print(f"{tr.name} on {name}: {e}", file=sys.stderr)
+                skipped.append((tr.name, name))
                 continue
             traces[tr.name, name] = sim
             row = {"trial": tr.name, "plant": name, "U_m_s": U} | tl.compare(tr, sim, i0)
@@ -195,7 +197,7 @@ def replay_all(
             row["max_drift_deg_simulated"] = drift
             row["diverged"] = bool(drift > DRIFT_MAX)
             rows.append(row)
-    return pd.DataFrame(rows), traces
+    return pd.DataFrame(rows), traces, skipped
 
 
 def fig_trial(tr: tl.Trial, traces: dict, out: Path) -> None:
@@ -243,7 +245,7 @@ def markdown(df: pd.DataFrame, ident: pd.DataFrame, command: str) -> str:
     return "\n".join(lines) + "\n"
 
 
-def main(argv=None):
+def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("folder", nargs="?", type=Path, default=DEFAULT_DIR, help="trial files (searched recursively)")
     ap.add_argument("--ship", default="esso_osaka", help="the ship config of the trials")
@@ -261,10 +263,16 @@ def main(argv=None):
     a = ap.parse_args(argv)
     if not a.folder.is_dir():
         ap.exit(2, f"{a.folder}: no such folder (the measured trials: ../shared/data/esso_osaka, or SHIPMC_DATA)\n")
+    if a.out.exists() and not a.out.is_dir():
+        ap.exit(2, f"--out {a.out}: a file, not a folder\n")
     trials = load(a.folder)
     zigzags = [t for t in trials if t.kind == "zigzag"]
-    if not zigzags:
-        ap.exit(2, f"{a.folder}: no zig-zag among {len(trials)} trials: nothing to identify the design model from\n")
+    if len(zigzags) < 2:  # each zig-zag is replayed with the model of the others
+        ap.exit(
+            2,
+            f"{a.folder}: {len(zigzags)} zig-zag among {len(trials)} trials; allowed: two or more, for the "
+            "leave-one-out design model\n",
+        )
     base = cfg_of(f"ship={a.ship}").ship
     ident = identify(zigzags, base.L)
     a.out.mkdir(parents=True, exist_ok=True)
@@ -278,7 +286,7 @@ def main(argv=None):
         if held is None or any(abs(held[k] / new[k] - 1) > 1e-3 for k in new):
             values = ", ".join(f"{k}: {v:.4g}" for k, v in new.items())
             print(f"ship={a.ship}'s mmg_fit is not this fit: set mmg_fit: {{{values}}}", file=sys.stderr)
-    df, traces = replay_all(trials, base, ident, a.plants, wind=not a.no_wind, mfit=mfit)
+    df, traces, skipped = replay_all(trials, base, ident, a.plants, wind=not a.no_wind, mfit=mfit)
     write_csv(ident, a.out / "identified.csv")
     write_csv(df, a.out / "trials.csv")
     command = " ".join(["python -m pipelines.trials", *(argv if argv is not None else sys.argv[1:])])
@@ -286,7 +294,13 @@ def main(argv=None):
     for tr in trials:
         fig_trial(tr, traces, a.out)
     print(df[["trial", "plant", "heading_rms_deg", "position_rms_m"]].to_string(index=False))
+    if skipped:  # the tables hold what ran; the run is not complete
+        plants = sorted({p for _, p in skipped})
+        print(f"error: {len(skipped)} replays could not run ({', '.join(plants)}; the lines above say why)",
+              file=sys.stderr)  # fmt: skip
+        return 3
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

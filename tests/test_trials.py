@@ -472,3 +472,29 @@ def test_a_trial_file_with_an_infinite_value_or_of_the_wrong_kind_is_refused(tmp
     (tmp_path / "empty.csv").write_text("")
     with pytest.raises(ConfigError, match=r"not a readable CSV"):
         trials.read(tmp_path / "empty.csv")
+
+
+@pytest.mark.slow
+def test_the_trials_pipeline_on_ordinary_folders_says_what_is_wrong(tmp_path, capsys):
+    from pipelines import trials as pipeline
+
+    folder = tmp_path / "trials"
+    folder.mkdir()
+    for U in (0.3, 0.45):
+        tr = _truth("ship=esso_osaka", f"ship.speed={U}")
+        zz = manoeuvres.zigzag(tr, np.deg2rad(20), np.deg2rad(20), dt=0.1)
+        trials.write(trials.from_trace(f"zz_{U}", zz["trace"]), folder / f"zz_{U}.csv")
+    (folder / "empty.csv").write_text("")
+    (tmp_path / "a_file").write_text("")
+    with pytest.raises(SystemExit) as e:
+        pipeline.main([str(folder), "--out", str(tmp_path / "a_file")])
+    assert e.value.code == 2 and "a file, not a folder" in capsys.readouterr().err
+    # a plant that cannot be built: the tables of what ran are written, and the exit says not all did
+    assert pipeline.main([str(folder), "--plants", "clarke", "bogus", "--out", str(tmp_path / "out")]) == 3
+    err = capsys.readouterr().err
+    assert "passed over: trial" in err and "empty.csv" in err and "2 replays could not run (bogus" in err
+    assert (tmp_path / "out" / "trials.csv").exists()
+    (folder / "zz_0.45.csv").unlink()  # one zig-zag: no other to design its model from
+    with pytest.raises(SystemExit) as e:
+        pipeline.main([str(folder), "--out", str(tmp_path / "out")])
+    assert e.value.code == 2 and "1 zig-zag among 1 trials; allowed: two or more" in capsys.readouterr().err
