@@ -15,6 +15,7 @@ import sys
 from importlib import resources
 from pathlib import Path
 
+import pandas as pd
 from hydra import compose as hydra_compose
 from hydra import initialize_config_module
 from hydra._internal.config_loader_impl import get_overrides_dirname
@@ -24,7 +25,7 @@ from hydra.errors import HydraException
 from omegaconf import OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 
-from . import app, callbacks, config, manifest
+from . import app, callbacks, catalog, config, manifest
 from .errors import ConfigError
 from .validation import keys_of, no_such_key, refuse_renamed, validate
 
@@ -47,6 +48,7 @@ def help_text() -> str:
             "       shipmc +sweep=NAME [KEY=A,B ...]                a preset multirun (no -m needed)",
             "       shipmc -m KEY=A,B ...                           any multirun",
             "       shipmc --cfg job                                print the composed config",
+            "       shipmc runs [DIR] [KEY=VALUE ...] [--csv]        the past jobs under DIR (results)",
             "       shipmc --hydra-help | --shell-completion install=bash",
             "",
             "config groups and their options (python -m shipmc is the same command):",
@@ -279,9 +281,33 @@ def asks_multirun(args) -> bool:
     return "-m" in args or "--multirun" in args or any(a.startswith("+sweep=") for a in args)
 
 
+def runs(args) -> int:
+    """``shipmc runs [DIR] [KEY=VALUE ...] [--csv]``: the past jobs under DIR (``shipmc.catalog``)."""
+    csv = "--csv" in args
+    rest = [a for a in args if a != "--csv"]
+    where = [a for a in rest if "=" in a]
+    dirs = [a for a in rest if "=" not in a]
+    root = Path(dirs[0] if dirs else "results")
+    if len(dirs) > 1 or not root.is_dir():
+        print(f"error: shipmc runs {' '.join(dirs)}: allowed one results folder that exists (default results)",
+              file=sys.stderr)  # fmt: skip
+        return 2
+    table = catalog.jobs(root, where)
+    if csv:
+        print(table.to_csv(index=False), end="")
+    elif table.empty:
+        print(f"no jobs under {root}" + (f" with {' '.join(where)}" if where else ""))
+    else:
+        with pd.option_context("display.width", 200, "display.max_colwidth", 60, "display.max_rows", 500):
+            print(table.to_string(index=False, float_format=lambda v: f"{v:.4g}"))
+    return 0
+
+
 def cli() -> None:
-    """The ``shipmc`` console script (and ``python -m shipmc``)."""
+    """The ``shipmc`` console script (and ``python -m shipmc``); ``shipmc runs`` lists past jobs."""
     args = sys.argv[1:]
+    if args[:1] == ["runs"]:
+        sys.exit(runs(args[1:]))
     if "--help" in args or "-h" in args:
         print(help_text())
         return

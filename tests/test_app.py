@@ -100,3 +100,27 @@ def test_cli_end_to_end(tmp_path):
     assert bad.returncode != 0
     assert bad.stderr.strip().splitlines()[-1].startswith("error: waves.Hs=-2.0 is out of range")
     assert not (Path(f"{out}_bad") / "metrics.csv").exists()
+
+
+@pytest.mark.slow  # subprocesses
+def test_shipmc_runs_lists_past_jobs_from_their_manifests(tmp_path):
+    import io
+
+    for hs in (2, 4):
+        job = [sys.executable, "-m", "shipmc", "debug=default", f"waves.Hs={hs}", f"hydra.run.dir={tmp_path}/hs{hs}"]
+        p = subprocess.run(job, cwd=ROOT, capture_output=True, text=True)
+        assert p.returncode == 0, p.stderr[-2000:]
+    (tmp_path / "hs4" / "metrics.csv").write_text("replicate,status\n")  # damaged: no longer its manifest's
+
+    def runs(*a):
+        return subprocess.run([sys.executable, "-m", "shipmc", "runs", *a], cwd=ROOT, capture_output=True, text=True)
+
+    table = pd.read_csv(io.StringIO(runs(str(tmp_path), "--csv").stdout))
+    assert list(table.overrides) == ["debug=default waves.Hs=2", "debug=default waves.Hs=4"]
+    assert list(table.state) == ["finished", "damaged"] and list(table.replicates) == [2, 2]
+    summary = pd.read_csv(tmp_path / "hs2" / "summary.csv").set_index("metric")
+    assert table.xte_rms_m.iloc[0] == pytest.approx(summary.at["xte_rms_m", "mean"])
+    only = pd.read_csv(io.StringIO(runs(str(tmp_path), "waves.Hs=4", "--csv").stdout))
+    assert list(only.folder) == [str(tmp_path / "hs4")]
+    bad = runs(str(tmp_path / "nowhere"))
+    assert bad.returncode == 2 and bad.stderr.startswith("error: shipmc runs")

@@ -74,7 +74,7 @@ LAYERS = {
         "controllers", "observer", "sensors", "wavefilter", "navigation", "osaka", "manoeuvres", "trials", "mmgfit",
     },
     "simulation": {"autopilot", "loop", "integrator", "monitor", "metrics", "tracing"},
-    "assembly": {"config", "build", "validation", "files", "manifest", "montecarlo", "progress"},
+    "assembly": {"config", "build", "validation", "files", "manifest", "catalog", "montecarlo", "progress"},
     "outputs": {"tables", "aggregation", "drawing", "recording", "outputs", "comparison"},
     "running": {"app", "cli", "api", "callbacks", "launching", "slurm", "__init__", "__main__"},
 }  # fmt: skip
