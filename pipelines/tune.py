@@ -33,6 +33,7 @@ from __future__ import annotations
 
 import argparse
 import datetime
+import os
 import subprocess
 import sys
 import time
@@ -44,7 +45,7 @@ import pandas as pd
 from omegaconf import OmegaConf
 
 from pipelines.common import COLOURS, CORES, LABELS, PAGE, figure, save
-from shipmc import api, build, controllers
+from shipmc import api, build, controllers, manifest
 from shipmc.aggregation import cell_table
 from shipmc.errors import ConfigError
 from shipmc.metrics import TRACKING_AND_WEAR
@@ -468,10 +469,24 @@ def parse_args(argv=None) -> argparse.Namespace:
 def main(argv=None) -> None:
     args = parse_args(argv)
     if args.from_csv:  # the report of a finished tuning again (new labels, say), nothing re-run
-        trials, heldout, selected = (pd.read_csv(args.out / f) for f in ("trials.csv", "fronts.csv", "selected.csv"))
+        names = ("trials.csv", "fronts.csv", "selected.csv")
+        if missing := [f for f in names if not (args.out / f).is_file()]:
+            raise ConfigError(
+                f"--from-csv: {args.out} has no {', '.join(missing)}; allowed: the folder of a finished tuning"
+            )
+        trials, heldout, selected = (pd.read_csv(args.out / f) for f in names)
         report_files(trials, heldout, selected, args)
         return
-    args.out.mkdir(parents=True, exist_ok=True)
+    for folder in (args.out, args.presets):  # before any work, not after the whole tuning
+        folder.mkdir(parents=True, exist_ok=True)
+        if not os.access(folder, os.W_OK):
+            raise ConfigError(f"{folder}: not writable; allowed: a folder this user can write (--out, --presets)")
+    with manifest.lock(args.out, "another --out"):  # one tuning per folder: two would write one journal
+        tune(args)
+
+
+def tune(args) -> None:
+    """The tuning ``args`` describe, into ``args.out`` and ``args.presets``."""
     for name in args.controllers:
         problem(name, args.overrides, args.w0_below_waves)  # a bad controller or override fails here, before any work
     print(

@@ -157,7 +157,7 @@ def refuse_other_config(job_dir: Path, text: str, resume: bool = True) -> dict |
 
 
 @contextlib.contextmanager
-def lock(folder: Path):
+def lock(folder: Path, instead: str = "another hydra.run.dir / hydra.sweep.dir"):
     """An exclusive lock on ``folder`` for the duration (released if the process dies); a second
     holder is refused with one line naming the holder.
 
@@ -178,7 +178,7 @@ def lock(folder: Path):
             f.close()
             raise ConfigError(
                 f"{folder}: another shipmc is writing there ({holder}); allowed: one writer per folder "
-                "(wait for it, or choose another hydra.run.dir / hydra.sweep.dir)"
+                f"(wait for it, or choose {instead})"
             ) from None
         try:
             if os.stat(path).st_ino == os.fstat(f.fileno()).st_ino:

@@ -253,3 +253,14 @@ def test_a_damaged_journal_or_a_bad_setting_is_one_line_and_exit_2(tmp_path, cap
                    "a journal this tuner wrote, or another --out"]  # fmt: skip
     assert tune.run([*argv, "--out", str(tmp_path / "b"), "waves.Hs=-1"]) == 2
     assert "waves.Hs=-1" in capsys.readouterr().err
+
+
+def test_a_second_tuning_into_the_same_folder_and_a_missing_report_are_one_line(tmp_path, capsys):
+    from shipmc import manifest
+
+    argv = ["--controllers", "pid", "--population", "2", "--generations", "1", "--runs", "1", "--heldout-runs", "1"]
+    with manifest.lock(tmp_path):  # as if another tuning were writing there
+        assert tune.run([*argv, "--out", str(tmp_path), "--presets", str(tmp_path / "p"), "sim.duration=5"]) == 2
+    assert "another shipmc is writing there" in capsys.readouterr().err
+    assert tune.run(["--from-csv", "--out", str(tmp_path)]) == 2
+    assert "has no trials.csv, fronts.csv, selected.csv" in capsys.readouterr().err
