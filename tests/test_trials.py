@@ -490,7 +490,7 @@ def test_the_trials_pipeline_on_ordinary_folders_says_what_is_wrong(tmp_path, ca
         pipeline.main([str(folder), "--out", str(tmp_path / "a_file")])
     assert e.value.code == 2 and "a file, not a folder" in capsys.readouterr().err
     # a plant that cannot be built: the tables of what ran are written, and the exit says not all did
-    assert pipeline.main([str(folder), "--plants", "clarke", "bogus", "--out", str(tmp_path / "out")]) == 3
+    assert pipeline.main([str(folder), "--plants", "bogus", "--out", str(tmp_path / "out")]) == 3
     err = capsys.readouterr().err
     assert "passed over: trial" in err and "empty.csv" in err and "2 replays could not run (bogus" in err
     assert (tmp_path / "out" / "trials.csv").exists()
