@@ -330,6 +330,17 @@ def test_a_replay_feels_the_measured_wind_and_the_true_wind_is_rebuilt_from_the_
     assert np.abs(still["v"]).max() < 1e-9 and blown["v"][50, 0] < -0.1 and blown["y"][50, 0] < -1.0
 
 
+def _zigzag_folder(tmp_path, dt: float) -> Path:
+    """A folder of two 20/20 zig-zags of the esso_osaka Nomoto ship (at 0.3 and 0.45 m/s) as trial files."""
+    folder = tmp_path / "trials"
+    folder.mkdir()
+    for U in (0.3, 0.45):
+        tr = _truth("ship=esso_osaka", f"ship.speed={U}")
+        zz = manoeuvres.zigzag(tr, np.deg2rad(20), np.deg2rad(20), dt=dt)
+        trials.write(trials.from_trace(f"zz_{U}", zz["trace"]), folder / f"zz_{U}.csv")
+    return folder
+
+
 @pytest.mark.slow
 def test_the_trials_pipeline_identifies_a_known_ship_from_its_zigzags(tmp_path):
     """Zig-zags of the esso_osaka Nomoto ship at two speeds, written as trial files: the pipeline
@@ -337,12 +348,7 @@ def test_the_trials_pipeline_identifies_a_known_ship_from_its_zigzags(tmp_path):
     trial back; a file that is no trial is passed over with its reason."""
     from pipelines import trials as pipeline
 
-    folder = tmp_path / "trials"
-    folder.mkdir()
-    for U in (0.3, 0.45):
-        tr = _truth("ship=esso_osaka", f"ship.speed={U}")
-        zz = manoeuvres.zigzag(tr, np.deg2rad(20), np.deg2rad(20), dt=0.05)
-        trials.write(trials.from_trace(f"zz_{U}", zz["trace"]), folder / f"zz_{U}.csv")
+    folder = _zigzag_folder(tmp_path, dt=0.05)
     (folder / "notes.csv").write_text("a,b\n1,2\n")
     pipeline.main([str(folder), "--plants", "clarke_fin", "--out", str(tmp_path / "out")])
     ident = pd.read_csv(tmp_path / "out" / "identified.csv")
@@ -478,12 +484,7 @@ def test_a_trial_file_with_an_infinite_value_or_of_the_wrong_kind_is_refused(tmp
 def test_the_trials_pipeline_on_ordinary_folders_says_what_is_wrong(tmp_path, capsys):
     from pipelines import trials as pipeline
 
-    folder = tmp_path / "trials"
-    folder.mkdir()
-    for U in (0.3, 0.45):
-        tr = _truth("ship=esso_osaka", f"ship.speed={U}")
-        zz = manoeuvres.zigzag(tr, np.deg2rad(20), np.deg2rad(20), dt=0.1)
-        trials.write(trials.from_trace(f"zz_{U}", zz["trace"]), folder / f"zz_{U}.csv")
+    folder = _zigzag_folder(tmp_path, dt=0.1)
     (folder / "empty.csv").write_text("")
     (tmp_path / "a_file").write_text("")
     with pytest.raises(SystemExit) as e:
