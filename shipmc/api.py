@@ -125,12 +125,17 @@ def trace(run: Sequence[str] | DictConfig = (), replicates: Sequence[int] = (0,)
 def ensemble(run: Sequence[str] | DictConfig = (), every_s: float = 1.0) -> tuple[pd.DataFrame, dict]:
     """Every replicate's metrics (as :func:`simulate`) and its time series on a common grid of
     ``every_s`` [s] (the sample instants nearest to it): ``(metrics, {signal: array (n_t, mc.runs)})``
-    with the signals of ``shipmc.tracing.SIGNALS``, simulated once, in this process."""
+    with the signals of ``shipmc.tracing.SIGNALS``, simulated once, in this process, in chunks of
+    ``mc.batch`` (the same numbers whatever the chunking)."""
     cfg = _config(run)
     step = cfg.sim.Ts if cfg.sim.mode == "sampled" else cfg.sim.dt
-    tr = Trace(range(cfg.mc.runs), every=max(1, round(every_s / step)))
-    df = montecarlo.run_batch(cfg, list(range(cfg.mc.runs)), trace=tr)
-    return df, tr.arrays()
+    frames, parts = [], []
+    for idx in montecarlo.chunks(cfg.mc.runs, cfg.mc.batch, 1):
+        tr = Trace(range(len(idx)), every=max(1, round(every_s / step)))
+        frames.append(montecarlo.run_batch(cfg, idx, trace=tr))
+        parts.append(tr.arrays())
+    arrays = {k: np.concatenate([p[k] for p in parts], axis=1) for k in parts[0] if k != "t"}
+    return pd.concat(frames, ignore_index=True), {"t": parts[0]["t"], **arrays}
 
 
 def wave_filter_response(run: Sequence[str] | DictConfig = (), omegas=(0.1, 3.0), relative: bool = False) -> np.ndarray:

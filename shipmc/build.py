@@ -304,7 +304,9 @@ def build_loop(cfg: DictConfig, indices, controller=None) -> Loop:
         )
         A_L = cfg.ship.A_L if cfg.ship.A_L is not None else 0.1 * ship.L**2
         forcing = combine(forcing, wind_forcing(wind, ship, A_L, rngs(seed, indices, STREAM_WIND)))
-    ocean = None if model is None else model.bind(real, ship, np.deg2rad(cfg.waves.chi_deg), cfg.sim.dt)
+    ocean = None
+    if model is not None:
+        ocean = contracts.check(model.bind(real, ship, np.deg2rad(cfg.waves.chi_deg), cfg.sim.dt), "waves.sea (bound)")
     sensors, wave_filter = autopilot_inputs(cfg, ship, sea, model, psi_p, seed, indices)
     navigation, spec = None, sensor_spec(cfg)
     dt_p = spec.position_every * cfg.sim.Ts

@@ -264,6 +264,7 @@ KINDS = {
     "ship.model": PlantModel,
     "waves.yaw_model": YawModel,
     "waves.sea": SeaModel,
+    "waves.sea (bound)": Sea,
 }
 
 

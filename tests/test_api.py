@@ -194,3 +194,15 @@ def test_the_package_names_are_the_api_whatever_was_imported_first():
             importlib.import_module(f"shipmc.{m.name}")
     for name in shipmc.__all__[1:]:
         assert getattr(shipmc, name) is getattr(api, name), name
+
+
+def test_an_ensemble_is_the_same_whatever_the_batch():
+    import numpy as np
+    import pandas as pd
+
+    from shipmc import api
+
+    a = api.ensemble(["mc.runs=5", "sim.duration=30", "mc.batch=2"])
+    b = api.ensemble(["mc.runs=5", "sim.duration=30", "mc.batch=64"])
+    pd.testing.assert_frame_equal(a[0], b[0], check_exact=True)
+    assert a[1]["dy"].shape == (31, 5) and all(np.array_equal(a[1][k], b[1][k], equal_nan=True) for k in a[1])
