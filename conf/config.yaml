@@ -1,11 +1,12 @@
 # What runs by default (docs/model.md, Two seas): YULONG at 7.2 m/s on the paper's track
 # y_d = 300 sin(0.0004 pi x) in a Pierson-Moskowitz sea of Hs = 3 m acting through the hull (wave
 # loads from the Froude-scaled S175 data, an encounter that follows the ship, drift with sway
-# inertia), marine sensors with a position filter, Fossen's band-pass Kalman wave filter,
-# autopilot deadbands, and the
+# inertia), marine sensors (a FOG-class compass, GNSS with its ground velocity) with a position
+# filter, Fossen's band-pass Kalman wave filter, a 0.25 deg gear band, and the
 # paper's ESO-BFTSM with the gains pipelines.tune gave it on this sea (every controller tuned
 # alike, docs/compare.md) as a 10 Hz autopilot on a 3 deg/s steering gear; 64 Monte-Carlo
-# replicates of 600 s. scenario=paper (conf/scenario/paper.yaml) is the paper's idealisation instead.
+# replicates of 750 s, scored after a 150 s run-in (metrics.run_in, shipmc/metrics.py).
+# scenario=paper (conf/scenario/paper.yaml) is the paper's idealisation instead.
 defaults:
   - config_schema
   - ship: yulong
@@ -31,15 +32,19 @@ defaults:
 sim:   # a 10 Hz digital autopilot (zero-order hold; the schema's sim.mode=sampled), its sample time the step
   Ts: 0.1
   dt: 0.1
+  duration: 750.0   # 600 s scored after the run-in (metrics.run_in: null, min(150 s, duration / 4))
 ship:
   rate_max_deg_s: 3.0   # every ship's gear at YULONG's 3 deg/s (the ship configs' own rates: ship.rate_max_deg_s=...)
-# the autopilot's deadbands, for every controller [choice, docs/model.md, Autopilot]: a 0.5 deg yaw
-# (weather) deadband and a 1 deg deadband on the rudder order (IMO MSC.64(67) Annex 3: minimum
-# operation of the steering gear), as backlash: the order stops at the band's edge, as a follow-up
-# gear with on-off valves stops within its deadband of the order; scenario=paper has none
+# the autopilot's nonlinearities, for every controller [choice, docs/model.md, Autopilot]: a gear
+# band of 0.25 deg on the rudder order, as backlash (the order stops at the band's edge, as a
+# follow-up gear with proportional valves stops within its deadband of the order; about 0.2-0.3 deg
+# on a modern electro-hydraulic gear, against the 1 deg of IMO MSC.64(67) Annex 3's minimum); no
+# yaw (weather) deadband: that is a course-keeping feature, and a track-control autopilot, which
+# every run here is, does not ignore a heading error (autopilot.yaw_deadband_deg=0.5 for a study
+# of it); scenario=paper has neither
 autopilot:
-  yaw_deadband_deg: 0.5
-  rudder_deadband_deg: 1.0   # as backlash (the schema's rudder_deadband_kind)
+  yaw_deadband_deg: 0.0
+  rudder_deadband_deg: 0.25   # as backlash (the schema's rudder_deadband_kind)
 
 # name of a multirun's folder under results/sweeps/ (the sweep presets set it)
 sweep_name: adhoc

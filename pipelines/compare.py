@@ -36,7 +36,7 @@ from pipelines.common import COLOURS, LABELS, PAGE, cfg_of, figure, run_cells, s
 from pipelines.tune import CONTROLLERS, PRESETS, ROOT
 from shipmc import aggregation, api, files, hydro
 from shipmc.aggregation import cell_table
-from shipmc.metrics import TRACKING_AND_WEAR
+from shipmc.metrics import TRACKING_AND_WEAR, run_in
 from shipmc.metrics import label as metric_label
 
 HS = (1.0, 2.0, 3.0, 4.0, 5.0, 6.0)
@@ -77,9 +77,11 @@ def tuned(presets: Path = PRESETS) -> list[str]:
 
 def run_cell(job):
     ctrl, name, over, runs, extra, tuning = job
-    df, a = api.ensemble(cfg_of(f"controller={ctrl}", f"tuning={tuning}", f"mc.runs={runs}", *over, *extra))
+    cfg = cfg_of(f"controller={ctrl}", f"tuning={tuning}", f"mc.runs={runs}", *over, *extra)
+    df, a = api.ensemble(cfg)
+    on = a["t"] >= run_in(cfg.metrics.run_in, cfg.sim.duration)  # the window the metrics score
     df["xte_locked_m"], df["xte_random_m"] = aggregation.xte_split(
-        a["dy"], a["live"], (df.status != "diverged").to_numpy()
+        a["dy"][on], a["live"][on], (df.status != "diverged").to_numpy()
     )
     df.insert(0, "cell", name)
     df.insert(0, "controller", ctrl)

@@ -117,7 +117,7 @@ def main(argv=None):
     args = p.parse_args(argv)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    runs, duration = (2, 40.0) if args.quick else (32, 600.0)
+    runs, duration = (2, 40.0) if args.quick else (32, 750.0)  # 600 s scored after the run-in
     ctrls = CONTROLLERS[:1] if args.quick else CONTROLLERS
     jobs = [(c, s, m, runs, duration) for c, (s, m) in itertools.product(ctrls, PLANTS)]
     print(f"{len(jobs)} cells x {runs} replicates x {duration:g} s on {CORES} processes", flush=True)

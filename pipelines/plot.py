@@ -12,8 +12,10 @@ index, not on the batch) and draws, into RUN_DIR/figures/:
   bands and the median of the cross-track error and of the rudder angle over time; a replicate
   that diverged leaves the bands at its divergence and is counted in the title.
 
+The run-in the metrics do not score (``metrics.run_in``) is shaded grey on every time axis.
 Prints the figures it wrote and, for each replicate drawn, its cross-track RMS recomputed from the
-trace beside the job's metrics.csv value (they agree: the figure is of the run that was measured).
+trace over the scored window beside the job's metrics.csv value (they agree: the figure is of the
+run that was measured).
 """
 
 from __future__ import annotations
@@ -29,6 +31,7 @@ from omegaconf import OmegaConf
 from pipelines.common import PAGE, deg, figure, save
 from shipmc import api, build, files, labels
 from shipmc.errors import ConfigError
+from shipmc.metrics import run_in
 
 PERCENTILES = (5, 25, 50, 75, 95)
 
@@ -36,6 +39,18 @@ PERCENTILES = (5, 25, 50, 75, 95)
 def _trace(cfg, replicates, every: int = 1) -> pd.DataFrame:
     df = api.trace(cfg, replicates=list(replicates), every=every)
     return df[df.live > 0]  # up to a divergence (frozen after it)
+
+
+def _run_in(cfg) -> float:
+    """The job's run-in [s] (0 in a folder written before there was one)."""
+    return run_in(cfg.metrics.get("run_in", 0.0), cfg.sim.duration)
+
+
+def _shade_run_in(cfg, *axes):
+    t0 = _run_in(cfg)
+    for axis in axes:
+        if t0 > 0:
+            axis.axvspan(0.0, t0, color="0.9", lw=0, zorder=0, label="run-in, not scored")
 
 
 def _name(cfg, run_dir: Path) -> str:
@@ -69,6 +84,7 @@ def replicate_figure(cfg, k: int, run_dir: Path) -> tuple[list[Path], pd.DataFra
     rud.plot(a.t, np.clip(deg(a.delta_E), -delta_max, delta_max), color="0.6", lw=0.6, label="command (clipped)")
     rud.plot(a.t, deg(a.delta), color="C0", label="rudder delta")
     rud.set(xlabel="t [s]", ylabel="rudder [deg]", ylim=(-1.1 * delta_max, 1.1 * delta_max))
+    _shade_run_in(cfg, xte, head, rud)
     rud.legend(loc="best")
     fig.suptitle(f"replicate {k}: {_name(cfg, run_dir)}, Hs = {cfg.waves.Hs:g} m", fontsize=8)
     return save(fig, run_dir / files.FIGURES / f"replicate_{k:03d}.png"), a
@@ -88,6 +104,7 @@ def ensemble_figure(cfg, n: int, run_dir: Path, every: int) -> list[Path]:
         axis.fill_between(t, q[1], q[3], color="C0", alpha=0.35, lw=0, label="25-75 %")
         axis.plot(t, q[2], color="C0", label="median")
         axis.set(xlabel="t [s]", ylabel=unit)
+    _shade_run_in(cfg, xte, rud)
     xte.legend(loc="best")
     diverged = n - int((a.groupby("replicate").t.max() >= t.max()).sum())
     fig.suptitle(f"{n} replicates ({diverged}/{n} diverged, left out after it): {_name(cfg, run_dir)}", fontsize=8)
@@ -124,7 +141,7 @@ def main(argv=None) -> int:
     metrics = args.run_dir / files.METRICS
     if metrics.exists():
         m = pd.read_csv(metrics).set_index("replicate").loc[args.replicate]
-        rms = np.sqrt(np.mean(a.dy**2))
+        rms = np.sqrt(np.mean(a.dy[a.t >= _run_in(cfg)] ** 2))
         print(
             f"replicate {args.replicate}: cross-track RMS {rms:.6g} m from the trace, "
             f"{m.xte_rms_m:.6g} m in metrics.csv"

@@ -61,7 +61,8 @@ def trace_figures(over, replicates, steady_after):
     """Over the replicates' steady part: the WF rudder std [deg] above 0.3 rad/s (``wf``), the
     half-width of its 95 % confidence interval over the replicates (``wf_ci95``), its part above
     ``WAVE_BAND`` (``wave``), the share of the sway drift velocity's variance below 0.05 rad/s
-    (``slow``) and the heading estimate's mean error [deg] (``heading_bias``)."""
+    (``slow``) and the heading estimate's error psi_hat - psi against the low-frequency heading
+    [deg]: its mean (``heading_bias``) and RMS (``heading_rms``)."""
     tr = api.trace(over, replicates=replicates)
     tr = tr[tr.t > steady_after]
     wf, wave, lo, tot = [], [], 0.0, 0.0
@@ -72,12 +73,14 @@ def trace_figures(over, replicates, steady_after):
         v = g.v.to_numpy()
         lo += band_std(v, dt, 1e-9, 0.05) ** 2
         tot += band_std(v, dt, 1e-9) ** 2
+    err = wrap(tr.psi_hat.to_numpy() - tr.psi.to_numpy())
     return {
         "wf": float(np.mean(wf)),
         "wf_ci95": 1.96 * float(np.std(wf, ddof=1)) / np.sqrt(len(wf)) if len(wf) > 1 else np.nan,
         "wave": float(np.mean(wave)),
         "slow": lo / tot if tot > 0 else np.nan,
-        "heading_bias": float(np.rad2deg(wrap(tr.psi_hat.to_numpy() - tr.psi.to_numpy()).mean())),
+        "heading_bias": float(np.rad2deg(err.mean())),
+        "heading_rms": float(np.rad2deg(np.sqrt(np.mean(err**2)))),
     }
 
 
@@ -135,12 +138,13 @@ def flat_filter_figures(base, replicates, steady_after):
 def calm_figures(base, ideal):
     """What sets calm water's wear and error: ideal sensors without the autopilot's deadbands, and
     with them; compass and rate-gyro noise alone (no GNSS error, no deadbands); the marine sensors
-    without the rudder deadband (the yaw deadband kept); the slow GNSS error alone (its cross-track
-    RMS over that with ideal sensors, ``ideal``)."""
+    without the rudder deadband; the GNSS's slow errors alone (position and velocity; their
+    cross-track RMS over that with ideal sensors, ``ideal``)."""
     calm = [*base, "waves.Hs=0"]
     no_db = ["autopilot.yaw_deadband_deg=0", "autopilot.rudder_deadband_deg=0"]
-    no_gnss = ["sensors.position_gm_std=0", "sensors.position_std=0"]
-    only_gm = ["sensors.heading_std_deg=0", "sensors.rate_std_deg_s=0", "sensors.position_std=0"]
+    no_gnss = [f"sensors.{k}=0" for k in ("position_gm_std", "position_std", "velocity_std", "velocity_gm_std")]
+    only_gm = [f"sensors.{k}=0" for k in ("heading_std_deg", "heading_gm_std_deg", "rate_std_deg_s", "position_std")]
+    only_gm.append("sensors.velocity_std=0")
     cases = {
         "ideal_no_deadbands": ["sensors=ideal", *no_db],
         "compass_gyro_no_deadbands": [*no_gnss, *no_db],
@@ -225,7 +229,7 @@ def main(argv=None):
         "--every-trial", action="store_true", help="with --fronts: every trial, not only the fronts -> calm_trials.csv"
     )
     a = ap.parse_args(argv)
-    runs, duration = (4, 120.0) if a.quick else (a.runs, 600.0)
+    runs, duration = (4, 120.0) if a.quick else (a.runs, 750.0)  # 600 s scored after the run-in
     if a.fronts:
         df = calm_fronts(a.fronts, runs, duration, a.every_trial)
         a.out.mkdir(parents=True, exist_ok=True)
@@ -250,12 +254,19 @@ def main(argv=None):
         ideal = wear(api.simulate([*base, *over, "waves.Hs=0", "sensors=ideal"], workers=2))
         row.update({f"calm_{k}": v for k, v in calm.items()})
         row["calm_xte_over_ideal"] = calm["xte_rms_m"] / ideal["xte_rms_m"]
+        # the ship follows the GNSS's slow error as any ship on GNSS does: the excess over ideal
+        # sensors in quadrature, against the slow position error's sigma (target <= 1.1 sigma_GM)
+        excess = np.sqrt(max(calm["xte_rms_m"] ** 2 - ideal["xte_rms_m"] ** 2, 0.0))
+        row["calm_xte_excess_over_ideal_m"] = excess
+        gm = api.compose([*base, *over]).sensors.position_gm_std
+        row["calm_xte_excess_over_sigma_gm"] = excess / gm if gm > 0 else np.nan
         row["calm_ideal_travel_deg"] = ideal["rudder_travel_deg"]
         row["calm_ideal_reversals"] = ideal["rudder_reversals"]
         row.update(calm_figures([*base, *over], ideal["xte_rms_m"]))
         row.update(hold_figures([*base, *over]))
         row.update(filter_figures([*base, *over]))
         row["default_heading_estimate_bias_deg"] = tf["heading_bias"]
+        row["default_heading_estimate_rms_deg"] = tf["heading_rms"]
         row.update(flat_filter_figures([*base, *over], list(range(runs)), duration / 2))
         grid = STRUCTURE[:2] if a.quick else STRUCTURE
         row["filter_structure_best_below_0.3"] = filter_structure_best([*base, *over], grid)

@@ -196,7 +196,7 @@ def main(argv=None):
     args = p.parse_args(argv)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    runs, duration = (2, 40.0) if args.quick else (32, 600.0)
+    runs, duration = (2, 40.0) if args.quick else (32, 750.0)  # 600 s scored after the run-in
     hs, dirs = (HS[::5], DIRECTIONS[::2]) if args.quick else (HS, DIRECTIONS)
     jobs = [(c, f, h, 135.0, runs, duration) for c, f, h in itertools.product(CONTROLLERS, FILTERS, hs)]
     jobs += [(c, f, 3.0, d, runs, duration) for c, f, d in itertools.product(CONTROLLERS, FILTERS, dirs) if d != 135.0]

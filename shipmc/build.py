@@ -26,7 +26,7 @@ from .clarke import ClarkeLinear, DriftSway
 from .errors import ConfigError
 from .integrator import Settings
 from .loop import Loop
-from .metrics import MetricSettings, steady_after
+from .metrics import MetricSettings, run_in, steady_after
 from .mmg import MMG, MMGParams
 from .navigation import PositionFilter, VelocityAidedFilter
 from .sensors import Sensors, SensorSpec
@@ -50,7 +50,7 @@ SPECTRA = {"pm": PiersonMoskowitz, "jonswap": Jonswap, "ittc": ITTC}
 SCHEDULE_POINTS = 24  #: relative wave directions of the scheduled wave filter's designs (15 deg apart)
 
 STREAM_WAVES, STREAM_PLANT, STREAM_INIT, STREAM_WIND, STREAM_SENSORS, STREAM_GNSS = 0, 1, 2, 3, 4, 5
-STREAM_GNSS_VELOCITY = 6
+STREAM_GNSS_VELOCITY, STREAM_HEADING = 6, 7
 
 
 def rngs(seed: int, indices, stream: int):
@@ -246,6 +246,7 @@ def metric_settings(cfg) -> MetricSettings:
         xte_band=m.xte_band,
         s_band=m.s_band,
         steady_after=steady_after(m.steady_after, s.duration),
+        run_in=run_in(m.run_in, s.duration),
         reversal_deadband=np.deg2rad(m.reversal_deadband_deg),
         diverge_xte=s.diverge_xte,
         diverge_r=np.deg2rad(s.diverge_r_deg_s),
@@ -350,6 +351,8 @@ def sensor_spec(c) -> SensorSpec:
         velocity_std=s.velocity_std,
         velocity_gm_std=s.velocity_gm_std,
         velocity_gm_phi=float(np.exp(-every * c.sim.Ts / s.velocity_gm_tau)),
+        heading_gm_std=np.deg2rad(s.heading_gm_std_deg),
+        heading_gm_phi=float(np.exp(-c.sim.Ts / s.heading_gm_tau)),
     )
 
 
@@ -363,7 +366,8 @@ def autopilot_inputs(cfg, ship, sea: SeaState, model, psi_course, seed, indices)
     if spec.noisy:
         gm = rngs(seed, indices, STREAM_GNSS) if spec.position_gm_std > 0 else None
         vel = rngs(seed, indices, STREAM_GNSS_VELOCITY) if spec.velocity else None
-        sensors = Sensors(spec, rngs(seed, indices, STREAM_SENSORS), gm, vel)
+        psi_gm = rngs(seed, indices, STREAM_HEADING) if spec.heading_gm_std > 0 else None
+        sensors = Sensors(spec, rngs(seed, indices, STREAM_SENSORS), gm, vel, psi_gm)
     kind = cfg.wave_filter.kind
     if kind == "none":
         return sensors, None
@@ -372,7 +376,8 @@ def autopilot_inputs(cfg, ship, sea: SeaState, model, psi_course, seed, indices)
     omega_e = max(abs(float(encounter_frequency(wp, ship.U, beta))), 0.1)
     if kind == "notch":
         return sensors, NotchWaveFilter(omega_e, cfg.sim.Ts)
-    noise = (cfg.sim.Ts, spec.heading_std, spec.rate_std)
+    # the design's compass noise is the heading's whole error: the slow part too is not the WF yaw
+    noise = (cfg.sim.Ts, float(np.hypot(spec.heading_std, spec.heading_gm_std)), spec.rate_std)
     f = cfg.wave_filter
     design = dict(lam=f.damping, s_r=f.rate_noise, s_b=f.bias_noise, s_psi=f.heading_noise)
     if f.model == "lowpass":

@@ -180,6 +180,9 @@ class SensorsConf:
     rate_std_deg_s: A[float, between(0, 10, "deg/s")] = 0.0  # rate gyro
     position_std: A[float, between(0, 1e4, "m")] = 0.0  # GNSS, per axis; beyond 10 km a fix says nothing
     heading_bias_std_deg: A[float, nonneg("deg")] = 0.0  # spread of a constant compass bias per replicate
+    # the compass's slow error: a Gauss-Markov process at every autopilot sample (shipmc/sensors.py)
+    heading_gm_std_deg: A[float, between(0, 30, "deg")] = 0.0
+    heading_gm_tau: A[float, positive("s")] = 600.0  # its correlation time
     position_period: A[float, between(0, 3600, "s", "0: every autopilot sample")] = 0.0  # GNSS update period
     # the slow GNSS error: a first-order Gauss-Markov process per axis (shipmc/sensors.py)
     position_gm_std: A[float, between(0, 1e4, "m")] = 0.0
@@ -297,6 +300,9 @@ class MetricsConf:
     # (build.steady_after); a set value must leave the last tenth of the run at least
     steady_after: A[float | None, nonneg("s", "or null: min(300 s, sim.duration / 2)")] = None
     reversal_deadband_deg: A[float, nonneg("deg")] = 0.1
+    # time not scored at the start (the sea's build-up and the start-up transient, shipmc/metrics.py);
+    # null: min(150 s, sim.duration / 4); start=offset and scenario=paper score from 0
+    run_in: A[float | None, nonneg("s", "or null: min(150 s, sim.duration / 4)")] = None
 
 
 @dataclass

@@ -63,6 +63,11 @@ class Tune:
 _DSC_SEARCH = {"c1": Tune(0.003, 0.2), "tau": Tune(0.5, 20.0), "w0": Tune(0.05, 20.0)}
 
 
+#: the virtual yaw rate's heading gain c1 [1/s]: a heading loop at most as fast as a 0.1 s time
+#: constant (a 10 Hz autopilot's sample); beyond it one sample's heading noise asks for any yaw rate
+_C1 = between(0, 10, "1/s", lo_open=True)
+
+
 def spow(x, a):
     """Signed power sig(x)^a = sign(x) |x|^a."""
     return np.copysign(np.abs(x) ** a, x)
@@ -112,7 +117,7 @@ class EsoBftsm(_SlidingDSC):
 
     def __init__(
         self,
-        c1: A[float, positive("1/s")] = 1.0,
+        c1: A[float, _C1] = 1.0,
         tau: A[float, positive("s")] = 3.0,
         gamma: A[float, between(1, 2, lo_open=True, hi_open=True)] = 7 / 5,
         lam: A[float, between(1, 2, lo_open=True, hi_open=True)] = 9 / 7,
@@ -160,7 +165,7 @@ class EsoBntsm(_SlidingDSC):
 
     def __init__(
         self,
-        c1: A[float, positive("1/s")] = 1.0,
+        c1: A[float, _C1] = 1.0,
         tau: A[float, positive("s")] = 3.0,
         beta: A[float, positive()] = 1 / 125,
         p_over_q: A[float, between(1, 2, lo_open=True, hi_open=True)] = 9 / 7,
@@ -206,7 +211,7 @@ class Backstepping(_DSC):
 
     def __init__(
         self,
-        c1: A[float, positive("1/s")] = 0.05,
+        c1: A[float, _C1] = 0.05,
         c2: A[float, positive("1/s")] = 0.2,
         k1: A[float, nonneg("1/s^2")] = 0.01,
         tau: A[float, positive("s")] = 3.0,

@@ -3,10 +3,19 @@ r"""Metrics accumulated while integrating (no trajectories kept).
 Every sample instant t_k (each step in continuous mode, each autopilot sample in sampled
 mode) adds to running sums; RMS values are means over the instants, IAE = sum |dy| dt.
 
+The score starts after a run-in (``metrics.run_in`` [s], null: min(150 s, sim.duration / 4)): the
+sea builds up over ``waves.ramp`` while every filter, observer and integrator starts from zero,
+and the start-up transient that follows (the ensemble-mean error peaks near 100 s on the default
+job and is over by 150 s: ``api.ensemble``) is the start's response, not the controller's steady
+tracking.  Every column below counts instants t >= run_in only, except the start-up responses
+(settling and sliding-surface convergence times, from t = 0), progress and the status columns.
+The run-in is a modelling choice of the benchmark, documented rather than hidden: the start-up
+response has its own cell (``start=offset``, which scores from t = 0, as ``scenario=paper`` does).
+
 ==========================  =======  ==========================================================
 column                      unit     definition
 ==========================  =======  ==========================================================
-xte_rms_m, xte_max_m        m        RMS and max |dy| over the run
+xte_rms_m, xte_max_m        m        RMS and max |dy| over the scored run
 xte_iae_m_s                 m s      integral of |dy|
 xte_rms_steady_m, _max_     m        the same over t >= metrics.steady_after
 settling_time_s             s        last time |dy| > metrics.xte_band (NaN: still outside at the end)
@@ -79,6 +88,15 @@ def label(metric: str) -> str:
     return CATALOGUE[metric][0] if metric in CATALOGUE else metric
 
 
+#: the run-in when metrics.run_in is null: 150 s, or a quarter of a run shorter than 600 s
+RUN_IN = 150.0
+
+
+def run_in(setting, duration: float) -> float:
+    """The run-in [s] not scored: ``metrics.run_in`` (``setting``) of a run of ``duration`` [s]."""
+    return float(setting) if setting is not None else min(RUN_IN, duration / 4)
+
+
 #: the steady-state window's start when metrics.steady_after is null: 300 s (the paper's
 #: transient is over by then on its track), or half the run if the run is shorter than 600 s
 STEADY_AFTER = 300.0
@@ -105,6 +123,7 @@ class MetricSettings:
     xte_band: float  #: settling band on |dy| [m]
     s_band: float  #: convergence band on |s| [rad]
     steady_after: float  #: start of the steady-state window [s]
+    run_in: float  #: time not scored at the start [s]
     reversal_deadband: float  #: [rad]
     diverge_xte: float  #: |dy| beyond which a replicate has diverged [m]
     diverge_r: float  #: |r| beyond which a replicate has diverged [rad/s]
@@ -134,15 +153,27 @@ class Metrics:
 
     def update(self, sig, dt, counted):
         """Add the instant t = sig.t over the replicates ``counted`` (a mask, or True for all)."""
-        a = counted
         t = self.t = sig.t
         dy, delta, e1 = sig.dy, sig.delta, sig.e1
         if self.prev_delta is None:
             self.prev_delta, self.extremum = delta.copy(), delta.copy()
+        ady = np.abs(dy)
+        # -- the start-up responses: from t = 0 -----------------------------------------------
+        out = counted & (ady > self.ms.xte_band)
+        np.copyto(self.t_outside, t, where=out)
+        np.copyto(self.last_outside, out, where=counted)
+        s = sig.extras.get("s")
+        if s is not None:
+            self.has_s = True
+            sout = counted & (np.abs(s) > self.ms.s_band)
+            np.copyto(self.s_outside, t, where=sout)
+            np.copyto(self.s_last_outside, sout, where=counted)
+        np.copyto(self.sigma, sig.frame.sigma, where=counted)
+        # -- the score: from the run-in on (the reversal count's direction is followed throughout)
+        a = counted if t >= self.ms.run_in else False
         wgt = dt if a is True else np.where(a, dt, 0.0)
         self.t_counted += wgt
         # -- tracking ---------------------------------------------------------------------
-        ady = np.abs(dy)
         dy2 = dy * dy
         self.sum_dy2 += wgt * dy2
         self.sum_abs_dy += wgt * ady
@@ -151,9 +182,6 @@ class Metrics:
             self.t_counted_steady += wgt
             self.sum_dy2_steady += wgt * dy2
             _max_into(self.dy_max_steady, ady, a)
-        out = a & (ady > self.ms.xte_band)
-        np.copyto(self.t_outside, t, where=out)
-        np.copyto(self.last_outside, out, where=a)
         self.sum_e1_sq += wgt * e1 * e1
         # -- rudder -----------------------------------------------------------------------
         sh = self.ship
@@ -167,23 +195,18 @@ class Metrics:
         if sh.T_E > 0:
             self.t_at_rate_limit += wgt * (np.abs(sig.delta_dot) >= 0.99 * sh.rate_max)
         db = self.ms.reversal_deadband
+        c = counted
         up = delta > self.extremum + db
         down = delta < self.extremum - db
         flip = a & (((self.direction > 0) & down) | ((self.direction < 0) & up))
         self.reversals += flip
         newdir = np.where(
-            a & up & (self.direction <= 0), 1.0, np.where(a & down & (self.direction >= 0), -1.0, self.direction)
+            c & up & (self.direction <= 0), 1.0, np.where(c & down & (self.direction >= 0), -1.0, self.direction)
         )
         extend = ((newdir > 0) & (delta > self.extremum)) | ((newdir < 0) & (delta < self.extremum))
-        self.extremum = np.where(a & ((newdir != self.direction) | extend), delta, self.extremum)
+        self.extremum = np.where(c & ((newdir != self.direction) | extend), delta, self.extremum)
         self.direction = newdir
-        # -- sliding variable and observer ------------------------------------------------
-        s = sig.extras.get("s")
-        if s is not None:
-            self.has_s = True
-            sout = a & (np.abs(s) > self.ms.s_band)
-            np.copyto(self.s_outside, t, where=sout)
-            np.copyto(self.s_last_outside, sout, where=a)
+        # -- observer and drift -----------------------------------------------------------
         if self.uses_eso:
             err = sig.h_hat - (sig.r_dot - self.ship.b * delta)
             self.sum_eso_err_sq += wgt * err * err
@@ -193,7 +216,6 @@ class Metrics:
             _max_into(self.beta_max, np.abs(beta), a)
             _max_into(self.speed_loss_max, 1 - np.hypot(sig.u, sig.v) / self.ship.U, a)
         np.copyto(self.prev_delta, delta)
-        np.copyto(self.sigma, sig.frame.sigma, where=a)
 
     def result(self, monitor) -> dict:
         """Per-replicate metrics (arrays (N,)), units in the names, with the status columns of

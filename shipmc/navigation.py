@@ -50,7 +50,7 @@ import numpy as np
 from scipy.linalg import solve_discrete_are
 
 #: the velocity-aided filter's model: random walks of the position [m/sqrt(s)] and the set [m/s/sqrt(s)]
-Q_POSITION, Q_SET = 0.1, 0.05
+Q_POSITION, Q_SET = 0.1, 0.005
 
 
 class PositionFilter:

@@ -1,6 +1,7 @@
 r"""Sensors: what a gyrocompass, a rate gyro and a GNSS receiver deliver at each autopilot sample.
 
-    heading   psi_m = psi + psi_w + b_psi + v_psi,   v_psi ~ N(0, heading_std^2)   [rad]
+    heading   psi_m = psi + psi_w + b_psi + g_psi + v_psi,   v_psi ~ N(0, heading_std^2)   [rad]
+              g_psi as b_p, at every autopilot sample Ts, with heading_gm_std and heading_gm_tau
     yaw rate  r_m   = r + r_w + v_r,                 v_r ~ N(0, rate_std^2)        [rad/s]
     position  (x_m, y_m) = (x, y) + b_p + v_p,       v_p ~ N(0, position_std^2 I)  [m]
               b_p(t_k+1) = phi b_p(t_k) + sqrt(1 - phi^2) position_gm_std n_k,  phi = exp(-dt_p / tau)
@@ -22,6 +23,17 @@ RMC/VTG), at the fixes' rate.  Velocity accuracy of a current single-frequency r
 part of 0.02 m/s over 60 s [choice: multipath and the atmosphere change the Doppler bias slowly;
 no figure for it is published beside the total].  ``velocity_std = velocity_gm_std = 0``: no
 velocity output (a receiver of positions only).
+
+The heading sensor's error is mostly slow, as a gyrocompass's or a fibre-optic gyro (FOG)
+compass's is: g_psi, a Gauss-Markov process at every autopilot sample (Ts), carries the stated
+heading accuracy, and the white part is only the output's short-term noise.  IMO Res. A.424(XI)
+(performance standards for gyro-compasses) bounds the settle-point error at +-0.75 deg sec(latitude)
+and sets it as the slow error of a Schuler-tuned compass, not sample-to-sample scatter.
+``sensors=marine`` [choice, the FOG class, no single data sheet read here]: g_psi of 0.1 deg over
+600 s (a FOG compass's "0.1 deg secant latitude" accuracy), 0.01 deg white, and a rate of turn of
+0.002 deg/s white (a navigation-grade FOG's angle random walk of about 0.05 deg/sqrt(h) seen at
+10 Hz: 0.05 / 60 deg/sqrt(s) x sqrt(5 Hz)).  A white heading error of 0.1 deg at 10 Hz, the old
+default, moves the rudder at every sample and is no heading sensor's spectrum.
 
 psi, r: the low-frequency state; psi_w, r_w: the wave-frequency yaw motion (``sea``); b_psi: a
 constant compass bias per replicate, b_psi ~ N(0, heading_bias_std^2) (0 by default).  The
@@ -53,6 +65,8 @@ class SensorSpec:
     velocity_std: float = 0.0  #: GNSS (Doppler) velocity white noise per axis [m/s]
     velocity_gm_std: float = 0.0  #: its slow (Gauss-Markov) part per axis [m/s]
     velocity_gm_phi: float = 0.0  #: its correlation from one update to the next [-]
+    heading_gm_std: float = 0.0  #: stationary std of the slow (Gauss-Markov) heading error [rad]
+    heading_gm_phi: float = 0.0  #: its correlation from one autopilot sample to the next [-]
 
     @property
     def velocity(self) -> bool:
@@ -66,6 +80,7 @@ class SensorSpec:
             or self.rate_std > 0
             or self.position_std > 0
             or self.heading_bias_std > 0
+            or self.heading_gm_std > 0
             or self.position_gm_std > 0
             or self.velocity
         )
@@ -91,13 +106,13 @@ class NormalBlocks:
 
 
 class GaussMarkov:
-    """A first-order Gauss-Markov error (2, N) per axis of stationary std ``std``, correlation
+    """A first-order Gauss-Markov error (axes, N) per axis of stationary std ``std``, correlation
     ``phi`` from one update to the next, started stationary; ``rngs``: one Generator per replicate."""
 
-    def __init__(self, std: float, phi: float, rngs):
+    def __init__(self, std: float, phi: float, rngs, axes: int = 2):
         self.std, self.phi = std, phi
-        self.b = std * np.stack([g.standard_normal(2) for g in rngs], axis=1)
-        self.noise = NormalBlocks(rngs, 2)
+        self.b = std * np.stack([g.standard_normal(axes) for g in rngs], axis=1)
+        self.noise = NormalBlocks(rngs, axes)
 
     def step(self):
         """The error at this update, then advanced to the next."""
@@ -109,10 +124,10 @@ class GaussMarkov:
 class Sensors:
     """Measurements of a batch; ``rngs``: one Generator per replicate (the sensor stream)."""
 
-    def __init__(self, spec: SensorSpec, rngs, gm_rngs=None, velocity_rngs=None):
-        """``gm_rngs``: one Generator per replicate for the Gauss-Markov position error, and
-        ``velocity_rngs`` for the velocity's errors (streams of their own, so that the other noises
-        are the same with and without them)."""
+    def __init__(self, spec: SensorSpec, rngs, gm_rngs=None, velocity_rngs=None, heading_rngs=None):
+        """``gm_rngs``: one Generator per replicate for the Gauss-Markov position error,
+        ``velocity_rngs`` for the velocity's errors and ``heading_rngs`` for the slow heading error
+        (streams of their own, so that the other noises are the same with and without them)."""
         self.spec = spec
         self.bias = spec.heading_bias_std * np.array([g.standard_normal() for g in rngs])
         self.white, self.count = NormalBlocks(rngs, 4), 0
@@ -123,6 +138,9 @@ class Sensors:
             # the white part first on the stream, then the Gauss-Markov one's start and steps
             self.v_white = NormalBlocks(velocity_rngs, 2)
             self.v_gm = GaussMarkov(spec.velocity_gm_std, spec.velocity_gm_phi, velocity_rngs)
+        self.psi_gm = None
+        if spec.heading_gm_std > 0:
+            self.psi_gm = GaussMarkov(spec.heading_gm_std, spec.heading_gm_phi, heading_rngs, 1)
 
     def measure(self, x, y, psi, r, vx=None, vy=None):
         """(x_m, y_m, psi_m, r_m) of the true total position [m], heading [rad], rate [rad/s]; with
@@ -140,4 +158,7 @@ class Sensors:
                 n, b = self.v_white.next(), self.v_gm.step()
                 self.v = (vx + s.velocity_std * n[:, 0] + b[0], vy + s.velocity_std * n[:, 1] + b[1])
         self.count += 1
-        return (*self.xy, psi + self.bias + s.heading_std * v[:, 2], r + s.rate_std * v[:, 3])
+        psi_m = psi + self.bias + s.heading_std * v[:, 2]
+        if self.psi_gm is not None:
+            psi_m = psi_m + self.psi_gm.step()[0]
+        return (*self.xy, psi_m, r + s.rate_std * v[:, 3])

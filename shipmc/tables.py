@@ -29,7 +29,7 @@ import pandas as pd
 
 from . import labels
 from .labels import KEY_LABELS
-from .metrics import label, steady_after
+from .metrics import label, run_in, steady_after
 
 COLUMN_PT = 252.0  #: IEEEtran \columnwidth [pt]
 PAGE_PT = 516.0  #: IEEEtran \textwidth [pt]
@@ -183,8 +183,8 @@ def to_markdown(t: pd.DataFrame, caption: str) -> str:
 
 def setting_in_words(cfg, swept=(), controller_label: str = "") -> str:
     """What a table's numbers were computed on, in words, from a job's resolved config (a dict):
-    ship and speed, sea, wind, current, track, controller, autopilot, replicates, duration and
-    the steady window; a part a swept key changes is left to the table."""
+    ship and speed, sea, wind, current, track, controller, autopilot, replicates, duration, the
+    scored and the steady windows; a part a swept key changes is left to the table."""
 
     def g(path, default=None):
         node = cfg
@@ -229,6 +229,8 @@ def setting_in_words(cfg, swept=(), controller_label: str = "") -> str:
     runs, T = g("mc.runs"), g("sim.duration")
     if free("mc.runs") and runs:
         parts.append(f"{runs} replicates" + (f" of {T:g} s" if free("sim.duration") else ""))
+    if T and free("sim.duration", "metrics.run_in"):
+        parts.append(f"scored from t = {run_in(g('metrics.run_in'), T):g} s")
     if T and free("sim.duration", "metrics.steady_after"):
         parts.append(f"steady window t ≥ {steady_after(g('metrics.steady_after'), T):g} s")
     return "; ".join(parts)

@@ -194,6 +194,13 @@ def validate(cfg: DictConfig) -> None:
         st,
         f"<= 0.9 sim.duration = {0.9 * s.duration:g} s (a window of the last tenth of the run at least), or null",
     )
+    ri = cfg.metrics.run_in
+    _check(
+        ri is None or ri <= 0.9 * s.duration,
+        "metrics.run_in",
+        ri,
+        f"<= 0.9 sim.duration = {0.9 * s.duration:g} s (a scored last tenth of the run at least), or null",
+    )
     _check_consistency(cfg)
     for k in ("K_pct", "T_pct", "alpha_pct"):
         v = mc.perturb[k]

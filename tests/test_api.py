@@ -32,10 +32,10 @@ def test_api_metrics_equal_the_job_metrics(cfg):
 
 @pytest.mark.slow  # 2 s: the fast tier stays under a minute
 def test_trace_is_the_simulated_path():
-    tr = shipmc.trace(["sim.duration=30"], replicates=[2])
-    m = shipmc.simulate(["sim.duration=30", "mc.runs=3"])
-    dy = tr.dy.to_numpy()
+    tr = shipmc.trace(["sim.duration=30", "metrics.run_in=10"], replicates=[2])
+    m = shipmc.simulate(["sim.duration=30", "metrics.run_in=10", "mc.runs=3"])
     assert set(tr.replicate) == {2} and tr.t.iloc[-1] == pytest.approx(30.0)
+    dy = tr.dy.to_numpy()[tr.t.to_numpy() >= 10]  # the scored window
     assert np.sqrt(np.mean(dy * dy)) == pytest.approx(m.xte_rms_m[2], rel=1e-12)
 
 

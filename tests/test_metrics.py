@@ -8,15 +8,17 @@ from shipmc import montecarlo
 from shipmc.tracing import Trace
 
 
-def reversals(delta, db):
-    """Direction changes by more than the deadband db, plain loop (independent of metrics.py)."""
+def reversals(delta, db, scored=None):
+    """Direction changes by more than the deadband db, plain loop (independent of metrics.py);
+    counted at the instants ``scored`` (a mask, None: all), the direction followed throughout."""
+    scored = np.ones(len(delta), bool) if scored is None else scored
     count, direction, ext = 0, 0, delta[0]
-    for d in delta[1:]:
+    for d, on in zip(delta[1:], scored[1:]):
         if direction >= 0 and d < ext - db:
-            count += direction > 0
+            count += on and direction > 0
             direction, ext = -1, d
         elif direction <= 0 and d > ext + db:
-            count += direction < 0
+            count += on and direction < 0
             direction, ext = 1, d
         elif (direction > 0 and d > ext) or (direction < 0 and d < ext):
             ext = d
@@ -26,7 +28,8 @@ def reversals(delta, db):
 @pytest.mark.slow
 @pytest.mark.parametrize("mode", ["continuous", "sampled", "physical"])
 def test_online_metrics_equal_the_trace(mode):
-    """ "physical": the truth behind sensors and wave filter (the default config)."""
+    """ "physical": the truth behind sensors and wave filter (the default config).  Scored after a
+    run-in of 2 s, the start-up responses (settling, convergence) from t = 0."""
     c = make_cfg(
         *(() if mode == "physical" else ("scenario=paper", f"sim.mode={mode}", "sim.dt=0.1")),
         "sim.duration=400",
@@ -36,29 +39,36 @@ def test_online_metrics_equal_the_trace(mode):
         "sim.init.dy=50",
         "sim.init.dpsi_deg=20",
         "metrics.steady_after=250",
+        "metrics.run_in=2",
     )
     tr = Trace([1])
     df = montecarlo.run_batch(c, [0, 1], trace=tr)
     a = {k: v[:, 0] if v.ndim == 2 else v for k, v in tr.arrays().items()}
     m = df.iloc[1]
-    dy, delta, t = a["dy"], a["delta"], a["t"]
+    t = a["t"]
+    on = t >= 2
+    dy_all = a["dy"]
+    dy, delta, e1, dd = dy_all[on], a["delta"][on], a["e1"][on], a["delta_dot"][on]
+    assert 0 < (~on).sum() < on.sum()
     assert m.xte_rms_m == pytest.approx(np.sqrt(np.mean(dy**2)), rel=1e-12)
     assert m.xte_max_m == pytest.approx(np.max(np.abs(dy)), rel=1e-12)
     steady = t >= 250
-    assert m.xte_rms_steady_m == pytest.approx(np.sqrt(np.mean(dy[steady] ** 2)), rel=1e-12)
+    assert m.xte_rms_steady_m == pytest.approx(np.sqrt(np.mean(dy_all[steady] ** 2)), rel=1e-12)
 
     def last_out(out):  # last time outside the band; NaN if still outside at the end
         return np.nan if out[-1] else (t[out][-1] if out.any() else 0.0)
 
-    assert m.settling_time_s == pytest.approx(last_out(np.abs(dy) > c.metrics.xte_band), nan_ok=True)
-    assert m.heading_err_rms_deg == pytest.approx(np.rad2deg(np.sqrt(np.mean(a["e1"] ** 2))), rel=1e-12)
+    assert m.settling_time_s == pytest.approx(last_out(np.abs(dy_all) > c.metrics.xte_band), nan_ok=True)
+    assert m.heading_err_rms_deg == pytest.approx(np.rad2deg(np.sqrt(np.mean(e1**2))), rel=1e-12)
     assert m.rudder_max_deg == pytest.approx(np.rad2deg(np.max(np.abs(delta))), rel=1e-12)
-    assert m.rudder_travel_deg == pytest.approx(np.rad2deg(np.sum(np.abs(np.diff(delta)))), rel=1e-9)
-    assert m.rudder_reversals == reversals(delta, np.deg2rad(c.metrics.reversal_deadband_deg))
+    steps = np.abs(np.diff(a["delta"]))[on[1:]]  # a step counts at the instant it ends
+    assert m.rudder_travel_deg == pytest.approx(np.rad2deg(np.sum(steps)), rel=1e-9)
+    assert m.rudder_reversals == reversals(a["delta"], np.deg2rad(c.metrics.reversal_deadband_deg), on)
     rate_max = np.deg2rad(c.ship.rate_max_deg_s)
-    assert m.frac_rate_limit == pytest.approx(np.mean(np.abs(a["delta_dot"]) >= 0.99 * rate_max))
+    assert m.frac_rate_limit == pytest.approx(np.mean(np.abs(dd) >= 0.99 * rate_max))
     assert 0 < m.frac_rate_limit < 1  # the 50 m, 20 deg start does push the 3 deg/s gear
-    assert m.eso_err_rms == pytest.approx(np.sqrt(np.mean((a["h_hat"] - a["h"]) ** 2)), rel=1e-9)
+    err = (a["h_hat"] - a["h"])[on]
+    assert m.eso_err_rms == pytest.approx(np.sqrt(np.mean(err**2)), rel=1e-9)
     assert m.s_conv_time_s == pytest.approx(last_out(np.abs(a["s"]) > c.metrics.s_band), nan_ok=True)
 
 
@@ -120,6 +130,16 @@ def test_the_steady_window_is_the_runs_second_half_when_the_run_is_short():
     assert 900 <= steady.sum() <= 1001  # the second half of 2000 samples, not one sample
     assert m.xte_rms_steady_m == pytest.approx(np.sqrt(np.mean(a["dy"][steady] ** 2)), rel=1e-12)
     assert m.xte_rms_steady_m < m.xte_max_steady_m
+
+
+def test_the_run_in_is_a_quarter_of_a_short_run_and_the_presets_that_score_the_start_score_it():
+    from shipmc.metrics import run_in
+
+    assert run_in(None, 750.0) == run_in(None, 3000.0) == 150.0
+    assert run_in(None, 200.0) == 50.0 and run_in(0.0, 750.0) == 0.0
+    assert make_cfg().metrics.run_in is None and make_cfg().sim.duration == 750.0  # 600 s scored
+    for preset in ("start=offset", "scenario=paper"):  # the start-up response is what they measure
+        assert make_cfg(preset).metrics.run_in == 0.0
 
 
 def test_a_metric_a_controller_does_not_have_is_no_column():

@@ -74,6 +74,29 @@ def test_the_gnss_velocity_has_its_white_and_slow_errors_on_a_stream_of_its_own(
         assert rho == pytest.approx(gm**2 / total**2 * phi**lag, abs=4 / np.sqrt(n_rep))
 
 
+def test_the_compass_error_is_mostly_slow_and_on_a_stream_of_its_own():
+    # the heading's Gauss-Markov error at every sample (Ts = 0.1 s, tau = 60 s) beside its white noise
+    n_rep, white, gm, tau, Ts = 4000, 0.01, 0.1, 60.0, 0.1
+    phi = np.exp(-Ts / tau)
+    spec = SensorSpec(white, 0.002, 0.3, 0.0, 10, heading_gm_std=gm, heading_gm_phi=phi)
+    s = Sensors(spec, rngs(0, range(n_rep), 4), None, None, rngs(0, range(n_rep), 7))
+    plain = Sensors(SensorSpec(white, 0.002, 0.3, 0.0, 10), rngs(0, range(n_rep), 4))
+    z = np.zeros(n_rep)
+    err, rest = [], []
+    for _ in range(1201):
+        m, p = s.measure(z, z, z, z), plain.measure(z, z, z, z)
+        err.append(m[2])
+        rest.append([m[k] - p[k] for k in (0, 1, 3)])
+    err = np.array(err)  # (sample, replicate) [rad]
+    assert np.abs(rest).max() == 0.0  # the other noises are the same draws with and without it
+    total = np.hypot(white, gm)
+    for k in (0, 600, 1200):  # stationary from the start
+        assert abs(err[k].std() - total) < 4 * total * np.sqrt(2 / n_rep)
+    for lag in (1, 100, 600):  # only the slow part is correlated from one sample to the next
+        rho = np.mean(err[0] * err[lag]) / total**2
+        assert rho == pytest.approx(gm**2 / total**2 * phi**lag, abs=4 / np.sqrt(n_rep))
+
+
 def test_the_velocity_aided_filter_is_the_kalman_filter_of_its_model():
     # its gain against the Kalman recursion of the same model iterated to convergence by hand
     dt_p, sp, sv = 1.0, 1.43, 0.054

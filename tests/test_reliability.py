@@ -862,7 +862,7 @@ def test_no_value_inside_a_declared_range_breaks_the_model(base, keys):
 @pytest.mark.parametrize(
     "override, says",
     [
-        ("controller.c1=-1", "controller.c1=-1.0 is out of range: allowed a finite value > 0 1/s"),
+        ("controller.c1=-1", "controller.c1=-1.0 is out of range: allowed (0, 10] 1/s"),
         ("controller.m_over_n=1.5", "controller.m_over_n=1.5 is out of range: allowed (0, 1)"),
         ("guidance.l2=0", "guidance.l2=0.0"),
         ("controller=pid controller.zeta=0", "controller.zeta=0.0"),

@@ -12,11 +12,14 @@ defaults:
   - override /wave_filter: none
 sim:
   mode: continuous
+  duration: 600.0   # the paper's run, scored from t = 0
   # the largest step within 1 % of a dt = 0.01 s reference on every metric and replicate
   # (python -m pipelines.bench --accuracy: worst 0.4 % at 0.25 s, 1.6 % at 0.4 s)
   dt: 0.25
 ship:
   rate_max_deg_s: 10.0
+metrics:
+  run_in: 0.0
 autopilot:   # the paper's autopilot has no deadband
   yaw_deadband_deg: 0.0
   rudder_deadband_deg: 0.0
