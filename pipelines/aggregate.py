@@ -4,14 +4,14 @@ Writes replicates.csv, summary.csv, tables/<metric>.{csv,tex,md} and paired.csv 
 the jobs missing.csv names (cluster tasks that ended without results).
 """
 
-import argparse
 import sys
 
+from pipelines.args import ArgumentParser
 from shipmc.aggregation import aggregate
 
 
 def main(argv=None):
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p = ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("sweep_dir", help="a folder of job folders (results/sweeps/<name>/<time>)")
     args = p.parse_args(argv)
     try:

@@ -26,7 +26,6 @@ stage, ``pipelines.stages``) run one study each (their docstrings).
 
 from __future__ import annotations
 
-import argparse
 import math
 import os
 import time
@@ -38,6 +37,7 @@ import pandas as pd
 from scipy.integrate import solve_ivp
 
 from pipelines import common, fused, stages
+from pipelines.args import ArgumentParser
 from shipmc import build, montecarlo
 from shipmc.metrics import STEP_INVARIANT
 
@@ -423,7 +423,7 @@ SLURM_STARTUP_S = 3.1  # s per task beyond its simulation: Python, Hydra, the pa
 
 
 def main(argv=None):
-    p = argparse.ArgumentParser(description="shipmc benchmark")
+    p = ArgumentParser(description="shipmc benchmark")
     p.add_argument("--quick", action="store_true", help="short runs (for tests)")
     p.add_argument("--accuracy", action="store_true", help="the step accuracy study only (results/bench/accuracy.csv)")
     p.add_argument("--case", action="append", choices=list(STUDY), help="with --accuracy: only this case (repeatable)")

@@ -25,13 +25,13 @@ NAME`` results/compare/NAME/).
 
 from __future__ import annotations
 
-import argparse
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
 from pipelines import tune
+from pipelines.args import ArgumentParser
 from pipelines.common import COLOURS, LABELS, PAGE, cfg_of, figure, run_cells, save
 from pipelines.tune import CONTROLLERS, PRESETS, ROOT
 from shipmc import aggregation, api, files, hydro
@@ -336,7 +336,7 @@ def table_md(table: pd.DataFrame) -> str:
 
 
 def main(argv=None) -> None:
-    ap = argparse.ArgumentParser(prog="python -m pipelines.compare", description=__doc__.split("\n")[0])
+    ap = ArgumentParser(prog="python -m pipelines.compare", description=__doc__.split("\n")[0])
     ap.add_argument("--runs", type=int, default=64, help="replicates per cell")
     ap.add_argument("--out", type=Path, default=None, help="default: results/compare/, for --tuning NAME its NAME/")
     ap.add_argument("--fronts", type=Path, default=None, help="default: the tuning's results/tune/.../fronts.csv")

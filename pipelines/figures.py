@@ -15,7 +15,6 @@ Aggregates the folder first if needed.
 
 from __future__ import annotations
 
-import argparse
 import itertools
 import re
 import sys
@@ -24,6 +23,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from pipelines.args import ArgumentParser
 from pipelines.common import COLUMN, LABELS, figure, save
 from shipmc import aggregation, files, labels
 
@@ -199,7 +199,7 @@ def figures(sweep_dir) -> list[Path]:
 
 
 def main(argv=None):
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p = ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("sweep_dir")
     args = p.parse_args(argv)
     try:

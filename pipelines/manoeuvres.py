@@ -15,13 +15,13 @@ fig_spiral.png and manoeuvres.md (all generated: rewritten by every run) into re
 
 from __future__ import annotations
 
-import argparse
 import functools
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
+from pipelines.args import ArgumentParser
 from pipelines.common import COLUMN, PAGE, cfg_of, figure, save
 from shipmc import manoeuvres as mv
 from shipmc.build import make_truth
@@ -175,7 +175,7 @@ def fig_spiral(sp, out):
 
 
 def main(argv=None):
-    p = argparse.ArgumentParser(description="standard manoeuvres of every ship and truth plant")
+    p = ArgumentParser(description="standard manoeuvres of every ship and truth plant")
     p.add_argument("--out", default="results/manoeuvres")
     p.add_argument(
         "--quick", action="store_true", help="KVLCC2 on MMG and Norrbin only, zig-zags in steps of 0.5 s (tests)"

@@ -11,13 +11,13 @@ calibrated sea and true-state feedback).
 
 from __future__ import annotations
 
-import argparse
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
 import shipmc
+from pipelines.args import ArgumentParser
 from pipelines.common import COLOURS, COLUMN, LABELS, PAGE, deg, figure, monte_carlo, save, trajectory
 from shipmc import aggregation, tables
 from shipmc.waves import encounter_frequency, pm_peak_frequency, pm_spectrum
@@ -171,7 +171,7 @@ def sensitivity_a1(runs, duration):
 
 
 def main(argv=None):
-    p = argparse.ArgumentParser(description="reproduce the paper's figures and tables")
+    p = ArgumentParser(description="reproduce the paper's figures and tables")
     p.add_argument("--quick", action="store_true", help="short runs, few replicates (tests)")
     p.add_argument("--out", default="results/paper")
     args = p.parse_args(argv)

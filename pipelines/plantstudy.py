@@ -16,13 +16,13 @@ into results/plants/.
 
 from __future__ import annotations
 
-import argparse
 import itertools
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
+from pipelines.args import ArgumentParser
 from pipelines.common import CORES, LABELS, cfg_of, run_cells
 
 # every controller with the gains pipelines.tune gave it on the default sea (the same tuning effort,
@@ -111,7 +111,7 @@ def finding(c: pd.DataFrame, eff: pd.DataFrame, runs: int, duration: float) -> s
 
 
 def main(argv=None):
-    p = argparse.ArgumentParser(description="the controllers on 3-DOF truth plants")
+    p = ArgumentParser(description="the controllers on 3-DOF truth plants")
     p.add_argument("--quick", action="store_true", help="few replicates, short runs (tests)")
     p.add_argument("--out", default="results/plants")
     args = p.parse_args(argv)

@@ -20,7 +20,6 @@ run that was measured).
 
 from __future__ import annotations
 
-import argparse
 import sys
 from pathlib import Path
 
@@ -28,6 +27,7 @@ import numpy as np
 import pandas as pd
 from omegaconf import OmegaConf
 
+from pipelines.args import ArgumentParser
 from pipelines.common import PAGE, deg, figure, save
 from shipmc import api, build, files, labels
 from shipmc.errors import ConfigError
@@ -112,7 +112,7 @@ def ensemble_figure(cfg, n: int, run_dir: Path, every: int) -> list[Path]:
 
 
 def main(argv=None) -> int:
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p = ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("run_dir", type=Path, help="a job folder (results/runs/<date>/<time>, or a sweep's job)")
     p.add_argument("--replicate", type=int, default=0)
     p.add_argument("--ensemble", type=int, default=0, metavar="N", help="also the bands of replicates 0..N-1")

@@ -10,13 +10,13 @@ rudder wear.  Writes ``cells.csv`` (one row per cell), ``failure_rate.{csv,md}``
 
 from __future__ import annotations
 
-import argparse
 import itertools
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
+from pipelines.args import ArgumentParser
 from pipelines.common import COLOURS, COLUMN, LABELS, PAGE, cfg_of, figure, run_cells, save
 from shipmc import api, tables
 from shipmc.aggregation import bootstrap_ci, wilson
@@ -167,7 +167,7 @@ def figures(cells, out, duration):
 
 
 def main(argv=None):
-    p = argparse.ArgumentParser(description="Monte-Carlo robustness study")
+    p = ArgumentParser(description="Monte-Carlo robustness study")
     p.add_argument("--quick", action="store_true", help="few replicates, short runs (tests)")
     p.add_argument("--out", default="results/robustness")
     p.add_argument(

@@ -21,12 +21,12 @@ that never diverged (calm_trials.csv).
 
 from __future__ import annotations
 
-import argparse
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
+from pipelines.args import ArgumentParser
 from shipmc import api
 from shipmc.batchmath import wrap
 
@@ -215,7 +215,7 @@ def wear(df):
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="4 runs of 120 s, 2 filter settings, 2 cases: a smoke run")
     ap.add_argument("--runs", type=int, default=16)
     ap.add_argument("--out", type=Path, default=OUT)

@@ -16,13 +16,13 @@ results/sea/.
 
 from __future__ import annotations
 
-import argparse
 import itertools
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
+from pipelines.args import ArgumentParser
 from pipelines.common import COLOURS, CORES, LABELS, PAGE, cfg_of, figure, run_cells, save
 
 # every controller with the gains pipelines.tune gave it on the default sea (the same tuning effort,
@@ -190,7 +190,7 @@ def finding(c: pd.DataFrame, eff: pd.DataFrame, runs: int, duration: float) -> s
 
 
 def main(argv=None):
-    p = argparse.ArgumentParser(description="rudder wear in a physical sea")
+    p = ArgumentParser(description="rudder wear in a physical sea")
     p.add_argument("--quick", action="store_true", help="few replicates, short runs (tests)")
     p.add_argument("--out", default="results/sea")
     args = p.parse_args(argv)

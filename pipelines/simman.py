@@ -23,7 +23,6 @@ simman.md into --out (default results/manoeuvres/).
 
 from __future__ import annotations
 
-import argparse
 import re
 import sys
 from pathlib import Path
@@ -31,6 +30,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from pipelines.args import ArgumentParser
 from pipelines.common import cfg_of
 from shipmc import manoeuvres as mv
 from shipmc import trials as tl
@@ -116,7 +116,7 @@ def markdown(df: pd.DataFrame) -> str:
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", type=Path, default=Path("results/manoeuvres"))
     ap.add_argument("--data", type=Path, default=tl.data_dir() / "kvlcc2_freerunning.csv")
     a = ap.parse_args(argv)

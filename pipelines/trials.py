@@ -39,7 +39,6 @@ committed (results/trials/.gitignore), the tables of derived numbers are.
 
 from __future__ import annotations
 
-import argparse
 import sys
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
@@ -48,6 +47,7 @@ import numpy as np
 import pandas as pd
 from omegaconf import OmegaConf
 
+from pipelines.args import ArgumentParser
 from pipelines.common import PAGE, cfg_of, figure, save
 from shipmc import api, mmgfit
 from shipmc import manoeuvres as mv
@@ -246,7 +246,7 @@ def markdown(df: pd.DataFrame, ident: pd.DataFrame, command: str) -> str:
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("folder", nargs="?", type=Path, default=DEFAULT_DIR, help="trial files (searched recursively)")
     ap.add_argument("--ship", default="esso_osaka", help="the ship config of the trials")
     ap.add_argument(

@@ -44,6 +44,7 @@ import numpy as np
 import pandas as pd
 from omegaconf import OmegaConf
 
+from pipelines.args import ArgumentParser
 from pipelines.common import COLOURS, CORES, LABELS, PAGE, figure, save
 from shipmc import api, build, controllers, manifest
 from shipmc.aggregation import cell_table
@@ -424,7 +425,7 @@ def positive(text: str) -> float:
 
 def parse_args(argv=None) -> argparse.Namespace:
     """The tuning's settings from the command line; ``--quick`` expanded."""
-    ap = argparse.ArgumentParser(prog="python -m pipelines.tune", description=__doc__.split("\n")[0])
+    ap = ArgumentParser(prog="python -m pipelines.tune", description=__doc__.split("\n")[0])
     ap.add_argument("--controllers", nargs="+", default=list(CONTROLLERS))
     ap.add_argument("--population", type=count(1), default=16, help="candidates per NSGA-II generation")
     ap.add_argument("--generations", type=count(1), default=8)

@@ -367,3 +367,12 @@ def test_the_sea_checks_band_std_recovers_a_sinusoid_beside_a_slow_trend():
     x = A * np.sin(0.9 * t + 0.3) + 0.05 * np.sin(0.01 * t) + 0.02 * t / 300
     assert band_std(x, dt, 0.5) == pytest.approx(A / np.sqrt(2), rel=1e-3)
     assert band_std(x, dt, 0.5, 0.8) < 0.01 * A  # and nothing where there is nothing
+
+
+def test_a_mistyped_pipeline_flag_is_one_line_that_names_the_nearest_flag():
+    p = subprocess.run(
+        [sys.executable, "-m", "pipelines.tune", "--popluation", "4"], cwd=ROOT, capture_output=True, text=True
+    )
+    assert p.returncode == 2 and p.stderr.count("\n") == 1, p.stderr
+    assert p.stderr.startswith("error: python -m pipelines.tune: unrecognized arguments: --popluation")
+    assert "did you mean --population?" in p.stderr
