@@ -4,10 +4,10 @@ A job keeps metrics, not trajectories.  This reruns replicates of the job from i
 ``config.yaml`` (same seed, so the same numbers: a replicate depends only on the seed and its
 index, not on the batch) and draws, into RUN_DIR/figures/:
 
-- ``replicate_<K>.{png,pdf}``: the paper's time-series figure of replicate K at page width
-  (7.16 in): the path over the track, the cross-track error, the heading with the desired heading,
-  and the rudder angle with its command clipped to the gear's limit (the raw command is in the
-  recording's events);
+- ``replicate_<K>.{png,pdf}``: the quick look's panels (``shipmc.quicklook``) of replicate K at
+  full rate, at page width (7.16 in): the path over the track, the cross-track error (a divergence
+  marked where it happened), the true, compass, filtered and desired headings, and the rudder
+  angle with its command clipped to the gear's limit (the raw command is in the recording's events);
 - with ``--ensemble N``, ``ensemble.{png,pdf}``: replicates 0..N-1 at once, the 5-95 % and 25-75 %
   bands and the median of the cross-track error and of the rudder angle over time; a replicate
   that diverged leaves the bands at its divergence and is counted in the title.
@@ -28,8 +28,8 @@ import pandas as pd
 from omegaconf import OmegaConf
 
 from pipelines.args import ArgumentParser
-from pipelines.common import PAGE, deg, figure, save
-from shipmc import api, build, files, labels
+from pipelines.common import PAGE, figure, save
+from shipmc import api, build, files, labels, quicklook
 from shipmc.errors import ConfigError
 from shipmc.metrics import run_in
 
@@ -41,18 +41,6 @@ def _trace(cfg, replicates, every: int = 1) -> pd.DataFrame:
     return df[df.live > 0]  # up to a divergence (frozen after it)
 
 
-def _run_in(cfg) -> float:
-    """The job's run-in [s] (0 in a folder written before there was one)."""
-    return run_in(cfg.metrics.get("run_in", 0.0), cfg.sim.duration)
-
-
-def _shade_run_in(cfg, *axes):
-    t0 = _run_in(cfg)
-    for axis in axes:
-        if t0 > 0:
-            axis.axvspan(0.0, t0, color="0.9", lw=0, zorder=0, label="run-in, not scored")
-
-
 def _name(cfg, run_dir: Path) -> str:
     """``ESO-BFTSM on yulong``: the controller by its label (its config option, from Hydra's record
     of the job's choices), the ship by name."""
@@ -60,32 +48,19 @@ def _name(cfg, run_dir: Path) -> str:
     key = OmegaConf.select(OmegaConf.load(hydra), "hydra.runtime.choices.controller") if hydra.exists() else None
     target = cfg.controller.get("_target_")
     name = labels.label(key, target) if key else str(target).rsplit(".", 1)[-1]
-    return f"{name} on {cfg.ship.name}"
+    return f"{name} on {cfg.ship.name.upper()}"
 
 
-def replicate_figure(cfg, k: int, run_dir: Path) -> tuple[list[Path], pd.DataFrame]:
+def replicate_figure(cfg, k: int, run_dir: Path, status=None) -> tuple[list[Path], pd.DataFrame]:
+    """The quick look's panels (``shipmc.quicklook.panels``) of replicate ``k`` at full rate; with
+    its metrics row ``status`` (status, t_diverged_s), a divergence is marked where it happened."""
     a = _trace(cfg, [k])
-    delta_max = cfg.ship.delta_max_deg
     fig, ax = figure(PAGE, 5.0, nrows=2, ncols=2)
     (path, xte), (head, rud) = ax
-    # the track over the stretch the ship covered (its path parameter sigma), from the track's curve
-    tx, ty = build.make_track(cfg.track).curve(np.linspace(a.sigma.min(), a.sigma.max(), 1000))[:2]
-    path.plot(ty, tx, "k--", lw=0.8, label="track")
-    path.plot(a.y, a.x, color="C0", label="ship")
-    path.set(xlabel="east y [m]", ylabel="north x [m]")
-    path.set_aspect("equal", adjustable="datalim")  # a true map, filling its panel
-    path.legend(loc="best")
-    xte.plot(a.t, a.dy, color="C0")
-    xte.set(xlabel="t [s]", ylabel="cross-track error [m]")
-    head.plot(a.t, deg(a.psi), color="C0", label="heading psi")
-    head.plot(a.t, deg(a.psi_d), "k--", lw=0.8, label="desired psi_d")
-    head.set(xlabel="t [s]", ylabel="heading [deg]")
-    head.legend(loc="best")
-    rud.plot(a.t, np.clip(deg(a.delta_E), -delta_max, delta_max), color="0.6", lw=0.6, label="command (clipped)")
-    rud.plot(a.t, deg(a.delta), color="C0", label="rudder delta")
-    rud.set(xlabel="t [s]", ylabel="rudder [deg]", ylim=(-1.1 * delta_max, 1.1 * delta_max))
-    _shade_run_in(cfg, xte, head, rud)
-    rud.legend(loc="best")
+    quicklook.panels((path, xte, head, rud), cfg, {c: a[c].to_numpy() for c in a.columns}, build.make_track(cfg.track))
+    if status is not None and status.status == "diverged":
+        xte.plot(a.t.iloc[-1], a.dy.iloc[-1], "rx", ms=6, label=f"diverged at {status.t_diverged_s:g} s")
+        xte.legend(loc="best", fontsize=6)
     fig.suptitle(f"replicate {k}: {_name(cfg, run_dir)}, Hs = {cfg.waves.Hs:g} m", fontsize=8)
     return save(fig, run_dir / files.FIGURES / f"replicate_{k:03d}.png"), a
 
@@ -104,7 +79,7 @@ def ensemble_figure(cfg, n: int, run_dir: Path, every: int) -> list[Path]:
         axis.fill_between(t, q[1], q[3], color="C0", alpha=0.35, lw=0, label="25-75 %")
         axis.plot(t, q[2], color="C0", label="median")
         axis.set(xlabel="t [s]", ylabel=unit)
-    _shade_run_in(cfg, xte, rud)
+    quicklook.shade_run_in(cfg, xte, rud)
     xte.legend(loc="best")
     diverged = n - int((a.groupby("replicate").t.max() >= t.max()).sum())
     fig.suptitle(f"{n} replicates ({diverged}/{n} diverged, left out after it): {_name(cfg, run_dir)}", fontsize=8)
@@ -133,15 +108,19 @@ def main(argv=None) -> int:
             )
             return 2
     (args.run_dir / files.FIGURES).mkdir(exist_ok=True)
+    metrics = args.run_dir / files.METRICS
+    m = pd.read_csv(metrics).set_index("replicate").loc[args.replicate] if metrics.exists() else None
     try:  # the folder's plug-ins are checked before anything of theirs is called (build.plugin)
-        written, a = replicate_figure(cfg, args.replicate, args.run_dir)
+        written, a = replicate_figure(cfg, args.replicate, args.run_dir, m)
     except ConfigError as e:
         print(f"error: {f}: {e}", file=sys.stderr)
         return 2
-    metrics = args.run_dir / files.METRICS
-    if metrics.exists():
-        m = pd.read_csv(metrics).set_index("replicate").loc[args.replicate]
-        rms = np.sqrt(np.mean(a.dy[a.t >= _run_in(cfg)] ** 2))
+    if m is not None and m.status == "diverged":
+        print(
+            f"replicate {args.replicate}: diverged at {m.t_diverged_s:g} s ({m.diverged_reason}); its metrics are NaN"
+        )
+    elif m is not None:
+        rms = np.sqrt(np.mean(a.dy[a.t >= run_in(cfg.metrics.get("run_in", 0.0), cfg.sim.duration)] ** 2))
         print(
             f"replicate {args.replicate}: cross-track RMS {rms:.6g} m from the trace, "
             f"{m.xte_rms_m:.6g} m in metrics.csv"

@@ -30,7 +30,7 @@ from hydra.core.hydra_config import HydraConfig
 from hydra.errors import InstantiationException
 from omegaconf import DictConfig
 
-from . import aggregation, build, config, files, manifest, montecarlo
+from . import aggregation, build, config, files, labels, manifest, montecarlo, quicklook
 from .errors import ConfigError, raise_interrupted
 from .loop import ClosedLoop
 from .outputs import JobOutputs
@@ -135,11 +135,13 @@ def run_job(cfg: DictConfig, out: Path, label: str = "", overrides=(), controlle
         manifest.write(out, text, overrides, len(df))
         summary = aggregation.summarise(df)
         files.write_csv(summary, out / files.SUMMARY)
+        name = controller or cfg.controller._target_.rsplit(".", 1)[-1]
+        look = _quick_look(cfg, out, df, f"{labels.label(name, cfg.controller._target_)} on {cfg.ship.name.upper()}")
     elapsed = time.perf_counter() - t0
     show = summary[summary.metric.isin(aggregation.HEADLINE)].set_index("metric")
     n_ok, n_div = int(show.n_ok.iloc[0]), int(show.n_diverged.iloc[0])
     print(
-        f"\n{controller or cfg.controller._target_.rsplit('.', 1)[-1]} on {cfg.ship.name}, Hs = {cfg.waves.Hs} m: "
+        f"\n{name} on {cfg.ship.name}, Hs = {cfg.waves.Hs} m: "
         f"{len(df)} replicates, {n_ok} ok, {n_div} diverged, {cfg.sim.duration:g} s simulated "
         f"in {elapsed:.1f} s"
     )
@@ -153,8 +155,20 @@ def run_job(cfg: DictConfig, out: Path, label: str = "", overrides=(), controlle
     rrds = files.recordings(out)
     if rrds:
         print(f"recordings: rerun {rrds[0]}" + (f" (and {len(rrds) - 1} more)" if len(rrds) > 1 else ""))
+    if look:
+        print(f"quick look: {look}")
     print(f"results: {out}")
     return df
+
+
+def _quick_look(cfg: DictConfig, out: Path, df: pd.DataFrame, title: str) -> Path | None:
+    """The job's quick-look figure (``shipmc.quicklook``), after its results are written: a figure
+    that cannot be drawn costs one warning line, never the results."""
+    try:
+        return quicklook.draw(cfg, out, df, f"{title}, Hs = {cfg.waves.Hs:g} m")
+    except Exception as e:  # noqa: BLE001 (the metrics are already safe on disk)
+        log.warning("quick look: not drawn (%s: %s); the results are complete", type(e).__name__, e)
+        return None
 
 
 def _resumed(cfg: DictConfig, out: Path, text: str) -> pd.DataFrame | None:
@@ -174,8 +188,9 @@ def _resumed(cfg: DictConfig, out: Path, text: str) -> pd.DataFrame | None:
 
 
 #: bytes written per replicate (a metrics.csv row) and per recorded sample instant (an .rrd), measured
-#: on the default job with margin: 280 B and 560 B
-BYTES_PER_REPLICATE, BYTES_PER_SAMPLE, BYTES_FIXED = 400, 800, 200_000
+#: on the default job with margin: 280 B and 560 B; the quick look's parts (4.6 MB on the default job,
+#: ``quicklook.DRAWN``) while it is drawn
+BYTES_PER_REPLICATE, BYTES_PER_SAMPLE, BYTES_FIXED, BYTES_QUICKLOOK = 400, 800, 200_000, 6_000_000
 
 
 def output_bytes(cfg: DictConfig) -> int:
@@ -184,7 +199,8 @@ def output_bytes(cfg: DictConfig) -> int:
     n_rec = len(rc.replicates) if rc is not None and rc.sink == "save" else 0
     n_rec += 1 if rc is not None and rc.get("compare") else 0
     samples = cfg.sim.duration / cfg.sim.dt / max(1, rc.every if rc is not None else 1)
-    return int(BYTES_FIXED + cfg.mc.runs * BYTES_PER_REPLICATE + n_rec * samples * BYTES_PER_SAMPLE)
+    look = BYTES_QUICKLOOK if rc is not None and rc.get("quicklook") else 0
+    return int(BYTES_FIXED + look + cfg.mc.runs * BYTES_PER_REPLICATE + n_rec * samples * BYTES_PER_SAMPLE)
 
 
 def check_space(cfg: DictConfig, out: Path) -> None:

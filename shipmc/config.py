@@ -317,6 +317,9 @@ class RecordConf:
     # a sweep: one recording (compare*.rrd in the sweep folder) of replicates[0] of every controller,
     # on the same sea, on one map and one set of plots
     compare: bool = False
+    # the job's quick-look figure (quicklook.png, shipmc/quicklook.py) of replicates[0] and the
+    # ensemble of the first 64, from what the job integrated
+    quicklook: bool = True
 
 
 @dataclass

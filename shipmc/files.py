@@ -10,6 +10,7 @@ This module owns the names; every other module asks it for a path.  A job folder
     .lock                held while a job writes into the folder (``manifest.lock``)
     replicate_NNN.rrd    the Rerun recording of replicate NNN (``shipmc.recording``)
     compare_NNN.npz      with ``record.compare``: the kept trace of replicate NNN (``shipmc.outputs``)
+    quicklook.png        the job's quick look (``shipmc.quicklook``; its parts in .quicklook/ meanwhile)
     figures/             ``pipelines.plot``'s figures of the run
 
 and Hydra's ``app.log`` and ``.hydra/``.  A sweep folder holds its jobs' folders and::
@@ -44,6 +45,7 @@ CONTROLLERS = "controllers.csv"
 MISSING = "missing.csv"
 TABLES = "tables"
 FIGURES = "figures"
+QUICKLOOK = "quicklook.png"
 
 
 def recording(folder: Path, replicate: int) -> Path:
@@ -54,6 +56,15 @@ def recording(folder: Path, replicate: int) -> Path:
 def kept_trace(folder: Path, replicate: int) -> Path:
     """The kept comparison trace of ``replicate`` in a job folder (``record.compare``)."""
     return Path(folder) / f"compare_{replicate:03d}.npz"
+
+
+def quicklook_part(folder: Path, first: int) -> Path:
+    """A batch's part of the quick look (its replicates from ``first`` on), while the job runs."""
+    return Path(folder) / ".quicklook" / f"part_{first:06d}.npz"
+
+
+def quicklook_parts(folder: Path) -> list[Path]:
+    return sorted(quicklook_part(folder, 0).parent.glob("part_*.npz"))
 
 
 def recordings(folder: Path) -> list[Path]:

@@ -7,7 +7,8 @@ and closes them with the batch's metrics.  The runner itself opens no file and n
 - the Rerun recording of the replicates of ``record.replicates`` in the batch (``shipmc.recording``);
 - with ``record.compare``, the kept trace of the job's first recorded replicate, saved as
   in the job folder (``files.kept_trace``) (``shipmc.comparison.compare_sweep`` makes the sweep's
-  comparison recording of these, without rerunning anything).
+  comparison recording of these, without rerunning anything);
+- with ``record.quicklook``, the batch's part of the job's quick look (``shipmc.quicklook``).
 """
 
 from __future__ import annotations
@@ -17,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import recording
+from . import quicklook, recording
 from .files import kept_trace, write_atomic
 from .tracing import Trace
 
@@ -31,21 +32,22 @@ class JobOutputs:
     out: Path | None = None
 
     def open(self, cfg, loop, indices) -> BatchOutputs:
-        return BatchOutputs(
-            recording.for_batch(cfg, loop, indices, self.out), _kept_trace(cfg, indices, self.out), self
-        )
+        look = quicklook.trace_for(cfg, indices) if self.out is not None else None
+        rec = recording.for_batch(cfg, loop, indices, self.out)
+        return BatchOutputs(rec, _kept_trace(cfg, indices, self.out), self, look, indices)
 
 
 class BatchOutputs:
-    """One batch's recording (or None) and kept comparison trace (or None)."""
+    """One batch's recording, kept comparison trace and quick-look trace (each or None) of its
+    replicates ``indices``."""
 
-    def __init__(self, rec, kept, job: JobOutputs):
-        self.rec, self.kept, self.job = rec, kept, job
+    def __init__(self, rec, kept, job: JobOutputs, look=None, indices=()):
+        self.rec, self.kept, self.job, self.look, self.indices = rec, kept, job, look, indices
 
     @property
     def traces(self) -> list:
         """The traces the time loop feeds."""
-        return [t for t in (self.rec.trace if self.rec else None, self.kept) if t is not None]
+        return [t for t in (self.rec.trace if self.rec else None, self.kept, self.look) if t is not None]
 
     def interrupted(self, why: str) -> None:
         """The batch stopped early: the recording says why and stays valid."""
@@ -67,6 +69,8 @@ class BatchOutputs:
                 kept_trace(self.job.out, cfg.record.replicates[0]),
                 lambda tmp: np.savez(tmp, **self.kept.arrays()),
             )
+        if self.look:
+            quicklook.save_part(self.job.out, self.indices, self.look)
 
 
 def _kept_trace(cfg, indices, out):

@@ -75,7 +75,7 @@ LAYERS = {
     },
     "simulation": {"autopilot", "loop", "integrator", "monitor", "metrics", "tracing"},
     "assembly": {"config", "build", "validation", "files", "manifest", "catalog", "montecarlo", "progress"},
-    "outputs": {"tables", "aggregation", "drawing", "recording", "outputs", "comparison"},
+    "outputs": {"tables", "aggregation", "drawing", "recording", "quicklook", "outputs", "comparison"},
     "running": {"app", "cli", "api", "callbacks", "launching", "slurm", "__init__", "__main__"},
 }  # fmt: skip
 HYDRA_FREE = ("base", "models", "simulation")
