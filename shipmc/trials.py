@@ -51,6 +51,7 @@ from __future__ import annotations
 import os
 import stat
 from dataclasses import dataclass, replace
+from functools import cached_property
 from pathlib import Path
 
 import numpy as np
@@ -112,7 +113,7 @@ class Trial:
     def dt(self) -> float:
         return float(self.t[1] - self.t[0])
 
-    @property
+    @cached_property
     def held(self) -> np.ndarray:
         """Samples where the rudder is held (its range over 3 s below 0.5 deg) away from zero
         (beyond 2 deg): a trial's orders, not a helmsman's steering."""
@@ -129,9 +130,11 @@ class Trial:
             raise ConfigError(f"trial {self.name}: the rudder is never held beyond 2 deg; allowed: a turn or a zig-zag")
         return float(np.median(np.abs(self.delta[h])))
 
+    @cached_property
     def _orders(self) -> list[int]:
         """Index of each order: the rudder half-way to a hold at >= 0.8 A of a new sign (looked for
-        up to 3 s before the hold)."""
+        up to 3 s before the hold).  Found once per trial (the kind, execute, end and reversals all
+        read it; a trial's arrays are not changed after it is made: ``window`` makes a new one)."""
         A, d = self.amplitude, self.delta
         big = np.nonzero(self.held & (np.abs(d) >= 0.8 * A))[0]
         starts = [big[0]] + [b for a, b in zip(big[:-1], big[1:]) if np.sign(d[a]) != np.sign(d[b])]
@@ -147,7 +150,7 @@ class Trial:
     @property
     def execute(self) -> int:
         """Index of the execute: the first order (the module docstring)."""
-        return self._orders()[0]
+        return self._orders[0]
 
     @property
     def end(self) -> int:
@@ -161,7 +164,8 @@ class Trial:
     @property
     def reversals(self) -> list[int]:
         """Indices of the rudder's reversals after the execute, up to the end (a zig-zag's; none for a turn)."""
-        return [i for i in self._orders()[1:] if i < self.end]
+        end = self.end
+        return [i for i in self._orders[1:] if i < end]
 
     @property
     def kind(self) -> str:

@@ -499,3 +499,16 @@ def test_the_trials_pipeline_on_ordinary_folders_says_what_is_wrong(tmp_path, ca
     with pytest.raises(SystemExit) as e:
         pipeline.main([str(folder), "--out", str(tmp_path / "out")])
     assert e.value.code == 2 and "1 zig-zag among 1 trials; allowed: two or more" in capsys.readouterr().err
+
+
+def test_a_long_zigzag_has_every_reversal_found_once_each():
+    """A 10/10 zig-zag of 200 reversals over 1e5 samples (at 0.1 s): every order found, once (the
+    orders are looked for once per trial, not again for each reversal: that was quadratic)."""
+    n = 100_000
+    t = np.arange(n) * 0.1
+    delta = np.deg2rad(10.0) * np.where(np.sin(2 * np.pi * t / 100.0) >= 0, 1.0, -1.0)
+    z = np.zeros(n)
+    tr = trials.Trial("synthetic", t, z, z, z, z + 5.0, z, z, delta)
+    assert tr.kind == "zigzag" and tr.execute == 0 and tr.side == 1.0
+    flips = np.flatnonzero(np.diff(np.sign(delta)) != 0) + 1
+    assert tr.reversals == list(flips)  # the step itself: half-way to the new hold
