@@ -30,3 +30,9 @@ class ArgumentParser(argparse.ArgumentParser):
                     hints.append(f"{arg}: did you mean {near[0]}?")
             message += f" ({'; '.join(hints)})" if hints else ""
         self.exit(2, f"error: {self.prog}: {message} (--help lists the flags)\n")
+
+
+def refuse(message: str):
+    """An input a pipeline cannot use: ``error: MESSAGE`` on one line, exit 2."""
+    print(f"error: {message}", file=sys.stderr)
+    raise SystemExit(2)

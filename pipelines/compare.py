@@ -31,7 +31,7 @@ import numpy as np
 import pandas as pd
 
 from pipelines import tune
-from pipelines.args import ArgumentParser
+from pipelines.args import ArgumentParser, refuse
 from pipelines.common import COLOURS, LABELS, PAGE, cfg_of, figure, run_cells, save
 from pipelines.tune import CONTROLLERS, PRESETS, ROOT
 from shipmc import aggregation, api, files, hydro
@@ -357,7 +357,9 @@ def main(argv=None) -> None:
         args.fronts = ROOT / "results" / "tune" / sub / "fronts.csv"
     ctrls = tuned(presets)
     if not ctrls:
-        raise SystemExit(f"error: no tuned presets in {presets}: run python -m pipelines.tune first")
+        refuse(f"no tuned presets in {presets}: run python -m pipelines.tune first")
+    if not args.fronts.is_file():  # before any simulation: the finding and the figure read it
+        refuse(f"--fronts {args.fronts}: no such file; allowed: a tuning's fronts.csv (pipelines.tune writes it)")
     missing = [c for c in CONTROLLERS if c not in ctrls]
     if missing:  # said here and in the finding, never left out silently
         print(f"note: no tuned preset for {', '.join(missing)} in {presets}: left out of the comparison", flush=True)
@@ -371,7 +373,7 @@ def main(argv=None) -> None:
     paired = aggregation.paired_comparisons(rep, ["cell", "controller"])
     paired.to_csv(args.out / files.PAIRED, index=False)
     (args.out / "table.md").write_text(table_md(table))
-    fronts = pd.read_csv(args.fronts) if args.fronts.exists() else pd.DataFrame(columns=["controller", "n_diverged"])
+    fronts = pd.read_csv(args.fronts)
     default_cell = f"Hs 3 m, {DEFAULT_CHI:g} deg"
     title = "Tuned alike: held-out fronts; stars: the tuned points on the comparison's seeds (Hs 3 m, 135 deg)"
     tune.figure_fronts(fronts, table[table.cell == default_cell], args.out / "fig_fronts", title)

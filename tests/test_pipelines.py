@@ -214,6 +214,20 @@ def test_compare_pipeline_runs_the_tuning_it_is_given(tmp_path):
     assert "--tuning notch" in text and "results/tune/notch/tuning.md" in text and "no tuned preset" in text
 
 
+def test_compare_without_a_tunings_fronts_refuses_before_simulating(tmp_path):
+    missing = tmp_path / "nowhere" / "fronts.csv"
+    p = subprocess.run(
+        [sys.executable, "-m", "pipelines.compare", "--quick", "--fronts", str(missing), "--out", str(tmp_path / "c")],
+        cwd=ROOT, capture_output=True, text=True, timeout=60,
+    )  # fmt: skip
+    assert (
+        p.returncode == 2
+        and p.stderr
+        == f"error: --fronts {missing}: no such file; allowed: a tuning's fronts.csv (pipelines.tune writes it)\n"
+    )
+    assert "comparing" not in p.stdout and not (tmp_path / "c").exists()  # nothing ran, nothing written
+
+
 def test_the_benchmarks_scalar_baseline_is_the_same_closed_loop():
     """pipelines.bench's solve_ivp baseline is written without shipmc's code (plain floats): its
     metrics must be shipmc's to within the step error of shipmc at dt = 0.1 s (0.2 %, the accuracy
