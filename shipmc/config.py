@@ -158,8 +158,10 @@ class WavesConf:
     chi_deg: A[float, finite("deg")] = 45.0  # encounter angle (0 following, 180 head seas)
     spectrum: Any = MISSING  # group waves/spectrum: pm | jonswap | ittc (a _target_ node), or a name
     n_components: A[int, between(0, 4096)] = 64  # 4096: about 100 MB per 1024 replicates
-    f_lo: A[float, positive(note="x omega_p")] = 0.5
-    f_hi: A[float, positive(note="x omega_p")] = 5.0
+    # the components' band in multiples of the peak frequency: a spectrum of the forms here holds
+    # under 1e-4 of its energy below 0.5 omega_p and beyond 20 omega_p there is none a ship answers to
+    f_lo: A[float, between(0.05, 1, "x omega_p", hi_open=True)] = 0.5
+    f_hi: A[float, between(1, 20, "x omega_p", lo_open=True)] = 5.0
     # a calibrated sea, the waves acting as a yaw forcing: equivalent_rudder | froude_krylov |
     # mean_drift | none, or a _target_ node (contracts.YawModel); none where waves.sea is set
     yaw_model: Any = "equivalent_rudder"

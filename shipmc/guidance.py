@@ -55,7 +55,7 @@ class LOSGuidance:
 
     n_states = 0
 
-    def __init__(self, lookahead: A[float, positive("m")] = 500.0):
+    def __init__(self, lookahead: A[float, between(1, 1e5, "m")] = 500.0):
         self.lookahead = lookahead
 
     def init(self, sig):

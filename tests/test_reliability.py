@@ -863,6 +863,9 @@ def test_no_value_inside_a_declared_range_breaks_the_model(base, keys):
     "override, says",
     [
         ("controller.c1=-1", "controller.c1=-1.0 is out of range: allowed (0, 10] 1/s"),
+        ("waves.f_hi=1e300", "waves.f_hi=1e+300 is out of range: allowed (1, 20] x omega_p"),
+        ("waves.f_lo=1e-300", "waves.f_lo=1e-300 is out of range: allowed [0.05, 1) x omega_p"),
+        ("guidance=los guidance.lookahead=1e-300", "guidance.lookahead=1e-300 is out of range: allowed [1, 100000] m"),
         ("controller.m_over_n=1.5", "controller.m_over_n=1.5 is out of range: allowed (0, 1)"),
         ("guidance.l2=0", "guidance.l2=0.0"),
         ("controller=pid controller.zeta=0", "controller.zeta=0.0"),
