@@ -23,6 +23,7 @@ shipmc.errors.ConfigError: waves.Hs=-2.0 is out of range: allowed [0, 20] m (0 =
 from __future__ import annotations
 
 import itertools
+import logging
 import typing
 from collections.abc import Mapping, Sequence
 from pathlib import Path
@@ -40,6 +41,8 @@ from .tracing import Trace
 from .validation import refuse_renamed
 from .wavefilter import KalmanWaveFilter, heading_response
 from .waves import encounter_frequency
+
+log = logging.getLogger("shipmc")
 
 
 def compose(overrides: Sequence[str] = ()) -> DictConfig:
@@ -222,14 +225,21 @@ def replay(
     (``ship.A_L``, ``A_F``, ``x_AL``, ``windage``: Blendermann's loads, ``shipmc.windload``).
     ``trial``: a path or a :func:`read_trial` result.  Returns the simulated samples (t [s], x, y
     [m], psi [rad], r [rad/s], delta [rad], u, v [m/s]) with ``attrs["comparison"]``: measured
-    against simulated (``shipmc.trials.compare``: RMS errors and the trial's indices)."""
+    against simulated (``shipmc.trials.compare``: RMS errors and the trial's indices), and
+    ``attrs["filled_in"]``: what the replay took from the config, not the record (each also a
+    warning on the ``shipmc`` logger; ``shipmc.trials.filled_in``)."""
     tr = trial if isinstance(trial, trials.Trial) else trials.read(trial)
     cfg = _config(run)
     i0 = trials.replay_start(tr) if start is None else start
     windage = build.windage(cfg.ship) if wind else None
-    sim = trials.replay(build.make_truth(cfg.ship), tr, start=i0, servo=servo, windage=windage)
+    truth = build.make_truth(cfg.ship)
+    said = trials.filled_in(truth, tr, i0)
+    for line in said:
+        log.warning("replay of %s: %s", tr.name, line)
+    sim = trials.replay(truth, tr, start=i0, servo=servo, windage=windage)
     out = pd.DataFrame({k: sim[k][:, 0] for k in ("t", "x", "y", "psi", "r", "delta", "u", "v")})
     out.attrs["comparison"] = trials.compare(tr, sim, i0)
+    out.attrs["filled_in"] = said
     return out
 
 

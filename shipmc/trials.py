@@ -134,7 +134,7 @@ class Trial:
     def _orders(self) -> list[int]:
         """Index of each order: the rudder half-way to a hold at >= 0.8 A of a new sign (looked for
         up to 3 s before the hold).  Found once per trial (the kind, execute, end and reversals all
-        read it; a trial's arrays are not changed after it is made: ``window`` makes a new one)."""
+        read it; a trial's rudder record is not changed after it is made: ``window`` makes a new one)."""
         A, d = self.amplitude, self.delta
         big = np.nonzero(self.held & (np.abs(d) >= 0.8 * A))[0]
         starts = [big[0]] + [b for a, b in zip(big[:-1], big[1:]) if np.sign(d[a]) != np.sign(d[b])]
@@ -312,6 +312,19 @@ def from_trace(name: str, tr: dict, j: int = 0, n=None) -> Trial:
 def replay_start(trial: Trial) -> int:
     """Index where a replay starts by default: :data:`LEAD` before the execute."""
     return max(trial.execute - int(round(LEAD / trial.dt)), 0)
+
+
+def filled_in(truth: Truth, trial: Trial, start: int) -> list[str]:
+    """What a replay of ``trial`` through ``truth`` takes from the config, not from the record: the
+    propeller rate of a plant with a propeller where the record has none, the speed of a yaw-only
+    plant (its kinematics run at the ship's U, whatever the record's speed)."""
+    said = []
+    if hasattr(truth.plant, "n") and trial.n is None:
+        said.append(f"propeller rate: the plant's n = {truth.plant.n:g} rps (the record has none)")
+    if not truth.ip:
+        u = float(np.hypot(trial.u[start], trial.v[start]))
+        said.append(f"speed: the config's U = {truth.ship.U:g} m/s, yaw-only plant (the record's is {u:.3g} m/s)")
+    return said
 
 
 def replay(

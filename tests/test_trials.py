@@ -59,6 +59,20 @@ def test_the_api_replays_a_trial_file_through_the_configured_plant(tmp_path):
     assert np.all(np.isfinite(slow.u)) and slow.u.iloc[-1] < 0.5 * df.u.iloc[-1]
 
 
+def test_a_replay_says_what_it_takes_from_the_config_not_the_record(tmp_path, caplog):
+    rec = _recorded_zigzag("mariner")  # a yaw-only plant: its kinematics run at the ship's U
+    with caplog.at_level("WARNING", logger="shipmc"):
+        df = shipmc.replay(rec, ["ship=mariner"], start=0)
+    said = df.attrs["filled_in"]
+    assert len(said) == 1 and said[0].startswith("speed: the config's U = ") and "yaw-only plant" in said[0]
+    assert [r.getMessage() for r in caplog.records] == [f"replay of zz: {said[0]}"]
+    kvlcc2 = _truth("ship=kvlcc2")  # a plant with a propeller, a record without its rate
+    kv = trials.from_trace("kv", manoeuvres.zigzag(kvlcc2, 0.17, 0.17, dt=0.5, reversals=2)["trace"])
+    assert trials.filled_in(kvlcc2, kv, 0) == [
+        f"propeller rate: the plant's n = {kvlcc2.plant.n:g} rps (the record has none)"
+    ]
+
+
 def test_the_frt_ds_esso_format_is_read_and_its_padding_dropped(tmp_path):
     rec = _recorded_zigzag("mariner")
     rec.n = np.full_like(rec.t, 1.75)
