@@ -320,6 +320,10 @@ def command(args) -> str:
     parts = ["python -m pipelines.tune"]
     if list(args.controllers) != list(CONTROLLERS):
         parts.append("--controllers " + " ".join(args.controllers))
+    default = parse_args([])
+    for name in ("population", "generations", "runs", "train_seed", "heldout_runs", "heldout_seed", "budget", "seed"):
+        if getattr(args, name) != getattr(default, name):  # what the search ran with, --quick expanded
+            parts.append(f"--{name.replace('_', '-')} {getattr(args, name):g}")
     for flag, path, default in (("--out", args.out, ROOT / "results" / "tune"), ("--presets", args.presets, PRESETS)):
         path = Path(path).resolve()
         if path != default:

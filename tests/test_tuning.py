@@ -2,6 +2,8 @@
 batch, Pareto fronts, the selection rule, presets, determinism and resumption."""
 
 import re
+import subprocess
+import sys
 import typing
 
 import numpy as np
@@ -264,3 +266,38 @@ def test_a_second_tuning_into_the_same_folder_and_a_missing_report_are_one_line(
     assert "another shipmc is writing there" in capsys.readouterr().err
     assert tune.run(["--from-csv", "--out", str(tmp_path)]) == 2
     assert "has no trials.csv, fronts.csv, selected.csv" in capsys.readouterr().err
+
+
+def test_the_search_spread_is_each_controllers_range_and_std_over_the_searches():
+    from pipelines import searches
+
+    frames = {
+        s: pd.DataFrame(
+            {"controller": ["a", "b"], "xte_rms_m": [4.0 + s, 5.0], "rudder_travel_deg": [300.0, 350 + 10 * s]}
+        )
+        for s in (0, 1, 2)
+    }
+    t = searches.spread(frames)
+    a = t[(t.controller == "a") & (t.row == "spread")].iloc[0]
+    b = t[(t.controller == "b") & (t.row == "std")].iloc[0]
+    assert a.xte_rms_m == 2.0 and a.rudder_travel_deg == 0.0 and a.search_seed == 3
+    assert b.xte_rms_m == 0.0 and b.rudder_travel_deg == pytest.approx(10.0)  # std of 350, 360, 370
+    assert len(t[t.row == "search"]) == 6
+
+
+@pytest.mark.slow
+def test_the_searches_rerun_the_tuning_with_only_the_seed_changed(tmp_path):
+    base, out = tmp_path / "base", tmp_path / "searches"
+    quick = ["--quick", "--controllers", "pid"]
+    for argv in (
+        ["pipelines.tune", *quick, "--out", str(base), "--presets", str(base / "presets")],
+        ["pipelines.searches", "--seeds", "3", "--base", str(base), "--out", str(out), "--", *quick],
+    ):
+        p = subprocess.run([sys.executable, "-m", *argv], cwd=tune.ROOT, capture_output=True, text=True, timeout=600)
+        assert p.returncode == 0, p.stderr[-2000:]
+    t = pd.read_csv(out / "spread.csv")
+    assert set(t.search_seed[t.row == "search"]) == {0, 3}
+    again = pd.read_csv(out / "seed_3" / "selected.csv")
+    assert t[(t.row == "search") & (t.search_seed == 3)].xte_rms_m.iloc[0] == again.xte_rms_m.iloc[0]
+    assert "seed 3" in (out / "seed_3" / "tuning.md").read_text()
+    assert (out / "seed_3" / "presets" / "pid.yaml").exists()  # its presets beside it, conf/tuned/ untouched
