@@ -49,7 +49,7 @@ from omegaconf import OmegaConf
 
 from pipelines.args import ArgumentParser
 from pipelines.common import PAGE, cfg_of, figure, save
-from shipmc import api, mmgfit
+from shipmc import api, mmgfit, openloop
 from shipmc import manoeuvres as mv
 from shipmc import trials as tl
 from shipmc.build import make_truth, windage
@@ -165,7 +165,7 @@ def replay_all(
     Returns the rows, the traces and the (trial, plant) replays that could not run."""
     rows, traces, skipped = [], {}, []
     for tr in trials:
-        i0 = tl.replay_start(tr)
+        i0 = openloop.replay_start(tr)
         U = float(np.hypot(tr.u[i0 : tr.end], tr.v[i0 : tr.end]).mean())
         K, T, d0 = design(ident, tr.name if tr.kind == "zigzag" else None)
         # the identified model's neutral rudder: the plant sees delta - delta_0
@@ -186,13 +186,13 @@ def replay_all(
                 truth = make_truth(c)
                 if blow and not truth.ip:
                     continue  # a yaw-only plant takes no wind: its row is the no-wind one
-                sim = tl.replay(truth, given, start=i0, windage=windage(c) if blow else None)
+                sim = openloop.replay(truth, given, start=i0, windage=windage(c) if blow else None)
             except ConfigError as e:
                 print(f"{tr.name} on {name}: {e}", file=sys.stderr)
                 skipped.append((tr.name, name))
                 continue
             traces[tr.name, name] = sim
-            row = {"trial": tr.name, "plant": name, "U_m_s": U} | tl.compare(tr, sim, i0)
+            row = {"trial": tr.name, "plant": name, "U_m_s": U} | openloop.compare(tr, sim, i0)
             drift = mv.max_drift_deg(sim) if np.all(np.isfinite(sim["v"])) else np.inf
             row["max_drift_deg_simulated"] = drift
             row["diverged"] = bool(drift > DRIFT_MAX)
@@ -202,7 +202,7 @@ def replay_all(
 
 def fig_trial(tr: tl.Trial, traces: dict, out: Path) -> None:
     fig, (a, b) = figure(PAGE, 2.6, ncols=2)
-    i0 = tl.replay_start(tr)
+    i0 = openloop.replay_start(tr)
     sl = slice(i0, tr.end)
     a.plot(tr.t[sl], np.rad2deg(tr.psi[sl]), "k", label="measured")
     b.plot(tr.y[sl], tr.x[sl], "k", label="measured")

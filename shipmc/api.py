@@ -32,7 +32,7 @@ import numpy as np
 import pandas as pd
 from omegaconf import DictConfig, OmegaConf
 
-from . import app, build, cli, comparison, manoeuvres, mmgfit, montecarlo, osaka, sea, trials, validation
+from . import app, build, cli, comparison, manoeuvres, mmgfit, montecarlo, openloop, osaka, sea, trials, validation
 from .batchmath import wrap
 from .errors import ConfigError
 from .outputs import JobOutputs
@@ -225,20 +225,20 @@ def replay(
     (``ship.A_L``, ``A_F``, ``x_AL``, ``windage``: Blendermann's loads, ``shipmc.windload``).
     ``trial``: a path or a :func:`read_trial` result.  Returns the simulated samples (t [s], x, y
     [m], psi [rad], r [rad/s], delta [rad], u, v [m/s]) with ``attrs["comparison"]``: measured
-    against simulated (``shipmc.trials.compare``: RMS errors and the trial's indices), and
+    against simulated (``shipmc.openloop.compare``: RMS errors and the trial's indices), and
     ``attrs["filled_in"]``: what the replay took from the config, not the record (each also a
-    warning on the ``shipmc`` logger; ``shipmc.trials.filled_in``)."""
+    warning on the ``shipmc`` logger; ``shipmc.openloop.filled_in``)."""
     tr = trial if isinstance(trial, trials.Trial) else trials.read(trial)
     cfg = _config(run)
-    i0 = trials.replay_start(tr) if start is None else start
+    i0 = openloop.replay_start(tr) if start is None else start
     windage = build.windage(cfg.ship) if wind else None
     truth = build.make_truth(cfg.ship)
-    said = trials.filled_in(truth, tr, i0)
+    said = openloop.filled_in(truth, tr, i0)
     for line in said:
         log.warning("replay of %s: %s", tr.name, line)
-    sim = trials.replay(truth, tr, start=i0, servo=servo, windage=windage)
+    sim = openloop.replay(truth, tr, start=i0, servo=servo, windage=windage)
     out = pd.DataFrame({k: sim[k][:, 0] for k in ("t", "x", "y", "psi", "r", "delta", "u", "v")})
-    out.attrs["comparison"] = trials.compare(tr, sim, i0)
+    out.attrs["comparison"] = openloop.compare(tr, sim, i0)
     out.attrs["filled_in"] = said
     return out
 
@@ -269,7 +269,7 @@ def identify(trial, length: float, cubic: bool = False, scheduled: bool = False,
     [m] the ship's L for the non-dimensional K' = K L/U, T' = T U/L (reported with the trial's mean
     speed U); ``scheduled``: the model scaled with the trial's measured speed at every step."""
     tr = trial if isinstance(trial, trials.Trial) else trials.read(trial)
-    w = tr.window(trials.replay_start(tr), tr.end)
+    w = tr.window(openloop.replay_start(tr), tr.end)
     U = np.hypot(w.u, w.v)
     Um = float(U.mean())
     kw = {"U": U, "L": length} if scheduled else {}

@@ -302,8 +302,7 @@ class MetricsConf:
     # (build.steady_after); a set value must leave the last tenth of the run at least
     steady_after: A[float | None, nonneg("s", "or null: min(300 s, sim.duration / 2)")] = None
     reversal_deadband_deg: A[float, nonneg("deg")] = 0.1
-    # time not scored at the start (the sea's build-up and the start-up transient, shipmc/metrics.py);
-    # null: min(150 s, sim.duration / 4); start=offset and scenario=paper score from 0
+    # time not scored at the start (the sea's build-up, the start-up; shipmc/metrics.py)
     run_in: A[float | None, nonneg("s", "or null: min(150 s, sim.duration / 4)")] = None
 
 
@@ -319,9 +318,7 @@ class RecordConf:
     # a sweep: one recording (compare*.rrd in the sweep folder) of replicates[0] of every controller,
     # on the same sea, on one map and one set of plots
     compare: bool = False
-    # the job's quick-look figure (quicklook.png, shipmc/quicklook.py) of replicates[0] and the
-    # ensemble of the first 64, from what the job integrated
-    quicklook: bool = True
+    quicklook: bool = True  # the job's figure, quicklook.png, from what it integrated (shipmc/quicklook.py)
 
 
 @dataclass

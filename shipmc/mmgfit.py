@@ -1,7 +1,7 @@
 r"""MMG coefficients identified from measured free-running trials (system identification).
 
 A few coefficients theta of an MMG set (``shipmc/mmg.py``; by default the hull's linear and
-cross-flow terms) are fitted so that the trials' replays (``shipmc.trials.replay``: the measured
+cross-flow terms) are fitted so that the trials' replays (``shipmc.openloop.replay``: the measured
 rudder, propeller rate and wind, open loop from the measured state) follow the records::
 
     min_theta  sum_i (1 / n_i) sum_k [ (psi_sim - psi)^2 + (beta_sim - beta)^2 ]_ik ,   lo <= theta <= hi
@@ -30,7 +30,7 @@ from dataclasses import replace
 import numpy as np
 from scipy.optimize import least_squares
 
-from . import trials as tl
+from . import openloop
 from .mmg import MMG, MMGParams
 from .vessel import Ship, Truth
 
@@ -49,8 +49,8 @@ def residuals(ship: Ship, params: MMGParams, names, thetas: np.ndarray, records,
     truth = Truth(ship, plant.bind(ship.perturbed(ones, ones, ones)))
     out = []
     for rec in records:
-        i0 = tl.replay_start(rec)
-        tr = tl.replay(truth, rec, start=i0, windage=windage, N=B)
+        i0 = openloop.replay_start(rec)
+        tr = openloop.replay(truth, rec, start=i0, windage=windage, N=B)
         w = rec.window(i0, i0 + tr["t"].shape[0])
         k = slice(None, None, max(int(round(SAMPLE / w.dt)), 1))
         d_psi = tr["psi"][k] - w.psi[k, None]

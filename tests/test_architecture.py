@@ -71,7 +71,8 @@ LAYERS = {
     "base": {"batchmath", "errors", "ranges", "contracts", "labels"},
     "models": {
         "vessel", "clarke", "mmg", "hydro", "waves", "sea", "wind", "windload", "forcing", "tracks", "guidance",
-        "controllers", "observer", "sensors", "wavefilter", "navigation", "osaka", "manoeuvres", "trials", "mmgfit",
+        "controllers", "observer", "sensors", "wavefilter", "navigation", "osaka", "manoeuvres", "trials", "openloop",
+        "mmgfit",
     },
     "simulation": {"autopilot", "loop", "integrator", "monitor", "metrics", "tracing"},
     "assembly": {"config", "build", "validation", "files", "manifest", "catalog", "montecarlo", "progress"},

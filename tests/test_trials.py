@@ -11,7 +11,7 @@ import pytest
 from omegaconf import OmegaConf
 
 import shipmc
-from shipmc import api, build, manoeuvres, trials
+from shipmc import api, build, manoeuvres, openloop, trials
 from shipmc.errors import ConfigError
 
 ESSO = trials.data_dir() / "esso_osaka"
@@ -38,8 +38,8 @@ def test_a_simulated_zigzag_written_read_and_replayed_gives_itself_back(tmp_path
     for lag in (0, 1):  # a negative control: the rudder one sample late must show
         given = rec.window(0, len(rec.t))
         given.delta = np.concatenate([rec.delta[:1]] * lag + [rec.delta[: len(rec.delta) - lag]])
-        sim = trials.replay(_truth(f"ship={ship}"), given, start=0)
-        errors[lag] = trials.compare(rec, sim, 0)
+        sim = openloop.replay(_truth(f"ship={ship}"), given, start=0)
+        errors[lag] = openloop.compare(rec, sim, 0)
     over = [k for k in errors[0] if k.startswith("overshoot") and k.endswith("_error")]
     assert len(over) >= 4
     assert errors[0]["heading_rms_deg"] < 0.02 and max(abs(errors[0][k]) for k in over) < 0.02
@@ -68,7 +68,7 @@ def test_a_replay_says_what_it_takes_from_the_config_not_the_record(tmp_path, ca
     assert [r.getMessage() for r in caplog.records] == [f"replay of zz: {said[0]}"]
     kvlcc2 = _truth("ship=kvlcc2")  # a plant with a propeller, a record without its rate
     kv = trials.from_trace("kv", manoeuvres.zigzag(kvlcc2, 0.17, 0.17, dt=0.5, reversals=2)["trace"])
-    assert trials.filled_in(kvlcc2, kv, 0) == [
+    assert openloop.filled_in(kvlcc2, kv, 0) == [
         f"propeller rate: the plant's n = {kvlcc2.plant.n:g} rps (the record has none)"
     ]
 
@@ -338,8 +338,10 @@ def test_a_replay_feels_the_measured_wind_and_the_true_wind_is_rebuilt_from_the_
     rel.wind_true_speed = rel.wind_true_dir = None
     rel.wind_speed, rel.wind_dir = np.hypot(ax, ay), np.arctan2(-ay, -ax)
     assert np.allclose(np.array(rel.air_velocity()), np.array(air), atol=1e-9)
-    still = trials.replay(_truth("ship=kvlcc2"), rec, start=0)
-    blown = trials.replay(_truth("ship=kvlcc2"), rec, start=0, windage=build.windage(api.compose(["ship=kvlcc2"]).ship))
+    still = openloop.replay(_truth("ship=kvlcc2"), rec, start=0)
+    blown = openloop.replay(
+        _truth("ship=kvlcc2"), rec, start=0, windage=build.windage(api.compose(["ship=kvlcc2"]).ship)
+    )
     # set to leeward (west) at first; later the hull's sway moment turns it (no helmsman here)
     assert np.abs(still["v"]).max() < 1e-9 and blown["v"][50, 0] < -0.1 and blown["y"][50, 0] < -1.0
 
