@@ -135,9 +135,9 @@ def run_job(cfg: DictConfig, out: Path, label: str = "", overrides=(), controlle
         manifest.write(out, text, overrides, len(df))
         summary = aggregation.summarise(df)
         files.write_csv(summary, out / files.SUMMARY)
+        elapsed = time.perf_counter() - t0  # the simulation and its results, not the figure
         name = controller or cfg.controller._target_.rsplit(".", 1)[-1]
         look = _quick_look(cfg, out, df, f"{labels.label(name, cfg.controller._target_)} on {cfg.ship.name.upper()}")
-    elapsed = time.perf_counter() - t0
     show = summary[summary.metric.isin(aggregation.HEADLINE)].set_index("metric")
     n_ok, n_div = int(show.n_ok.iloc[0]), int(show.n_diverged.iloc[0])
     print(

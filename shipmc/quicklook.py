@@ -6,7 +6,8 @@ metrics are written the job draws ``quicklook.png`` from the parts (:func:`draw`
 ``record.quicklook=false`` (and ``record=none``) draws none.  Its four panels, each with the run-in
 the metrics do not score shaded grey (``metrics.run_in``):
 
-- the track and the path of the job's first recorded replicate (``record.replicates[0]``, else 0);
+- the track and the path of the job's first recorded replicate (``record.replicates[0]``, else 0),
+  east stretched so that a few metres off the track show;
 - its cross-track error over the ensemble's 5-95 % band and median; a replicate that diverged is
   marked with a red x where it did, and counted in the panel's title;
 - its heading: the true low-frequency heading, the compass (``psi_meas``, with the WF yaw and the
@@ -92,15 +93,15 @@ def panels(axes, cfg, a: dict, track) -> None:
     deg = np.rad2deg
     tx, ty = track.curve(np.linspace(np.nanmin(a["sigma"]), np.nanmax(a["sigma"]), 1000))[:2]
     path.plot(ty, tx, "k--", lw=0.8, label="track")
-    path.plot(a["y"], a["x"], color="C0", label="ship")
-    path.set(xlabel="east y [m]", ylabel="north x [m]")
-    path.set_aspect("equal", adjustable="datalim")
+    path.plot(a["y"], a["x"], color="C0", lw=0.9, label="ship")
+    # not to scale: on an equal-aspect map of a track kilometres long a 25 m error is a line's width
+    path.set(xlabel="east y [m] (stretched: not to scale)", ylabel="north x [m]")
     path.legend(loc="best", fontsize=7)
     xte.plot(a["t"], a["dy"], color="C0", label="cross-track error")
     xte.set(xlabel="t [s]", ylabel="cross-track error [m]")
-    for name, style, lab in (
-        ("psi_meas", dict(color="0.6", lw=0.5), "compass"),
-        ("psi", dict(color="C0"), "true (low-frequency)"),
+    for name, style, lab in (  # the compass over the true heading: its WF yaw and error show
+        ("psi", dict(color="C0", lw=1.4), "true (low-frequency)"),
+        ("psi_meas", dict(color="0.35", lw=0.4), "compass"),
         ("psi_hat", dict(color="C1", lw=0.8), "filtered"),
         ("psi_d", dict(color="k", ls="--", lw=0.8), "desired"),
     ):
