@@ -27,6 +27,7 @@ def test_the_walk_through(tmp_path):
     env = {
         **os.environ,
         "EXAMPLE": str(example),
+        "SHIPMC": str(ROOT),
         "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ.get('PATH', '')}",
     }
     # one shell session, as a user types them one after the other

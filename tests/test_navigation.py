@@ -172,11 +172,13 @@ def test_a_backlash_deadband_moves_the_order_only_as_far_as_the_command_pushes_i
 
 @pytest.mark.slow
 def test_the_yaw_deadband_trades_tracking_for_rudder_activity():
-    base = ["waves.Hs=0", "mc.runs=4", "sim.duration=300"]
+    # ideal sensors: with the marine ones the GNSS's slow error sets the calm cross-track error
+    base = ["waves.Hs=0", "mc.runs=4", "sim.duration=300", "sensors=ideal"]
     off = shipmc.simulate(base).mean(numeric_only=True)
     on = shipmc.simulate([*base, "autopilot.yaw_deadband_deg=2"]).mean(numeric_only=True)
     assert on.xte_rms_m > off.xte_rms_m  # the heading wanders inside the band
     assert on.heading_err_rms_deg > off.heading_err_rms_deg
+    assert on.rudder_travel_deg < off.rudder_travel_deg  # for less rudder (0.47 m for 3.3 deg, 0.17 m for 5.7)
 
 
 def test_drift_sway_has_clarkes_inertia_and_damping():
@@ -226,7 +228,10 @@ def test_drift_with_inertia_keeps_the_mean_and_moves_the_variance_below_the_sway
             P_lo, P_wf, P_all = P_lo + P[(w > 0) & (w < 0.05)].sum(), P_wf + P[w > 0.5].sum(), P_all + P.sum()
         low[inertia], wf[inertia] = P_lo / P_all, P_wf
     assert wf[True] < wf[False] / (1 + (0.5 * T_v) ** 2)
-    assert low[True] > 0.55 > low[False]  # measured 0.69 and about 0.35
+    # most of what is left is slow, and more of it than without the lag: measured 0.91 and 0.57 (the
+    # quasi-static drift's slow share is the sinusoid's heading swing moving the mean drift, which
+    # the tuned gains set: 0.35 with those of 2231687; 0.24 and 0.86 on a straight course)
+    assert low[True] > 0.55 and low[True] > low[False] + 0.2
 
 
 @pytest.mark.parametrize(

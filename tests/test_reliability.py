@@ -395,14 +395,17 @@ def test_a_signal_stops_a_job_at_once_and_cleanly(tmp_path, sig, workers):
 def test_a_signal_during_start_up_is_one_line(tmp_path, sig):
     """Ctrl-C or SIGTERM while Python still imports numpy, pandas and Hydra: one line, not a
     traceback through the import machinery."""
-    p = subprocess.Popen(
-        [sys.executable, "-m", "shipmc", "mc.runs=2", f"hydra.run.dir={tmp_path / 'job'}"],
-        cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True,
-        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
-    )  # fmt: skip
-    time.sleep(0.3)  # importing: the first import of pandas alone takes longer
-    p.send_signal(sig)
-    _, err = p.communicate(timeout=60)
+    for delay in (0.3, 0.6, 1.0):  # importing: the first import of pandas alone takes longer
+        p = subprocess.Popen(
+            [sys.executable, "-m", "shipmc", "mc.runs=2", f"hydra.run.dir={tmp_path / 'job'}"],
+            cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True,
+            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
+        )  # fmt: skip
+        time.sleep(delay)
+        p.send_signal(sig)
+        _, err = p.communicate(timeout=60)
+        if p.returncode != -sig:  # -sig: killed before the interpreter had set any handler (a loaded machine)
+            break
     assert p.returncode == 128 + sig and err.strip().splitlines() == [
         f"interrupted ({sig.name}) while starting: no job ran"
     ], err[-2000:]
@@ -540,9 +543,11 @@ def test_the_memory_estimate_bounds_the_measured_peak():
     from shipmc import app
 
     over = ["mc.runs=4096", "mc.batch=4096", "mc.workers=1", "waves.n_components=256", "sim.duration=10", "record=none"]
+    # VmHWM: this process's own peak; ru_maxrss after fork and exec reports the forking process's
+    # size if it was larger (a long-running xdist worker of 843 MB made this test fail)
     script = (
-        "import resource, sys, shipmc; shipmc.simulate(sys.argv[1:]); "
-        "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024)"
+        "import sys, shipmc; shipmc.simulate(sys.argv[1:]); "
+        "print(next(int(l.split()[1]) * 1024 for l in open('/proc/self/status') if l.startswith('VmHWM:')))"
     )
     p = subprocess.run([sys.executable, "-c", script, *over], cwd=ROOT, capture_output=True, text=True, timeout=300)
     peak = int(p.stdout.split()[-1])
