@@ -2,7 +2,7 @@
 # Objective: mean cross-track RMS and rudder travel, 16 replicates of mc.seed=1000;
 # any divergence infeasible; NSGA-II, 16 x 8 trials, seed 0; search ranges PID.SEARCH.
 # Chosen: least held-out cross-track RMS with rudder travel <= 400 deg per run on 128 replicates of mc.seed=2000
-# Held out: cross-track RMS 5.81 m, rudder travel 397 deg, 0/128 diverged. Trial 32; commit 2231687, 2026-12-24.
+# Held out: cross-track RMS 6.08 m, rudder travel 393.9 deg, 0/128 diverged. Trial 28; commit 742fcea, 2026-12-24.
 # Extra overrides: wave_filter=notch
-wn: 0.059756389489002505
-zeta: 0.8266671733610309
+wn: 0.052565611957056745
+zeta: 0.8042439344424364

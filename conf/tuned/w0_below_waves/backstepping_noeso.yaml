@@ -2,9 +2,9 @@
 # Objective: mean cross-track RMS and rudder travel, 16 replicates of mc.seed=1000;
 # any divergence infeasible; NSGA-II, 16 x 8 trials, seed 0; search ranges Backstepping.SEARCH.
 # Chosen: least held-out cross-track RMS with rudder travel <= 400 deg per run on 128 replicates of mc.seed=2000
-# Held out: cross-track RMS 5.75 m, rudder travel 392.1 deg, 0/128 diverged. Trial 3; commit 2231687, 2026-12-24.
+# Held out: cross-track RMS 4.31 m, rudder travel 393.1 deg, 0/128 diverged. Trial 123; commit 742fcea, 2026-12-24.
 # The ESO's bandwidth searched only up to a third of the peak encounter frequency
-c1: 0.07026974925141707
-tau: 3.6203412848086036
-c2: 0.07130923811917965
-k1: 1.9889490510284894e-09
+c1: 0.042815146358531855
+tau: 0.5837870086972604
+c2: 0.3104806054774403
+k1: 1.1824500741456972e-05

@@ -2,12 +2,12 @@
 # Objective: mean cross-track RMS and rudder travel, 16 replicates of mc.seed=1000;
 # any divergence infeasible; NSGA-II, 16 x 8 trials, seed 0; search ranges EsoBntsm.SEARCH.
 # Chosen: least held-out cross-track RMS with rudder travel <= 400 deg per run on 128 replicates of mc.seed=2000
-# Held out: cross-track RMS 5.48 m, rudder travel 350.1 deg, 0/128 diverged. Trial 28; commit 2231687, 2026-12-24.
+# Held out: cross-track RMS 4.11 m, rudder travel 398.9 deg, 0/128 diverged. Trial 36; commit 742fcea, 2026-12-24.
 # The ESO's bandwidth searched only up to a third of the peak encounter frequency
 anti_windup: true
 c1: 0.04293079035820009
-tau: 7.86563646943159
-w0: 0.12195435228627684
+tau: 1.308714958692414
+w0: 0.14085298600883
 beta: 0.04120571146962431
 k: 3.216485852095603e-06
 phi: 0.0004848587826742602
