@@ -186,21 +186,16 @@ def validate(cfg: DictConfig) -> None:
         s.duration,
         f"a whole number of steps sim.dt = {s.dt} s (it would simulate {round(steps) * s.dt:g} s)",
     )
-    # a steady window of a few samples makes its RMS the last sample (RMS = max)
-    st = cfg.metrics.steady_after
-    _check(
-        st is None or st <= 0.9 * s.duration,
-        "metrics.steady_after",
-        st,
-        f"<= 0.9 sim.duration = {0.9 * s.duration:g} s (a window of the last tenth of the run at least), or null",
-    )
-    ri = cfg.metrics.run_in
-    _check(
-        ri is None or ri <= 0.9 * s.duration,
-        "metrics.run_in",
-        ri,
-        f"<= 0.9 sim.duration = {0.9 * s.duration:g} s (a scored last tenth of the run at least), or null",
-    )
+    # a window of a few samples makes its RMS the last sample (RMS = max): the steady window and
+    # the scored one after the run-in keep the last tenth of the run at least
+    for key in ("steady_after", "run_in"):
+        v = cfg.metrics[key]
+        _check(
+            v is None or v <= 0.9 * s.duration,
+            f"metrics.{key}",
+            v,
+            f"<= 0.9 sim.duration = {0.9 * s.duration:g} s (a window of the last tenth of the run at least), or null",
+        )
     _check_consistency(cfg)
     for k in ("K_pct", "T_pct", "alpha_pct"):
         v = mc.perturb[k]

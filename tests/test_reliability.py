@@ -869,6 +869,7 @@ def test_no_value_inside_a_declared_range_breaks_the_model(base, keys):
     [
         ("controller.c1=-1", "controller.c1=-1.0 is out of range: allowed (0, 10] 1/s"),
         ("waves.f_hi=1e300", "waves.f_hi=1e+300 is out of range: allowed (1, 20] x omega_p"),
+        ("metrics.run_in=700", "metrics.run_in=700.0 is out of range: allowed <= 0.9 sim.duration = 675 s"),
         ("waves.f_lo=1e-300", "waves.f_lo=1e-300 is out of range: allowed [0.05, 1) x omega_p"),
         ("guidance=los guidance.lookahead=1e-300", "guidance.lookahead=1e-300 is out of range: allowed [1, 100000] m"),
         ("controller.m_over_n=1.5", "controller.m_over_n=1.5 is out of range: allowed (0, 1)"),
