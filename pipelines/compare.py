@@ -219,9 +219,7 @@ def finding(table, paired, fronts, ctrls, args) -> str:
         f"where its Benjamini-Hochberg adjusted Wilcoxon p-value is below {ALPHA} (paired.csv); failures "
         "(diverged replicates) are counted, never averaged.",
         "",
-        "The tuned points come from one search of 128 trials per controller; how far a second search "
-        "(another `pipelines.tune --seed`) would move them is not measured yet: read differences of a few "
-        "tenths of a metre between tuned points with that in mind.",
+        search_note(searches_spread(args), table),
         "",
         floor_note(),
         "",
@@ -298,6 +296,45 @@ def finding(table, paired, fronts, ctrls, args) -> str:
         lines.append(f"- {c}: " + "; ".join(parts) + (tail if len(failed) else ""))
     lines += ["", "Every cell with CIs: table.md; every pair: paired.csv."]
     return "\n".join(lines) + "\n"
+
+
+def searches_spread(args) -> pd.DataFrame | None:
+    """The search spread of the default tuning (``pipelines.searches``), if measured."""
+    path = ROOT / "results" / "tune" / "searches" / "spread.csv"
+    return pd.read_csv(path) if args.tuning == "physical" and path.is_file() else None
+
+
+def search_note(spread: pd.DataFrame | None, table: pd.DataFrame) -> str:
+    """How far the tuned points move from one search to the next (``pipelines.searches``), and which
+    differences on the default sea are smaller than that: a property of one search."""
+    if spread is None:
+        return (
+            "The tuned points come from one search of 128 trials per controller; how far a second search "
+            "would move them is not measured here (`python -m pipelines.searches` measures it): read "
+            "differences of a few tenths of a metre between tuned points with that in mind."
+        )
+    lab = lambda c: LABELS.get(c, c)  # noqa: E731
+    rng = spread[spread.row == "spread"].set_index("controller")
+    n = int(rng.search_seed.iloc[0])
+    parts = [f"{lab(c)} {r.xte_rms_m:.2f} m / {r.rudder_travel_deg:.0f} deg" for c, r in rng.iterrows()]
+    default = table[table.cell == f"Hs 3 m, {DEFAULT_CHI:g} deg"].set_index("controller").xte_rms_m
+    ctrls = [c for c in default.index if c in rng.index]
+    within = [
+        f"{lab(a)}-{lab(b)} ({abs(default[a] - default[b]):.2f} m)"
+        for i, a in enumerate(ctrls)
+        for b in ctrls[i + 1 :]
+        if abs(default[a] - default[b]) < max(rng.xte_rms_m[a], rng.xte_rms_m[b])
+    ]
+    return (
+        f"Search to search (`python -m pipelines.searches`: {n} NSGA-II searches per controller, only the "
+        "sampler's seed changed, each tuned point held out on the same 128 replicates; "
+        "results/tune/searches/spread.csv), the tuned points' cross-track RMS and rudder travel range over "
+        + "; ".join(parts)
+        + ". On the default sea these differences between tuned controllers are smaller than the larger "
+        "of the two controllers' ranges, so a property of one search rather than of the controllers: "
+        + (", ".join(within) if within else "none")
+        + "."
+    )
 
 
 def split_note(table: pd.DataFrame) -> str:

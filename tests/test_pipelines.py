@@ -390,3 +390,24 @@ def test_a_mistyped_pipeline_flag_is_one_line_that_names_the_nearest_flag():
     assert p.returncode == 2 and p.stderr.count("\n") == 1, p.stderr
     assert p.stderr.startswith("error: python -m pipelines.tune: unrecognized arguments: --popluation")
     assert "did you mean --population?" in p.stderr
+
+
+def test_the_finding_names_the_differences_a_second_search_could_undo():
+    from pipelines import compare
+
+    spread = pd.DataFrame(
+        {
+            "controller": ["pid", "eso_bntsm", "eso_bftsm"],
+            "row": "spread",
+            "search_seed": 3,
+            "xte_rms_m": [0.30, 0.05, 0.10],
+            "rudder_travel_deg": [20.0, 5.0, 8.0],
+        }
+    )
+    cell = "Hs 3 m, 135 deg"
+    table = pd.DataFrame({"cell": cell, "controller": ["eso_bftsm", "eso_bntsm", "pid"], "xte_rms_m": [4.5, 4.0, 4.35]})
+    text = compare.search_note(spread, table)
+    # ESO-BFTSM and PID differ by 0.15 m < PID's 0.30 m range; ESO-BNTSM is 0.50 m from ESO-BFTSM, 0.35 from PID
+    assert "ESO-BFTSM-PID (0.15 m)" in text and "ESO-BNTSM-PID" not in text and "ESO-BFTSM-ESO-BNTSM" not in text
+    assert "3 NSGA-II searches" in text and "PID 0.30 m / 20 deg" in text
+    assert "not measured here" in compare.search_note(None, table)
