@@ -59,6 +59,7 @@ def test_the_api_replays_a_trial_file_through_the_configured_plant(tmp_path):
     assert np.all(np.isfinite(slow.u)) and slow.u.iloc[-1] < 0.5 * df.u.iloc[-1]
 
 
+@pytest.mark.slow  # 13 s: a KVLCC2 zig-zag; the fast tier stays under a minute
 def test_a_replay_says_what_it_takes_from_the_config_not_the_record(tmp_path, caplog):
     rec = _recorded_zigzag("mariner")  # a yaw-only plant: its kinematics run at the ship's U
     with caplog.at_level("WARNING", logger="shipmc"):
