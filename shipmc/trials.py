@@ -4,8 +4,8 @@ orders are.
 Trial file (shipmc's format, CSV with a header row naming the columns, any order, SI units, one
 row per sample on a uniform time step; a unit in brackets after a name, ``psi [deg]``, is
 converted where :data:`UNITS` lists it and refused where not; a file that is not a regular file
-or larger than :data:`MAX_BYTES`, a non-finite value, or a track that contradicts the heading and
-velocities is refused with one line)::
+or larger than :data:`MAX_BYTES`, a non-finite value, a track that contradicts the heading and
+velocities, or a rudder whose sign contradicts the turn is refused with one line)::
 
     t         s      time
     x, y      m      position of midship, x north, y east (any fixed origin)
@@ -238,6 +238,24 @@ def _kinematics(path: Path, t, x, y, psi, u, v) -> None:
         )
 
 
+def _rudder_sign(path: Path, t, r, delta) -> None:
+    """Refuse a rudder whose sign contradicts the turn: the least-squares fit r' = a delta + b r + c
+    (a Nomoto model's K/T as a) with a below zero by more than three standard errors.  Every
+    measured Esso Osaka trial gives a = +0.009 to +0.024 1/s^2, and -a with its rudder flipped."""
+    if len(t) < 20 or np.std(delta) < np.deg2rad(1.0):  # a rudder that does not move says nothing
+        return
+    A = np.column_stack([delta, r, np.ones_like(delta)])
+    y = np.gradient(r, t)
+    coef, *_ = np.linalg.lstsq(A, y, rcond=None)
+    resid = y - A @ coef
+    cov = np.linalg.pinv(A.T @ A) * (resid @ resid) / max(len(t) - 3, 1)
+    if coef[0] + 3 * np.sqrt(cov[0, 0]) < 0:
+        raise ConfigError(
+            f"trial {path}: a positive rudder turns the ship to port here (yaw acceleration against delta: "
+            f"{coef[0]:.3g} 1/s^2); allowed: delta > 0 turning the ship to starboard (flip the rudder column's sign)"
+        )
+
+
 def read(path) -> Trial:
     """A trial from a CSV in shipmc's format or FRT-DS-ESSO's (told apart by the column names), in
     SI units, checked as the module doc says."""
@@ -283,6 +301,7 @@ def read(path) -> Trial:
         raise ConfigError(f"trial {path}: t must rise on a uniform step (>= 3 samples); allowed: a uniform time grid")
     arr["psi"] = np.unwrap(arr["psi"])
     _kinematics(path, t, arr["x"], arr["y"], arr["psi"], arr["u"], arr["v"])
+    _rudder_sign(path, t, arr["r"], arr["delta"])
     return Trial(path.stem, **arr)
 
 

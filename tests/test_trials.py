@@ -476,6 +476,10 @@ def test_a_trial_files_units_are_converted_or_refused(tmp_path):
     si.assign(psi=np.rad2deg(si.psi)).to_csv(tmp_path / "bare.csv", index=False)
     with pytest.raises(ConfigError, match=r"the track does not follow its heading and velocities"):
         trials.read(tmp_path / "bare.csv")
+    # the rudder's sign flipped (port positive): the turn contradicts it
+    si.assign(delta=-si.delta).to_csv(tmp_path / "flipped.csv", index=False)
+    with pytest.raises(ConfigError, match=r"a positive rudder turns the ship to port here .*flip the rudder"):
+        trials.read(tmp_path / "flipped.csv")
 
 
 def test_a_trial_file_with_an_infinite_value_or_of_the_wrong_kind_is_refused(tmp_path):
