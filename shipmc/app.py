@@ -145,7 +145,10 @@ def run_job(cfg: DictConfig, out: Path, label: str = "", overrides=(), controlle
         f"{len(df)} replicates, {n_ok} ok, {n_div} diverged, {cfg.sim.duration:g} s simulated "
         f"in {elapsed:.1f} s"
     )
-    print(show[["mean", "std", "p5", "p50", "p95", "n"]].to_string(float_format=lambda v: f"{v:.4g}"))
+    never = show.index[show.n == 0]  # a threshold no replicate reached: a line, not a row of NaN
+    print(show.drop(never)[["mean", "std", "p5", "p50", "p95", "n"]].to_string(float_format=lambda v: f"{v:.4g}"))
+    if len(never):
+        print(f"never reached in any of the {n_ok} replicates that did not diverge: {', '.join(never)}")
     if 2 * n_div > len(df):
         reasons = df.loc[df.status == "diverged", "diverged_reason"].value_counts()
         print(

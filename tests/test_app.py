@@ -124,3 +124,10 @@ def test_shipmc_runs_lists_past_jobs_from_their_manifests(tmp_path):
     assert list(only.folder) == [str(tmp_path / "hs4")]
     bad = runs(str(tmp_path / "nowhere"))
     assert bad.returncode == 2 and bad.stderr.startswith("error: shipmc runs")
+
+
+def test_a_threshold_no_replicate_reached_is_a_line_not_a_row_of_nan(cfg, tmp_path, capsys):
+    run_job(cfg("mc.runs=2", "sim.duration=20", "metrics.s_band=1e-12", "record=none"), tmp_path)
+    out = capsys.readouterr().out
+    assert "never reached in any of the 2 replicates that did not diverge: s_conv_time_s" in out
+    assert not any(line.startswith("s_conv_time_s") for line in out.splitlines())
