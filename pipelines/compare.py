@@ -350,8 +350,37 @@ def split_note(table: pd.DataFrame) -> str:
     )
 
 
-def table_md(table: pd.DataFrame) -> str:
+#: the table's marks: the least mean of a metric in its cell, and a controller worse than it there
+BEST, WORSE = "**", "*"
+
+
+def marks(table: pd.DataFrame, paired: pd.DataFrame, metric: str) -> dict:
+    """{(cell, controller): mark} for ``metric``: BEST on the cell's least mean (over controllers
+    with values), WORSE on each other controller whose paired difference from it has an adjusted
+    p-value below ALPHA (paired.csv's Benjamini-Hochberg); none where they cannot be told apart."""
+    out = {}
+    for cell, g in table.groupby("cell", sort=False):
+        g = g[np.isfinite(g[metric])]
+        if g.empty:
+            continue
+        best = g.loc[g[metric].idxmin(), "controller"]
+        out[(cell, best)] = BEST
+        p = paired[(paired.cell == cell) & (paired.metric == metric)]
+        for c in g.controller:
+            row = p[((p.A == best) & (p.B == c)) | ((p.A == c) & (p.B == best))]
+            if c != best and len(row) and row.p_fdr_bh.iloc[0] < ALPHA:
+                out[(cell, c)] = WORSE
+    return out
+
+
+def table_md(table: pd.DataFrame, paired: pd.DataFrame) -> str:
+    mk = {m: marks(table, paired, m) for m in ("xte_rms_m", "rudder_travel_deg")}
     lines = [
+        f"Mean [95 % CI] over the replicates that did not diverge. {BEST}bold{BEST}: the least cross-track "
+        f"RMS or rudder travel in the cell; {WORSE}: more than it, paired, at Benjamini-Hochberg FDR < {ALPHA} "
+        "(paired.csv); unmarked: not told apart from it. Within one search's tuned points: how far a second "
+        "search moves them is in finding.md.",
+        "",
         "| cell | controller | failed | cross-track RMS [m] | track-locked [m] | random [m] | rudder travel [deg] "
         "| reversals | time at rate limit |",
         "|---|---|---|---|---|---|---|---|---|",
@@ -361,7 +390,9 @@ def table_md(table: pd.DataFrame) -> str:
         def ci(m, fmt):
             if not np.isfinite(r[m]):
                 return "n/a"
-            return f"{r[m]:{fmt}} [{r[m + '_ci_lo']:{fmt}}, {r[m + '_ci_hi']:{fmt}}]"
+            text = f"{r[m]:{fmt}} [{r[m + '_ci_lo']:{fmt}}, {r[m + '_ci_hi']:{fmt}}]"
+            mark = mk.get(m, {}).get((r.cell, r.controller), "")
+            return f"{BEST}{text}{BEST}" if mark == BEST else f"{text}{mark}"
 
         lines.append(
             f"| {r.cell} | {LABELS.get(r.controller, r.controller)} | {int(r.n_diverged)}/{int(r.n)} | "
@@ -409,7 +440,7 @@ def main(argv=None) -> None:
     table.to_csv(args.out / "cells.csv", index=False)
     paired = aggregation.paired_comparisons(rep, ["cell", "controller"])
     paired.to_csv(args.out / files.PAIRED, index=False)
-    (args.out / "table.md").write_text(table_md(table))
+    (args.out / "table.md").write_text(table_md(table, paired))
     fronts = pd.read_csv(args.fronts)
     default_cell = f"Hs 3 m, {DEFAULT_CHI:g} deg"
     title = "Tuned alike: held-out fronts; stars: the tuned points on the comparison's seeds (Hs 3 m, 135 deg)"

@@ -411,3 +411,22 @@ def test_the_finding_names_the_differences_a_second_search_could_undo():
     assert "ESO-BFTSM-PID (0.15 m)" in text and "ESO-BNTSM-PID" not in text and "ESO-BFTSM-ESO-BNTSM" not in text
     assert "3 NSGA-II searches" in text and "PID 0.30 m / 20 deg" in text
     assert "not measured here" in compare.search_note(None, table)
+
+
+def test_the_comparison_table_marks_the_best_and_who_is_significantly_worse():
+    from pipelines import compare
+
+    table = pd.DataFrame(
+        {"cell": "c", "controller": ["a", "b", "d"], "xte_rms_m": [1.0, 2.0, 1.1], "rudder_travel_deg": [3.0, 1.0, 2.0]}
+    )
+    paired = pd.DataFrame(
+        {
+            "cell": "c",
+            "A": ["a", "a", "b", "a", "a", "b"],
+            "B": ["b", "d", "d", "b", "d", "d"],
+            "metric": ["xte_rms_m"] * 3 + ["rudder_travel_deg"] * 3,
+            "p_fdr_bh": [0.001, 0.3, 0.01, 0.001, 0.02, 0.2],
+        }
+    )
+    assert compare.marks(table, paired, "xte_rms_m") == {("c", "a"): "**", ("c", "b"): "*"}  # d: p 0.3
+    assert compare.marks(table, paired, "rudder_travel_deg") == {("c", "b"): "**", ("c", "a"): "*"}
