@@ -365,6 +365,8 @@ def marks(table: pd.DataFrame, paired: pd.DataFrame, metric: str) -> dict:
             continue
         best = g.loc[g[metric].idxmin(), "controller"]
         out[(cell, best)] = BEST
+        if paired.empty:  # one controller: no pairs
+            continue
         p = paired[(paired.cell == cell) & (paired.metric == metric)]
         for c in g.controller:
             row = p[((p.A == best) & (p.B == c)) | ((p.A == c) & (p.B == best))]

@@ -430,3 +430,5 @@ def test_the_comparison_table_marks_the_best_and_who_is_significantly_worse():
     )
     assert compare.marks(table, paired, "xte_rms_m") == {("c", "a"): "**", ("c", "b"): "*"}  # d: p 0.3
     assert compare.marks(table, paired, "rudder_travel_deg") == {("c", "b"): "**", ("c", "a"): "*"}
+    alone = table[table.controller == "a"]  # one controller (tuning=notch: PID's only): no pairs at all
+    assert compare.marks(alone, pd.DataFrame(), "xte_rms_m") == {("c", "a"): "**"}
