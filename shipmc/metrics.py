@@ -5,10 +5,11 @@ mode) adds to running sums; RMS values are means over the instants, IAE = sum |d
 
 The score starts after a run-in (``metrics.run_in`` [s], null: min(150 s, sim.duration / 4)): the
 sea builds up over ``waves.ramp`` while every filter, observer and integrator starts from zero,
-and the start-up transient that follows (the ensemble-mean error peaks near 100 s on the default
-job and is over by 150 s: ``api.ensemble``) is the start's response, not the controller's steady
-tracking.  Every column below counts instants t >= run_in only, except the start-up responses
-(settling and sliding-surface convergence times, from t = 0), progress and the status columns.
+and the start-up transient that follows (on the default job the ensemble-mean error peaks near
+90 s and is 5.6 m at 150 s, through zero by 180 s: ``api.ensemble``, docs/notes/autopilot-pass.md)
+is the start's response, not the controller's steady tracking.  Every column below counts
+instants t >= run_in only, except the start-up responses (settling and sliding-surface
+convergence times, from t = 0), progress and the status columns.
 The run-in is a modelling choice of the benchmark, documented rather than hidden: the start-up
 response has its own cell (``start=offset``, which scores from t = 0, as ``scenario=paper`` does).
 
@@ -169,8 +170,12 @@ class Metrics:
             np.copyto(self.s_outside, t, where=sout)
             np.copyto(self.s_last_outside, sout, where=counted)
         np.copyto(self.sigma, sig.frame.sigma, where=counted)
-        # -- the score: from the run-in on (the reversal count's direction is followed throughout)
-        a = counted if t >= self.ms.run_in else False
+        if t < self.ms.run_in:  # not scored: only the rudder's direction is followed, for the reversals
+            self._reversals(delta, counted, False)
+            np.copyto(self.prev_delta, delta)
+            return
+        # -- the score: from the run-in on ----------------------------------------------------
+        a = counted
         wgt = dt if a is True else np.where(a, dt, 0.0)
         self.t_counted += wgt
         # -- tracking ---------------------------------------------------------------------
@@ -194,18 +199,7 @@ class Metrics:
         self.t_at_angle_limit += wgt * (ad >= 0.99 * sh.delta_max)
         if sh.T_E > 0:
             self.t_at_rate_limit += wgt * (np.abs(sig.delta_dot) >= 0.99 * sh.rate_max)
-        db = self.ms.reversal_deadband
-        c = counted
-        up = delta > self.extremum + db
-        down = delta < self.extremum - db
-        flip = a & (((self.direction > 0) & down) | ((self.direction < 0) & up))
-        self.reversals += flip
-        newdir = np.where(
-            c & up & (self.direction <= 0), 1.0, np.where(c & down & (self.direction >= 0), -1.0, self.direction)
-        )
-        extend = ((newdir > 0) & (delta > self.extremum)) | ((newdir < 0) & (delta < self.extremum))
-        self.extremum = np.where(c & ((newdir != self.direction) | extend), delta, self.extremum)
-        self.direction = newdir
+        self._reversals(delta, counted, a)
         # -- observer and drift -----------------------------------------------------------
         if self.uses_eso:
             err = sig.h_hat - (sig.r_dot - self.ship.b * delta)
@@ -216,6 +210,21 @@ class Metrics:
             _max_into(self.beta_max, np.abs(beta), a)
             _max_into(self.speed_loss_max, 1 - np.hypot(sig.u, sig.v) / self.ship.U, a)
         np.copyto(self.prev_delta, delta)
+
+    def _reversals(self, delta, counted, scored):
+        """Follow the rudder's direction over the replicates ``counted``; count a change of it beyond
+        the deadband where ``scored`` (a mask, True or False)."""
+        db = self.ms.reversal_deadband
+        up = delta > self.extremum + db
+        down = delta < self.extremum - db
+        self.reversals += scored & (((self.direction > 0) & down) | ((self.direction < 0) & up))
+        c = counted
+        newdir = np.where(
+            c & up & (self.direction <= 0), 1.0, np.where(c & down & (self.direction >= 0), -1.0, self.direction)
+        )
+        extend = ((newdir > 0) & (delta > self.extremum)) | ((newdir < 0) & (delta < self.extremum))
+        self.extremum = np.where(c & ((newdir != self.direction) | extend), delta, self.extremum)
+        self.direction = newdir
 
     def result(self, monitor) -> dict:
         """Per-replicate metrics (arrays (N,)), units in the names, with the status columns of
