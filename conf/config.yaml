@@ -5,7 +5,7 @@
 # filter, Fossen's band-pass Kalman wave filter, a 0.25 deg gear band, and the
 # paper's ESO-BFTSM with the gains pipelines.tune gave it on this sea (every controller tuned
 # alike, docs/compare.md) as a 10 Hz autopilot on a 3 deg/s steering gear; 64 Monte-Carlo
-# replicates of 750 s, scored after a 150 s run-in (metrics.run_in, shipmc/metrics.py).
+# replicates of 750 s, scored after a 150 s run-in (metrics.run_in, shipmc/simulation/metrics.py).
 # scenario=paper (conf/scenario/paper.yaml) is the paper's idealisation instead.
 defaults:
   - config_schema
@@ -27,7 +27,7 @@ defaults:
   - scenario: null     # scenario=paper: the paper's idealisation
   - experiment: null   # experiment=robust_10hz: a whole run preset (conf/experiment)
   - debug: null        # debug=default: a tiny run
-  - override hydra/launcher: local    # multiruns in parallel, one job per core (shipmc/launching.py)
+  - override hydra/launcher: local    # multiruns in parallel, one job per core (shipmc/running/launching.py)
 
 sim:   # a 10 Hz digital autopilot (zero-order hold; the schema's sim.mode=sampled), its sample time the step
   Ts: 0.1
@@ -54,17 +54,17 @@ hydra:
     dir: results/runs/${now:%Y-%m-%d}/${now:%H-%M-%S}
   sweep:
     dir: results/sweeps/${sweep_name}/${now:%Y-%m-%d_%H-%M-%S}
-    # a job's folder says its settings: 3_controller=backstepping_noeso (shipmc.config.job_dir_name)
+    # a job's folder says its settings: 3_controller=backstepping_noeso (shipmc.assembly.config.job_dir_name)
     subdir: ${shipmc_job_dir:${hydra.job.num},${hydra.job.override_dirname}}
   job:
     chdir: false
   callbacks:
-    # shipmc/callbacks.py; the Slurm one imports the [slurm] extra only on hydra/launcher=slurm
+    # shipmc/running/callbacks.py; the Slurm one imports the [slurm] extra only on hydra/launcher=slurm
     slurm:
-      _target_: shipmc.callbacks.SlurmCallback
+      _target_: shipmc.running.callbacks.SlurmCallback
     local:
-      _target_: shipmc.callbacks.LocalCallback
+      _target_: shipmc.running.callbacks.LocalCallback
     aggregate:
-      _target_: shipmc.callbacks.AggregateCallback
+      _target_: shipmc.running.callbacks.AggregateCallback
     progress:
-      _target_: shipmc.callbacks.ProgressCallback
+      _target_: shipmc.running.callbacks.ProgressCallback

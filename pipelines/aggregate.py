@@ -7,8 +7,8 @@ the jobs missing.csv names (cluster tasks that ended without results).
 import sys
 
 from pipelines.args import ArgumentParser
-from shipmc.aggregation import aggregate
-from shipmc.errors import ConfigError
+from shipmc.base.errors import ConfigError
+from shipmc.reporting.aggregation import aggregate
 
 
 def main(argv=None):

@@ -38,8 +38,8 @@ from scipy.integrate import solve_ivp
 
 from pipelines import common, fused, stages
 from pipelines.args import ArgumentParser
-from shipmc import build, montecarlo
-from shipmc.metrics import STEP_INVARIANT
+from shipmc.assembly import build, montecarlo
+from shipmc.simulation.metrics import STEP_INVARIANT
 
 PRESETS = {
     "paper": ["scenario=paper"],
@@ -357,7 +357,7 @@ def grid_main(args) -> None:
     """The grid sweep's projected wall time: a sample of its jobs timed in one process, scaled
     to all of them on this machine's cores (joblib), and per Slurm task with the start-up measured
     in docs/cluster.md."""
-    from shipmc import cli
+    from shipmc.running import cli
 
     jobs = cli.sweep_jobs(["+sweep=grid", *(["sim.duration=60"] if args.quick else [])])
     k = 4 if args.quick else 24

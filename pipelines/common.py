@@ -35,8 +35,9 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
 import shipmc  # noqa: E402
-from shipmc import api, labels  # noqa: E402
-from shipmc.progress import eta  # noqa: E402
+from shipmc.assembly.progress import eta  # noqa: E402
+from shipmc.base import labels  # noqa: E402
+from shipmc.running import api  # noqa: E402
 
 CORES = os.cpu_count() or 1
 LABELS = labels.LABELS  # one source for tables, figures and findings
@@ -69,7 +70,7 @@ def monte_carlo(cells: dict, workers: int = CORES) -> pd.DataFrame:
 
 
 def trajectory(*overrides, replicate: int = 0) -> dict:
-    """Time series of one replicate (see shipmc.tracing.SIGNALS), 1-D arrays."""
+    """Time series of one replicate (see shipmc.simulation.tracing.SIGNALS), 1-D arrays."""
     df = api.trace(cfg_of(*overrides), replicates=[replicate])
     return {k: df[k].to_numpy() for k in df.columns if k != "replicate"}
 

@@ -38,10 +38,12 @@ from pipelines.args import ArgumentParser, refuse
 from pipelines.common import COLOURS, LABELS, PAGE, cfg_of, figure, run_cells, save
 from pipelines.finding import ALPHA
 from pipelines.tune import CONTROLLERS, PRESETS, ROOT
-from shipmc import aggregation, api, files
-from shipmc.aggregation import cell_table
-from shipmc.metrics import TRACKING_AND_WEAR, run_in
-from shipmc.metrics import label as metric_label
+from shipmc.reporting import aggregation
+from shipmc.reporting.aggregation import cell_table
+from shipmc.running import api
+from shipmc.simulation.metrics import TRACKING_AND_WEAR, run_in
+from shipmc.simulation.metrics import label as metric_label
+from shipmc.storage import files
 
 HS = (1.0, 2.0, 3.0, 4.0, 5.0, 6.0)
 DIRECTIONS = (45.0, 90.0, 135.0, 180.0)  # deg, towards which the waves travel (0 following, 180 head)

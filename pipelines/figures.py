@@ -3,7 +3,7 @@
 For each headline metric, the metric against the swept parameter at column width (3.5 in): colour =
 controller (its label and colour from the sweep's controllers.csv: the comparison recordings'),
 line style = a second swept factor, a categorical axis for a categorical factor (a
-controllers-only sweep: one point per controller, in the one order of ``shipmc.labels``), the 95 %
+controllers-only sweep: one point per controller, in the one order of ``shipmc.base.labels``), the 95 %
 bootstrap CI on every point (a band on a numeric axis, error bars on a categorical one), and one
 figure per value of any further factor (``<metric>__<key>-<value>.png``).  A cell where replicates
 diverged carries a cross and ``k/n failed``, one where replicates never reached a value (a
@@ -27,7 +27,9 @@ import pandas as pd
 
 from pipelines.args import ArgumentParser
 from pipelines.common import COLUMN, LABELS, figure, save
-from shipmc import aggregation, files, labels
+from shipmc.base import labels
+from shipmc.reporting import aggregation
+from shipmc.storage import files
 
 STYLES = ("-", "--", ":", "-.")
 MARKERS = ("o", "s", "^", "D")

@@ -20,7 +20,8 @@ import pandas as pd
 
 from pipelines.common import LABELS
 from pipelines.tune import ROOT, SETTINGS_FILE
-from shipmc import api, hydro
+from shipmc.environment import hydro
+from shipmc.running import api
 
 #: a difference counts where its FDR-adjusted p-value is below this
 ALPHA = 0.05

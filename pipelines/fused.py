@@ -12,7 +12,7 @@ to check it against shipmc).  Its data (the ship's perturbed coefficients, the s
 initial state, the ETD matrices) come from shipmc's own loop builder, so it computes the same
 replicates and its metrics are checked against shipmc's (``xte_rms_m``, ``xte_max_m``,
 ``heading_err_rms_deg``, ``rudder_max_deg``, ``rudder_travel_deg``; same definitions as
-``shipmc.metrics``).  Replicates that diverge are not detected: the probe is for timing.
+``shipmc.simulation.metrics``).  Replicates that diverge are not detected: the probe is for timing.
 """
 
 from __future__ import annotations
@@ -22,11 +22,11 @@ import time
 
 import numpy as np
 
-from shipmc import build
-from shipmc.controllers import EsoBftsm
-from shipmc.integrator import ETDRK4
-from shipmc.metrics import STEP_INVARIANT
-from shipmc.tracks import Sinusoid
+from shipmc.assembly import build
+from shipmc.control.controllers import EsoBftsm
+from shipmc.control.tracks import Sinusoid
+from shipmc.simulation.integrator import ETDRK4
+from shipmc.simulation.metrics import STEP_INVARIANT
 
 try:
     from numba import njit

@@ -1,7 +1,7 @@
 """Standard manoeuvres of every ship and truth plant: python -m pipelines.manoeuvres [--out DIR].
 
 Turning circle (35 deg to starboard), 10/10 and 20/20 zig-zag, spiral, open loop through each
-ship's servo (shipmc/manoeuvres.py has the definitions), and the Nomoto K, T fitted to each
+ship's servo (shipmc/manoeuvring/manoeuvres.py has the definitions), and the Nomoto K, T fitted to each
 plant's 10/10 zig-zag (the procedure conf/ship/kvlcc2.yaml's K, T come from), beside the
 configured K, T the controllers use.  Checked against the IMO criteria (MSC.137(76)); the MMG
 model against shipmmg where that is installed (the test extra).
@@ -23,8 +23,8 @@ import pandas as pd
 
 from pipelines.args import ArgumentParser
 from pipelines.common import COLUMN, PAGE, cfg_of, figure, save
-from shipmc import manoeuvres as mv
-from shipmc.build import make_truth
+from shipmc.assembly.build import make_truth
+from shipmc.manoeuvring import manoeuvres as mv
 
 #: (ship, truth plant) pairs: every ship on its design model and on its 3-DOF truth
 PLANTS = [

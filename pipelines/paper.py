@@ -19,8 +19,8 @@ import pandas as pd
 import shipmc
 from pipelines.args import ArgumentParser
 from pipelines.common import COLOURS, COLUMN, LABELS, PAGE, deg, figure, monte_carlo, save, trajectory
-from shipmc import aggregation, tables
-from shipmc.waves import encounter_frequency, pm_peak_frequency, pm_spectrum
+from shipmc.environment.waves import encounter_frequency, pm_peak_frequency, pm_spectrum
+from shipmc.reporting import aggregation, tables
 
 CONTROLLERS = ("eso_bftsm", "eso_bntsm", "backstepping")
 METRICS = ("xte_rms_m", "settling_time_s", "s_conv_time_s", "rudder_max_deg", "rudder_travel_deg", "rudder_reversals")

@@ -28,8 +28,9 @@ from pipelines.common import CORES, LABELS, cfg_of, run_cells
 # every controller with the gains pipelines.tune gave it on the default sea (the same tuning effort,
 # docs/compare.md); the hand-tuned eso_bftsm_robust and the paper's gains are not ranked here
 from pipelines.tune import CONTROLLERS
-from shipmc import aggregation, api
-from shipmc.aggregation import cell_table
+from shipmc.reporting import aggregation
+from shipmc.reporting.aggregation import cell_table
+from shipmc.running import api
 
 PLANTS = (("yulong", "norrbin"), ("yulong", "clarke"), ("kvlcc2", "norrbin"), ("kvlcc2", "mmg"))
 KEYS = ("controller", "ship", "plant")

@@ -4,7 +4,7 @@ A job keeps metrics, not trajectories.  This reruns replicates of the job from i
 ``config.yaml`` (same seed, so the same numbers: a replicate depends only on the seed and its
 index, not on the batch) and draws, into RUN_DIR/figures/:
 
-- ``replicate_<K>.{png,pdf}``: the quick look's panels (``shipmc.quicklook``) of replicate K at
+- ``replicate_<K>.{png,pdf}``: the quick look's panels (``shipmc.reporting.quicklook``) of replicate K at
   full rate, at page width (7.16 in): the path over the track, the cross-track error (a divergence
   marked where it happened), the true, compass, filtered and desired headings, and the rudder
   angle with its command clipped to the gear's limit (the raw command is in the recording's events);
@@ -29,9 +29,13 @@ from omegaconf import OmegaConf
 
 from pipelines.args import ArgumentParser
 from pipelines.common import PAGE, figure, save
-from shipmc import api, build, files, labels, quicklook
-from shipmc.errors import ConfigError
-from shipmc.metrics import run_in
+from shipmc.assembly import build
+from shipmc.base import labels
+from shipmc.base.errors import ConfigError
+from shipmc.reporting import quicklook
+from shipmc.running import api
+from shipmc.simulation.metrics import run_in
+from shipmc.storage import files
 
 PERCENTILES = (5, 25, 50, 75, 95)
 
@@ -52,7 +56,7 @@ def _name(cfg, run_dir: Path) -> str:
 
 
 def replicate_figure(cfg, k: int, run_dir: Path, status=None) -> tuple[list[Path], pd.DataFrame]:
-    """The quick look's panels (``shipmc.quicklook.panels``) of replicate ``k`` at full rate; with
+    """The quick look's panels (``shipmc.reporting.quicklook.panels``) of replicate ``k`` at full rate; with
     its metrics row ``status`` (status, t_diverged_s), a divergence is marked where it happened."""
     a = _trace(cfg, [k])
     fig, ax = figure(PAGE, 5.0, nrows=2, ncols=2)

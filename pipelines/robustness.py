@@ -18,8 +18,9 @@ import pandas as pd
 
 from pipelines.args import ArgumentParser
 from pipelines.common import COLOURS, COLUMN, LABELS, PAGE, cfg_of, figure, run_cells, save
-from shipmc import api, tables
-from shipmc.aggregation import bootstrap_ci, wilson
+from shipmc.reporting import tables
+from shipmc.reporting.aggregation import bootstrap_ci, wilson
+from shipmc.running import api
 
 CONTROLLERS = ("eso_bftsm", "eso_bftsm_robust", "eso_bntsm", "backstepping", "pid")
 HS = (1.0, 3.0, 5.0)

@@ -8,11 +8,11 @@ wave-frequency part of the rudder angle, how slow the sway drift velocity is (th
 variance below 0.05 rad/s, over four runs as long), calm water with the marine sensors against
 ideal ones and what sets its wear (``calm_figures``), the rudder deadband as hold instead of
 the default backlash (``hold_figures``), the wave filter's |psi_hat / psi| on the
-job's initial course (``shipmc.api.wave_filter_response``) and the least low-frequency overshoot
+job's initial course (``shipmc.running.api.wave_filter_response``) and the least low-frequency overshoot
 its structure reaches (``filter_structure_best``), PID with the notch against PID with the Kalman
 filter (each with the gains tuned with it), waves at 45 deg (stern-quartering on the mean course)
 with the box's encounter floor at 0.02 and 0.15 rad/s, and the mean drift at Hs 3 and 6 m
-(``shipmc.api.expected_loads``).  Writes results/seacheck/seacheck.csv and prints it.
+(``shipmc.running.api.expected_loads``).  Writes results/seacheck/seacheck.csv and prints it.
 
 ``--fronts DIR`` instead runs every held-out Pareto point of the tuning in DIR (results/tune) in
 calm water (``calm_fronts``, calm_fronts.csv); with ``--every-trial`` every trial of its search
@@ -27,8 +27,8 @@ import numpy as np
 import pandas as pd
 
 from pipelines.args import ArgumentParser
-from shipmc import api
-from shipmc.batchmath import wrap
+from shipmc.base.batchmath import wrap
+from shipmc.running import api
 
 OUT = Path("results/seacheck")  #: the default output folder (--out)
 #: PID with each wave filter, each with the gains tuned with it (tuning=notch: conf/tuning/notch.yaml)

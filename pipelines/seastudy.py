@@ -28,8 +28,10 @@ from pipelines.common import COLOURS, CORES, LABELS, PAGE, cfg_of, figure, run_c
 # every controller with the gains pipelines.tune gave it on the default sea (the same tuning effort,
 # docs/compare.md); the hand-tuned eso_bftsm_robust and the paper's gains are not ranked here
 from pipelines.tune import CONTROLLERS
-from shipmc import aggregation, api, metrics
-from shipmc.aggregation import cell_table
+from shipmc.reporting import aggregation
+from shipmc.reporting.aggregation import cell_table
+from shipmc.running import api
+from shipmc.simulation import metrics
 
 FILTERS = ("kalman", "none")
 HS = (1.0, 2.0, 3.0, 4.0, 5.0, 6.0)

@@ -4,7 +4,7 @@ Every trial of ``kvlcc2_freerunning.csv`` (``../shared/data``, or SHIPMC_DATA: t
 MARIN's and HSVA's free-running model tests, full-scale units; cite them as "SIMMAN 2008
 free-running tests of KVLCC2 (MARIN; HSVA)") is run on ``ship=kvlcc2`` at the trial's approach
 speed (HSVA's model-scale speed at full scale by its Froude number), to the side the trial turns
-first, with the definitions of ``shipmc.manoeuvres`` (the ones the indices were computed with):
+first, with the definitions of ``shipmc.manoeuvring.manoeuvres`` (the ones the indices were computed with):
 35 deg turning circles (advance, transfer, tactical diameter over L, time to 90 deg [s], steady
 speed ratio), a/b zig-zags (first three overshoots).  The file's ``time_90_nd`` holds 164.7 and
 175.6: seconds at full scale (t U/L would be about 4.3), compared as such.
@@ -32,10 +32,10 @@ import pandas as pd
 
 from pipelines.args import ArgumentParser
 from pipelines.common import cfg_of
-from shipmc import manoeuvres as mv
-from shipmc import trials as tl
-from shipmc.build import make_truth
-from shipmc.files import write_csv
+from shipmc.assembly.build import make_truth
+from shipmc.manoeuvring import manoeuvres as mv
+from shipmc.manoeuvring import trials as tl
+from shipmc.storage.files import write_csv
 
 G = 9.81
 MARIN_RPM = 91.65  #: the mean propeller rate of MARIN's two turning circles [rpm, full scale]

@@ -38,7 +38,11 @@ import numpy as np
 import pandas as pd
 
 from pipelines import common
-from shipmc import build, forcing, loop, metrics, monitor, montecarlo, observer, vessel
+from shipmc.assembly import build, montecarlo
+from shipmc.control import observer
+from shipmc.environment import forcing
+from shipmc.plants import vessel
+from shipmc.simulation import loop, metrics, monitor
 
 OUT = Path("results/bench")
 

@@ -1,6 +1,6 @@
 """Measured trials replayed through the plants: python -m pipelines.trials [DIR] [--ship S] [--out DIR].
 
-Every trial file under DIR (shipmc's trial format or FRT-DS-ESSO's, ``shipmc/trials.py``; other
+Every trial file under DIR (shipmc's trial format or FRT-DS-ESSO's, ``shipmc/manoeuvring/trials.py``; other
 CSV files are passed over with a line saying why) is replayed open loop, its measured rudder and
 propeller rate from the measured state 2 s before the execute, through:
 
@@ -10,22 +10,22 @@ propeller rate from the measured state 2 s before the execute, through:
   propeller's asymmetry and the pond's wind) taken off the measured rudder;
 - the ship config's truth plants named by ``--plants`` (default ``clarke``, the linear model from
   main dimensions, ``clarke_fin``, the same with the rudder's fin damping, and ``mmg``: for
-  ``ship=esso_osaka`` the authors' coefficient set on its cross-flow hull, ``shipmc/osaka.py``,
+  ``ship=esso_osaka`` the authors' coefficient set on its cross-flow hull, ``shipmc/plants/osaka.py``,
   with the config's ``mmg_fit`` in place of its hull coefficients, and as ``mmg, starting set``
   without them);
 - with ``--fit-mmg``, ``mmg, leave one out``: each trial replayed with the hull coefficients
-  fitted to the *other* trials (``shipmc.mmgfit``), a prediction where ``mmg`` is in-sample;
+  fitted to the *other* trials (``shipmc.manoeuvring.mmgfit``), a prediction where ``mmg`` is in-sample;
 
 each at the trial's mean measured speed over the replay (a yaw-only plant holds it; Nomoto
-scaling); a 3-DOF plant feels the measured wind (``shipmc.windload``, Blendermann's loads on the
+scaling); a 3-DOF plant feels the measured wind (``shipmc.environment.windload``, Blendermann's loads on the
 ship's windage; ``--no-wind`` leaves it out).  A replay whose drift angle exceeds 60 deg is flagged ``diverged``.
 
 Identification: each measured zig-zag is fitted with Nomoto's first-order model at its mean speed,
 the same with the speed schedule of the trial (K', T' held), and Norrbin's cubic
-(``shipmc.manoeuvres.fit_nomoto``, unbounded in the damping: a course-unstable fit is reported,
+(``shipmc.manoeuvring.manoeuvres.fit_nomoto``, unbounded in the damping: a course-unstable fit is reported,
 not clipped).  The design model is the median K', T' of the first-order fits over the zig-zags.
 
-``--fit-mmg`` fits ``shipmc.mmgfit.FREE`` from the starting set to all the trials and to all but
+``--fit-mmg`` fits ``shipmc.manoeuvring.mmgfit.FREE`` from the starting set to all the trials and to all but
 each one (``--jobs`` at a time; some 25 min on 2 cores for the eight Esso Osaka trials) into
 mmg_fit.csv, and says so when the ship config's ``mmg_fit`` is not the fit to all of them.
 
@@ -49,12 +49,13 @@ from omegaconf import OmegaConf
 
 from pipelines.args import ArgumentParser
 from pipelines.common import PAGE, cfg_of, figure, save
-from shipmc import api, mmgfit, openloop
-from shipmc import manoeuvres as mv
-from shipmc import trials as tl
-from shipmc.build import make_truth, windage
-from shipmc.errors import ConfigError
-from shipmc.files import write_csv
+from shipmc.assembly.build import make_truth, windage
+from shipmc.base.errors import ConfigError
+from shipmc.manoeuvring import manoeuvres as mv
+from shipmc.manoeuvring import mmgfit, openloop
+from shipmc.manoeuvring import trials as tl
+from shipmc.running import api
+from shipmc.storage.files import write_csv
 
 DEFAULT_DIR = tl.data_dir() / "esso_osaka"
 
@@ -128,7 +129,7 @@ def _fit(args):
 
 
 def fit_mmg(trials: list[tl.Trial], ship: str, jobs: int) -> pd.DataFrame:
-    """mmg_fit.csv: ``shipmc.mmgfit.FREE`` of ``ship`` fitted from its MMG set (its files'
+    """mmg_fit.csv: ``shipmc.manoeuvring.mmgfit.FREE`` of ``ship`` fitted from its MMG set (its files'
     values, without the config's ``mmg_fit``) to all the trials, and to all but each one (leave one
     out), ``jobs`` fits at a time; a row per fit: the values, the objective before and after, the
     coefficients on a bound of the authors' search, the evaluations."""

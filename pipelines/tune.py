@@ -10,7 +10,7 @@ The same problem and the same effort for every controller (docs/compare.md):
   ``--runs`` split evenly over its conditions, condition k on the replicates of seed
   ``--train-seed`` + k (its own common random numbers), the objectives the means over all of them.
 - **Search**: each controller's ``SEARCH`` ranges (declared beside its parameters in
-  ``shipmc/controllers.py``) with its ``TUNING_FIXED`` settings; Optuna's NSGA-II, ``--population``
+  ``shipmc/control/controllers.py``) with its ``TUNING_FIXED`` settings; Optuna's NSGA-II, ``--population``
   candidates per generation, ``--generations`` generations: the same number of trials for every
   controller.
 - **Objectives**, both minimised over the training replicates: the mean cross-track RMS [m] and
@@ -55,11 +55,15 @@ from omegaconf import OmegaConf
 
 from pipelines.args import ArgumentParser
 from pipelines.common import COLOURS, CORES, LABELS, PAGE, figure, save
-from shipmc import api, build, controllers, labels, manifest
-from shipmc.aggregation import cell_table
-from shipmc.errors import ConfigError
-from shipmc.metrics import TRACKING_AND_WEAR
-from shipmc.progress import eta
+from shipmc.assembly import build
+from shipmc.assembly.progress import eta
+from shipmc.base import labels
+from shipmc.base.errors import ConfigError
+from shipmc.control import controllers
+from shipmc.reporting.aggregation import cell_table
+from shipmc.running import api
+from shipmc.simulation.metrics import TRACKING_AND_WEAR
+from shipmc.storage import manifest
 
 CONTROLLERS = ("eso_bftsm", "eso_bntsm", "backstepping", "backstepping_noeso", "pid")
 OBJECTIVES = ("xte_rms_m", "rudder_travel_deg")
@@ -95,7 +99,7 @@ def problem(name: str, extra=(), w0_below_waves: bool = False):
     if not isinstance(getattr(cls, "SEARCH", None), dict) or not cls.SEARCH:
         raise ConfigError(
             f"controller={name} ({cfg.controller._target_}) declares no SEARCH; allowed: a controller class with "
-            "SEARCH = {gain: shipmc.controllers.Tune(lo, hi)} (docs/extending.md, Tuning your controller)"
+            "SEARCH = {gain: shipmc.control.controllers.Tune(lo, hi)} (docs/extending.md, Tuning your controller)"
         )
     fixed = [f"controller.{k}={str(v).lower()}" for k, v in getattr(cls, "TUNING_FIXED", {}).items()]
     labels.register(name, cls)  # a plug-in's own label in the tables and figures
@@ -470,7 +474,7 @@ def report(trials, heldout, selected, args, by_condition=None) -> str:
         )
     if by_condition is not None and len(selected):
         lines += per_condition(selected, by_condition)
-    lines += ["", "Search ranges (log-uniform; `SEARCH` in shipmc/controllers.py) and fixed settings:", ""]
+    lines += ["", "Search ranges (log-uniform; `SEARCH` in shipmc/control/controllers.py) and fixed settings:", ""]
     for name in args.controllers:
         cls, _, space, fixed = problem(name, args.overrides, args.w0_below_waves)
         ranges = ", ".join(f"{k} [{t.lo:g}, {t.hi:g}]" for k, t in space.items())

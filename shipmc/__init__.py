@@ -1,11 +1,11 @@
 """shipmc: batch Monte-Carlo simulation of ship trajectory-tracking control.
 
-The Python API (``shipmc.api``): :func:`simulate`, :func:`trace`, :func:`sweep`, :func:`compare`,
+The Python API (``shipmc.running.api``): :func:`simulate`, :func:`trace`, :func:`sweep`, :func:`compare`,
 :func:`compose`; measured trials: :func:`read_trial`, :func:`replay`, :func:`identify`, :func:`fit_mmg`;
 input errors raise :class:`ConfigError`.  The command line: ``shipmc`` or ``python -m shipmc``.
 """
 
-from .errors import ConfigError
+from shipmc.base.errors import ConfigError
 
 __version__ = "0.2.0"
 __all__ = [
@@ -26,7 +26,7 @@ def __getattr__(name):
     # the API on first use: importing the package stays light, so that the command line
     # (shipmc.__main__) sets its signals before numpy, pandas and Hydra load
     if name in __all__:
-        from . import api
+        from shipmc.running import api
 
         globals().update({n: getattr(api, n) for n in __all__ if n != "ConfigError"})
         return globals()[name]

@@ -1,20 +1,20 @@
-"""``python -m shipmc`` and the ``shipmc`` console script: the command line (``shipmc.cli``).
+"""``python -m shipmc`` and the ``shipmc`` console script: the command line (``shipmc.running.cli``).
 
 This module imports nothing heavy before it has set the signals, so that Ctrl-C or SIGTERM while
 Python is still importing numpy, pandas and Hydra is one line and exit 130 or 143, not a
 traceback through the import machinery; the job sets its own handling once it starts
-(``shipmc.app``)."""
+(``shipmc.running.app``)."""
 
 import signal
 import sys
 
-from .errors import raise_interrupted
+from shipmc.base.errors import raise_interrupted
 
 
 def main() -> None:
     signal.signal(signal.SIGTERM, raise_interrupted)
     try:
-        from .cli import cli
+        from shipmc.running.cli import cli
 
         cli()
     except KeyboardInterrupt as e:

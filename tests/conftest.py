@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 from hydra import compose, initialize_config_dir
 
-from shipmc import app  # noqa: F401  (registers the structured configs)
+from shipmc.running import app  # noqa: F401  (registers the structured configs)
 
 CONF = str(Path(__file__).resolve().parents[1] / "conf")
 

@@ -11,8 +11,9 @@ import numpy as np
 import pytest
 
 import shipmc
-from shipmc import api, montecarlo
-from shipmc.errors import ConfigError
+from shipmc.assembly import montecarlo
+from shipmc.base.errors import ConfigError
+from shipmc.running import api
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -187,7 +188,7 @@ def test_the_package_names_are_the_api_whatever_was_imported_first():
     import pkgutil
 
     import shipmc
-    from shipmc import api
+    from shipmc.running import api
 
     for m in pkgutil.iter_modules(shipmc.__path__):
         if m.name not in ("__main__", "slurm"):
@@ -200,7 +201,7 @@ def test_an_ensemble_is_the_same_whatever_the_batch():
     import numpy as np
     import pandas as pd
 
-    from shipmc import api
+    from shipmc.running import api
 
     a = api.ensemble(["mc.runs=5", "sim.duration=30", "mc.batch=2"])
     b = api.ensemble(["mc.runs=5", "sim.duration=30", "mc.batch=64"])

@@ -8,7 +8,7 @@ import pandas as pd
 import pytest
 import yaml
 
-from shipmc.app import ConfigError, run_job
+from shipmc.running.app import ConfigError, run_job
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -18,7 +18,7 @@ def test_the_default_is_the_physical_sea_and_scenario_paper_the_paper(cfg):
     c = cfg()
     assert (c.ship.name, c.ship.U, c.ship.K, c.ship.T) == ("yulong", 7.2, 0.478, 216.0)
     assert c.waves.Hs == 3.0 and c.mc.runs == 64
-    assert c.waves.sea._target_ == "shipmc.sea.HullSea" and c.waves.yaw_model == "none"
+    assert c.waves.sea._target_ == "shipmc.environment.sea.HullSea" and c.waves.yaw_model == "none"
     assert c.wave_filter.kind == "kalman" and c.sensors.heading_std_deg > 0
     assert c.sim.mode == "sampled" and c.ship.rate_max_deg_s == 3.0
     tuned = yaml.safe_load((ROOT / "conf/tuned/physical/eso_bftsm.yaml").read_text())

@@ -7,11 +7,11 @@ from conftest import make_cfg
 from scipy.integrate import solve_ivp
 from tests_support import SERVO, Constant, Recorder, calm_loop, measured, metric_settings, run, sim_settings, yulong
 
-from shipmc import build, montecarlo
-from shipmc.controllers import EsoBftsm
-from shipmc.integrator import simulate
-from shipmc.observer import LESO
-from shipmc.vessel import Ship
+from shipmc.assembly import build, montecarlo
+from shipmc.control.controllers import EsoBftsm
+from shipmc.control.observer import LESO
+from shipmc.plants.vessel import Ship
+from shipmc.simulation.integrator import simulate
 
 
 def nomoto_psi(t, K, T, T_E, dE):
@@ -177,7 +177,7 @@ def test_workers_and_chunking_do_not_change_the_numbers(cfg):
 def _final_state(dt, scheme):
     """Heading, yaw rate, cross-track error and rudder at t = 60 s of a smooth case: straight
     track, calm sea, ESO-backstepping with the ESO's r_hat in the loop, 1 deg initial error."""
-    from shipmc.tracing import Trace
+    from shipmc.simulation.tracing import Trace
 
     c = make_cfg(
         "scenario=paper",
@@ -229,7 +229,7 @@ def test_norrbin_beta_sets_the_linear_damping():
 
 
 def test_wrap_lands_in_one_turn_and_keeps_small_angles_exact():
-    from shipmc.batchmath import wrap
+    from shipmc.base.batchmath import wrap
 
     a = np.random.default_rng(5).uniform(-100, 100, 100000)
     w = wrap(a)
@@ -243,7 +243,7 @@ def test_wrap_lands_in_one_turn_and_keeps_small_angles_exact():
 
 
 def test_replicate_generators_are_numpys_default_streams():
-    from shipmc.build import rngs
+    from shipmc.assembly.build import rngs
 
     for g, i in zip(rngs(7, [0, 5, 123456], 2), [0, 5, 123456]):
         np.testing.assert_array_equal(g.random(4), np.random.default_rng([7, i, 2]).random(4))

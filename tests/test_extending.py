@@ -65,8 +65,8 @@ def _steady_rudder(*over):
     """Mean rudder [rad] over the last 50 s, straight leg, a steady yaw moment of 2e-4 rad/s^2."""
     from tests_support import Recorder, measured, metric_settings
 
-    from shipmc import build
-    from shipmc.integrator import simulate
+    from shipmc.assembly import build
+    from shipmc.simulation.integrator import simulate
 
     # the hand-tuned ESO-BFTSM (w0 = 1 rad/s) settles within the window; the tuned default's slower
     # loop (docs/compare.md) does not in 300 s
@@ -103,7 +103,7 @@ def test_a_user_yaw_disturbance_model():
 
 
 def test_a_plant_model_replaces_the_truth_and_keeps_the_design_model():
-    from shipmc import montecarlo
+    from shipmc.assembly import montecarlo
 
     base = montecarlo.run_batch(_cfg(), [0, 1])
     same = montecarlo.run_batch(_cfg("ship.model={_target_:mylab.WeakRudder,factor:1.0}"), [0, 1])
@@ -118,8 +118,8 @@ def test_a_user_sea_acting_through_the_hull():
     # a steady sway force on the yaw-only plant's sway state: (m - Y_vdot) v' = Y_v v + Y settles
     # at v = Y / |Y_v| (Clarke's damping), whatever the controller does with the heading
     import shipmc
-    from shipmc.build import make_ship
-    from shipmc.clarke import sway_damping
+    from shipmc.assembly.build import make_ship
+    from shipmc.plants.clarke import sway_damping
 
     sea = ["waves.sea=null", "waves.sea={_target_:mylab.SteadySway,Y:2e5}"]  # null first: not the hull's node
     c = _cfg(*sea, "sim.duration=400", "track=straight", "sensors=ideal")

@@ -1,4 +1,4 @@
-"""Hull hydrodynamic data (shipmc/hydro.py): the MSS S175 tables, their Froude scaling, symmetry and
+"""Hull hydrodynamic data (shipmc/environment/hydro.py): the MSS S175 tables, their Froude scaling, symmetry and
 the physical sea built on them, against the raw file, the box's closed form and the sea's own
 statistics."""
 
@@ -12,10 +12,11 @@ from scipy.io import loadmat
 from tests_support import yulong
 
 import shipmc
-from shipmc import hydro, validation
-from shipmc.sea import PhysicalSea, expected_loads
-from shipmc.vessel import RHO_WATER
-from shipmc.waves import G, PiersonMoskowitz, Realisation, SeaState, fk_box_yaw_moment_rao
+from shipmc.assembly import validation
+from shipmc.environment import hydro
+from shipmc.environment.sea import PhysicalSea, expected_loads
+from shipmc.environment.waves import G, PiersonMoskowitz, Realisation, SeaState, fk_box_yaw_moment_rao
+from shipmc.plants.vessel import RHO_WATER
 
 SHIP = yulong()
 RAW = loadmat(hydro.data_file("s175"), squeeze_me=True, struct_as_record=False)["vessel"]

@@ -31,8 +31,8 @@ def _python(code: str, cwd: Path) -> subprocess.CompletedProcess:
 def test_default_job_runs_without_the_slurm_extra(tmp_path):
     out = tmp_path / "run"
     p = _python(
-        f"from shipmc.cli import cli\nsys.argv = ['shipmc', 'debug=default', 'record=none', 'hydra.run.dir={out}']\n"
-        "cli()",
+        "from shipmc.running.cli import cli\n"
+        f"sys.argv = ['shipmc', 'debug=default', 'record=none', 'hydra.run.dir={out}']\ncli()",
         ROOT,
     )
     assert p.returncode == 0, p.stderr
@@ -51,7 +51,7 @@ def test_api_runs_without_the_slurm_extra_and_without_warnings(tmp_path):
 @pytest.mark.slow
 def test_slurm_launcher_without_the_extra_is_one_line_naming_it(tmp_path):
     p = _python(
-        "from shipmc.cli import cli\n"
+        "from shipmc.running.cli import cli\n"
         f"sys.argv = ['shipmc', '+sweep=waves', 'hydra/launcher=slurm', 'hydra.sweep.dir={tmp_path / 's'}']\ncli()",
         ROOT,
     )

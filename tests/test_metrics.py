@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 from conftest import make_cfg
 
-from shipmc import montecarlo
-from shipmc.tracing import Trace
+from shipmc.assembly import montecarlo
+from shipmc.simulation.tracing import Trace
 
 
 def reversals(delta, db, scored=None):
@@ -75,7 +75,7 @@ def test_online_metrics_equal_the_trace(mode):
 def test_the_ci_of_a_million_replicates_is_the_normal_interval_and_agrees_with_the_bootstrap():
     """Above BOOTSTRAP_MAX_N the CI is mean +- z s/sqrt(n); on skewed data just above the limit it
     agrees with an independent percentile bootstrap to a few percent of its width."""
-    from shipmc import aggregation
+    from shipmc.reporting import aggregation
 
     rng = np.random.default_rng(1)
     v = rng.exponential(2.0, aggregation.BOOTSTRAP_MAX_N + 10_000)
@@ -88,7 +88,7 @@ def test_the_ci_of_a_million_replicates_is_the_normal_interval_and_agrees_with_t
 
 
 def test_a_table_cell_keeps_the_ci_asymmetric_its_digits_honest_and_counts_the_rest():
-    from shipmc.tables import cell
+    from shipmc.reporting.tables import cell
 
     assert cell(4.0512, 1.2, 9.7) == "4.1 [1.2, 9.7]"  # skewed: not "4.05 ± 4.2"
     assert cell(0.0054491, 0.0054485, 0.0054497) == "0.0054491 [0.0054485, 0.0054497]"
@@ -102,8 +102,8 @@ def test_the_catalogue_names_every_metric_a_job_writes():
     """metrics.CATALOGUE is the one list of metric names: every numeric column of a job's rows is
     in it, in the rows' order, and nothing else is (a plant with sway, 3-DOF or the yaw-only one with
     the drift's sway inertia, adds the drift metrics)."""
-    from shipmc.aggregation import STATUS_COLUMNS
-    from shipmc.metrics import CATALOGUE
+    from shipmc.reporting.aggregation import STATUS_COLUMNS
+    from shipmc.simulation.metrics import CATALOGUE
 
     yaw = montecarlo.run_batch(make_cfg("debug=default", "sim.duration=5", "waves.sea.sway_inertia=false"), [0])
     sway = montecarlo.run_batch(make_cfg("debug=default", "sim.duration=5", "ship.model=clarke"), [0])
@@ -117,7 +117,7 @@ def test_the_catalogue_names_every_metric_a_job_writes():
 def test_the_steady_window_is_the_runs_second_half_when_the_run_is_short():
     """metrics.steady_after null: 300 s, or half the run if that is earlier; the steady RMS is the
     RMS over t >= that start, recomputed from the trace."""
-    from shipmc.metrics import steady_after
+    from shipmc.simulation.metrics import steady_after
 
     assert steady_after(None, 600.0) == steady_after(None, 1400.0) == 300.0
     assert steady_after(None, 200.0) == 100.0 and steady_after(250.0, 300.0) == 250.0
@@ -133,7 +133,7 @@ def test_the_steady_window_is_the_runs_second_half_when_the_run_is_short():
 
 
 def test_the_run_in_is_a_quarter_of_a_short_run_and_the_presets_that_score_the_start_score_it():
-    from shipmc.metrics import run_in
+    from shipmc.simulation.metrics import run_in
 
     assert run_in(None, 750.0) == run_in(None, 3000.0) == 150.0
     assert run_in(None, 200.0) == 50.0 and run_in(0.0, 750.0) == 0.0
@@ -152,7 +152,7 @@ def test_a_metric_a_controller_does_not_have_is_no_column():
 
 
 def test_the_xte_split_is_an_orthogonal_decomposition_of_each_replicates_mean_square():
-    from shipmc.aggregation import xte_split
+    from shipmc.reporting.aggregation import xte_split
 
     g = np.random.default_rng(4)
     t = np.linspace(0, 600, 601)

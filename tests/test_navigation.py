@@ -1,17 +1,17 @@
 """What the autopilot is given and how it answers: the slow GNSS error, the position filter, the
-deadbands (shipmc/sensors.py, shipmc/navigation.py, the autopilot settings), and the drift sway
-with inertia (shipmc/clarke.py DriftSway).  Checked against their own equations solved by hand and
+deadbands (shipmc/control/sensors.py, shipmc/control/navigation.py, the autopilot settings), and the drift sway
+with inertia (shipmc/plants/clarke.py DriftSway).  Checked against their own equations solved by hand and
 against statistics of many replicates, not against numbers the code printed."""
 
 import numpy as np
 import pytest
 
 import shipmc
-from shipmc.build import make_ship, rngs
-from shipmc.clarke import DriftSway, derivatives
-from shipmc.navigation import Q_POSITION, Q_SET, PositionFilter, VelocityAidedFilter
-from shipmc.sensors import Sensors, SensorSpec
-from shipmc.vessel import RHO_WATER
+from shipmc.assembly.build import make_ship, rngs
+from shipmc.control.navigation import Q_POSITION, Q_SET, PositionFilter, VelocityAidedFilter
+from shipmc.control.sensors import Sensors, SensorSpec
+from shipmc.plants.clarke import DriftSway, derivatives
+from shipmc.plants.vessel import RHO_WATER
 
 
 def _gnss(gm_std, phi, n_rep, n_fix, white=0.3):
@@ -248,5 +248,5 @@ def test_drift_with_inertia_keeps_the_mean_and_moves_the_variance_below_the_sway
     ],
 )
 def test_autopilot_and_navigation_settings_are_range_checked(override, says):
-    with pytest.raises(shipmc.errors.ConfigError, match=says.replace("[", r"\[").replace("(", r"\(")):
+    with pytest.raises(shipmc.base.errors.ConfigError, match=says.replace("[", r"\[").replace("(", r"\(")):
         shipmc.compose(override.split())

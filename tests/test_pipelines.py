@@ -9,7 +9,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from shipmc.waves import pm_peak_frequency
+from shipmc.environment.waves import pm_peak_frequency
 
 pytestmark = pytest.mark.slow  # end-to-end: subprocesses and whole pipelines
 
@@ -38,7 +38,7 @@ def test_paper_pipeline(tmp_path):
         "11_heading_comparison",
     ):
         assert (tmp_path / f"fig{n}.png").stat().st_size > 10_000
-    from shipmc.recording import read_back
+    from shipmc.reporting.recording import read_back
 
     assert {f"/plots/rudder/{i:02d}_{c}" for i, c in enumerate(("eso_bftsm", "eso_bntsm", "backstepping"))} <= set(
         read_back(tmp_path / "compare_controllers.rrd")
@@ -233,7 +233,7 @@ def test_the_benchmarks_scalar_baseline_is_the_same_closed_loop():
     metrics must be shipmc's to within the step error of shipmc at dt = 0.1 s (0.2 %, the accuracy
     study; the preset's 0.25 s allows 1 %), else it would time a different problem."""
     from pipelines import bench
-    from shipmc import montecarlo
+    from shipmc.assembly import montecarlo
 
     cfg = bench.cfg_of("paper", "sim.duration=120", "mc.runs=2", "sim.dt=0.1")
     ref = montecarlo.run_batch(cfg, [0, 1])
@@ -264,7 +264,7 @@ def test_the_fused_probe_is_the_same_closed_loop():
     run as plain Python: the same scheme on the same replicates gives shipmc's metrics to
     rounding (a different loop or scheme would differ by the step error, 1e-3)."""
     from pipelines import bench, fused
-    from shipmc import montecarlo
+    from shipmc.assembly import montecarlo
 
     cfg = bench.cfg_of("paper", "sim.duration=30", "mc.runs=3", "mc.perturb.K_pct=20", "mc.perturb.T_pct=20")
     got, _ = fused.run(cfg, [0, 1, 2], compiled=False)
@@ -314,7 +314,7 @@ def _summary(means, n_diverged, metric="xte_rms_m"):
 def test_a_figure_marks_failures_orders_the_controllers_and_goes_log_beyond_a_decade():
     from pipelines import figures
     from pipelines.common import figure
-    from shipmc import labels
+    from shipmc.base import labels
 
     s = _summary({"pid": 200.0, "eso_bftsm": float("nan"), "backstepping": 2.0}, [0, 8, 1])
     fig, ax = figure()
@@ -383,7 +383,8 @@ def test_the_profile_by_stage_adds_up_and_changes_no_number():
     autopilot step, four RK4 stages and one yaw acceleration per step), and the timed run gives
     the metrics of an untimed one."""
     from pipelines import stages
-    from shipmc import api, montecarlo
+    from shipmc.assembly import montecarlo
+    from shipmc.running import api
 
     cfg = api.compose(["sim.duration=5", "mc.runs=8", "record=none"])
     df, wall, result = stages.profile(cfg, np.arange(8))

@@ -4,10 +4,12 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from shipmc import api, build, manoeuvres, montecarlo
-from shipmc.clarke import ClarkeLinear
-from shipmc.errors import ConfigError
-from shipmc.vessel import RHO_WATER
+from shipmc.assembly import build, montecarlo
+from shipmc.base.errors import ConfigError
+from shipmc.manoeuvring import manoeuvres
+from shipmc.plants.clarke import ClarkeLinear
+from shipmc.plants.vessel import RHO_WATER
+from shipmc.running import api
 
 
 def _truth(*overrides, N=1):

@@ -5,9 +5,12 @@ import logging
 import numpy as np
 from conftest import make_cfg
 
-from shipmc import api, files, montecarlo, quicklook
-from shipmc.app import run_job
-from shipmc.outputs import JobOutputs
+from shipmc.assembly import montecarlo
+from shipmc.reporting import quicklook
+from shipmc.reporting.outputs import JobOutputs
+from shipmc.running import api
+from shipmc.running.app import run_job
+from shipmc.storage import files
 
 
 def test_the_quick_looks_data_are_the_jobs_own_replicates_whatever_the_batches(tmp_path):

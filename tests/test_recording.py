@@ -4,11 +4,11 @@ import numpy as np
 import pytest
 from conftest import make_cfg
 
-from shipmc import montecarlo
-from shipmc.drawing import PATH_POINTS
-from shipmc.outputs import JobOutputs
-from shipmc.recording import SERIES, read_back
-from shipmc.tracing import Trace
+from shipmc.assembly import montecarlo
+from shipmc.reporting.drawing import PATH_POINTS
+from shipmc.reporting.outputs import JobOutputs
+from shipmc.reporting.recording import SERIES, read_back
+from shipmc.simulation.tracing import Trace
 
 pytestmark = pytest.mark.xdist_group("recording")  # one worker: the module fixture runs once
 
@@ -142,7 +142,7 @@ def test_a_diverged_replicate_stops_being_recorded_and_says_why(tmp_path):
 
 
 def test_a_metric_cell_says_never_reached_and_no_such_quantity_apart():
-    from shipmc.drawing import metric_cell
+    from shipmc.reporting.drawing import metric_cell
 
     ok = {"status": "ok", "s_conv_time_s": float("nan"), "xte_rms_m": 4.51234}
     assert metric_cell(ok, "s_conv_time_s") == "never reached" and metric_cell(ok, "xte_rms_m") == "4.512"
@@ -153,7 +153,7 @@ def test_a_metric_cell_says_never_reached_and_no_such_quantity_apart():
 def test_series_have_short_readable_names(recorded):
     """A legend of one or two words a line (the view's title has the quantity and unit), so that at
     1600 x 900 it covers little of its plot; plots of one line show none (recording.ONE_LINE)."""
-    from shipmc.recording import ONE_LINE, blueprint
+    from shipmc.reporting.recording import ONE_LINE, blueprint
 
     out, _, _ = recorded
     data = read_back(out / "replicate_000.rrd")
@@ -168,7 +168,7 @@ def test_spawn_without_a_display_and_connect_without_a_viewer_are_refused(monkey
     import socket
 
     import shipmc
-    from shipmc.errors import ConfigError
+    from shipmc.base.errors import ConfigError
 
     monkeypatch.delenv("DISPLAY", raising=False)
     monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
@@ -200,8 +200,8 @@ def test_the_follow_view_is_ship_centred_and_the_path_is_not_drawn_ahead(recorde
 @pytest.mark.slow  # fast tier under a minute; runs in the full suite
 def test_a_comparison_recording_puts_each_controller_on_one_map_and_one_set_of_plots(tmp_path):
     import shipmc
-    from shipmc.comparison import compare
-    from shipmc.labels import COLOURS
+    from shipmc.base.labels import COLOURS
+    from shipmc.reporting.comparison import compare
 
     over = ["sim.duration=30", "mc.runs=2"]
     # the paper's gains with a 30 deg heading error diverge on the paper's sea: an error event

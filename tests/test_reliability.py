@@ -15,11 +15,13 @@ import pytest
 from conftest import make_cfg
 
 import shipmc
-from shipmc import app, build, manifest, montecarlo
-from shipmc.cli import precheck
-from shipmc.errors import ConfigError
-from shipmc.outputs import JobOutputs
-from shipmc.validation import refuse_renamed
+from shipmc.assembly import build, montecarlo
+from shipmc.assembly.validation import refuse_renamed
+from shipmc.base.errors import ConfigError
+from shipmc.reporting.outputs import JobOutputs
+from shipmc.running import app
+from shipmc.running.cli import precheck
+from shipmc.storage import manifest
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -113,7 +115,7 @@ def _slow(*cases):
 )
 def test_composition_errors_teach(tmp_path, override, says):
     """What the CLI prints after ``error:`` (one line): the type expected, the nearest keys, the
-    options; checked in process as shipmc.cli.cli does (the next test runs some of them through the
+    options; checked in process as shipmc.running.cli.cli does (the next test runs some of them through the
     command line)."""
     with pytest.raises(ConfigError) as e:
         refuse_renamed([override])
@@ -151,7 +153,7 @@ def test_a_bad_data_file_of_one_swept_value_is_found_before_any_job_runs(tmp_pat
 
 
 def test_a_folder_name_too_long_for_the_file_system_is_refused_before_anything_runs(tmp_path):
-    from shipmc.cli import check_writable
+    from shipmc.running.cli import check_writable
 
     with pytest.raises(ConfigError, match="a folder name of 300 bytes; allowed: at most 255 bytes per name"):
         check_writable(tmp_path / ("a" * 300) / "run")
@@ -194,7 +196,7 @@ def test_a_diverging_replicate_is_flagged_frozen_and_excluded():
     assert (ok.status == "ok").all() and (bad.status == "diverged").all()
     assert bad.t_diverged_s.notna().all() and bad.xte_rms_m.isna().all()
     assert set(bad.diverged_reason) <= {"circling", "xte", "yaw_rate", "nonfinite"}
-    from shipmc.aggregation import summarise
+    from shipmc.reporting.aggregation import summarise
 
     s = summarise(pd.concat([ok, bad])).set_index("metric")
     assert s.loc["xte_rms_m", "n_diverged"] == 2 and s.loc["xte_rms_m", "n"] == 2
@@ -218,7 +220,7 @@ def test_nonfinite_state_cannot_poison_the_batch():
 
     from tests_support import measured
 
-    from shipmc.integrator import simulate
+    from shipmc.simulation.integrator import simulate
 
     loop.controller.__class__ = type("Poisoned", (loop.controller.__class__,), {"__call__": poisoned})
     st = build.settings(c)
@@ -535,7 +537,7 @@ def test_a_full_disk_is_refused_before_simulating_in_one_line(tmpfs):
 
 @pytest.mark.slow
 def test_a_job_that_would_not_fit_in_memory_is_refused_before_simulating(monkeypatch):
-    from shipmc import app
+    from shipmc.running import app
 
     monkeypatch.setattr(app, "available_memory", lambda: 1e9)
     cfg = shipmc.compose(["mc.runs=10000", "mc.batch=4096", "waves.n_components=1024"])
@@ -547,7 +549,7 @@ def test_a_job_that_would_not_fit_in_memory_is_refused_before_simulating(monkeyp
 @pytest.mark.slow
 def test_the_memory_estimate_bounds_the_measured_peak():
     """The estimate against a worker's measured peak RSS: above it, and not by more than 2x."""
-    from shipmc import app
+    from shipmc.running import app
 
     over = ["mc.runs=4096", "mc.batch=4096", "mc.workers=1", "waves.n_components=256", "sim.duration=10", "record=none"]
     # VmHWM: this process's own peak; ru_maxrss after fork and exec reports the forking process's
@@ -599,7 +601,7 @@ def test_a_disk_too_full_for_hydras_own_files_is_one_line(tmp_path):
 
 @pytest.mark.slow  # 2.5 s: the fast tier stays under a minute
 def test_a_failing_recording_never_costs_the_metrics(tmp_path, monkeypatch, caplog):
-    from shipmc import recording
+    from shipmc.reporting import recording
 
     c = make_cfg("sim.duration=30", "mc.runs=2")
     expected = montecarlo.run_batch(make_cfg("sim.duration=30", "mc.runs=2", "record=none"), [0, 1])
@@ -615,7 +617,7 @@ def test_a_failing_recording_never_costs_the_metrics(tmp_path, monkeypatch, capl
 
 
 def test_an_atomic_write_that_fails_leaves_nothing_behind(tmp_path):
-    from shipmc.files import write_atomic
+    from shipmc.storage.files import write_atomic
 
     def half(tmp):
         tmp.write_text("half a file")
@@ -681,7 +683,7 @@ def test_a_refused_resume_leaves_the_aggregate_right(tmp_path):
 @pytest.mark.parametrize("damage", ["truncated", "no status", "a row lost"])
 def test_a_folder_without_manifests_is_read_only_where_whole(tmp_path, damage):
     """Jobs written before manifests: each is checked for its status columns and its replicates."""
-    from shipmc import aggregation
+    from shipmc.reporting import aggregation
 
     out = tmp_path / "sweep"
     assert _sweep(out, "mc.runs=3").returncode == 0
@@ -709,7 +711,7 @@ def test_without_hydra_subdirs_the_cells_stay_apart(tmp_path):
 
 @pytest.mark.slow
 def test_a_second_writer_into_a_job_folder_is_refused(tmp_path):
-    from shipmc import manifest
+    from shipmc.storage import manifest
 
     with manifest.lock(tmp_path / "job"):
         p = cli("mc.runs=2", "sim.duration=5", "record=none", f"hydra.run.dir={tmp_path / 'job'}")
@@ -719,7 +721,7 @@ def test_a_second_writer_into_a_job_folder_is_refused(tmp_path):
 
 
 def test_the_folder_lock_refuses_a_second_holder_and_goes_with_the_first(tmp_path):
-    from shipmc import manifest
+    from shipmc.storage import manifest
 
     with manifest.lock(tmp_path / "job"):
         assert (tmp_path / "job" / ".lock").read_text() == f"pid {os.getpid()}\n"
@@ -734,7 +736,7 @@ def test_the_folder_lock_refuses_a_second_holder_and_goes_with_the_first(tmp_pat
 def test_a_worker_whose_parent_died_before_it_was_ready_exits():
     """The kernel's parent-death signal covers only a death after the worker asked for it: a
     worker that finds itself orphaned on start exits instead of waiting for work forever."""
-    from shipmc import montecarlo
+    from shipmc.assembly import montecarlo
 
     r, w = os.pipe()
     pid = os.fork()
@@ -753,7 +755,8 @@ def test_a_worker_whose_parent_died_before_it_was_ready_exits():
 def test_a_worker_that_outlives_its_parent_does_not_hold_the_folder_lock(tmp_path):
     """A forked worker shares its parent's flock; it lets go of it, so the folder's lock dies with
     the job and the refusal names the real holder."""
-    from shipmc import manifest, montecarlo
+    from shipmc.assembly import montecarlo
+    from shipmc.storage import manifest
 
     ready_r, ready_w = os.pipe()
     holder = os.fork()
@@ -778,7 +781,7 @@ def test_a_worker_that_outlives_its_parent_does_not_hold_the_folder_lock(tmp_pat
 
 
 def test_a_lock_whose_named_holder_is_gone_names_who_still_holds_it(tmp_path):
-    from shipmc import manifest
+    from shipmc.storage import manifest
 
     with manifest.lock(tmp_path / "job"):
         (tmp_path / "job" / ".lock").write_text("pid 999999999\n")  # a holder that no longer runs
@@ -793,9 +796,9 @@ def test_every_numeric_setting_declares_its_range():
     import dataclasses
     import typing
 
-    from shipmc import config
-    from shipmc.mmg import MMGParams
-    from shipmc.ranges import is_numeric, range_of
+    from shipmc.assembly import config
+    from shipmc.base.ranges import is_numeric, range_of
+    from shipmc.plants.mmg import MMGParams
 
     seen, missing = set(), []
 
@@ -823,7 +826,7 @@ def _extremes(node, path=""):
 
     from omegaconf import DictConfig, OmegaConf
 
-    from shipmc.ranges import range_of
+    from shipmc.base.ranges import range_of
 
     t = OmegaConf.get_type(node)
     if dataclasses.is_dataclass(t):
@@ -867,7 +870,7 @@ def test_no_value_inside_a_declared_range_breaks_the_model(base, keys):
     from omegaconf import OmegaConf
     from omegaconf.errors import OmegaConfBaseException
 
-    from shipmc import app
+    from shipmc.running import app
 
     tiny = ["mc.runs=2", "sim.duration=2", "record=none", "mc.workers=1"]
     composed = shipmc.compose([*base, *tiny])
@@ -1018,7 +1021,7 @@ def test_a_failed_slurm_task_is_reported_by_its_own_line_not_by_srun(tmp_path):
     pytest.importorskip("hydra_plugins.hydra_submitit_launcher", reason="the [slurm] extra is not installed")
     from types import SimpleNamespace
 
-    from shipmc import slurm
+    from shipmc.running import slurm
 
     log = tmp_path / "task.err"
     log.write_text(
@@ -1046,7 +1049,7 @@ def test_a_swept_value_given_twice_is_refused():
 
 @pytest.mark.slow  # over 2 s: the fast tier stays under a minute
 def test_finished_results_of_another_config_are_never_replaced(tmp_path):
-    from shipmc.app import run_job
+    from shipmc.running.app import run_job
 
     tiny = ("mc.runs=2", "sim.duration=5", "record=none")
     run_job(make_cfg(*tiny), tmp_path, overrides=["mc.runs=2"])
@@ -1064,8 +1067,8 @@ def test_finished_results_of_another_config_are_never_replaced(tmp_path):
 
 @pytest.mark.slow  # over 2 s: the fast tier stays under a minute
 def test_an_edited_data_file_makes_its_results_stale(tmp_path):
-    from shipmc import manifest
-    from shipmc.app import run_job
+    from shipmc.running.app import run_job
+    from shipmc.storage import manifest
 
     route = tmp_path / "route.csv"
     route.write_text("x_m,y_m\n0,0\n2000,0\n2000,2000\n")
@@ -1078,8 +1081,8 @@ def test_an_edited_data_file_makes_its_results_stale(tmp_path):
 
 @pytest.mark.slow  # over 2 s: the fast tier stays under a minute
 def test_a_manifest_checks_its_rows_and_config(tmp_path):
-    from shipmc import manifest
-    from shipmc.app import run_job
+    from shipmc.running.app import run_job
+    from shipmc.storage import manifest
 
     run_job(make_cfg("mc.runs=3", "sim.duration=5", "record=none"), tmp_path)
     m = (tmp_path / "manifest.json").read_text()
@@ -1094,7 +1097,7 @@ def test_a_manifest_checks_its_rows_and_config(tmp_path):
 
 @pytest.mark.slow
 def test_a_sweep_into_a_folder_another_sweep_writes_is_refused_before_hydra_writes(tmp_path):
-    from shipmc import manifest
+    from shipmc.storage import manifest
 
     out = tmp_path / "sweep"
     with manifest.lock(out):  # a first sweep, still running
@@ -1135,7 +1138,7 @@ def test_a_failed_aggregate_is_one_line_exit_1_with_the_command_that_finishes_it
 @pytest.mark.parametrize(
     "fault, code, says",
     [
-        (lambda: shipmc.errors.Interrupted(signal.SIGTERM), 143, "interrupted (SIGTERM) while aggregating"),
+        (lambda: shipmc.base.errors.Interrupted(signal.SIGTERM), 143, "interrupted (SIGTERM) while aggregating"),
         (lambda: OSError(28, "No space left on device"), 1, "error: cannot write the sweep's tables"),
         (lambda: RuntimeError("a bug"), 1, "error: the aggregate of"),
     ],
@@ -1143,7 +1146,8 @@ def test_a_failed_aggregate_is_one_line_exit_1_with_the_command_that_finishes_it
 def test_every_failure_of_the_aggregate_exits_non_zero(tmp_path, monkeypatch, capsys, fault, code, says):
     from omegaconf import OmegaConf
 
-    from shipmc import aggregation, callbacks
+    from shipmc.reporting import aggregation
+    from shipmc.running import callbacks
 
     def fail(_dir):
         raise fault()
@@ -1171,7 +1175,7 @@ def test_a_plug_in_target_must_be_a_contract_class_before_anything_is_called(tmp
     for over, says in (
         (f"ship.model={opener}", "ship.model: _target_=builtins.open is not an importable class"),
         ("ship.model={_target_:pathlib.Path}", "ship.model pathlib.Path: missing bind, yaw_accel"),
-        (f"ship.model={{_target_:shipmc.mmg.MMG,p:{opener}}}", "ship.model.p: a _target_ inside a plug-in"),
+        (f"ship.model={{_target_:shipmc.plants.mmg.MMG,p:{opener}}}", "ship.model.p: a _target_ inside a plug-in"),
         (f"waves.spectrum={opener}", "waves.spectrum: _target_=builtins.open"),
     ):
         with pytest.raises(ConfigError, match=re.escape(says)):
@@ -1179,7 +1183,7 @@ def test_a_plug_in_target_must_be_a_contract_class_before_anything_is_called(tmp
     p = cli("debug=default", f"ship.model={opener}", f"hydra.run.dir={tmp_path / 'job'}")
     assert p.returncode == 2 and p.stderr.strip().splitlines() == [
         "error: ship.model: _target_=builtins.open is not an importable class; allowed: a class meeting the "
-        "shipmc.contracts PlantModel contract"
+        "shipmc.base.contracts PlantModel contract"
     ]
     assert cli("debug=default", f"hydra.run.dir={tmp_path / 'ok'}").returncode == 0
     cfg = tmp_path / "ok" / "config.yaml"

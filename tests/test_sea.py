@@ -7,13 +7,14 @@ from scipy.stats import chi2
 from tests_support import yulong
 
 import shipmc
-from shipmc import api, build
-from shipmc.batchmath import wrap
-from shipmc.sea import PhysicalSea, drift_geometry, ursell_reflection, waterline
-from shipmc.sensors import Sensors, SensorSpec
-from shipmc.vessel import RHO_WATER
-from shipmc.wavefilter import KalmanWaveFilter
-from shipmc.waves import G, Realisation, fk_box_yaw_moment_rao, pm_peak_frequency, pm_spectrum
+from shipmc.assembly import build
+from shipmc.base.batchmath import wrap
+from shipmc.control.sensors import Sensors, SensorSpec
+from shipmc.control.wavefilter import KalmanWaveFilter
+from shipmc.environment.sea import PhysicalSea, drift_geometry, ursell_reflection, waterline
+from shipmc.environment.waves import G, Realisation, fk_box_yaw_moment_rao, pm_peak_frequency, pm_spectrum
+from shipmc.plants.vessel import RHO_WATER
+from shipmc.running import api
 
 SHIP = yulong()
 
@@ -211,7 +212,7 @@ def test_the_band_pass_wave_model_has_the_seas_variance_and_no_power_at_dc():
     """Fossen's band-pass WF model: its stationary psi_w std is the one asked for (an independent
     check: the integral of its spectrum), and its spectrum vanishes at DC where the low-pass form's
     does not."""
-    from shipmc.wavefilter import wave_model
+    from shipmc.control.wavefilter import wave_model
 
     w0, std = 0.8, np.deg2rad(0.3)
     for form in ("lowpass", "bandpass"):
@@ -251,14 +252,14 @@ def test_the_band_pass_filter_removes_the_encounter_band_and_passes_slow_heading
     """On the default job's sea and course, from the steady-state filter's own equations: the
     heading at the peak encounter frequency is removed (|psi_hat/psi| < 0.1), and at 3 rad/s (compass
     noise) mostly; a slow heading change (0.02 rad/s) passes."""
-    from shipmc.wavefilter import heading_response
+    from shipmc.control.wavefilter import heading_response
 
     c = shipmc.compose(["wave_filter.model=bandpass"])
     kf = build.build_loop(c, [0]).wave_filter
     psi0 = float(build.build_loop(c, [0]).x0[2][0])
     beta = np.angle(np.exp(1j * (kf.theta_w - psi0)))
     j = int(kf.design_at(beta))
-    from shipmc.waves import encounter_frequency
+    from shipmc.environment.waves import encounter_frequency
 
     wp = build.make_sea(c.waves).omega_p
     we = abs(float(encounter_frequency(wp, 7.2, kf.beta_grid[j])))
@@ -353,7 +354,7 @@ def _drift_slow_shares(over, T=6000.0, dt=0.25, N=12, corner=0.05):
     Newman force: the share of its variance below ``corner`` [rad/s] from the record's periodogram,
     and the same share by hand from the force's pair terms, 2 M_ij cos(Theta_i - Theta_j) at the
     difference of the encounter frequencies, through |H_v|^2 = 1 / (m_v^2 Delta^2 + Y_v^2)."""
-    from shipmc.clarke import DriftSway
+    from shipmc.plants.clarke import DriftSway
 
     cfg = shipmc.compose(["mc.runs=1", *over])
     ship = build.make_ship(cfg.ship)

@@ -10,7 +10,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from shipmc import aggregation
+from shipmc.reporting import aggregation
 
 # end-to-end: subprocesses and whole pipelines; on one worker, which runs the module fixture once
 pytestmark = [pytest.mark.slow, pytest.mark.xdist_group("sweeps")]
@@ -127,7 +127,7 @@ def test_paired_controller_comparison(tmp_path):
     assert list(names.label) == ["ESO-BFTSM", "PID"]
     assert "p_fdr_bh" in paired.columns and (paired.p_fdr_bh.dropna() >= paired.wilcoxon_p.dropna()).all()
     # record.compare: one recording of replicate 3 of both controllers, on the same sea
-    from shipmc.recording import read_back
+    from shipmc.reporting.recording import read_back
 
     data = read_back(out / "compare.rrd")
     assert {"/plots/cross_track/00_eso_bftsm", "/plots/cross_track/01_pid"} <= set(data)  # the one order
@@ -186,7 +186,8 @@ def test_paired_statistics_on_synthetic_replicates():
 
 
 def test_a_job_folder_names_what_its_job_varies():
-    from shipmc import cli, config
+    from shipmc.assembly import config
+    from shipmc.running import cli
 
     jobs = [
         ["+sweep=waves", "mc.runs=3", f"waves.Hs={h}", f"waves/spectrum={s}"] for s in ("pm", "jonswap") for h in (1, 2)

@@ -1,4 +1,4 @@
-"""Paper tables (shipmc/tables.py): they fit an IEEE two-column page, by count and, where LaTeX is
+"""Paper tables (shipmc/reporting/tables.py): they fit an IEEE two-column page, by count and, where LaTeX is
 installed, typeset (no overfull line); the comparison is one metrics x controllers table."""
 
 import re
@@ -9,7 +9,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from shipmc import labels, tables
+from shipmc.base import labels
+from shipmc.reporting import tables
 
 HAS_TEX = shutil.which("pdflatex") is not None
 NO_TEX = "pdflatex not installed (apt-get install texlive-latex-base texlive-latex-recommended): width counted only"

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from scipy.optimize import minimize_scalar
 
-from shipmc.tracks import SERIES_MAX, Circle, FigureEight, Multisine, Sinusoid, Track, _rotate
+from shipmc.control.tracks import SERIES_MAX, Circle, FigureEight, Multisine, Sinusoid, Track, _rotate
 
 
 def brute_force(track, x, y, lo, hi):
@@ -80,7 +80,7 @@ def test_arclength_of_one_period():
 
 
 def test_route_projection_looks_only_near_the_previous_point_and_finds_the_nearest(monkeypatch):
-    from shipmc.tracks import WaypointRoute as Route
+    from shipmc.control.tracks import WaypointRoute as Route
 
     # a long zig-zag route: 2000 waypoints, 1 km legs, fillets of 200 m
     P = [[1000.0 * i, 300.0 * (i % 2)] for i in range(2000)]

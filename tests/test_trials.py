@@ -11,8 +11,10 @@ import pytest
 from omegaconf import OmegaConf
 
 import shipmc
-from shipmc import api, build, manoeuvres, openloop, trials
-from shipmc.errors import ConfigError
+from shipmc.assembly import build
+from shipmc.base.errors import ConfigError
+from shipmc.manoeuvring import manoeuvres, openloop, trials
+from shipmc.running import api
 
 ESSO = trials.data_dir() / "esso_osaka"
 needs_data = pytest.mark.skipif(
@@ -225,7 +227,7 @@ def test_kvlccs_turning_circle_is_within_ten_percent_of_marins(side):
 def test_the_crossflow_integrals_are_the_quadrature(a, b):
     from scipy.integrate import quad
 
-    from shipmc.mmg import crossflow_integral
+    from shipmc.plants.mmg import crossflow_integral
 
     kink = [-a / b] if b and abs(a / b) < 0.5 else None
     for k in (0, 1):
@@ -285,7 +287,7 @@ def test_the_esso_osaka_mmg_follows_a_measured_20_20_zigzag():
 def test_the_esso_osaka_config_holds_the_mmg_fit_to_all_the_trials():
     """conf/ship/esso_osaka.yaml's mmg_fit is results/trials/mmg_fit.csv's fit to all eight trials
     (to the four digits the config keeps), and every coefficient it names is one the fit frees."""
-    from shipmc import mmgfit
+    from shipmc.manoeuvring import mmgfit
 
     held = api.compose(["ship=esso_osaka"]).ship.mmg_fit
     row = pd.read_csv(Path(__file__).parents[1] / "results/trials/mmg_fit.csv").query("fit == 'all'").iloc[0]
@@ -313,7 +315,7 @@ def test_the_fitted_esso_osaka_mmg_turns_like_the_measured_ship():
 
 
 def test_blendermanns_wind_loads_point_the_way_the_air_moves():
-    from shipmc import windload
+    from shipmc.environment import windload
 
     args = dict(kind="tanker_loaded", A_F=100.0, A_L=400.0, x_L=5.0, L=100.0)
     q = 0.5 * windload.RHO_AIR * 10.0**2
@@ -430,7 +432,7 @@ def test_the_mmg_fit_recovers_hull_coefficients_from_simulated_trials(tmp_path):
     """Trials of a made-up cross-flow hull whose N_r and Y_v differ from the set's: the fit from
     the set's values finds them; with a bound that excludes the true N_r it stops on that bound
     and says so."""
-    from shipmc import mmgfit
+    from shipmc.manoeuvring import mmgfit
 
     c = api.compose(["ship=esso_osaka", "ship.model=mmg", f"ship.mmg_data={_osaka_folder(tmp_path)}"]).ship
     c = OmegaConf.create(OmegaConf.to_container(c) | {"mmg_fit": None})

@@ -15,10 +15,11 @@ from conftest import CONF
 
 import shipmc
 from pipelines import tune
-from shipmc import api, controllers
-from shipmc.errors import ConfigError
-from shipmc.ranges import range_of
-from shipmc.waves import pm_peak_frequency
+from shipmc.base.errors import ConfigError
+from shipmc.base.ranges import range_of
+from shipmc.control import controllers
+from shipmc.environment.waves import pm_peak_frequency
+from shipmc.running import api
 
 LAWS = (controllers.EsoBftsm, controllers.EsoBntsm, controllers.Backstepping, controllers.PID)
 
@@ -43,10 +44,10 @@ def test_w0_below_waves_caps_the_eso_bandwidth_at_the_advisorys_limit():
     """--w0-below-waves searches w0 up to the limit above which the default job warns: an
     independent encounter frequency (omega_p + omega_p^2 U cos(chi - psi0) / g, chi - psi0 the
     waves' direction to the initial heading) over three."""
-    from shipmc import validation
+    from shipmc.assembly import validation
 
     cfg = api.compose([])
-    psi0 = float(shipmc.build.build_loop(cfg, [0]).x0[2][0])
+    psi0 = float(shipmc.assembly.build.build_loop(cfg, [0]).x0[2][0])
     wp, U = pm_peak_frequency(cfg.waves.Hs), 7.2
     we = wp - wp**2 / 9.81 * U * np.cos(np.deg2rad(cfg.waves.chi_deg) - psi0)
     limit = api.eso_bandwidth_limit(cfg)
@@ -286,7 +287,7 @@ def test_a_damaged_journal_or_a_bad_setting_is_one_line_and_exit_2(tmp_path, cap
 
 
 def test_a_second_tuning_into_the_same_folder_and_a_missing_report_are_one_line(tmp_path, capsys):
-    from shipmc import manifest
+    from shipmc.storage import manifest
 
     argv = ["--controllers", "pid", "--population", "2", "--generations", "1", "--runs", "1", "--heldout-runs", "1"]
     with manifest.lock(tmp_path):  # as if another tuning were writing there

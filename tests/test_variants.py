@@ -7,8 +7,8 @@ from hydra.utils import instantiate
 from scipy.integrate import solve_ivp
 from scipy.optimize import minimize_scalar
 
-from shipmc import build, montecarlo
-from shipmc.tracks import Circle, FigureEight, Multisine, WaypointRoute
+from shipmc.assembly import build, montecarlo
+from shipmc.control.tracks import Circle, FigureEight, Multisine, WaypointRoute
 
 TRACKS = ["sinusoid", "multisine", "straight", "circle", "figure_eight", "route", "route_csv"]
 
@@ -244,7 +244,7 @@ def test_ship_step_response(name, speed):
 def test_gust_variance_matches_the_harris_integral():
     from scipy.integrate import quad
 
-    from shipmc.wind import gusts, harris
+    from shipmc.environment.wind import gusts, harris
 
     f, amp, phi = gusts(12.0, 400, [np.random.default_rng([0, i]) for i in range(3)])
     ref = quad(harris, 0.001, 0.5, args=(12.0,))[0]
@@ -256,7 +256,7 @@ def test_gust_variance_matches_the_harris_integral():
 
 
 def test_wind_moment_vanishes_along_the_ship_and_is_odd_across():
-    from shipmc.wind import yaw_moment
+    from shipmc.environment.wind import yaw_moment
 
     args = (7.2, 1600.0, 126.0, 0.1)
     assert yaw_moment(10.0, 0.0, *args) == pytest.approx(0.0, abs=1e-6)
@@ -272,7 +272,7 @@ def test_current_is_held_with_the_crab_angle():
     track)."""
     from tests_support import Recorder, measured, metric_settings
 
-    from shipmc.integrator import simulate
+    from shipmc.simulation.integrator import simulate
 
     c = make_cfg(
         "track=straight",

@@ -6,7 +6,7 @@ from scipy.integrate import quad
 from scipy.optimize import minimize_scalar
 from tests_support import yulong
 
-from shipmc.waves import (
+from shipmc.environment.waves import (
     G,
     PiersonMoskowitz,
     SeaState,
@@ -104,7 +104,7 @@ def test_yulong_yaw_inertia():
 
 @pytest.mark.parametrize("gamma", [1.0, 3.3, 7.0])
 def test_jonswap_moments_and_peak(gamma):
-    from shipmc.waves import Jonswap
+    from shipmc.environment.waves import Jonswap
 
     S = Jonswap(Hs=4.0, Tp=10.0, gamma=gamma)
     m0 = quad(S, 1e-3, 2.0, limit=400, points=[2 * np.pi / 10])[0] + quad(S, 2.0, np.inf)[0]
@@ -114,14 +114,14 @@ def test_jonswap_moments_and_peak(gamma):
 
 
 def test_jonswap_with_gamma_one_is_pm():
-    from shipmc.waves import Jonswap
+    from shipmc.environment.waves import Jonswap
 
     w = np.linspace(0.2, 3, 50)
     np.testing.assert_allclose(Jonswap(3.0, gamma=1.0)(w), pm_spectrum(w, 3.0), rtol=3e-3)
 
 
 def test_ittc_moments_and_peak():
-    from shipmc.waves import ITTC
+    from shipmc.environment.waves import ITTC
 
     S = ITTC(Hs=5.0, T1=8.0)
     m0 = quad(S, 1e-3, np.inf, limit=400)[0]
@@ -135,7 +135,7 @@ def test_ittc_moments_and_peak():
 def test_every_spectrum_realises_its_variance(name):
     from tests_support import cfg_waves
 
-    from shipmc import build
+    from shipmc.assembly import build
 
     c = cfg_waves(name)
     sea = build.make_sea(c.waves)
@@ -148,7 +148,7 @@ def test_every_spectrum_realises_its_variance(name):
 
 
 def test_jonswap_gamma_follows_the_dnv_rule():
-    from shipmc.waves import Jonswap, dnv_gamma
+    from shipmc.environment.waves import Jonswap, dnv_gamma
 
     assert dnv_gamma(4.0, 3.6 * 2) == 5.0 and dnv_gamma(4.0, 5.0 * 2) == 1.0
     assert dnv_gamma(4.0, 4.3 * 2) == pytest.approx(np.exp(5.75 - 1.15 * 4.3))
@@ -157,7 +157,7 @@ def test_jonswap_gamma_follows_the_dnv_rule():
 
 
 def test_daidola_is_clipped_at_the_minimum_of_its_cubic():
-    from shipmc.waves import DAIDOLA_X_MAX, daidola_cn
+    from shipmc.environment.waves import DAIDOLA_X_MAX, daidola_cn
 
     x = np.linspace(0, 6, 601)
     c = daidola_cn(x)

@@ -6,15 +6,15 @@ import dataclasses
 import numpy as np
 from conftest import make_cfg
 
-from shipmc import build
-from shipmc.guidance import TanhGuidance
-from shipmc.integrator import Settings, simulate
-from shipmc.loop import Loop
-from shipmc.metrics import Metrics, MetricSettings
-from shipmc.monitor import Monitor
-from shipmc.tracks import Sinusoid
-from shipmc.vessel import Ship
-from shipmc.waves import PiersonMoskowitz, SeaState, realise, yaw_forcing
+from shipmc.assembly import build
+from shipmc.control.guidance import TanhGuidance
+from shipmc.control.tracks import Sinusoid
+from shipmc.environment.waves import PiersonMoskowitz, SeaState, realise, yaw_forcing
+from shipmc.plants.vessel import Ship
+from shipmc.simulation.integrator import Settings, simulate
+from shipmc.simulation.loop import Loop
+from shipmc.simulation.metrics import Metrics, MetricSettings
+from shipmc.simulation.monitor import Monitor
 
 #: the usual servo of this literature: K_E = 1, T_E = 2.5 s, 35 deg, 3 deg/s
 SERVO = dict(K_E=1.0, T_E=2.5, delta_max=np.deg2rad(35.0), rate_max=np.deg2rad(3.0))

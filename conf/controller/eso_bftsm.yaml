@@ -1,5 +1,5 @@
 # ESO-BFTSM with the paper's gains (§IV), which are the constructor's defaults
-# (shipmc/controllers.py; corrected law).
+# (shipmc/control/controllers.py; corrected law).
 defaults:
   - /schema/controller/eso_bftsm_schema@_here_
   - _self_

@@ -26,11 +26,11 @@ rate_max_deg_s: 300.0
 model: norrbin
 windage: tanker_loaded
 source: "Miyauchi et al. 2022 (FRT-DS-ESSO main dimensions); K, T identified from its measured zig-zags (python -m pipelines.trials)"
-# ship.model=mmg: the authors' MMG set (Yoshimura's cross-flow hull; shipmc/osaka.py maps it), read
+# ship.model=mmg: the authors' MMG set (Yoshimura's cross-flow hull; shipmc/plants/osaka.py maps it), read
 # from the measured data folder at run time; they are the starting values of their parameter search,
 # and turn 29-53 % wide with half the measured drift angle (docs/model.md, Measured trials)
 mmg_data: esso_osaka/mmg
 # the hull's linear and cross-flow coefficients in their place, fitted to the eight measured trials
-# within the authors' search bounds (shipmc/mmgfit.py; python -m pipelines.trials --fit-mmg,
+# within the authors' search bounds (shipmc/manoeuvring/mmgfit.py; python -m pipelines.trials --fit-mmg,
 # results/trials/mmg_fit.csv, row "all"; ship.mmg_fit=null: the starting set)
 mmg_fit: {Y_v: -0.3403, Y_r: 0.1190, N_v: -0.07355, N_r: -0.01311, C_D: 0.6489, C_rY: 1.000, C_rN: 0.9307}

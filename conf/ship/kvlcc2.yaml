@@ -1,8 +1,8 @@
 # KVLCC2 (KRISO VLCC tanker), full scale: the research-standard manoeuvring benchmark. Truth plant:
 # the MMG standard model with the published hull, propeller and rudder data (Yasukawa and Yoshimura
-# 2015, J Mar Sci Technol 20:37-52, Tables 1 and 4; shipmc/mmg.py). Approach speed 15.5 kn; rudder
+# 2015, J Mar Sci Technol 20:37-52, Tables 1 and 4; shipmc/plants/mmg.py). Approach speed 15.5 kn; rudder
 # rate 2.32 deg/s (SIMMAN 2008/2020 KVLCC2 cases). The controllers' Nomoto K, T are not published:
-# they are fitted to this model's 10/10 zig-zag (shipmc/manoeuvres.py, `python -m pipelines.manoeuvres`,
+# they are fitted to this model's 10/10 zig-zag (shipmc/manoeuvring/manoeuvres.py, `python -m pipelines.manoeuvres`,
 # results/manoeuvres/nomoto_fit.csv); T_E = 1 s is a choice (the rate limit dominates).
 defaults:
   - /schema/ship/ship_schema@_here_

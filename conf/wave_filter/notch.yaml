@@ -1,4 +1,4 @@
-# Wave filter between the sensors and the autopilot: notch (shipmc/wavefilter.py).
+# Wave filter between the sensors and the autopilot: notch (shipmc/control/wavefilter.py).
 defaults:
   - /schema/wave_filter/wave_filter_schema@_here_
   - _self_

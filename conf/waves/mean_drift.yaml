@@ -1,4 +1,4 @@
-# PM sea, Hs = 3 m at 45 deg, acting on yaw through the mean_drift model (shipmc/waves.py).
+# PM sea, Hs = 3 m at 45 deg, acting on yaw through the mean_drift model (shipmc/environment/waves.py).
 defaults:
   - /schema/waves/waves_schema@_here_
   - spectrum: pm

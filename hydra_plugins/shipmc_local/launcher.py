@@ -1,8 +1,8 @@
 """shipmc's local launcher where Hydra takes launchers from (``hydra/launcher=local``, the
-default); the code and its documentation are in ``shipmc.launching``."""
+default); the code and its documentation are in ``shipmc.running.launching``."""
 
-from shipmc.launching import LocalLauncher as _Impl
+from shipmc.running.launching import LocalLauncher as _Impl
 
 
 class LocalLauncher(_Impl):
-    """shipmc.launching.LocalLauncher, registered under the hydra_plugins package."""
+    """shipmc.running.launching.LocalLauncher, registered under the hydra_plugins package."""

@@ -1,5 +1,5 @@
 # Slurm through Hydra's submitit launcher (pip install -e ".[slurm]"), with shipmc's additions
-# (shipmc/slurm.py: a resource check before submitting, progress lines, tasks that end without
+# (shipmc/running/slurm.py: a resource check before submitting, progress lines, tasks that end without
 # results reported in missing.csv). README, Running on a cluster:
 #   python -m shipmc +sweep=grid hydra/launcher=slurm hydra.launcher.partition=<yours>
 # One sweep job per array task; mc.workers processes share its replicates (give it as many CPUs:

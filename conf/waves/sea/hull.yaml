@@ -1,4 +1,4 @@
-# The sea acting through the hull (shipmc.sea.HullSea; its parameters and their defaults are the
+# The sea acting through the hull (shipmc.environment.sea.HullSea; its parameters and their defaults are the
 # class's: hydro=ship, transfer_update=2 s, sway_inertia=true, omega_e_min=0.05 rad/s).
 defaults:
   - /schema/waves/sea/hull_schema@_here_

@@ -2,10 +2,10 @@
 
 import numpy as np
 
-from shipmc.contracts import Loads
-from shipmc.controllers import Tune
-from shipmc.tracks import Track
-from shipmc.waves import YawForcing
+from shipmc.base.contracts import Loads
+from shipmc.control.controllers import Tune
+from shipmc.control.tracks import Track
+from shipmc.environment.waves import YawForcing
 
 
 class LosPd:

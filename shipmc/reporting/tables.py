@@ -1,0 +1,367 @@
+r"""Paper tables: a formatted table (``paper_tables``) as LaTeX a two-column page takes
+as it is, and as Markdown; the caption in words (:func:`setting_in_words`).
+
+LaTeX layout, for IEEEtran's two-column page (\columnwidth = 252 pt = 3.5 in, \textwidth = 516 pt =
+7.16 in) at ``\footnotesize``, booktabs rules, ``\centering``:
+
+==============================  ==============================================================
+estimated width                 environment
+==============================  ==============================================================
+<= 252 pt                       ``table`` (one column)
+<= 516 pt                       ``table*`` (both columns)
+wider                           ``table*`` with the data columns split over several tabulars,
+                                each repeating the row labels
+==============================  ==============================================================
+
+The width is counted, not typeset: 4.6 pt per character (Computer Modern at 8 pt: digits 4.25 pt,
+lower case 2.4-6.8 pt, mean about 4.3 pt), notes at ``\scriptsize`` 0.8 of that, plus
+2 \tabcolsep = 12 pt per column.  ``tests/test_tables.py`` typesets the tables with LaTeX where
+it is installed and checks that no line is overfull.  A cell's failure note (``3/8 failed``) goes
+on a second line of the cell, a long header over two lines.
+"""
+
+from __future__ import annotations
+
+import re
+
+import numpy as np
+import pandas as pd
+
+from shipmc.base import labels
+from shipmc.base.labels import KEY_LABELS
+from shipmc.simulation.metrics import label, run_in, steady_after
+
+COLUMN_PT = 252.0  #: IEEEtran \columnwidth [pt]
+PAGE_PT = 516.0  #: IEEEtran \textwidth [pt]
+CHAR_PT = 4.6  #: a character at \footnotesize, counted generously [pt]
+NOTE_SCALE = 0.8  #: \scriptsize against \footnotesize
+COLSEP_PT = 12.0  #: 2 \tabcolsep [pt]
+DASH = "—"  #: a metric the controller does not have (no sliding variable, no ESO)
+
+#: headline metrics of the paper tables, with the label and unit of their columns
+TABLE_METRICS = {
+    m: label(m)
+    for m in (
+        "xte_rms_m",
+        "xte_rms_steady_m",
+        "settling_time_s",
+        "s_conv_time_s",
+        "rudder_max_deg",
+        "rudder_travel_deg",
+        "rudder_reversals",
+    )
+}
+
+_ESCAPE = {c: "\\" + c for c in "&%$#_{}"} | {"~": r"\textasciitilde{}", "^": r"\textasciicircum{}"}
+_ESCAPE |= {"\\": r"\textbackslash{}", "—": "---", "≥": r"$\geq$", "±": r"$\pm$", "|": r"\textbar{}"}
+
+
+def esc(text) -> str:
+    """``text`` with LaTeX's special characters escaped."""
+    return "".join(_ESCAPE.get(c, c) for c in str(text))
+
+
+def _cell_lines(cell, compact: bool) -> tuple[list[str], str]:
+    """(lines, note) of a cell: ``9.7 [9.0, 10.5] (1/8 failed)`` -> ``["9.7 [9.0, 10.5]"]``,
+    ``1/8 failed``; compact: the CI under the mean, ``["9.7", "[9.0, 10.5]"]``."""
+    m = re.fullmatch(r"(.*?) \((\d+/\d+ .*)\)", str(cell))
+    value, note = (m[1], m[2]) if m else (str(cell), "")
+    ci = re.fullmatch(r"(\S+) (\[.*\])", value) if compact else None
+    return ([ci[1], ci[2]] if ci else [value]), note
+
+
+def _header_lines(text) -> list[str]:
+    """A header over two lines at the space nearest its middle (one line if it has no space)."""
+    words = str(text).split(" ")
+    if len(words) < 2:
+        return [str(text)]
+    cuts = [(abs(len(" ".join(words[:i])) - len(" ".join(words[i:]))), i) for i in range(1, len(words))]
+    i = min(cuts)[1]
+    return [" ".join(words[:i]), " ".join(words[i:])]
+
+
+def _width(lines, scale=1.0) -> float:
+    return max((len(s) for s in lines), default=0) * CHAR_PT * scale
+
+
+def _row_lines(key, compact: bool) -> list[list[str]]:
+    keys = list(key) if isinstance(key, tuple) else [key]
+    return [_header_lines(k) if compact else [str(k)] for k in keys]
+
+
+def column_widths(t: pd.DataFrame, compact: bool = False) -> list[float]:
+    """The estimated width [pt] of each column of ``t``'s LaTeX table, row labels first, each
+    with its 2 \\tabcolsep: the widest of its header lines, its values and (smaller) its notes;
+    compact: the CI under the mean and the row labels over two lines."""
+    out = []
+    rows = [_row_lines(k, compact) for k in t.index]
+    for level, name in enumerate(t.index.names):
+        out.append(max(_width(_header_lines(name or "")), max(_width(r[level]) for r in rows)) + COLSEP_PT)
+    for c in t.columns:
+        cells = [_cell_lines(v, compact) for v in t[c]]
+        w = max(
+            _width(_header_lines(c)),
+            max(_width(lines) for lines, _ in cells),
+            _width((note for _, note in cells), NOTE_SCALE),
+        )
+        out.append(w + COLSEP_PT)
+    return out
+
+
+def _chunks(t: pd.DataFrame, compact: bool) -> list[list]:
+    """The data columns in groups whose tabular (with the row labels) fits the page width."""
+    w = column_widths(t, compact)
+    rows_w, data = sum(w[: t.index.nlevels]), w[t.index.nlevels :]
+    chunks, cur, used = [], [], rows_w
+    for c, cw in zip(t.columns, data, strict=True):
+        if cur and used + cw > PAGE_PT:
+            chunks.append(cur)
+            cur, used = [], rows_w
+        cur.append(c)
+        used += cw
+    return chunks + [cur] if cur else chunks
+
+
+def _stack(lines, note: str = "", align: str = "c") -> str:
+    r"""Lines of a cell stacked in a nested tabular (plain LaTeX: no makecell package), the note
+    smaller; ``\\{}`` ends a line, so that a line starting with ``[`` is not read as its spacing."""
+    lines = [esc(x) for x in lines if x] + ([r"{\scriptsize " + esc(note) + "}"] if note else [])
+    if len(lines) == 1:
+        return lines[0]
+    return rf"\begin{{tabular}}[c]{{@{{}}{align}@{{}}}}" + r"\\{}".join(lines) + r"\end{tabular}"
+
+
+def layout(t: pd.DataFrame) -> tuple[str, bool, list[list]]:
+    """(environment, compact, column groups) of ``t``'s LaTeX table (the module's table)."""
+    for compact in (False, True):
+        width = sum(column_widths(t, compact))
+        if width <= COLUMN_PT:
+            return "table", compact, [list(t.columns)]
+        if width <= PAGE_PT:
+            return "table*", compact, [list(t.columns)]
+    return "table*", True, _chunks(t, True)
+
+
+def to_latex(t: pd.DataFrame, caption: str, label: str) -> str:
+    """``t`` (row labels in its index, one string per cell) as a booktabs table that fits a column
+    or the page: on one line a cell where that fits, else the CI under the mean, else the columns
+    split over several tabulars (:func:`layout`)."""
+    env, compact, groups = layout(t)
+    head = [_stack(_header_lines(n or ""), align="l") for n in t.index.names]
+    rows = [_row_lines(k, compact) for k in t.index]
+    parts = []
+    for cols in groups:
+        lines = [
+            r"\begin{tabular}{" + "l" * t.index.nlevels + "c" * len(cols) + "}",
+            r"\toprule",
+            " & ".join(head + [_stack(_header_lines(c)) for c in cols]) + r" \\",
+            r"\midrule",
+        ]
+        for key, (_, r) in zip(rows, t[cols].iterrows(), strict=True):
+            cells = [_stack(k, align="l") for k in key] + [_stack(*_cell_lines(v, compact)) for v in r]
+            lines.append(" & ".join(cells) + r" \\" + (r" \addlinespace" if compact else ""))  # rows apart
+        parts.append("\n".join([*lines, r"\bottomrule", r"\end{tabular}"]))
+    return "\n".join(
+        [
+            rf"\begin{{{env}}}[t]",
+            r"\centering",
+            r"\footnotesize",
+            rf"\caption{{{esc(caption)}}}",
+            rf"\label{{{label}}}",
+            "\n\\medskip\n".join(parts),
+            rf"\end{{{env}}}",
+            "",
+        ]
+    )
+
+
+def to_markdown(t: pd.DataFrame, caption: str) -> str:
+    """``t`` as a Markdown table under its caption, the row labels' names in the header row."""
+    flat = t.reset_index()
+    return f"**{caption}**\n\n" + flat.to_markdown(index=False) + "\n"
+
+
+def setting_in_words(cfg, swept=(), controller_label: str = "") -> str:
+    """What a table's numbers were computed on, in words, from a job's resolved config (a dict):
+    ship and speed, sea, wind, current, track, controller, autopilot, replicates, duration, the
+    scored and the steady windows; a part a swept key changes is left to the table."""
+
+    def g(path, default=None):
+        node = cfg
+        for k in path.split("."):
+            if not isinstance(node, dict) or k not in node:
+                return default
+            node = node[k]
+        return node
+
+    def free(*keys):
+        return not any(k in swept or any(s.startswith(k + ".") for s in swept) for k in keys)
+
+    def cls(path):
+        return str(g(f"{path}._target_", "") or "").rsplit(".", 1)[-1]
+
+    parts = []
+    ship = str(g("ship.name", "")).upper()
+    if free("ship") and ship:
+        plant = g("ship.model") or "norrbin"
+        plant = cls("ship.model") if isinstance(plant, dict) else labels.PLANTS.get(plant, plant)
+        speed = g("ship.speed") or g("ship.U")
+        parts.append(f"{ship} ({plant} plant)" + (f" at {speed:g} m/s" if free("ship.speed") and speed else ""))
+    if free("waves"):
+        Hs, chi = g("waves.Hs", 0.0), g("waves.chi_deg")
+        if not Hs:
+            parts.append("calm water")
+        else:
+            sea = re.sub(r"(?<=[a-z])(?=[A-Z])", "-", cls("waves.spectrum") or "wave") + " sea"
+            sea += f", Hs {Hs:g} m" if free("waves.Hs") else ""
+            sea += f" from {chi:g} deg" if chi is not None and free("waves.chi_deg") else ""
+            parts.append(sea)
+    for grp, what in (("wind", "wind"), ("current", "current")):
+        sp = g(f"{grp}.speed", 0.0)
+        if free(grp) and sp:
+            d = g(f"{grp}.gamma_deg") if grp == "wind" else g(f"{grp}.direction_deg")
+            parts.append(f"{what} {sp:g} m/s from {d:g} deg")
+    if free("track") and cls("track"):
+        parts.append(f"{cls('track')} track")
+    if free("controller") and controller_label:
+        parts.append(controller_label)
+    if g("sim.mode") == "sampled" and free("sim.Ts", "sim.mode"):
+        parts.append(f"{1 / g('sim.Ts'):g} Hz autopilot")
+    runs, T = g("mc.runs"), g("sim.duration")
+    if free("mc.runs") and runs:
+        parts.append(f"{runs} replicates" + (f" of {T:g} s" if free("sim.duration") else ""))
+    if T and free("sim.duration", "metrics.run_in"):
+        parts.append(f"scored from t = {run_in(g('metrics.run_in'), T):g} s")
+    if T and free("sim.duration", "metrics.steady_after"):
+        parts.append(f"steady window t ≥ {steady_after(g('metrics.steady_after'), T):g} s")
+    return "; ".join(parts)
+
+
+def cell(mean, lo, hi, n_div=0, n=0, n_undef=0) -> str:
+    """A table cell, mean [lo, hi], rounded to the CI's precision (two significant digits of its
+    width), with the failures (diverged) and the replicates without a value (e.g. never settled)
+    when there are any: a skewed CI stays asymmetric and no digit claims more than the CI supports."""
+    total = n + n_div + n_undef
+    notes = [f"{n_div}/{total} failed"] * bool(n_div) + [f"{n_undef}/{total} never reached"] * bool(n_undef)
+    failed = f" ({'; '.join(notes)})" if notes else ""
+    if not np.isfinite(mean):
+        return "n/a" + failed
+    width = hi - lo if np.isfinite(lo) and np.isfinite(hi) else np.nan
+    if np.isfinite(width) and width > 0:
+        d = max(0, 1 - int(np.floor(np.log10(width))))
+        return f"{mean:.{d}f} [{lo:.{d}f}, {hi:.{d}f}]" + failed
+    return f"{mean:.4g}" + failed
+
+
+def paper_tables(summary: pd.DataFrame, swept, label: str = "controller", targets=None) -> dict:
+    """The paper tables, {name: (numeric, formatted)}.  A comparison (the controller the only
+    swept key) is one table, ``comparison``: rows the headline metrics, columns the controllers.
+    Otherwise one table per headline metric: rows the other swept values, columns the
+    controllers (or the single run), and one per controller with the metrics as its columns
+    (:func:`per_controller`).  ``numeric`` has one row per cell (the swept values, metric,
+    mean, ci_lo, ci_hi, median, n, n_diverged, n_undefined); ``formatted`` holds the cells, mean
+    [95 % CI] with the failure count, :data:`DASH` where a controller has no such metric,
+    the controllers in the one order under their labels (``targets``: {key: _target_}, for a
+    plug-in's own label)."""
+    cols = label if label in swept else None
+    rows = [k for k in swept if k != label]
+    s = summary[summary.metric.isin(list(TABLE_METRICS))].copy()
+    if s.empty:
+        return {}
+    s["cell"] = [cell(*a) for a in zip(s["mean"], s.ci_lo, s.ci_hi, s.n_diverged, s.n, s.n_undefined)]
+    stats = ["mean", "ci_lo", "ci_hi", "p50", "n", "n_diverged", "n_undefined"]
+    numeric = s[[*swept, "metric", *stats]].rename(columns={"p50": "median"}).reset_index(drop=True)
+    order = labels.order(s[cols]) if cols else []
+
+    def named(t):
+        t = t.reindex(columns=order).fillna(DASH)
+        t.columns = [labels.label(c, (targets or {}).get(c)) for c in t.columns]
+        return t
+
+    if cols and not rows:
+        t = s.pivot(index="metric", columns=cols, values="cell")
+        t = named(t.reindex([m for m in TABLE_METRICS if m in t.index]))
+        t.index = pd.Index([TABLE_METRICS[m] for m in t.index], name="metric")
+        return {"comparison": (numeric, t)}
+    out = {}
+    for metric in TABLE_METRICS:
+        g = s[s.metric == metric]
+        if g.empty:
+            continue
+        if cols:
+            t = named(g.pivot_table(index=rows, columns=cols, values="cell", aggfunc="first", sort=False))
+        elif rows:
+            t = g.set_index(rows)[["cell"]].rename(columns={"cell": TABLE_METRICS[metric]})
+        else:
+            t = g[["cell"]].rename(columns={"cell": TABLE_METRICS[metric]})
+        t.columns.name = None
+        t.index.names = [KEY_LABELS.get(k, k) for k in t.index.names]
+        out[metric] = (numeric[numeric.metric == metric].drop(columns="metric").reset_index(drop=True), t)
+    out.update(per_controller(s, numeric, rows, cols, order))
+    return out
+
+
+#: the name of a paper-style table: one controller's headline metrics over the swept values
+PER_CONTROLLER = "paper"
+
+
+def per_controller(s: pd.DataFrame, numeric: pd.DataFrame, rows, cols, order) -> dict:
+    """The paper's Table 1 layout, one table per controller (``paper_<key>``; ``paper`` for a
+    sweep of one controller): rows the other swept values (wave heights, say), columns the
+    headline metrics; {} where nothing but the controller is swept."""
+    if not rows:
+        return {}
+    out = {}
+    for c in order or [None]:
+        g, num = (s, numeric) if c is None else (s[s[cols] == c], numeric[numeric[cols] == c])
+        t = g.pivot_table(index=rows, columns="metric", values="cell", aggfunc="first", sort=False)
+        t = t.reindex(columns=[m for m in TABLE_METRICS if m in t.columns]).fillna(DASH)
+        t.columns = [TABLE_METRICS[m] for m in t.columns]
+        t.columns.name = None
+        t.index.names = [KEY_LABELS.get(k, k) for k in t.index.names]
+        out[PER_CONTROLLER if c is None else f"{PER_CONTROLLER}_{c}"] = (num.reset_index(drop=True), t)
+    return out
+
+
+def controller_names(keys, targets=None) -> pd.DataFrame:
+    """key, label and colour of each controller in ``keys``, in the one order (``labels``)."""
+    targets = targets or {}
+    palette = labels.colours(keys, targets)
+    return pd.DataFrame(
+        {
+            "controller": list(palette),
+            "label": [labels.label(k, targets.get(k)) for k in palette],
+            "colour": list(palette.values()),
+        }
+    )
+
+
+def caption(name: str, rep: pd.DataFrame, confidence: float) -> str:
+    """Table ``name``'s caption in words, for the replicates ``rep`` (``aggregation.collect``'s, with
+    its attrs): what it shows, how failures count, what a 0 or a dash means, and the setting."""
+    swept = rep.attrs["swept"]
+    what = "Controllers compared" if name == "comparison" else TABLE_METRICS.get(name)
+    if name.startswith(PER_CONTROLLER):  # one controller's headline metrics (the paper's Table 1)
+        key = name.removeprefix(PER_CONTROLLER).lstrip("_")
+        who = labels.label(key, rep.attrs.get("targets", {}).get(key)) + ": the" if key else "The"
+        what = f"{who} headline metrics"
+    notes = "k/n failed: replicates that diverged, left out"
+    notes += f"; {DASH}: the controller has no such quantity" if "controller" in swept else ""
+    bands = {"settling_time_s": ("|dy|", "xte_band", "m"), "s_conv_time_s": ("|s|", "s_band", "rad")}
+    for metric in bands if name.startswith(PER_CONTROLLER) else [name]:
+        if metric not in bands:
+            continue
+        # a start-up response: 0 is a value (the start was inside the band), not a gap
+        what_, key_, unit = bands[metric]
+        size = (rep.attrs["config"].get("metrics") or {}).get(key_)
+        band = f" of {size:g} {unit}" if size is not None else ""
+        notes += f"; {TABLE_METRICS[metric].split(' [')[0]} 0: {what_} never left its band{band}"
+    target = (rep.attrs["config"].get("controller") or {}).get("_target_")
+    # the controller every job ran: its key's label, or its class's (the key is the class name then)
+    key = (
+        rep.attrs.get("constant", {}).get("controller")
+        or rep.attrs.get("choices", {}).get("controller")
+        or str(target or "").rsplit(".", 1)[-1]
+    )
+    setting = setting_in_words(rep.attrs["config"], swept, labels.label(key, target))
+    return f"{what}: mean [{confidence:.0%} CI] over the replicates that did not diverge ({notes}); {setting}"
