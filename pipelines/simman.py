@@ -19,6 +19,14 @@ Three variants, each a column:
 
 Writes simman.csv (one row per trial x index: measured, each variant and its difference) and
 simman.md into --out (default results/manoeuvres/).
+
+``--fit``: KVLCC2's yaw coefficients fitted to the indices (``shipmc.manoeuvring.indexfit``), leave
+one manoeuvre out: a manoeuvre is a rudder/switch angle pair and side, both facilities' runs of it
+together (MARIN's zz_10 port with HSVA's Z_10_10_P), or one turning circle; each is predicted by
+the coefficients fitted on all the others, and an all-manoeuvres fit is reported beside.  Writes
+simman_fit.csv (trial x index: measured, the published set, held out, in sample),
+simman_fit_coefficients.csv (each fold's coefficients) and simman_fit.md.  ``--workers`` folds
+run at once (one process each).
 """
 
 from __future__ import annotations
@@ -33,6 +41,7 @@ import pandas as pd
 from pipelines.args import ArgumentParser
 from pipelines.common import cfg_of
 from shipmc.assembly.build import make_truth
+from shipmc.manoeuvring import indexfit
 from shipmc.manoeuvring import manoeuvres as mv
 from shipmc.manoeuvring import trials as tl
 from shipmc.storage.files import write_csv
@@ -41,7 +50,7 @@ G = 9.81
 MARIN_RPM = 91.65  #: the mean propeller rate of MARIN's two turning circles [rpm, full scale]
 TURN = ["advance_L", "transfer_L", "tactical_diameter_L", "time_90_nd", "steady_speed_ratio"]
 NAMES = {"time_90_nd": "time_90_s"}  #: the file's column holds seconds
-ZIGZAG = ["overshoot1_deg", "overshoot2_deg", "overshoot3_deg"]
+ZIGZAG = list(indexfit.OVERSHOOTS)
 
 
 def zigzag_angles(trial: str) -> tuple[float, float]:
@@ -115,16 +124,142 @@ def markdown(df: pd.DataFrame) -> str:
     return "\n".join(lines) + "\n"
 
 
+def manoeuvres(measured: pd.DataFrame) -> list[tuple[str, indexfit.Manoeuvre]]:
+    """[(group, manoeuvre)] of the measured trials: the group is what leave-one-out holds out
+    together (the same angles and side at either facility; one turning circle)."""
+    out = []
+    for _, r in measured.iterrows():
+        truth = make_truth(cfg_of(*variants(r)["config"]).ship)
+        side = 1.0 if r.side == "starboard" else -1.0
+        common = {"name": f"{r.facility} {r.trial}", "ship": truth.ship, "params": truth.plant.p, "side": side}
+        if r.trial.startswith("tc"):
+            m = indexfit.Manoeuvre(kind="turning", delta=np.deg2rad(35), measured=_measured(r, TURN), **common)
+            group = f"tc {r.side}"
+        else:
+            a, b = zigzag_angles(r.trial)
+            m = indexfit.Manoeuvre(
+                kind="zigzag", delta=np.deg2rad(a), psi_switch=np.deg2rad(b), measured=_measured(r, ZIGZAG), **common
+            )
+            group = f"{a:g}/{b:g} {r.side}"
+        out.append((group, m))
+    return out
+
+
+def _measured(r, keys) -> dict:
+    """{index: measured} of the row's indices that the fit uses (not the steady speed ratio)."""
+    fitted = (*indexfit.TURNING, *ZIGZAG)
+    return {NAMES.get(k, k): float(r[k]) for k in keys if NAMES.get(k, k) in fitted}
+
+
+def _fit_fold(args):
+    held, ms = args
+    train = [m for g, m in ms if g != held]
+    return held, indexfit.fit(train, train[0].params)
+
+
+def predicted(m: indexfit.Manoeuvre, values: dict) -> dict:
+    """The indices of ``m`` with the coefficients ``values`` at simman's steps (0.1 s, 0.5 s)."""
+    names = list(values)
+    theta = np.array([[values[n]] for n in names])
+    return indexfit.indices(m, names, theta, dt=0.1 if m.kind == "zigzag" else 0.5)[0]
+
+
+def fit_table(measured: pd.DataFrame, workers: int = 1) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """(indices, coefficients): every index measured, by the published set, held out and in
+    sample; each fold's fitted coefficients (fold "all": every manoeuvre)."""
+    ms = manoeuvres(measured)
+    groups = list(dict.fromkeys(g for g, _ in ms))
+    jobs = [(g, ms) for g in groups] + [(None, ms)]
+    if workers > 1:
+        from concurrent.futures import ProcessPoolExecutor
+
+        with ProcessPoolExecutor(workers) as ex:
+            fits = dict(ex.map(_fit_fold, jobs))
+    else:
+        fits = dict(map(_fit_fold, jobs))
+    published = {n: getattr(ms[0][1].params, n) for n in indexfit.YAW}
+    rows = []
+    for g, m in ms:
+        sims = {
+            "published": predicted(m, published),
+            "held_out": predicted(m, fits[g]["values"]),
+            "in_sample": predicted(m, fits[None]["values"]),
+        }
+        for k, meas in m.measured.items():
+            if np.isfinite(meas):
+                row = {"manoeuvre": m.name, "group": g, "index": k, "measured": meas}
+                rows.append(row | {v: sims[v][k] for v in sims})
+    coefs = [
+        {"held_out": "none (all)" if g is None else g, "cost": f["cost"], "cost_start": f["cost_start"]}
+        | f["values"]
+        | {"at_bound": " ".join(f["at_bound"]), "nfev": f["nfev"]}
+        for g, f in fits.items()
+    ]
+    return pd.DataFrame(rows), pd.DataFrame(coefs)
+
+
+def within(df: pd.DataFrame, column: str) -> tuple[int, int, int, int]:
+    """(MARIN's first two overshoots within 2 deg, of how many; turning indices within 7 %, of how many)."""
+    zz = df[(df.manoeuvre.str.startswith("MARIN")) & df["index"].isin(["overshoot1_deg", "overshoot2_deg"])]
+    tc = df[df["index"].isin(indexfit.TURNING)]
+    ok_zz = int((np.abs(zz[column] - zz.measured) <= indexfit.TOL_OVERSHOOT).sum())
+    ok_tc = int((np.abs(tc[column] / tc.measured - 1) <= indexfit.TOL_TURNING).sum())
+    return ok_zz, len(zz), ok_tc, len(tc)
+
+
+def fit_markdown(df: pd.DataFrame, coefs: pd.DataFrame) -> str:
+    cols = ["manoeuvre", "index", "measured", "published", "held_out", "in_sample"]
+    lines = [
+        "# KVLCC2's yaw coefficients fitted to SIMMAN 2008 (`python -m pipelines.simman --fit`)",
+        "",
+        "Generated: rewritten by every run. The six MMG yaw coefficients (N_v, N_r, N_vvv, N_vvr, N_vrr, N_rrr)",
+        "fitted to the free-running indices (shipmc/manoeuvring/indexfit.py: overshoots in units of 2 deg,",
+        "turning indices in units of 7 %). `held_out`: predicted by the fit on every other manoeuvre (the same",
+        "angles and side at the other facility held out too); `in_sample`: the fit on all; `published`:",
+        "Yasukawa and Yoshimura's set. Overshoots in deg, distances over L, time in s.",
+        "",
+    ]
+    for col in ("published", "held_out", "in_sample"):
+        a, n, b, m = within(df, col)
+        lines.append(
+            f"- {col}: MARIN's 10/10 and 20/20 first two overshoots within 2 deg: {a} of {n}; "
+            f"turning indices within 7 %: {b} of {m}"
+        )
+    lines += ["", "| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
+    for _, r in df.iterrows():
+        lines.append("| " + " | ".join(r[c] if isinstance(r[c], str) else f"{r[c]:.3g}" for c in cols) + " |")
+    names = [n for n in indexfit.YAW if n in coefs]
+    lines += ["", "Coefficients per fold (cost in squared tolerances):", ""]
+    lines += ["| held out | cost | " + " | ".join(names) + " | at bound |", "|" + "---|" * (len(names) + 3)]
+    for _, r in coefs.iterrows():
+        vals = " | ".join(f"{r[n]:.4g}" for n in names)
+        lines.append(f"| {r.held_out} | {r.cost:.3g} | {vals} | {r.at_bound} |")
+    return "\n".join(lines) + "\n"
+
+
 def main(argv=None):
     ap = ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", type=Path, default=Path("results/manoeuvres"))
     ap.add_argument("--data", type=Path, default=tl.data_dir() / "kvlcc2_freerunning.csv")
+    ap.add_argument("--fit", action="store_true", help="fit the yaw coefficients, leave one manoeuvre out")
+    ap.add_argument("--workers", type=int, default=1, help="--fit: folds run at once")
     a = ap.parse_args(argv)
     if not a.data.is_file():
         print(f"{a.data}: no such file (the SIMMAN indices: ../shared/data, or SHIPMC_DATA)", file=sys.stderr)
         return 2
-    df = table(pd.read_csv(a.data))
+    if a.workers < 1:
+        print(f"error: --workers={a.workers}: allowed 1 or more", file=sys.stderr)
+        return 2
     a.out.mkdir(parents=True, exist_ok=True)
+    if a.fit:
+        df, coefs = fit_table(pd.read_csv(a.data), a.workers)
+        write_csv(df, a.out / "simman_fit.csv")
+        write_csv(coefs, a.out / "simman_fit_coefficients.csv")
+        text = fit_markdown(df, coefs)
+        (a.out / "simman_fit.md").write_text(text)
+        print(text)
+        return 0
+    df = table(pd.read_csv(a.data))
     write_csv(df, a.out / "simman.csv")
     (a.out / "simman.md").write_text(markdown(df))
     print(markdown(df))

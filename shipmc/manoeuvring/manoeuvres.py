@@ -136,10 +136,19 @@ def turning_circle(
     truth: Truth, delta: float, dt: float = 0.5, duration: float | None = None, side: float = 1.0
 ) -> dict:
     """Turning circle at rudder delta [rad] to ``side`` (+1 starboard, -1 port): :func:`turning_indices`."""
+    return turning_circles(truth, delta, dt, duration, side)[0]
+
+
+def turning_circles(
+    truth: Truth, delta: float, dt: float = 0.5, duration: float | None = None, side: float = 1.0, N: int = 1
+) -> list[dict]:
+    """:func:`turning_circle` of each of the N replicates of ``truth`` (one coefficient set per
+    column, say), integrated together."""
     ship = truth.ship
     duration = duration or 40 * ship.L / ship.U
-    tr = run(truth, lambda t, X: np.full(X.shape[1], side * delta), duration, dt)
-    return turning_indices(*(tr[k][:, 0] for k in ("t", "x", "y", "psi", "r", "u", "v")), ship.U, side)
+    tr = run(truth, lambda t, X: np.full(X.shape[1], side * delta), duration, dt, N)
+    keys = ("t", "x", "y", "psi", "r", "u", "v")
+    return [turning_indices(*(tr[k][:, j] for k in keys), ship.U, side) for j in range(N)]
 
 
 def overshoots(psi, reversals, psi_switch: float | None, first: float = 1.0) -> list[float]:
@@ -160,27 +169,32 @@ def overshoots(psi, reversals, psi_switch: float | None, first: float = 1.0) -> 
     return out
 
 
-def zigzag(
-    truth: Truth, delta: float, psi_switch: float, dt: float = 0.1, reversals: int = 4, side: float = 1.0
-) -> dict:
-    """Zig-zag delta/psi_switch [rad], the first turn to ``side`` (+1 starboard, -1 port): the
-    overshoot angles [deg] (:func:`overshoots`), the reversal times [s] and the trace."""
+def _zigzag_run(truth: Truth, delta, psi_switch, dt, reversals, side, N):
+    """The zig-zag's trace (:func:`run`) and, per replicate, the sample indices of its reversals."""
     ship = truth.ship
-    state = np.full(1, side)
-    at = []
+    state = np.full(N, side)
+    at = [[] for _ in range(N)]
 
     def command(t, X):
         psi = X[2]
         new = np.where(
             (state > 0) & (psi >= psi_switch), -1.0, np.where((state < 0) & (psi <= -psi_switch), 1.0, state)
         )
-        if new[0] != state[0]:
-            at.append(int(round(t / dt)))
+        for j in np.flatnonzero(new != state):
+            at[j].append(int(round(t / dt)))
         state[:] = new
         return delta * state
 
     duration = (reversals + 1.5) * 12 * ship.L / ship.U
-    tr = run(truth, command, duration, dt)
+    return run(truth, command, duration, dt, N), at
+
+
+def zigzag(
+    truth: Truth, delta: float, psi_switch: float, dt: float = 0.1, reversals: int = 4, side: float = 1.0
+) -> dict:
+    """Zig-zag delta/psi_switch [rad], the first turn to ``side`` (+1 starboard, -1 port): the
+    overshoot angles [deg] (:func:`overshoots`), the reversal times [s] and the trace."""
+    tr, (at,) = _zigzag_run(truth, delta, psi_switch, dt, reversals, side, 1)
     psi, dl = tr["psi"][:, 0], tr["delta"][:, 0]
     # reversal n happens at the n-th crossing of +-psi_switch
     o = overshoots(psi, at[: reversals + 1], psi_switch, side)
@@ -190,6 +204,16 @@ def zigzag(
         "trace": tr,
         "delta": dl,
     }
+
+
+def zigzag_overshoots(
+    truth: Truth, delta: float, psi_switch: float, dt: float = 0.1, reversals: int = 2, side: float = 1.0, N: int = 1
+) -> np.ndarray:
+    """The first ``reversals`` overshoot angles [deg] of :func:`zigzag` for each of the N
+    replicates of ``truth``, integrated together: (N, reversals), NaN where one was not reached."""
+    tr, at = _zigzag_run(truth, delta, psi_switch, dt, reversals, side, N)
+    o = [overshoots(tr["psi"][:, j], at[j][: reversals + 1], psi_switch, side) for j in range(N)]
+    return np.array([(row + [np.nan] * reversals)[:reversals] for row in o])
 
 
 def spiral(truth_for, deltas, duration: float, dt: float = 0.5) -> np.ndarray:

@@ -62,9 +62,21 @@ def residuals(ship: Ship, params: MMGParams, names, thetas: np.ndarray, records,
 
 def fit(ship: Ship, params: MMGParams, records, bounds: dict, windage=None, max_nfev: int = 40) -> dict:
     """The coefficients ``bounds`` names ({field: (lo, hi)}) fitted to ``records`` (module
-    docstring) from their values in ``params``.  Returns {"values": {field: value}, "start":
-    {field: value}, "cost_start", "cost" (the objective, rad^2), "at_bound" (fields on a bound),
-    "nfev", "status" (scipy's message)}."""
+    docstring) from their values in ``params``: :func:`fit_residuals` of :func:`residuals`."""
+    return fit_residuals(
+        lambda names, th: residuals(ship, params, names, th, records, windage), params, bounds, max_nfev
+    )
+
+
+def fit_residuals(
+    residual, params: MMGParams, bounds: dict, max_nfev: int = 40, step: float = STEP, floor: float = 0.1
+) -> dict:
+    """min ||residual(names, theta)||^2 over the coefficients ``bounds`` names ({field: (lo,
+    hi)}), from their values in ``params``; ``residual(names, thetas (p, B)) -> (m, B)`` evaluates
+    B coefficient sets at once (the start and its forward differences together, of step
+    ``step * max(|theta|, floor)``).  Returns
+    {"values": {field: value}, "start": {field: value}, "cost_start", "cost" (the objective),
+    "at_bound" (fields on a bound), "nfev", "status" (scipy's message)}."""
     names = list(bounds)
     lo = np.array([bounds[n][0] for n in names], float)
     hi = np.array([bounds[n][1] for n in names], float)
@@ -74,10 +86,10 @@ def fit(ship: Ship, params: MMGParams, records, bounds: dict, windage=None, max_
     def evaluate(x):
         key = x.tobytes()
         if key not in cache:
-            h = STEP * np.maximum(np.abs(x), 0.1)
+            h = step * np.maximum(np.abs(x), floor)
             h = np.where(x + h > hi, -h, h)  # step inwards at an upper bound
             thetas = np.column_stack([x, x[:, None] + np.diag(h)])
-            R = residuals(ship, params, names, thetas, records, windage)
+            R = residual(names, thetas)
             cache.clear()
             cache[key] = R[:, 0], (R[:, 1:] - R[:, :1]) / h
         return cache[key]
