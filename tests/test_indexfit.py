@@ -100,3 +100,17 @@ def test_leave_one_out_holds_out_a_manoeuvre_at_both_facilities():
     assert groups["10/10 port"] == ["MARIN zz_10", "HSVA Z_10_10_P"]
     assert groups["10/10 starboard"] == ["MARIN zz_-10", "HSVA Z_10_10_S"]
     assert groups["tc port"] == ["MARIN tc_35"] and len(groups) == 8
+
+
+def test_the_kvlcc2_simman_config_holds_the_fit_to_every_manoeuvre():
+    """conf/ship/kvlcc2_simman.yaml's mmg_fit is results/manoeuvres/simman_fit_coefficients.csv's
+    fit to all the manoeuvres (to the four digits the config keeps), the yaw coefficients the fit
+    frees and nothing else; the rest of the ship is kvlcc2's."""
+    from pathlib import Path
+
+    cfg, base = api.compose(["ship=kvlcc2_simman"]).ship, api.compose(["ship=kvlcc2"]).ship
+    csv = Path(__file__).parents[1] / "results/manoeuvres/simman_fit_coefficients.csv"
+    row = pd.read_csv(csv).query("held_out == 'none (all)'").iloc[0]
+    assert set(cfg.mmg_fit) == set(indexfit.YAW)
+    assert dict(cfg.mmg_fit) == pytest.approx({k: row[k] for k in indexfit.YAW}, rel=1e-3)
+    assert cfg.mmg == base.mmg and (cfg.L, cfg.U, cfg.rate_max_deg_s) == (base.L, base.U, base.rate_max_deg_s)

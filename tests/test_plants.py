@@ -158,9 +158,11 @@ def test_nomoto_fit_recovers_a_first_order_ship(K, T):
 
 
 @pytest.mark.slow
-def test_the_stored_kvlcc2_nomoto_indices_are_the_fit():
-    """conf/ship/kvlcc2.yaml's K, T are what the documented procedure gives (1 %)."""
-    tr = _truth("ship=kvlcc2")
+@pytest.mark.parametrize("ship", ["kvlcc2", "kvlcc2_simman"])
+def test_the_stored_kvlcc2_nomoto_indices_are_the_fit(ship):
+    """conf/ship/kvlcc2.yaml's and kvlcc2_simman.yaml's K, T are what the documented procedure
+    gives on each plant (1 %)."""
+    tr = _truth(f"ship={ship}")
     f = manoeuvres.nomoto_from_zigzag(tr)
     assert f["K"] == pytest.approx(tr.ship.K, rel=0.01) and f["T"] == pytest.approx(tr.ship.T, rel=0.01)
 
