@@ -30,19 +30,13 @@ are what the next optimisation would have to beat.
 from __future__ import annotations
 
 import time
-from contextlib import ExitStack
 from pathlib import Path
-from unittest import mock
 
 import numpy as np
 import pandas as pd
 
 from pipelines import common
-from shipmc.assembly import build, montecarlo
-from shipmc.control import observer
-from shipmc.environment import forcing
-from shipmc.plants import vessel
-from shipmc.simulation import loop, metrics, monitor
+from shipmc.assembly import montecarlo
 
 OUT = Path("results/bench")
 
@@ -70,56 +64,13 @@ class Profiler:
         return timed
 
 
-class _Timed:
-    """A plug-in (guidance, controller) whose calls are timed; everything else passes through."""
-
-    def __init__(self, obj, timed_call):
-        self._obj, self._call = obj, timed_call
-
-    def __call__(self, *a, **k):
-        return self._call(*a, **k)
-
-    def __getattr__(self, name):
-        return getattr(self._obj, name)
-
-
 def profile(cfg, indices) -> tuple[pd.DataFrame, float, pd.DataFrame]:
-    """(stage table, wall [s], the batch's metrics) of one batch of ``cfg`` on ``indices``."""
+    """(stage table, wall [s], the batch's metrics) of one batch of ``cfg`` on ``indices``, timed
+    through the integrator's hook (``montecarlo.run_batch(timer=)``, ``integrator.instrument``)."""
     prof = Profiler()
-
-    def instrumented(cfg_, idx, controller=None):
-        lp = build.build_loop(cfg_, idx, controller)
-        for stage, obj, names in (
-            ("sea", lp.sea, ("update",)),
-            ("sensors", lp.sensors, ("measure",)),
-            ("wave filter", lp.wave_filter, ("update", "predict")),
-            ("navigation", lp.navigation, ("update",)),
-            ("projection", lp.track, ("project",)),
-        ):
-            for name in names if obj is not None else ():
-                setattr(obj, name, prof.wrap(stage, getattr(obj, name)))
-        lp.guidance = _Timed(lp.guidance, prof.wrap("guidance", lp.guidance.__call__))
-        lp.controller = _Timed(lp.controller, prof.wrap("controller", lp.controller.__call__))
-        return lp
-
-    patches = [
-        mock.patch.object(montecarlo, "build_loop", instrumented),
-        mock.patch.object(vessel.Truth, "rates", prof.wrap("plant", vessel.Truth.rates)),
-        mock.patch.object(vessel.Truth, "yaw_accel", prof.wrap("plant", vessel.Truth.yaw_accel)),
-        mock.patch.object(loop.ClosedLoop, "geometry", prof.wrap("kinematics", loop.ClosedLoop.geometry)),
-        mock.patch.object(forcing.Forcing, "value", prof.wrap("forcing", forcing.Forcing.value)),
-        mock.patch.object(forcing.Forcing, "half_step", prof.wrap("forcing", forcing.Forcing.half_step)),
-        mock.patch.object(metrics.Metrics, "update", prof.wrap("metrics", metrics.Metrics.update)),
-        mock.patch.object(monitor.Monitor, "update", prof.wrap("monitor", monitor.Monitor.update)),
-        mock.patch.object(observer.LESO, "correct", staticmethod(prof.wrap("observer", observer.LESO.correct))),
-        mock.patch.object(observer.LESO, "predict", staticmethod(prof.wrap("observer", observer.LESO.predict))),
-    ]
-    with ExitStack() as stack:
-        for p in patches:
-            stack.enter_context(p)
-        t0 = time.perf_counter()
-        result = montecarlo.run_batch(cfg, indices)
-        wall = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    result = montecarlo.run_batch(cfg, indices, timer=prof.wrap)
+    wall = time.perf_counter() - t0
     rest = wall - sum(prof.seconds.values())
     rows = [(s, v, prof.calls[s]) for s, v in prof.seconds.items()] + [("the rest", rest, 0)]
     steps = round(cfg.sim.duration / cfg.sim.dt)

@@ -25,11 +25,13 @@ from shipmc.simulation.tracing import Tee
 from shipmc.storage import manifest
 
 
-def run_batch(cfg: DictConfig, indices, trace=None, progress=None, outputs=None, controller=None) -> pd.DataFrame:
+def run_batch(
+    cfg: DictConfig, indices, trace=None, progress=None, outputs=None, controller=None, timer=None
+) -> pd.DataFrame:
     """Simulate replicates ``indices`` together; one row of metrics per replicate.  ``trace`` (a
     ``Trace``) and ``outputs`` (a ``shipmc.reporting.outputs.JobOutputs``: the job's recording and kept
     comparison trace) are fed from the time loop; ``controller`` replaces the configured one
-    (``build.build_loop``)."""
+    (``build.build_loop``); ``timer`` sees every stage's calls (``integrator.instrument``)."""
     loop = build_loop(cfg, indices, controller)
     st = settings(cfg)
     ms = metric_settings(cfg)
@@ -45,7 +47,7 @@ def run_batch(cfg: DictConfig, indices, trace=None, progress=None, outputs=None,
         trace = Tee(*traces) if traces else None
         if trace is not None:
             trace.estimated = loop.observer is not None
-        simulate(loop, st, m, monitor, trace=trace, progress=progress)
+        simulate(loop, st, m, monitor, trace=trace, progress=progress, timer=timer)
     except KeyboardInterrupt as e:
         # held: a second stop (the pool ending the other workers) must not cut the close short
         with held_signals():

@@ -26,7 +26,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from shipmc.control.observer import LESO
 from shipmc.plants.vessel import ideal_rudder
 from shipmc.simulation.loop import ClosedLoop
 
@@ -79,7 +78,7 @@ class Autopilot:
         cl = self.cl
         Xa, velocity = self._view(X, loads) if self.measured else (X, None)
         if self.loop.observer:
-            X[cl.iz] = Xa[cl.iz] = LESO.correct(X[cl.iz], Xa[2], self.Lobs)
+            X[cl.iz] = Xa[cl.iz] = self.loop.observer.correct(X[cl.iz], Xa[2], self.Lobs)
         sig = cl.signals(Xa, w, velocity=velocity, loads=loads)
         db = self.loop.rudder_deadband
         if db <= 0 or self.delta_E is None:
@@ -101,7 +100,7 @@ class Autopilot:
         X[cl.ig] += self.Ts * sig.dg * live
         X[cl.ic] += self.Ts * sig.dc * live
         if self.loop.observer:
-            X[cl.iz] = LESO.predict(X[cl.iz], sig.delta, self.Phi, self.Gamma)
+            X[cl.iz] = self.loop.observer.predict(X[cl.iz], sig.delta, self.Phi, self.Gamma)
         if self.loop.wave_filter is not None:
             self.loop.wave_filter.predict(sig.delta)
         self.delta_E = order

@@ -237,6 +237,47 @@ def scheme(loop: Loop, st: Settings) -> Scheme:
     return ETDRK4(loop, st) if st.scheme == "etdrk4" and loop.observer is not None else RK4(loop, st)
 
 
+class _Called:
+    """A plug-in whose calls go through ``call`` (Python finds ``__call__`` on the type, so a
+    bound method cannot be swapped on the instance); everything else passes through."""
+
+    def __init__(self, obj, call):
+        self._obj, self._call = obj, call
+
+    def __call__(self, *a, **k):
+        return self._call(*a, **k)
+
+    def __getattr__(self, name):
+        return getattr(self._obj, name)
+
+
+def instrument(loop: Loop, sch: Scheme, F: Forcing, metrics, monitor, timer) -> None:
+    """Route the calls of each stage of this batch through ``timer(stage, fn) -> fn`` (a
+    profiler's wrapper, ``python -m pipelines.bench --profile``): sea, sensors, wave filter,
+    navigation, projection (the track), guidance, controller, observer, plant (the truth's rates
+    and yaw acceleration), kinematics (the closed loop's geometry), forcing, metrics, monitor.
+    The wrappers replace this batch's instances' methods only; a wrapper that returns what ``fn``
+    returns changes no number."""
+    parts = (
+        ("sea", loop.sea, ("update",)),
+        ("sensors", loop.sensors, ("measure",)),
+        ("wave filter", loop.wave_filter, ("update", "predict")),
+        ("navigation", loop.navigation, ("update",)),
+        ("projection", loop.track, ("project",)),
+        ("observer", loop.observer, ("correct", "predict")),
+        ("plant", sch.cl.truth, ("rates", "yaw_accel")),
+        ("kinematics", sch.cl, ("geometry",)),
+        ("forcing", F, ("value", "half_step")),
+        ("metrics", metrics, ("update",)),
+        ("monitor", monitor, ("update",)),
+    )
+    for stage, obj, names in parts:
+        for name in names if obj is not None else ():
+            setattr(obj, name, timer(stage, getattr(obj, name)))
+    loop.guidance = _Called(loop.guidance, timer("guidance", loop.guidance.__call__))
+    loop.controller = _Called(loop.controller, timer("controller", loop.controller.__call__))
+
+
 def loads_at(loop: Loop, truth, X, t: float, gain):
     """The environment's loads on the hull at the state X and time t [s], to be held over the
     step: the wind's on a 3-DOF hull and the sea's through the hull (``gain``: its build-up)
@@ -249,16 +290,25 @@ def loads_at(loop: Loop, truth, X, t: float, gain):
 
 
 def simulate(
-    loop: Loop, st: Settings, metrics, monitor, trace=None, progress: Callable[[float, float], None] | None = None
+    loop: Loop,
+    st: Settings,
+    metrics,
+    monitor,
+    trace=None,
+    progress: Callable[[float, float], None] | None = None,
+    timer: Callable[[str, Callable], Callable] | None = None,
 ):
     """Integrate a batch. At every sample instant (every step in continuous mode) ``monitor``
     (``shipmc.simulation.monitor.Monitor``) says which replicates diverged or are done (they are frozen) and
     which the metrics count, then ``metrics.update(sig, dt, counted)`` measures; ``trace.update(sig)``,
-    if given, records selected replicates."""
+    if given, records selected replicates; ``timer``, if given, sees every stage's calls
+    (:func:`instrument`)."""
     sch = scheme(loop, st)
+    F = Forcing(loop.forcing, st.dt, ramp=st.ramp, with_elevation=trace is not None)
+    if timer is not None:
+        instrument(loop, sch, F, metrics, monitor, timer)
     X = sch.start()
     X_init = X.copy()
-    F = Forcing(loop.forcing, st.dt, ramp=st.ramp, with_elevation=trace is not None)
     live = np.ones(loop.N)
     n_steps = st.n_steps
     report = max(1, n_steps // 10)
