@@ -77,14 +77,9 @@ def indices(row, overrides) -> dict:
     s = truth.ship
     side = 1.0 if row.side == "starboard" else -1.0
     if row.trial.startswith("tc"):
-        tc = mv.turning_circle(truth, np.deg2rad(35), dt=0.5, side=side)
-        return {
-            "advance_L": tc["advance_m"] / s.L,
-            "transfer_L": tc["transfer_m"] / s.L,
-            "tactical_diameter_L": tc["tactical_diameter_m"] / s.L,
-            "time_90_nd": tc["time_90_s"],
-            "steady_speed_ratio": tc["steady_speed_ratio"],
-        }
+        tc = indexfit.turning_indices(mv.turning_circle(truth, np.deg2rad(35), dt=0.5, side=side), s.L)
+        tc["time_90_nd"] = tc.pop("time_90_s")  # the file's name for it
+        return tc
     a, b = zigzag_angles(row.trial)
     o = mv.zigzag(truth, np.deg2rad(a), np.deg2rad(b), dt=0.1, reversals=3, side=side)["overshoots_deg"]
     return dict(zip(ZIGZAG, o + [np.nan] * 3))

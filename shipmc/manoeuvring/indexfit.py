@@ -87,6 +87,18 @@ def bounds(params: MMGParams, names=YAW) -> dict:
     return out
 
 
+def turning_indices(tc: dict, L: float) -> dict:
+    """A turning circle's indices as a basin publishes them: distances over L [m], time to 90 deg
+    [s], steady speed over the approach speed (:data:`TURNING` and ``steady_speed_ratio``)."""
+    return {
+        "advance_L": tc["advance_m"] / L,
+        "transfer_L": tc["transfer_m"] / L,
+        "tactical_diameter_L": tc["tactical_diameter_m"] / L,
+        "time_90_s": tc["time_90_s"],
+        "steady_speed_ratio": tc["steady_speed_ratio"],
+    }
+
+
 def indices(m: Manoeuvre, names, thetas: np.ndarray, dt: float | None = None) -> list[dict]:
     """The simulated indices of ``m`` for each coefficient set (column) of ``thetas`` (p, B)."""
     B = thetas.shape[1]
@@ -95,16 +107,7 @@ def indices(m: Manoeuvre, names, thetas: np.ndarray, dt: float | None = None) ->
     truth = Truth(m.ship, plant.bind(m.ship.perturbed(ones, ones, ones)))
     if m.kind == "turning":
         tcs = mv.turning_circles(truth, m.delta, dt or DT_TURNING, side=m.side, N=B)
-        L = m.ship.L
-        return [
-            {
-                "advance_L": tc["advance_m"] / L,
-                "transfer_L": tc["transfer_m"] / L,
-                "tactical_diameter_L": tc["tactical_diameter_m"] / L,
-                "time_90_s": tc["time_90_s"],
-            }
-            for tc in tcs
-        ]
+        return [turning_indices(tc, m.ship.L) for tc in tcs]
     n = 1 + max((j for j, k in enumerate(OVERSHOOTS) if np.isfinite(m.measured.get(k, np.nan))), default=1)
     o = mv.zigzag_overshoots(truth, m.delta, m.psi_switch, dt or DT_ZIGZAG, reversals=n, side=m.side, N=B)
     return [dict(zip(OVERSHOOTS, o[b])) for b in range(B)]
