@@ -60,19 +60,33 @@ ROBUSTNESS = {
 }
 
 
-def cells(quick: bool = False) -> dict:
+def cells(quick: bool = False, geometry=None, perturbable: bool = True) -> dict:
     """{cell name: (Hs, chi, overrides)}: calm water, the Hs sweep, the direction sweep, the other
-    tracks and the robustness cells (``quick``: two heights, the default direction and one
-    robustness cell)."""
-    hs, dirs, rob = (HS[::5], (), list(ROBUSTNESS)[:1]) if quick else (HS, DIRECTIONS, list(ROBUSTNESS))
+    tracks (``geometry``: {name: overrides}, ``GEOMETRY`` by default) and the robustness cells, the
+    model-uncertainty one only where the truth is the Norrbin plant that ``mc.perturb`` acts on
+    (``perturbable``; ``quick``: two heights, the default direction and one robustness cell)."""
+    rob = [k for k in ROBUSTNESS if perturbable or not any(o.startswith("mc.perturb") for o in ROBUSTNESS[k])]
+    hs, dirs, rob = (HS[::5], (), rob[:1]) if quick else (HS, DIRECTIONS, rob)
     out = {} if quick else {"calm water": (0.0, DEFAULT_CHI, ["waves=calm"])}
     out.update({f"Hs {h:g} m, {DEFAULT_CHI:g} deg": (h, DEFAULT_CHI, [f"waves.Hs={h}"]) for h in hs})
     for chi in dirs:
         out.setdefault(f"Hs 3 m, {chi:g} deg", (3.0, chi, ["waves.Hs=3", f"waves.chi_deg={chi}"]))
-    for name, over in GEOMETRY.items() if not quick else ():
+    for name, over in (GEOMETRY if geometry is None else geometry).items() if not quick else ():
         out[f"Hs 3 m, {DEFAULT_CHI:g} deg, {name}"] = (3.0, DEFAULT_CHI, ["waves.Hs=3", *over])
     for name, over in ((k, ROBUSTNESS[k]) for k in rob):
         out[f"Hs 3 m, {DEFAULT_CHI:g} deg, {name}"] = (3.0, DEFAULT_CHI, ["waves.Hs=3", *over])
+    return out
+
+
+def geometry_of(items) -> dict[str, list[str]]:
+    """``GEOMETRY`` with each ``NAME=OVERRIDES`` of ``--geometry`` (the overrides space-separated)
+    replacing or adding the cell NAME: the other tracks scaled to another ship."""
+    out = dict(GEOMETRY)
+    for item in items:
+        name, _, over = item.partition("=")
+        if not name or "=" not in over:
+            refuse(f"--geometry {item!r}: allowed NAME=OVERRIDES, e.g. 'route=track=route_kvlcc2'")
+        out[name] = over.split()
     return out
 
 
@@ -231,8 +245,22 @@ def main(argv=None) -> None:
         default=[],
         help="a folder of pipelines.tune --out with your own controller tuned alike: compared beside the baselines",
     )
+    ap.add_argument(
+        "--geometry",
+        action="append",
+        default=[],
+        help="NAME=OVERRIDES: the track cell NAME ('straight leg', 'route') with these overrides instead",
+    )
+    ap.add_argument(
+        "--beside",
+        type=Path,
+        default=None,
+        help="another comparison's folder (e.g. results/compare): the rankings side by side in the finding",
+    )
     ap.add_argument("overrides", nargs="*", help="shipmc overrides applied to every run")
     args = ap.parse_args(argv)
+    if args.beside is not None and not (args.beside / files.PAIRED).is_file():
+        refuse(f"--beside {args.beside}: no {files.PAIRED}; allowed: a folder pipelines.compare wrote")
     extra = list(args.overrides)
     if args.quick:
         args.runs, extra = 6, ["sim.duration=30", "metrics.steady_after=15", *extra]
@@ -257,7 +285,7 @@ def main(argv=None) -> None:
         refuse(f"--add: {', '.join(same)} is a baseline here; allowed: controllers other than {', '.join(ctrls)}")
     choose = {c: args.tuning for c in ctrls} | mine
     ctrls = [*ctrls, *(c for c in mine if c not in ctrls)]
-    cs = cells(args.quick)
+    cs = cells(args.quick, geometry_of(args.geometry), cfg_of(*extra).ship.model in (None, "norrbin"))
     jobs = [(c, name, over, args.runs, extra, choose[c]) for name, (_, _, over) in cs.items() for c in ctrls]
     print(f"comparing {len(ctrls)} tuned controllers in {len(cs)} cells, {args.runs} replicates each", flush=True)
     rep = run_cells(run_cell, jobs)
@@ -280,6 +308,14 @@ def main(argv=None) -> None:
     tune.figure_fronts(fronts, table[table.cell == default_cell], args.out / "fig_fronts", title)
     hs_figure(table, args.out / "fig_vs_hs")
     text, verdicts, best = finding.render(table, paired, fronts, ctrls, args, default_cell)
+    if args.beside is not None:
+        other = pd.read_csv(args.beside / "cells.csv"), pd.read_csv(args.beside / files.PAIRED)
+        where = args.beside.resolve()
+        lines, pairs = finding.beside(
+            table, paired, *other, ctrls, str(where.relative_to(ROOT) if where.is_relative_to(ROOT) else where)
+        )
+        pairs.to_csv(args.out / "beside.csv", index=False)
+        text += "\n" + "\n".join(lines) + "\n"
     verdicts.to_csv(args.out / "verdicts.csv", index=False)
     best.to_csv(args.out / "best.csv", index=False)
     (args.out / "finding.md").write_text(text)

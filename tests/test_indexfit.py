@@ -114,3 +114,32 @@ def test_the_kvlcc2_simman_config_holds_the_fit_to_every_manoeuvre():
     assert set(cfg.mmg_fit) == set(indexfit.YAW)
     assert dict(cfg.mmg_fit) == pytest.approx({k: row[k] for k in indexfit.YAW}, rel=1e-3)
     assert cfg.mmg == base.mmg and (cfg.L, cfg.U, cfg.rate_max_deg_s) == (base.L, base.U, base.rate_max_deg_s)
+
+
+def test_the_kvlcc2_problem_is_the_default_one_in_ship_lengths_and_times():
+    """experiment=kvlcc2_simman scales the default problem to KVLCC2: the sinusoid, the route and
+    the tanh guidance gains, the run and its run-in, made dimensionless with each ship's own L and
+    L / U, equal the default's on YULONG (to the four digits the configs keep)."""
+    y, k = api.compose([]), api.compose(["experiment=kvlcc2_simman"])
+    yr, kr = api.compose(["track=route"]), api.compose(["experiment=kvlcc2_simman", "track=route_kvlcc2"])
+    assert k.ship.name == "kvlcc2_simman" and k.ship.model == "mmg" and k.ship.rate_max_deg_s == 2.32
+
+    def groups(c, route):
+        L, t = c.ship.L, c.ship.L / c.ship.U  # [m], [s]
+        return {
+            "amplitude / L": c.track.amplitude / L,
+            "wavelength / L": c.track.wavelength / L,
+            "l0 L": c.guidance.l0 * L,
+            "l1 t / L": c.guidance.l1 * t / L,
+            "l2 t": c.guidance.l2 * t,
+            "duration / t": c.sim.duration / t,
+            "run-in / t": (c.metrics.run_in if c.metrics.run_in is not None else min(150.0, c.sim.duration / 4)) / t,
+            "turn radius / L": route.track.turn_radius / L,
+            "window / L": route.track.window / L,
+            **{f"waypoint {i} / L": (x / L, yy / L) for i, (x, yy) in enumerate(route.track.waypoints)},
+        }
+
+    gy, gk = groups(y, yr), groups(k, kr)
+    assert gk.keys() == gy.keys()
+    for name in gy:
+        assert gk[name] == pytest.approx(gy[name], rel=2e-4, abs=1e-6), name

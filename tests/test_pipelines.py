@@ -501,3 +501,66 @@ def test_the_findings_verdicts_are_data_and_weigh_the_search_spread():
     best = finding.best_per_cell(table, paired)
     assert list(best[best.metric == "xte_rms_m"].best) == ["eso_bftsm", "eso_bftsm"]
     assert finding.verdicts(table, paired, ["eso_bftsm", "pid"]).beyond_spread.isna().all()  # not measured
+
+
+def test_compare_cells_take_the_ships_tracks_and_drop_what_the_plant_ignores():
+    """compare.cells: --geometry replaces a track cell's overrides; the model-uncertainty cell only
+    where mc.perturb acts (the Norrbin truth); a malformed --geometry is refused in one line."""
+    from pipelines import compare
+
+    base = compare.cells()
+    scaled = compare.cells(geometry=compare.geometry_of(["route=track=route_kvlcc2"]), perturbable=False)
+    assert scaled["Hs 3 m, 135 deg, route"][2] == ["waves.Hs=3", "track=route_kvlcc2"]
+    assert scaled["Hs 3 m, 135 deg, straight leg"] == base["Hs 3 m, 135 deg, straight leg"]
+    assert set(base) - set(scaled) == {"Hs 3 m, 135 deg, model +-20 %"} and len(scaled) == len(base) - 1
+    with pytest.raises(SystemExit):
+        compare.geometry_of(["route"])
+
+
+def test_the_rankings_side_by_side_count_kept_and_reversed_verdicts():
+    """finding.beside: two comparisons' pair verdicts over their common cells; a difference stated
+    in both keeps or reverses its direction; the best per cell and Kendall's tau of the rankings."""
+    from pipelines import finding
+
+    def comparison(xte, p_ab):
+        table = pd.DataFrame(
+            {
+                "cell": ["c"] * 3 + ["only here"] * 3,
+                "controller": ["a", "b", "d"] * 2,
+                "xte_rms_m": [*xte, 1.0, 2.0, 3.0],
+                "rudder_travel_deg": [1.0, 2.0, 3.0] * 2,
+                "n_diverged": 0,
+                "n": 8,
+            }
+        )
+        diffs = {("a", "b"): xte[0] - xte[1], ("a", "d"): xte[0] - xte[2], ("b", "d"): xte[1] - xte[2]}
+        rows = [
+            dict(
+                cell=cell,
+                metric=m,
+                A=a,
+                B=b,
+                mean_diff=d if m == "xte_rms_m" else -1.0,
+                p_fdr_bh=p_ab if (a, b) == ("a", "b") else 0.001,
+            )
+            for cell in ("c", "only here")
+            for m in ("xte_rms_m", "rudder_travel_deg")
+            for (a, b), d in diffs.items()
+        ]
+        return table, pd.DataFrame(rows)
+
+    here = comparison([1.0, 2.0, 3.0], 0.01)  # a < b < d, every pair stated
+    there = comparison([2.0, 1.0, 3.0], 0.01)  # b < a < d: a-b reversed
+    other = pd.concat([there[0][there[0].cell == "c"], pd.DataFrame([dict(cell="c", controller="e", xte_rms_m=0.5,
+                       rudder_travel_deg=9.0, n_diverged=0, n=8)])])  # fmt: skip
+    lines, v = finding.beside(*here, other, there[1][there[1].cell == "c"], ["a", "b", "d"], "there")
+    assert set(v.cell) == {"c"} and len(v) == 2 * 3  # common cells only, the three pairs, two metrics
+    xte = v[v.metric == "xte_rms_m"].set_index(["A", "B"])
+    assert xte.loc[("a", "b")].verdict_here == "better" and xte.loc[("a", "b")].verdict_there == "worse"
+    text = "\n".join(lines)
+    assert "5 keep their direction and 1 reverse" in text
+    assert "the same controller least in 0 of 1 cells; Kendall's tau of the two rankings median 0.33" in text
+    assert "here a < b < d; there b < a < d" in text  # e, tuned there only, is not ranked
+    unstated = there[1].assign(p_fdr_bh=0.5)[there[1].cell == "c"]  # no difference stated there
+    text = "\n".join(finding.beside(*here, other, unstated, ["a", "b", "d"], "t")[0])
+    assert "in both, 0 keep their direction and 0 reverse; 6 are stated here only, 0 there only" in text
