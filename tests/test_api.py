@@ -87,7 +87,7 @@ class WrongShape(NoInit):
     [
         ("NoInit", r"controller test_api.NoInit: missing init \(the Controller contract"),
         ("NoBandwidth", "uses_eso is set but there is no numeric w0"),
-        ("WrongShape", r"init\(\) returned states of shape \(1,\), expected \(n_states, N\) = \(1, 1\)"),
+        ("WrongShape", r"init\(\) returned states of shape \(3,\), expected \(n_states, N\) = \(1, 3\)"),
     ],
 )
 def test_a_plugin_that_breaks_its_contract_is_named(cls, says):
@@ -118,6 +118,40 @@ def test_a_bug_in_a_user_plugin_shows_its_traceback(tmp_path):
     assert p.returncode == 1
     assert "Traceback" in p.stderr and "buggy.py" in p.stderr and "not aligned" in p.stderr
     assert "\nerror: " not in p.stderr
+
+
+@pytest.mark.slow
+def test_a_plugin_whose_initial_states_break_the_contract_is_refused_before_recording(tmp_path):
+    # preflight builds no loop: the batches refuse it as they are built, in two workers here, before
+    # any recording opens (record=save is the default), in one line with exit 2
+    (tmp_path / "wrong.py").write_text(
+        "import numpy as np\n"
+        "class Wrong:\n"
+        "    n_states, uses_eso = 1, False\n"
+        "    def bind(self, ship): return self\n"
+        "    def init(self, sig): return np.zeros(sig.e1.size)  # (N,), not (1, N)\n"
+        "    def __call__(self, sig, states): return 0 * sig.e1, states, {}\n"
+    )
+    env = {**os.environ, "PYTHONPATH": str(tmp_path)}
+    run = tmp_path / "run"
+    p = cli("~controller", "+controller={_target_:wrong.Wrong}", "mc.runs=4", "mc.batch=2", "mc.workers=2",
+            f"hydra.run.dir={run}", env=env)  # fmt: skip
+    assert p.returncode == 2, p.stderr
+    assert "expected (n_states, N) = (1, 2)" in p.stderr and "Traceback" not in p.stderr
+    assert not list(run.glob("*.rrd")) and not (run / "metrics.csv").exists()
+
+
+def test_preflight_builds_no_loop(monkeypatch):
+    from shipmc.assembly import build
+    from shipmc.running import app
+
+    cfg = shipmc.compose([])
+
+    def refuse(*a, **k):
+        raise AssertionError("preflight built a loop")
+
+    monkeypatch.setattr(build, "build_loop", refuse)
+    app.preflight(cfg)
 
 
 @pytest.mark.slow

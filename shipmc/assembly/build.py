@@ -45,7 +45,7 @@ from shipmc.plants.clarke import ClarkeLinear, DriftSway
 from shipmc.plants.mmg import MMG, MMGParams
 from shipmc.plants.vessel import Ship, Truth, ship_from_table
 from shipmc.simulation.integrator import Settings
-from shipmc.simulation.loop import Loop
+from shipmc.simulation.loop import ClosedLoop, Loop
 from shipmc.simulation.metrics import MetricSettings, run_in, steady_after
 
 SPECTRA = {"pm": PiersonMoskowitz, "jonswap": Jonswap, "ittc": ITTC}
@@ -289,8 +289,7 @@ def build_loop(cfg: DictConfig, indices, controller=None) -> Loop:
     z = np.stack([g.standard_normal(2) for g in rngs(seed, indices, STREAM_INIT)]).T
     dy = ini.dy + cfg.mc.init_dy_std * z[0]
     dpsi = np.deg2rad(ini.dpsi_deg + cfg.mc.init_dpsi_std_deg * z[1])
-    px, py, dxs, dys = (float(v[0]) for v in track.curve(np.array([float(ini.sigma0)]))[:4])
-    psi_p = np.arctan2(dys, dxs)
+    px, py, psi_p = start_frame(track, ini.sigma0)
     x0 = np.zeros((5, N))
     x0[0] = px - dy * np.sin(psi_p)
     x0[1] = py + dy * np.cos(psi_p)
@@ -320,7 +319,7 @@ def build_loop(cfg: DictConfig, indices, controller=None) -> Loop:
         navigation = VelocityAidedFilter(ship.U, cfg.sim.Ts, dt_p, sigma_p, sigma_v)
     elif cfg.sensors.position_filter_wn > 0:
         navigation = PositionFilter(ship.U, cfg.sim.Ts, dt_p, cfg.sensors.position_filter_wn)
-    return Loop(
+    loop = Loop(
         ship=ship,
         plant=plant,
         track=track,
@@ -338,6 +337,23 @@ def build_loop(cfg: DictConfig, indices, controller=None) -> Loop:
         rudder_backlash=cfg.autopilot.rudder_deadband_kind == "backlash",
         hull_wind=hull_wind,
     )
+    # the plug-ins' states at t = 0 checked against their contracts (contracts.check_states) here,
+    # before a batch opens its recording: a loop is returned only if it can start
+    ClosedLoop(loop).initial_state()
+    return loop
+
+
+def start_frame(track, sigma0: float) -> tuple[float, float, float]:
+    """The track's point x, y [m] and tangent heading psi_p [rad] at arc parameter ``sigma0``."""
+    px, py, dxs, dys = (float(v[0]) for v in track.curve(np.array([float(sigma0)]))[:4])
+    return px, py, np.arctan2(dys, dxs)
+
+
+def initial_heading(cfg: DictConfig) -> float:
+    """The nominal initial heading [rad]: the track's tangent at ``sim.init.sigma0`` plus
+    ``sim.init.dpsi_deg`` (the replicates spread about it by ``mc.init_dpsi_std_deg``)."""
+    ini = cfg.sim.init
+    return float(start_frame(make_track(cfg.track), ini.sigma0)[2] + np.deg2rad(ini.dpsi_deg))
 
 
 def sensor_spec(c) -> SensorSpec:

@@ -17,7 +17,15 @@ from pathlib import Path
 
 from omegaconf import DictConfig, ListConfig, OmegaConf
 
-from shipmc.assembly.build import make_sea_model, make_ship, make_spectrum, make_track, mmg_params, sensor_spec
+from shipmc.assembly.build import (
+    make_sea_model,
+    make_ship,
+    make_spectrum,
+    make_track,
+    mmg_params,
+    plugin_class,
+    sensor_spec,
+)
 from shipmc.assembly.config import MOVED, RENAMED
 from shipmc.base.errors import ConfigError
 from shipmc.base.ranges import range_of
@@ -334,6 +342,8 @@ def _check_consistency(cfg: DictConfig) -> None:
     if sh.hydro is not None:
         ok = sh.hydro == "s175" or Path(sh.hydro).expanduser().is_file()
         _check(ok, "ship.hydro", sh.hydro, "s175 or an existing MSS vessel .mat file")
+    for kind in ("controller", "guidance"):  # the classes against their contracts, nothing built
+        plugin_class(cfg[kind], kind)
     model = make_sea_model(cfg.waves)  # a bad node, or a hull database that is none, is one line now
     if model is not None and hasattr(model, "hull"):
         model.hull(make_ship(sh))  # a file that is no vessel: one line now

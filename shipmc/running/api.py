@@ -169,7 +169,7 @@ def eso_bandwidth_limit(run: Sequence[str] | DictConfig = ()) -> float | None:
     its wave filter: a third of the physical sea's peak encounter frequency on the track's initial
     course (``shipmc.assembly.validation.eso_bandwidth_limit``); None on any other sea."""
     cfg = _config(run)
-    return validation.eso_bandwidth_limit(cfg, float(build.build_loop(cfg, [0]).x0[2][0]))
+    return validation.eso_bandwidth_limit(cfg, build.initial_heading(cfg))
 
 
 def expected_loads(run: Sequence[str] | DictConfig = (), chi_deg: float | None = None) -> dict:

@@ -37,7 +37,6 @@ from shipmc.base import labels
 from shipmc.base.errors import ConfigError, raise_interrupted
 from shipmc.reporting import aggregation, quicklook
 from shipmc.reporting.outputs import JobOutputs
-from shipmc.simulation.loop import ClosedLoop
 from shipmc.storage import files, manifest
 
 log = logging.getLogger("shipmc")
@@ -64,14 +63,14 @@ _ADVISED: set[str] = set()
 
 
 def preflight(cfg: DictConfig) -> None:
-    """Everything that can refuse an input, before anything runs or is written: the ranges, then
-    one replicate's construction and initial state (a bad route file, a plug-in that breaks its
-    contract)."""
+    """Everything that can refuse an input before anything runs or is written, without building a
+    loop: the ranges and the plug-ins (``validate``), the track alone (a bad route file) for the
+    initial course, the viewer.  What only a batch can show, the states its plug-ins return at
+    t = 0, each batch's construction checks before its recording opens (``build.build_loop``)."""
     validate(cfg)
-    loop = build.build_loop(cfg, [0])
-    ClosedLoop(loop).initial_state()
+    psi0 = build.initial_heading(cfg)
     check_viewer(cfg)
-    for advice in advisories(cfg, loop.x0[2][0]):
+    for advice in advisories(cfg, psi0):
         if advice not in _ADVISED:  # once per process: a pipeline's many jobs say it once
             _ADVISED.add(advice)
             log.warning(advice)
