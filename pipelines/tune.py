@@ -91,8 +91,10 @@ ENVELOPE = {
 
 def problem(name: str, extra=(), w0_below_waves: bool = False):
     """(class, configured parameters, search space, fixed overrides) of controller option ``name``
-    on the tuning problem: the default job with the controller's own gains (``tuning=none``); with
-    ``w0_below_waves`` the ESO bandwidth searched only up to ``api.eso_bandwidth_limit``."""
+    on the tuning problem: the default job with the controller's own gains (``tuning=none``), the
+    ranges in the problem ship's own time unit L / U (``controllers.search_space``: YULONG's are as
+    declared); with ``w0_below_waves`` the ESO bandwidth searched only up to
+    ``api.eso_bandwidth_limit``."""
     cfg = api.compose([f"controller={name}", "tuning=none", *extra])
     params = OmegaConf.to_container(cfg.controller, resolve=True)
     cls = build.plugin_class(cfg.controller, "controller")
@@ -105,7 +107,8 @@ def problem(name: str, extra=(), w0_below_waves: bool = False):
     labels.register(name, cls)  # a plug-in's own label in the tables and figures
     # the ESO's bandwidth below the waves, which are then the wave filter's alone to remove
     w0_max = api.eso_bandwidth_limit(cfg) if w0_below_waves and "w0" in params else None
-    return cls, params, controllers.search_space(cls, params, w0_max), fixed
+    ship = build.make_ship(cfg.ship)
+    return cls, params, controllers.search_space(cls, params, w0_max, ship.L / ship.U), fixed
 
 
 def distributions(space: dict):
@@ -481,6 +484,14 @@ def report(trials, heldout, selected, args, by_condition=None) -> str:
         lines.append(
             f"- {LABELS.get(name, name)} ({cls.__name__}): {ranges}" + (f"; {', '.join(fixed)}" if fixed else "")
         )
+    ship = build.make_ship(api.compose(list(args.overrides)).ship)
+    if ship.L / ship.U != controllers.SEARCH_L_OVER_U:
+        lines += [
+            "",
+            f"The ranges are `SEARCH`'s carried to {ship.name}'s own time unit L / U = {ship.L / ship.U:.4g} s "
+            f"(`SEARCH` is set for {controllers.SEARCH_L_OVER_U:g} s, YULONG's): each bound times "
+            f"{ship.L / ship.U / controllers.SEARCH_L_OVER_U:.4g}^p, p the power of seconds in the gain's unit.",
+        ]
     missing = [c for c in args.controllers if c not in set(selected.controller)]
     if missing:
         lines += ["", f"No feasible tuned point: {', '.join(LABELS.get(c, c) for c in missing)}."]

@@ -39,6 +39,30 @@ def test_the_eso_bandwidth_is_searched_only_where_an_eso_is_used():
     assert "w0" not in controllers.search_space(controllers.Backstepping, {"use_eso": False})
 
 
+def _seconds(unit: str) -> int:
+    """The power of seconds in a declared unit ('1/s' -1, 'rad/s^2' -2, 's' 1, 'rad' 0)."""
+    num, _, den = unit.partition("/")
+    power = lambda part: sum(int(f.split("^")[1]) if "^" in f else 1 for f in part.split("*") if f.split("^")[0] == "s")  # noqa: E731
+    return power(num) - power(den)
+
+
+@pytest.mark.parametrize("cls", LAWS, ids=lambda c: c.__name__)
+def test_a_search_range_moves_with_the_ships_time_unit_as_its_unit_says(cls):
+    """Tune.time is the power of seconds of the gain's declared unit; search_space carries each
+    range to a ship twice as slow (L / U twice YULONG's) by 2^time, and leaves YULONG's as declared."""
+    hints = typing.get_type_hints(cls.__init__, include_extras=True)
+    for k, t in cls.SEARCH.items():
+        unit = range_of(hints[k]).unit
+        if unit:  # the gains without a declared unit: the units table of controllers.py
+            assert t.time == _seconds(unit), (k, unit)
+    params = {"use_eso": True}
+    assert controllers.search_space(cls, params) == controllers.search_space(cls, params, l_over_u=126.0 / 7.2)
+    slow = controllers.search_space(cls, params, l_over_u=2 * controllers.SEARCH_L_OVER_U)
+    for k, t in controllers.search_space(cls, params).items():
+        assert (slow[k].lo, slow[k].hi) == pytest.approx((t.lo * 2**t.time, t.hi * 2**t.time), rel=1e-12), k
+    assert controllers.search_space(controllers.PID, {}, l_over_u=35.0)["wn"].hi == pytest.approx(0.15)  # 0.3 rad/s / 2
+
+
 @pytest.mark.slow  # over 2 s: compositions
 def test_w0_below_waves_caps_the_eso_bandwidth_at_the_advisorys_limit():
     """--w0-below-waves searches w0 up to the limit above which the default job warns: an

@@ -48,11 +48,19 @@ from shipmc.base.ranges import between, nonneg, positive
 @dataclass(frozen=True)
 class Tune:
     """A gain's search range for ``pipelines.tune`` (inside the parameter's declared range, in its
-    unit); sampled log-uniformly unless ``log`` is False."""
+    unit), set for a ship whose L / U is ``SEARCH_L_OVER_U``; sampled log-uniformly unless ``log``
+    is False.  ``time``: the power of seconds in the gain's unit (c1 [1/s]: -1, tau [s]: +1), by
+    which :func:`search_space` carries the range to another ship's L / U."""
 
     lo: float
     hi: float
     log: bool = True
+    time: float = 0.0
+
+
+#: the ship-length time L / U [s] every ``SEARCH`` is set for: YULONG at 7.2 m/s (126 m / 7.2 m/s).
+#: A slower or longer ship is searched over the same ranges in units of its own L / U.
+SEARCH_L_OVER_U = 17.5
 
 
 #: the ranges every ESO controller's shared gains are searched over: c1 from a 300 s to a 5 s
@@ -60,7 +68,7 @@ class Tune:
 #: wave band: the ESO then estimates only the slow disturbance) to 20 rad/s (the 10 Hz autopilot's
 #: Nyquist frequency is 31 rad/s; the paper's 100 rad/s is continuous-time).  A first tuning with
 #: w0 >= 0.2 put the tuned ESO-BFTSM and ESO-backstepping on that bound: hence 0.05.
-_DSC_SEARCH = {"c1": Tune(0.003, 0.2), "tau": Tune(0.5, 20.0), "w0": Tune(0.05, 20.0)}
+_DSC_SEARCH = {"c1": Tune(0.003, 0.2, time=-1), "tau": Tune(0.5, 20.0, time=1), "w0": Tune(0.05, 20.0, time=-1)}
 
 
 #: the virtual yaw rate's heading gain c1 [1/s]: a heading loop at most as fast as a 0.1 s time
@@ -112,7 +120,13 @@ class EsoBftsm(_SlidingDSC):
     Tuned (``pipelines.tune``) over ``SEARCH`` with ``TUNING_FIXED``; the exponents gamma, lam and
     m/n and alpha keep the paper's values (they shape the surface, the gains set its speed)."""
 
-    SEARCH = {**_DSC_SEARCH, "beta": Tune(1.0, 1000.0), "mu": Tune(1e-7, 1e-1), "eta": Tune(1e-7, 1e-1)}
+    # beta [s^lam ...] at the paper's lam = 9/7, the exponent the tuning keeps
+    SEARCH = {
+        **_DSC_SEARCH,
+        "beta": Tune(1.0, 1000.0, time=9 / 7),
+        "mu": Tune(1e-7, 1e-1, time=-2),
+        "eta": Tune(1e-7, 1e-1, time=-2),
+    }
     TUNING_FIXED = {"anti_windup": True}  # E frozen while the rudder saturates, for every sliding mode
 
     def __init__(
@@ -160,7 +174,13 @@ class EsoBntsm(_SlidingDSC):
     k [rad/s^2].  Tuned over ``SEARCH`` (p/q keeps the paper's 9/7) with ``TUNING_FIXED``.
     """
 
-    SEARCH = {**_DSC_SEARCH, "beta": Tune(1e-4, 1.0), "k": Tune(1e-7, 1e-1), "phi": Tune(1e-4, 1e-1)}
+    # beta [rad^(p/q-1) s^(-p/q)] at the paper's p/q = 9/7; phi [rad] has no time
+    SEARCH = {
+        **_DSC_SEARCH,
+        "beta": Tune(1e-4, 1.0, time=-9 / 7),
+        "k": Tune(1e-7, 1e-1, time=-2),
+        "phi": Tune(1e-4, 1e-1),
+    }
     TUNING_FIXED = {"anti_windup": True}
 
     def __init__(
@@ -204,7 +224,7 @@ class Backstepping(_DSC):
 
     # c2 down to 1e-3 1/s and k1 to 1e-9 1/s^2: a first tuning put both backsteppings near the
     # bounds 0.01 and 1e-6
-    SEARCH = {**_DSC_SEARCH, "c2": Tune(1e-3, 2.0), "k1": Tune(1e-9, 0.1)}
+    SEARCH = {**_DSC_SEARCH, "c2": Tune(1e-3, 2.0, time=-1), "k1": Tune(1e-9, 0.1, time=-2)}
     TUNING_FIXED: dict = {}
 
     n_states = 1  # r_d
@@ -242,7 +262,7 @@ class PID:
     the natural frequency from a 600 s to a 20 s loop, the damping from 0.3 to 3.
     """
 
-    SEARCH = {"wn": Tune(0.01, 0.3), "zeta": Tune(0.3, 3.0)}
+    SEARCH = {"wn": Tune(0.01, 0.3, time=-1), "zeta": Tune(0.3, 3.0)}
     TUNING_FIXED: dict = {}
 
     n_states = 1  # integral of e1
@@ -268,11 +288,18 @@ class PID:
         return delta_E, d[None], {}
 
 
-def search_space(cls, params: dict, w0_max: float | None = None) -> dict:
+def search_space(cls, params: dict, w0_max: float | None = None, l_over_u: float = SEARCH_L_OVER_U) -> dict:
     """The gains ``pipelines.tune`` searches for controller class ``cls`` configured with
-    ``params``: its ``SEARCH``, without the ESO bandwidth where no ESO is used, and that bandwidth
-    at most ``w0_max`` [rad/s] if given (``validation.eso_bandwidth_limit``)."""
-    space = {k: t for k, t in cls.SEARCH.items() if k != "w0" or params.get("use_eso", True)}
+    ``params``: its ``SEARCH``, without the ESO bandwidth where no ESO is used, each range carried
+    to a ship whose L / U is ``l_over_u`` [s] (times (l_over_u / SEARCH_L_OVER_U)^time: the same
+    ranges in that ship's own time unit), and the bandwidth then at most ``w0_max`` [rad/s] if
+    given (``validation.eso_bandwidth_limit``)."""
+    k = l_over_u / SEARCH_L_OVER_U
+    space = {
+        name: replace(t, lo=t.lo * k**t.time, hi=t.hi * k**t.time) if t.time and k != 1 else t
+        for name, t in cls.SEARCH.items()
+        if name != "w0" or params.get("use_eso", True)
+    }
     if w0_max is not None and "w0" in space:
         space["w0"] = replace(space["w0"], hi=min(space["w0"].hi, w0_max))
     return space
