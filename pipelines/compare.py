@@ -20,6 +20,11 @@ the sea's mean drift along it and the start-up do to every replicate alike) and 
 pair per cell (Wilcoxon signed-rank, Benjamini-Hochberg FDR within each metric).  The fronts of
 ``results/tune/fronts.csv`` (held out) in one figure with the comparison's default-sea points.
 
+Another ship's problem: its overrides (``experiment=kvlcc2_simman``) after the flags, the track
+cells scaled to it with ``--geometry "route=track=route_kvlcc2"``; the model-uncertainty cell is run
+only on the Norrbin truth that ``mc.perturb`` acts on.  ``--beside DIR`` sets another comparison's
+verdicts and rankings beside this one's (``finding.beside``, ``beside.csv``): does the ranking survive?
+
 Writes ``cells.csv``, ``paired.csv``, ``table.md``, ``fig_fronts.png``, ``fig_vs_hs.png`` and
 ``finding.md`` (generated: rewritten by every run) into ``--out`` (results/compare/; with ``--tuning
 NAME`` results/compare/NAME/).

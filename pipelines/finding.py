@@ -385,31 +385,42 @@ def beside(table, paired, other_table, other_paired, ctrls, other: str) -> tuple
     s_here, s_there = v.verdict_here.isin(stated), v.verdict_there.isin(stated)
     kept = int((s_here & s_there & (v.verdict_here == v.verdict_there)).sum())
     reversed_ = int((s_here & s_there & (v.verdict_here != v.verdict_there)).sum())
-    lines = [
-        f"## Beside {other}: does the ranking survive?",
-        "",
-        f"Over the {len(cells)} cells both comparisons ran (by name) and the {len(both)} controllers both tuned "
-        f"({len(v)} pair verdicts, beside.csv): of the differences stated in both, {kept} keep their direction "
-        f"and {reversed_} reverse; {int((s_here & ~s_there).sum())} are stated here only, "
-        f"{int((~s_here & s_there).sum())} there only.",
-        "",
-    ]
+    per_metric, same = [], {}
     for metric, what in ASPECTS.items():
-        same, taus, rows = 0, [], []
+        taus, rows = [], []
+        same[metric] = 0
         for c in cells:
-            a, b = ranking(table, c, metric), ranking(other_table, c, metric)
-            a, b = [x for x in a if x in both], [x for x in b if x in both]
-            same += bool(a and b and a[0] == b[0])
+            a = [x for x in ranking(table, c, metric) if x in both]
+            b = [x for x in ranking(other_table, c, metric) if x in both]
+            same[metric] += bool(a and b and a[0] == b[0])
             common = [x for x in a if x in b]
             if len(common) > 2:
                 taus.append(kendalltau([a.index(x) for x in common], [b.index(x) for x in common]).statistic)
             rows.append(f"  - {c}: here {' < '.join(map(lab, a))}; there {' < '.join(map(lab, b))}")
         tau = f"median {np.median(taus):.2f} [{min(taus):.2f}, {max(taus):.2f}]" if taus else "n/a"
-        lines += [
-            f"- {what}: the same controller least in {same} of {len(cells)} cells; Kendall's tau of the "
+        per_metric += [
+            f"- {what}: the same controller least in {same[metric]} of {len(cells)} cells; Kendall's tau of the "
             f"two rankings {tau}; least first:",
             *rows,
         ]
+    # the plain answer: kept where nothing stated reverses and the best tracker mostly stays
+    if reversed_ == 0 and same["xte_rms_m"] >= 0.75 * len(cells):
+        word = "survives"
+    elif reversed_ > kept:
+        word = "does not survive"
+    else:
+        word = "survives in part"
+    lines = [
+        f"## Beside {other}: does the ranking survive?",
+        "",
+        f"In short: it {word}. Over the {len(cells)} cells both comparisons ran (by name) and the {len(both)} "
+        f"controllers both tuned ({len(v)} pair verdicts, beside.csv): of the differences stated in both, {kept} "
+        f"keep their direction and {reversed_} reverse; {int((s_here & ~s_there).sum())} are stated here only, "
+        f"{int((~s_here & s_there).sum())} there only; the best tracker is the same in {same['xte_rms_m']} of "
+        f"{len(cells)} cells.",
+        "",
+        *per_metric,
+    ]
     return lines, v
 
 

@@ -558,9 +558,14 @@ def test_the_rankings_side_by_side_count_kept_and_reversed_verdicts():
     xte = v[v.metric == "xte_rms_m"].set_index(["A", "B"])
     assert xte.loc[("a", "b")].verdict_here == "better" and xte.loc[("a", "b")].verdict_there == "worse"
     text = "\n".join(lines)
-    assert "5 keep their direction and 1 reverse" in text
+    assert "In short: it survives in part." in text and "5 keep their direction and 1 reverse" in text
     assert "the same controller least in 0 of 1 cells; Kendall's tau of the two rankings median 0.33" in text
     assert "here a < b < d; there b < a < d" in text  # e, tuned there only, is not ranked
     unstated = there[1].assign(p_fdr_bh=0.5)[there[1].cell == "c"]  # no difference stated there
     text = "\n".join(finding.beside(*here, other, unstated, ["a", "b", "d"], "t")[0])
     assert "in both, 0 keep their direction and 0 reverse; 6 are stated here only, 0 there only" in text
+    same = "\n".join(finding.beside(*here, *here, ["a", "b", "d"], "itself")[0])
+    assert "In short: it survives." in same and "the best tracker is the same in 2 of 2 cells" in same
+    worse = there[1].assign(mean_diff=-there[1].mean_diff)  # every difference stated reversed there
+    flipped = "\n".join(finding.beside(*here, there[0], worse, ["a", "b", "d"], "t")[0])
+    assert "In short: it does not survive." in flipped
