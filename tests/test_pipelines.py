@@ -569,3 +569,23 @@ def test_the_rankings_side_by_side_count_kept_and_reversed_verdicts():
     worse = there[1].assign(mean_diff=-there[1].mean_diff)  # every difference stated reversed there
     flipped = "\n".join(finding.beside(*here, there[0], worse, ["a", "b", "d"], "t")[0])
     assert "In short: it does not survive." in flipped
+
+
+def test_compare_on_kvlccs_problem_beside_yulongs(tmp_path):
+    """The comparison on another ship's problem (experiment=kvlcc2_simman, its own tuned presets)
+    with its rankings beside the committed YULONG comparison's: every controller pair's verdict
+    in both, the plain answer, and the overrides in the finding's command line."""
+    from pipelines import tune
+
+    run(
+        "pipelines.compare", "--quick", "--tuning", "kvlcc2_simman", "--out", str(tmp_path),
+        "--beside", "results/compare", "experiment=kvlcc2_simman", "metrics.run_in=null",
+    )  # fmt: skip
+    cells = pd.read_csv(tmp_path / "cells.csv")
+    assert set(cells.controller) == set(tune.CONTROLLERS) and cells.cell.nunique() == 3
+    beside = pd.read_csv(tmp_path / "beside.csv")
+    n_pairs = len(tune.CONTROLLERS) * (len(tune.CONTROLLERS) - 1) // 2
+    assert len(beside) == 3 * 2 * n_pairs and set(beside.cell) == set(cells.cell)
+    text = (tmp_path / "finding.md").read_text()
+    assert "experiment=kvlcc2_simman metrics.run_in=null`" in text.splitlines()[0]
+    assert "## Beside results/compare: does the ranking survive?" in text and "In short: it " in text

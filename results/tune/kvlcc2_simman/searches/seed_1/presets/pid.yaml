@@ -1,0 +1,8 @@
+# PID tuned on the default sea by `python -m pipelines.tune` (generated: do not edit).
+# Objective: mean cross-track RMS and rudder travel, 16 replicates of mc.seed=1000;
+# any divergence infeasible; NSGA-II, 16 x 8 trials, seed 1; search ranges PID.SEARCH.
+# Chosen: least held-out cross-track RMS with rudder travel <= 400 deg per run on 128 replicates of mc.seed=2000
+# Held out: cross-track RMS 3.39 m, rudder travel 93.26 deg, 0/128 diverged. Trial 2; commit 53cc5ca, 2026-12-25.
+# Extra overrides: experiment=kvlcc2_simman
+wn: 0.0163799768048539
+zeta: 1.4118052058809765
