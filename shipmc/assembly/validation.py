@@ -342,8 +342,12 @@ def _check_consistency(cfg: DictConfig) -> None:
     if sh.hydro is not None:
         ok = sh.hydro == "s175" or Path(sh.hydro).expanduser().is_file()
         _check(ok, "ship.hydro", sh.hydro, "s175 or an existing MSS vessel .mat file")
-    for kind in ("controller", "guidance"):  # the classes against their contracts, nothing built
-        plugin_class(cfg[kind], kind)
+    # every plug-in node's class against its contract before anything it names is called (the
+    # track and waves.sea are built below, through the same check)
+    for kind in ("controller", "guidance", "ship.model", "waves.spectrum", "waves.yaw_model"):
+        node = OmegaConf.select(cfg, kind)
+        if isinstance(node, DictConfig):
+            plugin_class(node, kind)
     model = make_sea_model(cfg.waves)  # a bad node, or a hull database that is none, is one line now
     if model is not None and hasattr(model, "hull"):
         model.hull(make_ship(sh))  # a file that is no vessel: one line now
