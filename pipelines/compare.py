@@ -43,6 +43,7 @@ from pipelines.args import ArgumentParser, refuse
 from pipelines.common import COLOURS, LABELS, PAGE, cfg_of, figure, run_cells, save
 from pipelines.finding import ALPHA
 from pipelines.tune import CONTROLLERS, PRESETS, ROOT
+from shipmc.assembly import build
 from shipmc.reporting import aggregation
 from shipmc.reporting.aggregation import cell_table
 from shipmc.running import api
@@ -268,7 +269,9 @@ def main(argv=None) -> None:
         refuse(f"--beside {args.beside}: no {files.PAIRED}; allowed: a folder pipelines.compare wrote")
     extra = list(args.overrides)
     if args.quick:
-        args.runs, extra = 6, ["sim.duration=30", "metrics.steady_after=15", *extra]
+        # a preset's own run-in (experiment=kvlcc2_simman: 344 s) would not fit the short runs: the
+        # default rule, a quarter of the run
+        args.runs, extra = 6, ["sim.duration=30", "metrics.steady_after=15", "metrics.run_in=null", *extra]
     presets = PRESETS.parent / args.tuning
     sub = "" if args.tuning == "physical" else args.tuning  # another tuning's results beside, not over, the default's
     if args.out is None:
@@ -290,7 +293,7 @@ def main(argv=None) -> None:
         refuse(f"--add: {', '.join(same)} is a baseline here; allowed: controllers other than {', '.join(ctrls)}")
     choose = {c: args.tuning for c in ctrls} | mine
     ctrls = [*ctrls, *(c for c in mine if c not in ctrls)]
-    cs = cells(args.quick, geometry_of(args.geometry), cfg_of(*extra).ship.model in (None, "norrbin"))
+    cs = cells(args.quick, geometry_of(args.geometry), build.norrbin_truth(cfg_of(*extra).ship))
     jobs = [(c, name, over, args.runs, extra, choose[c]) for name, (_, _, over) in cs.items() for c in ctrls]
     print(f"comparing {len(ctrls)} tuned controllers in {len(cs)} cells, {args.runs} replicates each", flush=True)
     rep = run_cells(run_cell, jobs)
@@ -310,7 +313,7 @@ def main(argv=None) -> None:
             "Tuned alike: held-out fronts, means over the envelope; stars: the tuned points in one "
             "of its conditions (Hs 3 m, 135 deg, the comparison's seeds)"
         )
-    tune.figure_fronts(fronts, table[table.cell == default_cell], args.out / "fig_fronts", title)
+    tune.figure_fronts(fronts, table[table.cell == default_cell], args.out / "fig_fronts", title, tune.scored_s(extra))
     hs_figure(table, args.out / "fig_vs_hs")
     text, verdicts, best = finding.render(table, paired, fronts, ctrls, args, default_cell)
     if args.beside is not None:

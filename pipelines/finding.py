@@ -17,6 +17,7 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+from scipy.stats import kendalltau
 
 from pipelines.common import LABELS
 from pipelines.tune import ROOT, SETTINGS_FILE
@@ -375,8 +376,6 @@ def beside(table, paired, other_table, other_paired, ctrls, other: str) -> tuple
     controllers both tuned, every pair's verdict here and there (:func:`pair_verdicts`), how many
     stated differences keep or reverse their direction, the best per cell and Kendall's tau of the
     mean rankings."""
-    from scipy.stats import kendalltau
-
     cells = [c for c in dict.fromkeys(table.cell) if c in set(other_table.cell)]
     both = [c for c in ctrls if c in set(other_table.controller)]
     here, there = pair_verdicts(paired, both, cells), pair_verdicts(other_paired, both, cells)

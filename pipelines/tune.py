@@ -62,7 +62,7 @@ from shipmc.base.errors import ConfigError
 from shipmc.control import controllers
 from shipmc.reporting.aggregation import cell_table
 from shipmc.running import api
-from shipmc.simulation.metrics import TRACKING_AND_WEAR
+from shipmc.simulation.metrics import TRACKING_AND_WEAR, run_in
 from shipmc.storage import manifest
 
 CONTROLLERS = ("eso_bftsm", "eso_bntsm", "backstepping", "backstepping_noeso", "pid")
@@ -365,7 +365,16 @@ def write_preset(path: Path, name: str, row, trials: pd.DataFrame, args) -> None
     path.write_text("\n".join(lines) + "\n")
 
 
-def figure_fronts(fronts: pd.DataFrame, stars: pd.DataFrame, path: Path, title: str, budget=None) -> None:
+def scored_s(overrides) -> float:
+    """The scored part [s] of a run of the problem ``overrides`` set: ``sim.duration`` after the
+    run-in (``metrics.run_in``), the window the rudder travel is counted over."""
+    cfg = api.compose(list(overrides))
+    return cfg.sim.duration - run_in(cfg.metrics.run_in, cfg.sim.duration)
+
+
+def figure_fronts(
+    fronts: pd.DataFrame, stars: pd.DataFrame, path: Path, title: str, scored: float, budget=None
+) -> None:
     """Each controller's front (held-out means with 95 % CIs, no diverged replicate) as a line, and
     a point per controller in ``stars`` (``controller``, ``rudder_travel_deg``, ``xte_rms_m``):
     the whole fronts (log scale) and, beside them, the region of the stars."""
@@ -394,7 +403,7 @@ def figure_fronts(fronts: pd.DataFrame, stars: pd.DataFrame, path: Path, title: 
             ax.plot(r.rudder_travel_deg, r.xte_rms_m, "*", ms=9, mfc="none", color=COLOURS.get(r.controller))
         if budget is not None:
             ax.axvline(budget, color="0.4", ls="--", lw=0.8, label=f"budget {budget:g} deg")
-        ax.set(xlabel="rudder travel [deg per 600 s run]", ylabel="cross-track RMS [m]")
+        ax.set(xlabel=f"rudder travel [deg per {scored:.0f} s run]", ylabel="cross-track RMS [m]")
     axes[0].set_yscale("log")
     if len(stars):  # the zoom: around the stars, every front point there
         x0, x1 = 0.6 * stars.rudder_travel_deg.min(), 1.3 * max(stars.rudder_travel_deg.max(), budget or 0)
@@ -603,7 +612,7 @@ def parse_args(argv=None) -> argparse.Namespace:
     if args.quick:
         k = len(ENVELOPE) if args.envelope else 1
         args.population, args.generations, args.runs, args.heldout_runs = 4, 2, 2 * k, 4 * k
-        args.overrides = ["sim.duration=60", *args.overrides]
+        args.overrides = ["sim.duration=60", "metrics.run_in=null", *args.overrides]  # as compare --quick
     k = len(conditions(args))
     for flag in ("runs", "heldout_runs"):  # every condition the same replicates: the means weigh them alike
         if getattr(args, flag) % k:
@@ -672,7 +681,7 @@ def report_files(trials, heldout, selected, args, by_condition=None) -> None:
     title = "Pareto fronts, held-out replicates (95 % CI; star: the tuned point)"
     if args.envelope:
         title += "; means over the envelope"
-    figure_fronts(heldout, selected, args.out / "fig_fronts", title, budget=args.budget)
+    figure_fronts(heldout, selected, args.out / "fig_fronts", title, scored_s(args.overrides), budget=args.budget)
     (args.out / "tuning.md").write_text(report(trials, heldout, selected, args, by_condition))
     (args.out / SETTINGS_FILE).write_text(json.dumps(recorded(args), indent=1) + "\n")
     print((args.out / "tuning.md").read_text())

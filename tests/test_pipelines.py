@@ -579,7 +579,7 @@ def test_compare_on_kvlccs_problem_beside_yulongs(tmp_path):
 
     run(
         "pipelines.compare", "--quick", "--tuning", "kvlcc2_simman", "--out", str(tmp_path),
-        "--beside", "results/compare", "experiment=kvlcc2_simman", "metrics.run_in=null",
+        "--beside", "results/compare", "experiment=kvlcc2_simman",
     )  # fmt: skip
     cells = pd.read_csv(tmp_path / "cells.csv")
     assert set(cells.controller) == set(tune.CONTROLLERS) and cells.cell.nunique() == 3
@@ -587,5 +587,5 @@ def test_compare_on_kvlccs_problem_beside_yulongs(tmp_path):
     n_pairs = len(tune.CONTROLLERS) * (len(tune.CONTROLLERS) - 1) // 2
     assert len(beside) == 3 * 2 * n_pairs and set(beside.cell) == set(cells.cell)
     text = (tmp_path / "finding.md").read_text()
-    assert "experiment=kvlcc2_simman metrics.run_in=null`" in text.splitlines()[0]
+    assert text.splitlines()[0].endswith("experiment=kvlcc2_simman`)")
     assert "## Beside results/compare: does the ranking survive?" in text and "In short: it " in text

@@ -42,7 +42,11 @@ def test_the_eso_bandwidth_is_searched_only_where_an_eso_is_used():
 def _seconds(unit: str) -> int:
     """The power of seconds in a declared unit ('1/s' -1, 'rad/s^2' -2, 's' 1, 'rad' 0)."""
     num, _, den = unit.partition("/")
-    power = lambda part: sum(int(f.split("^")[1]) if "^" in f else 1 for f in part.split("*") if f.split("^")[0] == "s")  # noqa: E731
+
+    def power(part):
+        base, _, exp = part.partition("^")
+        return int(exp or 1) if base == "s" else 0
+
     return power(num) - power(den)
 
 

@@ -192,11 +192,17 @@ def windage(c) -> dict:
     return {"kind": c.windage, "A_F": float(A_F), "A_L": float(A_L), "x_L": float(x_AL), "L": float(c.L)}
 
 
+def norrbin_truth(c) -> bool:
+    """Whether the ship config's truth plant is the Norrbin design model itself, the one plant
+    ``mc.perturb`` acts on (every other truth is its own model)."""
+    return c.model is None or c.model == "norrbin"
+
+
 def make_plant(c, batch):
     """The truth plant ``ship.model`` names, bound to the per-replicate Norrbin data ``batch``
     (``norrbin``: the batch itself, the controllers' design model with ``mc.perturb`` applied)."""
     m = c.model
-    if m is None or m == "norrbin":
+    if norrbin_truth(c):
         return batch
     if m in ("clarke", "clarke_fin"):
         plant = ClarkeLinear(fin=m == "clarke_fin")

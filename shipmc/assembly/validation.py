@@ -23,6 +23,7 @@ from shipmc.assembly.build import (
     make_spectrum,
     make_track,
     mmg_params,
+    norrbin_truth,
     plugin_class,
     sensor_spec,
 )
@@ -208,7 +209,7 @@ def validate(cfg: DictConfig) -> None:
     for k in ("K_pct", "T_pct", "alpha_pct"):
         v = mc.perturb[k]
         _check(
-            v == 0 or sh.model in (None, "norrbin"),
+            v == 0 or norrbin_truth(sh),
             f"mc.perturb.{k}",
             v,
             f"0 with ship.model={sh.model} (the perturbation acts on the Norrbin plant only)",

@@ -296,7 +296,7 @@ def search_space(cls, params: dict, w0_max: float | None = None, l_over_u: float
     given (``validation.eso_bandwidth_limit``)."""
     k = l_over_u / SEARCH_L_OVER_U
     space = {
-        name: replace(t, lo=t.lo * k**t.time, hi=t.hi * k**t.time) if t.time and k != 1 else t
+        name: replace(t, lo=t.lo * k**t.time, hi=t.hi * k**t.time)  # k = 1: the ranges as declared
         for name, t in cls.SEARCH.items()
         if name != "w0" or params.get("use_eso", True)
     }
