@@ -41,11 +41,11 @@ import pandas as pd
 from pipelines import finding, tune
 from pipelines.args import ArgumentParser, refuse
 from pipelines.common import COLOURS, LABELS, PAGE, cfg_of, figure, run_cells, save
-from pipelines.finding import ALPHA
 from pipelines.tune import CONTROLLERS, PRESETS, ROOT
 from shipmc.assembly import build
-from shipmc.reporting import aggregation
+from shipmc.reporting import aggregation, tables
 from shipmc.reporting.aggregation import cell_table
+from shipmc.reporting.tables import ALPHA, BEST, WORSE
 from shipmc.running import api
 from shipmc.simulation.metrics import TRACKING_AND_WEAR, run_in
 from shipmc.simulation.metrics import label as metric_label
@@ -180,33 +180,9 @@ def hs_figure(table: pd.DataFrame, path: Path) -> None:
     save(fig, path, tight=False)
 
 
-#: the table's marks: the least mean of a metric in its cell, and a controller worse than it there
-BEST, WORSE = "**", "*"
-
-
-def marks(table: pd.DataFrame, paired: pd.DataFrame, metric: str) -> dict:
-    """{(cell, controller): mark} for ``metric``: BEST on the cell's least mean (over controllers
-    with values), WORSE on each other controller whose paired difference from it has an adjusted
-    p-value below ALPHA (paired.csv's Benjamini-Hochberg); none where they cannot be told apart."""
-    out = {}
-    for cell, g in table.groupby("cell", sort=False):
-        g = g[np.isfinite(g[metric])]
-        if g.empty:
-            continue
-        best = g.loc[g[metric].idxmin(), "controller"]
-        out[(cell, best)] = BEST
-        if paired.empty:  # one controller: no pairs
-            continue
-        p = paired[(paired.cell == cell) & (paired.metric == metric)]
-        for c in g.controller:
-            row = p[((p.A == best) & (p.B == c)) | ((p.A == c) & (p.B == best))]
-            if c != best and len(row) and row.p_fdr_bh.iloc[0] < ALPHA:
-                out[(cell, c)] = WORSE
-    return out
-
-
 def table_md(table: pd.DataFrame, paired: pd.DataFrame) -> str:
-    mk = {m: marks(table, paired, m) for m in ("xte_rms_m", "rudder_travel_deg")}
+    long = table.melt(["cell", "controller"], ["xte_rms_m", "rudder_travel_deg"], var_name="metric", value_name="mean")
+    mk = dict(zip(zip(long.metric, long.cell, long.controller), tables.significance(long, paired, ["cell"])))
     lines = [
         f"Mean [95 % CI] over the replicates that did not diverge. {BEST}bold{BEST}: the least cross-track "
         f"RMS or rudder travel in the cell; {WORSE}: more than it, paired, at Benjamini-Hochberg FDR < {ALPHA} "
@@ -223,8 +199,7 @@ def table_md(table: pd.DataFrame, paired: pd.DataFrame) -> str:
             if not np.isfinite(r[m]):
                 return "n/a"
             text = f"{r[m]:{fmt}} [{r[m + '_ci_lo']:{fmt}}, {r[m + '_ci_hi']:{fmt}}]"
-            mark = mk.get(m, {}).get((r.cell, r.controller), "")
-            return f"{BEST}{text}{BEST}" if mark == BEST else f"{text}{mark}"
+            return tables.marked(text, mk.get((m, r.cell, r.controller), ""))
 
         lines.append(
             f"| {r.cell} | {LABELS.get(r.controller, r.controller)} | {int(r.n_diverged)}/{int(r.n)} | "

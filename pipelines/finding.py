@@ -22,10 +22,9 @@ from scipy.stats import kendalltau
 from pipelines.common import LABELS
 from pipelines.tune import ROOT, SETTINGS_FILE
 from shipmc.environment import hydro
+from shipmc.reporting.tables import ALPHA
 from shipmc.running import api
 
-#: a difference counts where its FDR-adjusted p-value is below this
-ALPHA = 0.05
 #: the metrics the finding answers the paper's claim on: {metric: what it measures}
 ASPECTS = {"xte_rms_m": "tracking (cross-track RMS)", "rudder_travel_deg": "wear (rudder travel)"}
 UNITS = {"xte_rms_m": "m", "rudder_travel_deg": "deg"}

@@ -451,27 +451,6 @@ def test_the_finding_names_the_differences_a_second_search_could_undo():
     assert "not measured here" in finding.search_note(None, table, finding.spread_path("physical"), cell)
 
 
-def test_the_comparison_table_marks_the_best_and_who_is_significantly_worse():
-    from pipelines import compare
-
-    table = pd.DataFrame(
-        {"cell": "c", "controller": ["a", "b", "d"], "xte_rms_m": [1.0, 2.0, 1.1], "rudder_travel_deg": [3.0, 1.0, 2.0]}
-    )
-    paired = pd.DataFrame(
-        {
-            "cell": "c",
-            "A": ["a", "a", "b", "a", "a", "b"],
-            "B": ["b", "d", "d", "b", "d", "d"],
-            "metric": ["xte_rms_m"] * 3 + ["rudder_travel_deg"] * 3,
-            "p_fdr_bh": [0.001, 0.3, 0.01, 0.001, 0.02, 0.2],
-        }
-    )
-    assert compare.marks(table, paired, "xte_rms_m") == {("c", "a"): "**", ("c", "b"): "*"}  # d: p 0.3
-    assert compare.marks(table, paired, "rudder_travel_deg") == {("c", "b"): "**", ("c", "a"): "*"}
-    alone = table[table.controller == "a"]  # one controller (tuning=notch: PID's only): no pairs at all
-    assert compare.marks(alone, pd.DataFrame(), "xte_rms_m") == {("c", "a"): "**"}
-
-
 def test_the_findings_verdicts_are_data_and_weigh_the_search_spread():
     """finding.verdicts: ESO-BFTSM against each other controller per metric and cell, with the mean
     difference and whether it exceeds the larger search-to-search range of the two; the words of

@@ -63,9 +63,26 @@ CASES = {
 }
 
 
+def paired_of(s, swept, seed=1):
+    """A synthetic paired.csv for ``s``: every pair of controllers in every cell and metric, the
+    mean difference of the means', a p-value in [0, 0.1] (some marked, some not)."""
+    rng = np.random.default_rng(seed)
+    keys = [k for k in swept if k != "controller"]
+    rows = []
+    for key, g in s.groupby([*keys, "metric"] if keys else ["metric"]):
+        key = key if isinstance(key, tuple) else (key,)
+        m = dict(zip(g.controller, g["mean"]))
+        names = list(m)
+        for i, a in enumerate(names):
+            for b in names[i + 1 :]:
+                rows.append({**dict(zip([*keys, "metric"], key)), "A": a, "B": b, "mean_diff": m[a] - m[b]})
+    out = pd.DataFrame(rows)
+    return out.assign(p_fdr_bh=rng.uniform(0, 0.1, len(out)))
+
+
 def latex_of(case):
     s, swept = CASES[case]
-    out = tables.paper_tables(s, swept)
+    out = tables.paper_tables(s, swept, paired=paired_of(s, swept))
     return {
         name: tables.to_latex(t, f"{name} of {case}, with 95 % CI_lo & hi", f"tab:{name}")
         for name, (_, t) in out.items()
@@ -143,6 +160,8 @@ def test_latex_special_characters_are_escaped():
     body = "\n".join(x for x in tex.splitlines() if not x.startswith(r"\label"))
     assert re.search(r"(?<!\\)[%&_#](?![^{]*\})", body.split(r"\caption")[1].split("\n")[0]) is None
     assert r"95 \% CI\_lo \& hi" in tex
+    # OT1 fonts print "<" as an inverted exclamation mark
+    assert tables.esc("FDR < 0.05, x > 1") == r"FDR $<$ 0.05, x $>$ 1"
 
 
 def typeset(tmp_path, tex: str) -> str:
@@ -171,6 +190,59 @@ def test_the_overfull_check_sees_a_table_too_wide(tmp_path):
     """The negative control: the comparison with every cell on one line is wider than the page."""
     tex = latex_of("the comparison preset")["comparison"].replace(r"\\{}", " ")
     assert "Overfull" in typeset(tmp_path, tex)
+
+
+def test_the_marks_are_the_rows_least_mean_and_who_is_worse_than_it_paired():
+    """significance: per cell and metric, bold on the least mean; an asterisk on another only where
+    its paired difference from the best is positive at FDR < ALPHA, matched by cell and pair."""
+    long = pd.DataFrame(
+        {
+            "Hs": [3, 3, 3, 3, 3, 3, 6, 6, 1],
+            "controller": ["a", "b", "d", "a", "b", "d", "a", "b", "a"],
+            "metric": ["xte"] * 3 + ["travel"] * 3 + ["xte"] * 3,
+            "mean": [1.0, 2.0, 1.1, 3.0, 1.0, 2.0, 5.0, np.nan, 2.0],
+        }
+    )
+    paired = pd.DataFrame(
+        {
+            "Hs": [3, 3, 3, 3, 3, 3, 6],
+            "metric": ["xte"] * 3 + ["travel"] * 3 + ["xte"],
+            "A": ["a", "a", "b", "a", "a", "b", "a"],
+            "B": ["b", "d", "d", "b", "d", "d", "b"],
+            "mean_diff": [-1.0, -0.1, 0.9, 2.0, -0.5, -1.0, 0.3],
+            "p_fdr_bh": [0.001, 0.3, 0.01, 0.001, 0.02, 0.2, 0.001],
+        }
+    )
+    marks = tables.significance(long, paired, ["Hs"])
+    # Hs 3 xte: a best, b worse (p 0.001), d not told apart (p 0.3)
+    # Hs 3 travel: b best; a worse (a - b = 2.0 at p 0.001); d: b - d = -1.0 but p 0.2
+    # Hs 6: b has no value, so a is alone; Hs 1: one controller
+    assert marks.tolist() == ["**", "*", "", "*", "**", "", "", "", ""]
+    # a difference the pairs say runs the other way is no mark, whatever its p-value
+    flipped = paired.assign(mean_diff=-paired.mean_diff)
+    assert tables.significance(long, flipped, ["Hs"]).tolist()[:3] == ["**", "", ""]
+    # the p-value of another cell is not this cell's
+    elsewhere = paired.assign(Hs=[6, 3, 3, 3, 3, 3, 3])
+    assert tables.significance(long, elsewhere, ["Hs"]).tolist()[:3] == ["**", "", ""]
+
+
+def test_a_sweeps_controller_tables_carry_the_marks_and_say_what_they_mean():
+    s, swept = summary(["eso_bftsm", "pid", "backstepping"], rows={"waves.Hs": [1, 3]})
+    paired = paired_of(s, swept).assign(p_fdr_bh=0.001)  # every difference significant
+    out = tables.paper_tables(s, swept, paired=paired)
+    _, t = out["xte_rms_m"]
+    for hs, row in t.iterrows():
+        means = s[(s["waves.Hs"] == hs) & (s.metric == "xte_rms_m")].set_index("controller")["mean"]
+        best = labels.label(means.idxmin())
+        assert row[best].startswith("**") and all(row[c].split(" (")[0].endswith("*") for c in row.index if c != best)
+    tex = tables.to_latex(t, "c", "tab:x")
+    assert tex.count(r"\textbf{") == 2 and "**" not in tex
+    # a cell stacked in a narrow table keeps its mark with it
+    assert tables._cell_lines("8.2 [7.6, 8.9]* (1/16 failed)", True) == (["8.2", "[7.6, 8.9]*"], "1/16 failed")
+    assert tables._cell_lines("**7.2 [6.6, 7.7]**", True) == (["**7.2**", "**[6.6, 7.7]**"], "")
+    # a one-controller table has no one to be better than: no marks in the paper-style tables
+    assert not any("*" in v for v in out["paper_pid"][1].to_numpy().ravel())
+    assert "*" not in "".join(tables.paper_tables(s, swept)["xte_rms_m"][1].to_numpy().ravel())
 
 
 def test_a_value_most_survivors_never_reached_is_no_cell():

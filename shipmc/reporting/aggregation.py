@@ -387,8 +387,8 @@ def aggregate(sweep_dir) -> dict:
     rep = collect(sweep_dir)
     swept = rep.attrs["swept"]
     summary = cell_summary(rep, swept)
-    paper = tables.paper_tables(summary, swept, targets=rep.attrs.get("targets"))
     paired = paired_comparisons(rep, swept)
+    paper = tables.paper_tables(summary, swept, targets=rep.attrs.get("targets"), paired=paired)
     write_csv(rep, sweep_dir / files.REPLICATES)
     write_csv(summary, sweep_dir / files.SUMMARY)
     tdir = sweep_dir / files.TABLES
@@ -399,7 +399,7 @@ def aggregate(sweep_dir) -> dict:
             (tdir / f"{stale}.{ext}").unlink(missing_ok=True)
     for name, (numeric, t) in paper.items():
         write_csv(numeric, tdir / f"{name}.csv")
-        caption = tables.caption(name, rep, CONFIDENCE)
+        caption = tables.caption(name, rep, CONFIDENCE, marked=not paired.empty)
         (tdir / f"{name}.tex").write_text(tables.to_latex(t, caption, f"tab:{name}"))
         (tdir / f"{name}.md").write_text(tables.to_markdown(t, caption))
     if not paired.empty:

@@ -37,6 +37,10 @@ CHAR_PT = 4.6  #: a character at \footnotesize, counted generously [pt]
 NOTE_SCALE = 0.8  #: \scriptsize against \footnotesize
 COLSEP_PT = 12.0  #: 2 \tabcolsep [pt]
 DASH = "—"  #: a metric the controller does not have (no sliding variable, no ESO)
+#: a difference is marked where its Benjamini-Hochberg adjusted p-value (paired.csv) is below this
+ALPHA = 0.05
+#: the marks of :func:`significance`: the least mean in its row (bold), and a mean more than it
+BEST, WORSE = "**", "*"
 
 #: headline metrics of the paper tables, with the label and unit of their columns
 TABLE_METRICS = {
@@ -54,6 +58,7 @@ TABLE_METRICS = {
 
 _ESCAPE = {c: "\\" + c for c in "&%$#_{}"} | {"~": r"\textasciitilde{}", "^": r"\textasciicircum{}"}
 _ESCAPE |= {"\\": r"\textbackslash{}", "—": "---", "≥": r"$\geq$", "±": r"$\pm$", "|": r"\textbar{}"}
+_ESCAPE |= {"<": r"$<$", ">": r"$>$"}  # OT1 has no such glyphs: "<" prints as an inverted "!"
 
 
 def esc(text) -> str:
@@ -61,13 +66,23 @@ def esc(text) -> str:
     return "".join(_ESCAPE.get(c, c) for c in str(text))
 
 
+def _unbold(text: str) -> tuple[str, bool]:
+    """(text without the bold marks, whether it had them)."""
+    n = len(BEST)
+    bold = len(text) > 2 * n and text.startswith(BEST) and text.endswith(BEST)
+    return (text[n:-n] if bold else text), bold
+
+
 def _cell_lines(cell, compact: bool) -> tuple[list[str], str]:
     """(lines, note) of a cell: ``9.7 [9.0, 10.5] (1/8 failed)`` -> ``["9.7 [9.0, 10.5]"]``,
-    ``1/8 failed``; compact: the CI under the mean, ``["9.7", "[9.0, 10.5]"]``."""
+    ``1/8 failed``; compact: the CI under the mean, ``["9.7", "[9.0, 10.5]"]``; a bold cell
+    (:data:`BEST`) bold on each line (its width counted with the marks: bold is wider)."""
     m = re.fullmatch(r"(.*?) \((\d+/\d+ .*)\)", str(cell))
     value, note = (m[1], m[2]) if m else (str(cell), "")
-    ci = re.fullmatch(r"(\S+) (\[.*\])", value) if compact else None
-    return ([ci[1], ci[2]] if ci else [value]), note
+    value, bold = _unbold(value)
+    ci = re.fullmatch(r"(\S+) (\[.*\]\*?)", value) if compact else None
+    lines = [ci[1], ci[2]] if ci else [value]
+    return ([f"{BEST}{x}{BEST}" for x in lines] if bold else lines), note
 
 
 def _header_lines(text) -> list[str]:
@@ -122,10 +137,16 @@ def _chunks(t: pd.DataFrame, compact: bool) -> list[list]:
     return chunks + [cur] if cur else chunks
 
 
+def _tex(line: str) -> str:
+    """A cell's line in LaTeX: escaped, bold where the marks make it so (:data:`BEST`)."""
+    inner, bold = _unbold(line)
+    return rf"\textbf{{{esc(inner)}}}" if bold else esc(line)
+
+
 def _stack(lines, note: str = "", align: str = "c") -> str:
     r"""Lines of a cell stacked in a nested tabular (plain LaTeX: no makecell package), the note
     smaller; ``\\{}`` ends a line, so that a line starting with ``[`` is not read as its spacing."""
-    lines = [esc(x) for x in lines if x] + ([r"{\scriptsize " + esc(note) + "}"] if note else [])
+    lines = [_tex(x) for x in lines if x] + ([r"{\scriptsize " + esc(note) + "}"] if note else [])
     if len(lines) == 1:
         return lines[0]
     return rf"\begin{{tabular}}[c]{{@{{}}{align}@{{}}}}" + r"\\{}".join(lines) + r"\end{tabular}"
@@ -256,7 +277,44 @@ def cell(mean, lo, hi, n_div=0, n=0, n_undef=0) -> str:
     return f"{mean:.4g}" + failed
 
 
-def paper_tables(summary: pd.DataFrame, swept, label: str = "controller", targets=None) -> dict:
+def significance(long: pd.DataFrame, paired: pd.DataFrame, keys, label: str = "controller") -> pd.Series:
+    """The marks of ``long``'s rows (one per cell, ``label`` value and metric: the ``keys`` columns,
+    ``label``, ``metric`` and ``mean``): :data:`BEST` on the least mean of each metric in each cell,
+    :data:`WORSE` on each other whose paired difference from it (``paired``,
+    ``aggregation.paired_comparisons``: the same replicates, common random numbers) is positive at a
+    Benjamini-Hochberg adjusted p-value below :data:`ALPHA`; "" where the two cannot be told apart,
+    and in a cell with fewer than two means (NaN: no value) to compare."""
+    keys = list(keys)
+    out = pd.Series("", index=long.index)
+    cols = [*keys, "metric"]
+    test = {}
+    for r in paired[[*cols, "A", "B", "mean_diff", "p_fdr_bh"]].itertuples(index=False) if len(paired) else ():
+        test[(*r[: len(cols)], r.A, r.B)] = (r.mean_diff, r.p_fdr_bh)
+    for key, g in long[np.isfinite(long["mean"])].groupby(cols, sort=False):
+        if len(g) < 2:
+            continue
+        key = key if isinstance(key, tuple) else (key,)
+        best = g["mean"].idxmin()
+        out[best] = BEST
+        b = g.at[best, label]
+        for i, c in g[label].drop(best).items():
+            d, p = test.get((*key, c, b), (np.nan, np.nan))
+            if np.isnan(p):
+                d, p = test.get((*key, b, c), (np.nan, np.nan))
+                d = -d
+            if p < ALPHA and d > 0:
+                out[i] = WORSE
+    return out
+
+
+def marked(cell_text: str, mark: str) -> str:
+    """A cell with its mark: bold (its note outside) for BEST, WORSE after the value."""
+    m = re.fullmatch(r"(.*?)( \(\d+/\d+ .*\))?", cell_text)
+    value, note = m[1], m[2] or ""
+    return f"{BEST}{value}{BEST}{note}" if mark == BEST else f"{value}{mark}{note}"
+
+
+def paper_tables(summary: pd.DataFrame, swept, label: str = "controller", targets=None, paired=None) -> dict:
     """The paper tables, {name: (numeric, formatted)}.  A comparison (the controller the only
     swept key) is one table, ``comparison``: rows the headline metrics, columns the controllers.
     Otherwise one table per headline metric: rows the other swept values, columns the
@@ -265,13 +323,18 @@ def paper_tables(summary: pd.DataFrame, swept, label: str = "controller", target
     mean, ci_lo, ci_hi, median, n, n_diverged, n_undefined); ``formatted`` holds the cells, mean
     [95 % CI] with the failure count, :data:`DASH` where a controller has no such metric,
     the controllers in the one order under their labels (``targets``: {key: _target_}, for a
-    plug-in's own label)."""
+    plug-in's own label); with ``paired`` (``aggregation.paired_comparisons``) the cells of the
+    tables whose columns are the controllers carry the marks of :func:`significance`."""
     cols = label if label in swept else None
     rows = [k for k in swept if k != label]
     s = summary[summary.metric.isin(list(TABLE_METRICS))].copy()
     if s.empty:
         return {}
     s["cell"] = [cell(*a) for a in zip(s["mean"], s.ci_lo, s.ci_hi, s.n_diverged, s.n, s.n_undefined)]
+    s["marked"] = s["cell"]
+    if cols and paired is not None and len(paired):
+        valued = s.assign(mean=s["mean"].where(s.n_undefined <= s.n))  # an n/a cell is no one's best
+        s["marked"] = [marked(c, k) for c, k in zip(s.cell, significance(valued, paired, rows, cols))]
     stats = ["mean", "ci_lo", "ci_hi", "p50", "n", "n_diverged", "n_undefined"]
     numeric = s[[*swept, "metric", *stats]].rename(columns={"p50": "median"}).reset_index(drop=True)
     order = labels.order(s[cols]) if cols else []
@@ -282,7 +345,7 @@ def paper_tables(summary: pd.DataFrame, swept, label: str = "controller", target
         return t
 
     if cols and not rows:
-        t = s.pivot(index="metric", columns=cols, values="cell")
+        t = s.pivot(index="metric", columns=cols, values="marked")
         t = named(t.reindex([m for m in TABLE_METRICS if m in t.index]))
         t.index = pd.Index([TABLE_METRICS[m] for m in t.index], name="metric")
         return {"comparison": (numeric, t)}
@@ -292,7 +355,7 @@ def paper_tables(summary: pd.DataFrame, swept, label: str = "controller", target
         if g.empty:
             continue
         if cols:
-            t = named(g.pivot_table(index=rows, columns=cols, values="cell", aggfunc="first", sort=False))
+            t = named(g.pivot_table(index=rows, columns=cols, values="marked", aggfunc="first", sort=False))
         elif rows:
             t = g.set_index(rows)[["cell"]].rename(columns={"cell": TABLE_METRICS[metric]})
         else:
@@ -339,9 +402,10 @@ def controller_names(keys, targets=None) -> pd.DataFrame:
     )
 
 
-def caption(name: str, rep: pd.DataFrame, confidence: float) -> str:
+def caption(name: str, rep: pd.DataFrame, confidence: float, marked: bool = False) -> str:
     """Table ``name``'s caption in words, for the replicates ``rep`` (``aggregation.collect``'s, with
-    its attrs): what it shows, how failures count, what a 0 or a dash means, and the setting."""
+    its attrs): what it shows, how failures count, what a 0 or a dash means, the marks (``marked``:
+    the table has those of :func:`significance`) and the setting."""
     swept = rep.attrs["swept"]
     what = "Controllers compared" if name == "comparison" else TABLE_METRICS.get(name)
     if name.startswith(PER_CONTROLLER):  # one controller's headline metrics (the paper's Table 1)
@@ -359,6 +423,11 @@ def caption(name: str, rep: pd.DataFrame, confidence: float) -> str:
         size = (rep.attrs["config"].get("metrics") or {}).get(key_)
         band = f" of {size:g} {unit}" if size is not None else ""
         notes += f"; {TABLE_METRICS[metric].split(' [')[0]} 0: {what_} never left its band{band}"
+    if marked and not name.startswith(PER_CONTROLLER):
+        notes += (
+            "; bold: the least in its row; an asterisk: more than it on the same replicates (Wilcoxon, "
+            f"Benjamini-Hochberg FDR < {ALPHA}, paired.csv); unmarked: not told apart from it"
+        )
     target = (rep.attrs["config"].get("controller") or {}).get("_target_")
     # the controller every job ran: its key's label, or its class's (the key is the class name then)
     key = (
