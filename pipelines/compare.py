@@ -16,7 +16,7 @@ Per cell: failure rate with its Wilson 95 % interval, and over the replicates th
 diverge the mean and 95 % bootstrap CI of each metric; the cross-track error split into its
 track-locked part (the ensemble mean over the cell's replicates at each instant: what the track,
 the sea's mean drift along it and the start-up do to every replicate alike) and its random part
-(``aggregation.xte_split``, on a 1 s grid of the whole run).  Paired differences of every controller
+(``metrics.xte_split``, on a 1 s grid of the scored run).  Paired differences of every controller
 pair per cell (Wilcoxon signed-rank, Benjamini-Hochberg FDR within each metric).  The fronts of
 ``results/tune/fronts.csv`` (held out) in one figure with the comparison's default-sea points.
 
@@ -42,19 +42,19 @@ from pipelines import finding, tune
 from pipelines.args import ArgumentParser, refuse
 from pipelines.common import COLOURS, LABELS, PAGE, cfg_of, figure, run_cells, save
 from pipelines.tune import CONTROLLERS, PRESETS, ROOT
-from shipmc.assembly import build
+from shipmc.assembly import build, montecarlo
 from shipmc.reporting import aggregation, tables
 from shipmc.reporting.aggregation import cell_table
-from shipmc.reporting.tables import ALPHA, BEST, WORSE
-from shipmc.running import api
-from shipmc.simulation.metrics import TRACKING_AND_WEAR, run_in
+from shipmc.reporting.tables import ALPHA, WORSE
+from shipmc.reporting.typeset import BEST
+from shipmc.simulation.metrics import TRACKING_AND_WEAR
 from shipmc.simulation.metrics import label as metric_label
 from shipmc.storage import files
 
 HS = (1.0, 2.0, 3.0, 4.0, 5.0, 6.0)
 DIRECTIONS = (45.0, 90.0, 135.0, 180.0)  # deg, towards which the waves travel (0 following, 180 head)
 DEFAULT_CHI = 135.0
-#: the cross-track error's track-locked and random parts (aggregation.xte_split) [m]
+#: the cross-track error's track-locked and random parts (metrics.xte_split) [m]
 SPLIT = ("xte_locked_m", "xte_random_m")
 METRICS = (*TRACKING_AND_WEAR, *SPLIT)
 #: other tracks, at Hs 3 m and the default direction: name -> overrides
@@ -140,11 +140,7 @@ def run_cell(job):
     ctrl, name, over, runs, extra, tuning = job
     choose = tuning if isinstance(tuning, list) else [f"controller={ctrl}", f"tuning={tuning}"]
     cfg = cfg_of(*choose, f"mc.runs={runs}", *over, *extra)
-    df, a = api.ensemble(cfg)
-    on = a["t"] >= run_in(cfg.metrics.run_in, cfg.sim.duration)  # the window the metrics score
-    df["xte_locked_m"], df["xte_random_m"] = aggregation.xte_split(
-        a["dy"][on], a["live"][on], (df.status != "diverged").to_numpy()
-    )
+    df = montecarlo.run(cfg)  # with the cross-track error's split over the cell's replicates
     df.insert(0, "cell", name)
     df.insert(0, "controller", ctrl)
     return df

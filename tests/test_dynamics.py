@@ -164,7 +164,9 @@ def test_workers_and_chunking_do_not_change_the_numbers(cfg):
     two = montecarlo.run(c, workers=2)
     whole = montecarlo.run_batch(c, np.arange(7))
     pd.testing.assert_frame_equal(one, two, check_exact=True)
-    pd.testing.assert_frame_equal(one, whole, check_exact=True)
+    pd.testing.assert_frame_equal(one[whole.columns], whole, check_exact=True)  # whole: no job-level split
+    single = montecarlo.run(cfg("sim.duration=30", "mc.runs=7", "mc.batch=7"))
+    pd.testing.assert_frame_equal(one, single, check_exact=True)
     assert [len(p) for p in montecarlo.chunks(7, 3, 2)] == [2, 2, 2, 1]
     assert [len(p) for p in montecarlo.chunks(64, 1024, 2)] == [32, 32]
     assert [len(p) for p in montecarlo.chunks(10000, 2048, 2)] == [1667] * 5 + [1665]

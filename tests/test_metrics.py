@@ -1,6 +1,7 @@
 """Metrics accumulated online against the same quantities recomputed from the full trace."""
 
 import numpy as np
+import pandas as pd
 import pytest
 from conftest import make_cfg
 
@@ -105,8 +106,8 @@ def test_the_catalogue_names_every_metric_a_job_writes():
     from shipmc.reporting.aggregation import STATUS_COLUMNS
     from shipmc.simulation.metrics import CATALOGUE
 
-    yaw = montecarlo.run_batch(make_cfg("debug=default", "sim.duration=5", "waves.sea.sway_inertia=false"), [0])
-    sway = montecarlo.run_batch(make_cfg("debug=default", "sim.duration=5", "ship.model=clarke"), [0])
+    yaw = montecarlo.run(make_cfg("debug=default", "sim.duration=5", "waves.sea.sway_inertia=false", "mc.runs=1"))
+    sway = montecarlo.run(make_cfg("debug=default", "sim.duration=5", "ship.model=clarke", "mc.runs=1"))
     cols = [c for c in sway.columns if c not in STATUS_COLUMNS]
     assert cols == list(CATALOGUE)
     assert [c for c in yaw.columns if c not in STATUS_COLUMNS] == [
@@ -152,7 +153,7 @@ def test_a_metric_a_controller_does_not_have_is_no_column():
 
 
 def test_the_xte_split_is_an_orthogonal_decomposition_of_each_replicates_mean_square():
-    from shipmc.reporting.aggregation import xte_split
+    from shipmc.simulation.metrics import xte_split
 
     g = np.random.default_rng(4)
     t = np.linspace(0, 600, 601)
@@ -170,3 +171,33 @@ def test_the_xte_split_is_an_orthogonal_decomposition_of_each_replicates_mean_sq
     full = counted & (live > 0).all(axis=0)
     l2, r2 = xte_split(dy[:, full], live[:, full], np.ones(full.sum(), bool))
     assert np.mean(l2**2) + np.mean(r2**2) == pytest.approx(np.mean(dy[:, full] ** 2), rel=1e-12)
+
+
+def test_a_jobs_xte_split_is_that_of_its_traced_ensemble_whatever_the_batches():
+    """The job's track-locked and random parts (kept by the metrics every second, split over all
+    its replicates at the end) equal metrics.xte_split of the same replicates' 1 s traces on the
+    scored window; diverged replicates are in neither, and a batch that ended early (all its
+    replicates diverged) does not shorten the others."""
+    from shipmc.running import api
+    from shipmc.simulation.metrics import run_in, xte_split
+
+    def split_of_traces(over, duration):
+        cfg = api.compose([*over, f"sim.duration={duration}"])
+        df, a = api.ensemble(cfg)
+        on = a["t"] >= run_in(cfg.metrics.run_in, duration)
+        locked, random = xte_split(a["dy"][on], a["live"][on], (df.status != "diverged").to_numpy())
+        np.testing.assert_array_equal(df.xte_locked_m, locked)
+        np.testing.assert_array_equal(df.xte_random_m, random)
+        return df
+
+    # a 2.5 km leg from random starts, done seconds apart before 600 s: a replicate's frozen state
+    # after it is done is no sample of its error
+    leg = ["mc.runs=3", "track=straight", "track.waypoints=[[0,0],[2500,0]]", "start=offset", "mc.init_dy_std=50"]
+    done = split_of_traces([*leg, "mc.init_dpsi_std_deg=20"], 600)
+    assert set(done.status) == {"done"} and np.ptp(done.duration_s) > 5 and done.duration_s.max() < 450
+    over = ["mc.runs=8", "waves.Hs=6", "sim.diverge_xte=36"]  # replicates 0-2 all diverge
+    df = split_of_traces([*over, "mc.batch=3"], 150)
+    assert 0 < (df.status == "diverged").sum() < len(df)
+    ok = df.status != "diverged"
+    assert df.xte_locked_m[~ok].isna().all() and df.xte_random_m[ok].gt(0).all()
+    pd.testing.assert_frame_equal(api.simulate([*over, "mc.batch=8", "sim.duration=150"]), df, check_exact=True)

@@ -183,6 +183,8 @@ def test_paired_statistics_on_synthetic_replicates():
     # the common base cancels in the pairs: the difference is known to within the small noise
     assert r.mean_diff == pytest.approx(1.0, abs=0.01) and r.ci_lo < 1.0 < r.ci_hi
     assert r.ci_hi - r.ci_lo < 0.02 and r.wilcoxon_p < 1e-6
+    # the track-locked part, an ensemble mean, is not a sample to test
+    assert "xte_random_m" in set(p.metric) and "xte_locked_m" not in set(p.metric)
 
 
 def test_a_job_folder_names_what_its_job_varies():

@@ -1,4 +1,4 @@
-"""Paper tables (shipmc/reporting/tables.py): they fit an IEEE two-column page, by count and, where LaTeX is
+"""Paper tables (shipmc/reporting/tables.py, typeset.py): they fit an IEEE two-column page, by count and, where LaTeX is
 installed, typeset (no overfull line); the comparison is one metrics x controllers table."""
 
 import re
@@ -11,7 +11,7 @@ import pandas as pd
 import pytest
 
 from shipmc.base import labels
-from shipmc.reporting import tables
+from shipmc.reporting import tables, typeset
 
 HAS_TEX = shutil.which("pdflatex") is not None
 NO_TEX = "pdflatex not installed (apt-get install texlive-latex-base texlive-latex-recommended): width counted only"
@@ -84,7 +84,7 @@ def latex_of(case):
     s, swept = CASES[case]
     out = tables.paper_tables(s, swept, paired=paired_of(s, swept))
     return {
-        name: tables.to_latex(t, f"{name} of {case}, with 95 % CI_lo & hi", f"tab:{name}")
+        name: typeset.to_latex(t, f"{name} of {case}, with 95 % CI_lo & hi", f"tab:{name}")
         for name, (_, t) in out.items()
     }
 
@@ -93,11 +93,11 @@ def latex_of(case):
 def test_every_tabular_fits_its_environment_by_count(case):
     s, swept = CASES[case]
     for _, t in tables.paper_tables(s, swept).values():
-        env, compact, groups = tables.layout(t)
-        limit = tables.COLUMN_PT if env == "table" else tables.PAGE_PT
+        env, compact, groups = typeset.layout(t)
+        limit = typeset.COLUMN_PT if env == "table" else typeset.PAGE_PT
         for cols in groups:
             sub = t[cols]
-            assert sum(tables.column_widths(sub, compact)) <= limit
+            assert sum(typeset.column_widths(sub, compact)) <= limit
         assert sum(groups, []) == list(t.columns)  # every column once, in order
 
 
@@ -161,10 +161,10 @@ def test_latex_special_characters_are_escaped():
     assert re.search(r"(?<!\\)[%&_#](?![^{]*\})", body.split(r"\caption")[1].split("\n")[0]) is None
     assert r"95 \% CI\_lo \& hi" in tex
     # OT1 fonts print "<" as an inverted exclamation mark
-    assert tables.esc("FDR < 0.05, x > 1") == r"FDR $<$ 0.05, x $>$ 1"
+    assert typeset.esc("FDR < 0.05, x > 1, x²") == r"FDR $<$ 0.05, x $>$ 1, x$^2$"
 
 
-def typeset(tmp_path, tex: str) -> str:
+def pdflatex(tmp_path, tex: str) -> str:
     (tmp_path / "page.tex").write_text(PAGE % tex)
     p = subprocess.run(
         ["pdflatex", "-interaction=nonstopmode", "-halt-on-error", "page.tex"],
@@ -181,7 +181,7 @@ def typeset(tmp_path, tex: str) -> str:
 @pytest.mark.skipif(not HAS_TEX, reason=NO_TEX)
 @pytest.mark.parametrize("case", CASES)
 def test_the_tables_typeset_on_a_two_column_page_without_an_overfull_line(tmp_path, case):
-    log = typeset(tmp_path, "\n".join(latex_of(case).values()))
+    log = pdflatex(tmp_path, "\n".join(latex_of(case).values()))
     assert "Overfull" not in log, re.findall(r"Overfull.*", log)
 
 
@@ -189,7 +189,7 @@ def test_the_tables_typeset_on_a_two_column_page_without_an_overfull_line(tmp_pa
 def test_the_overfull_check_sees_a_table_too_wide(tmp_path):
     """The negative control: the comparison with every cell on one line is wider than the page."""
     tex = latex_of("the comparison preset")["comparison"].replace(r"\\{}", " ")
-    assert "Overfull" in typeset(tmp_path, tex)
+    assert "Overfull" in pdflatex(tmp_path, tex)
 
 
 def test_the_marks_are_the_rows_least_mean_and_who_is_worse_than_it_paired():
@@ -235,11 +235,13 @@ def test_a_sweeps_controller_tables_carry_the_marks_and_say_what_they_mean():
         means = s[(s["waves.Hs"] == hs) & (s.metric == "xte_rms_m")].set_index("controller")["mean"]
         best = labels.label(means.idxmin())
         assert row[best].startswith("**") and all(row[c].split(" (")[0].endswith("*") for c in row.index if c != best)
-    tex = tables.to_latex(t, "c", "tab:x")
+    tex = typeset.to_latex(t, "c", "tab:x")
     assert tex.count(r"\textbf{") == 2 and "**" not in tex
     # a cell stacked in a narrow table keeps its mark with it
-    assert tables._cell_lines("8.2 [7.6, 8.9]* (1/16 failed)", True) == (["8.2", "[7.6, 8.9]*"], "1/16 failed")
-    assert tables._cell_lines("**7.2 [6.6, 7.7]**", True) == (["**7.2**", "**[6.6, 7.7]**"], "")
+    assert typeset._cell_lines("8.2 [7.6, 8.9]* (1/16 failed)", True) == (["8.2", "[7.6, 8.9]*"], "1/16 failed")
+    assert typeset._cell_lines("**7.2 [6.6, 7.7]**", True) == (["**7.2**", "**[6.6, 7.7]**"], "")
+    # the track-locked part is one ensemble mean per cell: never tested, so never marked
+    assert not any("*" in v for v in out["xte_locked_m"][1].to_numpy().ravel())
     # a one-controller table has no one to be better than: no marks in the paper-style tables
     assert not any("*" in v for v in out["paper_pid"][1].to_numpy().ravel())
     assert "*" not in "".join(tables.paper_tables(s, swept)["xte_rms_m"][1].to_numpy().ravel())

@@ -19,16 +19,18 @@ from omegaconf import DictConfig, OmegaConf
 from shipmc.assembly.build import build_loop, metric_settings, settings, sways
 from shipmc.base.errors import Interrupted, held_signals
 from shipmc.simulation.integrator import simulate
-from shipmc.simulation.metrics import Metrics
+from shipmc.simulation.metrics import Metrics, xte_split
 from shipmc.simulation.monitor import Monitor
 from shipmc.simulation.tracing import Tee
 from shipmc.storage import manifest
 
 
 def run_batch(
-    cfg: DictConfig, indices, trace=None, progress=None, outputs=None, controller=None, timer=None
+    cfg: DictConfig, indices, trace=None, progress=None, outputs=None, controller=None, timer=None, kept=None
 ) -> pd.DataFrame:
-    """Simulate replicates ``indices`` together; one row of metrics per replicate.  ``trace`` (a
+    """Simulate replicates ``indices`` together; one row of metrics per replicate, without the
+    job's split of the cross-track error, which needs every batch (:func:`with_xte_split`: ``kept``,
+    a list, receives the batch's kept errors for it, ``Metrics.kept_dy``).  ``trace`` (a
     ``Trace``) and ``outputs`` (a ``shipmc.reporting.outputs.JobOutputs``: the job's recording and kept
     comparison trace) are fed from the time loop; ``controller`` replaces the configured one
     (``build.build_loop``); ``timer`` sees every stage's calls (``integrator.instrument``)."""
@@ -62,9 +64,26 @@ def run_batch(
         _IN_BATCH = False
     df = pd.DataFrame(m.result(monitor))
     df.insert(0, "replicate", np.asarray(indices))
+    if kept is not None:
+        kept.append(m.kept_dy())
     if batch:
         with held_signals():  # closed whole; a stop meanwhile comes after
             batch.finish(cfg, df)
+    return df
+
+
+def with_xte_split(frames, kept) -> pd.DataFrame:
+    """The batches' metrics ``frames`` as one job, with the cross-track error's track-locked and
+    random parts over all its replicates (``metrics.xte_split`` of the batches' ``kept`` errors,
+    in the same order) after the steady window's columns: the same for any chunking."""
+    df = pd.concat(frames, ignore_index=True)
+    # a batch whose replicates all diverged or finished early kept fewer instants: NaN after them
+    n_t = max(k.shape[0] for k in kept)
+    dy = np.concatenate([np.pad(k, ((0, n_t - k.shape[0]), (0, 0)), constant_values=np.nan) for k in kept], axis=1)
+    locked, random = xte_split(dy, np.isfinite(dy), (df.status != "diverged").to_numpy())
+    at = df.columns.get_loc("xte_max_steady_m") + 1
+    df.insert(at, "xte_locked_m", locked)
+    df.insert(at + 1, "xte_random_m", random)
     return df
 
 
@@ -85,20 +104,20 @@ def run(cfg: DictConfig, workers: int = 1, progress=None, outputs=None) -> pd.Da
     chunking or number of workers."""
     parts = chunks(cfg.mc.runs, cfg.mc.batch, workers)
     if workers <= 1 or len(parts) == 1:
-        frames = []
+        frames, kept = [], []
         for j, idx in enumerate(parts):
 
             def prog(frac, elapsed, j=j):
                 if progress:
                     progress((j + frac) / len(parts), elapsed)
 
-            frames.append(run_batch(cfg, idx, progress=prog, outputs=outputs))
-        return pd.concat(frames, ignore_index=True)
+            frames.append(run_batch(cfg, idx, progress=prog, outputs=outputs, kept=kept))
+        return with_xte_split(frames, kept)
     import multiprocessing as mp
     from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 
     plain = OmegaConf.create(to_container(cfg))  # resolved: workers need no Hydra context
-    frames = [None] * len(parts)
+    frames, kept = [None] * len(parts), [None] * len(parts)
     shares = mp.get_context("fork").Array("d", len(parts), lock=False)  # each chunk's fraction done
     pool = ProcessPoolExecutor(
         max_workers=min(workers, len(parts)),
@@ -112,7 +131,7 @@ def run(cfg: DictConfig, workers: int = 1, progress=None, outputs=None) -> pd.Da
         while pending:
             done, pending = wait(pending, timeout=1.0, return_when=FIRST_COMPLETED)
             for f in done:
-                frames[futures[f]] = f.result()
+                frames[futures[f]], kept[futures[f]] = f.result()
             if progress:  # the workers' progress, as it happens, not only when a chunk ends
                 progress(sum(shares) / len(parts), time.perf_counter() - t0)
     except BaseException:
@@ -127,7 +146,7 @@ def run(cfg: DictConfig, workers: int = 1, progress=None, outputs=None) -> pd.Da
                 proc.kill()
         raise
     pool.shutdown()
-    return pd.concat(frames, ignore_index=True)
+    return with_xte_split(frames, kept)
 
 
 _IN_BATCH = False  #: inside run_batch (a worker's SIGTERM handler then closes the recording first)
@@ -139,9 +158,10 @@ def _run_chunk(cfg, idx, outputs, j):
     def report(frac, _elapsed):
         _SHARES[j] = frac
 
-    df = run_batch(cfg, idx, None, report, outputs)
+    kept = []
+    df = run_batch(cfg, idx, None, report, outputs, kept=kept)
     _SHARES[j] = 1.0
-    return df
+    return df, kept[0]
 
 
 def _worker_stop(signum, _frame):

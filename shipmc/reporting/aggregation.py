@@ -20,7 +20,7 @@ from omegaconf import OmegaConf
 
 from shipmc.base import labels
 from shipmc.base.errors import ConfigError
-from shipmc.reporting import tables
+from shipmc.reporting import tables, typeset
 from shipmc.reporting.tables import TABLE_METRICS
 from shipmc.simulation.metrics import CATALOGUE
 from shipmc.storage import files, manifest
@@ -33,6 +33,10 @@ STATUS_COLUMNS = ("replicate", "status", "diverged_reason", "t_diverged_s", "dur
 #: the metrics a job's printed summary shows (``metrics.CATALOGUE``)
 HEADLINE = tuple(m for m, (_, headline) in CATALOGUE.items() if headline)
 
+
+#: the metrics paired.csv tests: the tables', but the track-locked part (``tables.UNPAIRED``: its
+#: paired differences would be one number repeated, no sample)
+PAIRED_METRICS = tuple(m for m in TABLE_METRICS if m not in tables.UNPAIRED)
 
 #: columns of a sweep's replicates that label a row, not measure it
 LABEL_COLUMNS = ("job",)
@@ -251,26 +255,6 @@ def cell_summary(rep: pd.DataFrame, swept) -> pd.DataFrame:
     return in_order(pd.DataFrame(rows))
 
 
-def xte_split(dy: np.ndarray, live: np.ndarray, counted: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Each replicate's cross-track error split into its track-locked part, the ensemble mean over
-    the counted replicates at each instant m(t) (what every replicate of the cell does alike: the
-    track's geometry, the sea's mean drift along it, the start-up), and its random part, dy_i(t) -
-    m(t).  ``dy`` (n_t, n) [m] on a common time grid, ``live`` (n_t, n) 1 while a replicate was
-    integrated, ``counted`` (n,) the replicates that did not diverge.  Returns per replicate the RMS
-    over its live instants of m and of dy_i - m [m] (NaN where not counted).  Over the counted
-    replicates, live throughout, the mean of the squares of the two parts is the mean square dy
-    exactly (at each instant mean_i dy_i^2 = m^2 + mean_i (dy_i - m)^2)."""
-    use = (live > 0) & counted[None, :]
-    n = use.sum(axis=1)
-    m = np.where(n > 0, np.where(use, dy, 0.0).sum(axis=1) / np.maximum(n, 1), np.nan)
-    k = use.sum(axis=0)
-
-    def rms(e):
-        return np.where(k > 0, np.sqrt(np.where(use, e * e, 0.0).sum(axis=0) / np.maximum(k, 1)), np.nan)
-
-    return rms(np.broadcast_to(m[:, None], dy.shape)), rms(dy - m[:, None])
-
-
 def wilson(k: int, n: int):
     """Wilson score interval (:data:`CONFIDENCE`) of a binomial proportion k / n; NaN for n = 0."""
     from scipy.stats import norm
@@ -346,7 +330,7 @@ def paired_comparisons(rep: pd.DataFrame, swept, label: str = "controller") -> p
         for i, a in enumerate(names):
             for b in names[i + 1 :]:
                 A, B = g[g[label] == a], g[g[label] == b]
-                for metric in TABLE_METRICS:
+                for metric in PAIRED_METRICS:
                     d = paired_differences(A, B, metric)
                     lo, hi = bootstrap_ci(d)
                     p = wilcoxon(d).pvalue if d.size >= 6 and np.any(d != 0) else np.nan
@@ -400,8 +384,8 @@ def aggregate(sweep_dir) -> dict:
     for name, (numeric, t) in paper.items():
         write_csv(numeric, tdir / f"{name}.csv")
         caption = tables.caption(name, rep, CONFIDENCE, marked=not paired.empty)
-        (tdir / f"{name}.tex").write_text(tables.to_latex(t, caption, f"tab:{name}"))
-        (tdir / f"{name}.md").write_text(tables.to_markdown(t, caption))
+        (tdir / f"{name}.tex").write_text(typeset.to_latex(t, caption, f"tab:{name}"))
+        (tdir / f"{name}.md").write_text(typeset.to_markdown(t, caption))
     if not paired.empty:
         write_csv(paired, sweep_dir / files.PAIRED)
     if "controller" in rep:  # names, colours and order of the controllers, for the figures

@@ -108,9 +108,14 @@ def candidates(gains: Sequence[Mapping[str, float]], overrides: Sequence[str] = 
     for c0 in range(0, len(gains), per_batch):
         part = gains[c0 : c0 + per_batch]
         arrays = {k: np.repeat([float(g.get(k, params[k])) for g in part], R) for k in set().union(*part)}
-        df = montecarlo.run_batch(cfg, np.tile(np.arange(R), len(part)), controller=cls(**{**params, **arrays}))
-        df.insert(0, "candidate", np.repeat(np.arange(c0, c0 + len(part)), R))
-        frames.append(df)
+        kept = []
+        df = montecarlo.run_batch(
+            cfg, np.tile(np.arange(R), len(part)), controller=cls(**{**params, **arrays}), kept=kept
+        )
+        for j in range(len(part)):  # each candidate's split over its own replicates
+            one = slice(j * R, (j + 1) * R)
+            frames.append(montecarlo.with_xte_split([df.iloc[one]], [kept[0][:, one]]))
+            frames[-1].insert(0, "candidate", c0 + j)
     return pd.concat(frames, ignore_index=True)
 
 
@@ -137,13 +142,18 @@ def ensemble(run: Sequence[str] | DictConfig = (), every_s: float = 1.0) -> tupl
     ``mc.batch`` (the same numbers whatever the chunking)."""
     cfg = _config(run)
     step = cfg.sim.Ts if cfg.sim.mode == "sampled" else cfg.sim.dt
-    frames, parts = [], []
+    frames, parts, kept = [], [], []
     for idx in montecarlo.chunks(cfg.mc.runs, cfg.mc.batch, 1):
         tr = Trace(range(len(idx)), every=max(1, round(every_s / step)))
-        frames.append(montecarlo.run_batch(cfg, idx, trace=tr))
+        frames.append(montecarlo.run_batch(cfg, idx, trace=tr, kept=kept))
         parts.append(tr.arrays())
-    arrays = {k: np.concatenate([p[k] for p in parts], axis=1) for k in parts[0] if k != "t"}
-    return pd.concat(frames, ignore_index=True), {"t": parts[0]["t"], **arrays}
+    # a chunk whose replicates all diverged or finished early stopped there: NaN after it, not live
+    t = max((p["t"] for p in parts), key=len)
+    keys = [k for k in parts[0] if k != "t"]
+    pad = {k: [np.pad(p[k], ((0, len(t) - len(p["t"])), (0, 0)), constant_values=np.nan) for p in parts] for k in keys}
+    arrays = {k: np.concatenate(v, axis=1) for k, v in pad.items()}
+    arrays["live"] = np.nan_to_num(arrays["live"])
+    return montecarlo.with_xte_split(frames, kept), {"t": t, **arrays}
 
 
 def wave_filter_response(run: Sequence[str] | DictConfig = (), omegas=(0.1, 3.0), relative: bool = False) -> np.ndarray:

@@ -318,10 +318,9 @@ def simulate(
         loads = loads_at(loop, truth, X, n * st.dt, F.gain())
         sig = sch.sample(X, F.value(), n, loads)
         if sig is not None:
-            sig.t = n * st.dt
+            sig.t, sig.live = n * st.dt, live
             if trace is not None:
                 sig.eta = sea.eta if sea is not None else F.elevation()
-                sig.live = live
                 trace.update(sig)
             verdict = monitor.update(sig)
             metrics.update(sig, sch.sample_dt, verdict.counted)

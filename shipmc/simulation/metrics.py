@@ -19,6 +19,8 @@ column                      unit     definition
 xte_rms_m, xte_max_m        m        RMS and max |dy| over the scored run
 xte_iae_m_s                 m s      integral of |dy|
 xte_rms_steady_m, _max_     m        the same over t >= metrics.steady_after
+xte_locked_m, xte_random_m  m        RMS of the track-locked part of dy (the job's ensemble mean at each instant)
+                                     and of the rest (:func:`xte_split`, on a 1 s grid; job-level)
 settling_time_s             s        last time |dy| > metrics.xte_band (NaN: still outside at the end; 0: never)
 heading_err_rms_deg         deg      RMS of e1 = psi - psi_d
 rudder_max_deg, _rms_       deg      max and RMS of the rudder angle delta
@@ -49,7 +51,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-#: every metric of :meth:`Metrics.result`, in its column order: name (unit in it) -> (label with
+#: every metric of a job (:meth:`Metrics.result`, and the split of :func:`xte_split` over the
+#: job's replicates), in its column order: name (unit in it) -> (label with
 #: the unit, for tables and figures; whether a job's printed summary shows it).  The one list of
 #: metric names: tables, figures and the summary take their labels and selections from here.
 CATALOGUE = {
@@ -58,6 +61,8 @@ CATALOGUE = {
     "xte_iae_m_s": ("cross-track IAE [m s]", False),
     "xte_rms_steady_m": ("steady cross-track RMS [m]", True),
     "xte_max_steady_m": ("steady max cross-track error [m]", False),
+    "xte_locked_m": ("track-locked cross-track RMS [m]", False),  # the job's, not one batch's
+    "xte_random_m": ("random cross-track RMS [m]", False),
     "settling_time_s": ("settling time [s]", True),
     "heading_err_rms_deg": ("heading-error RMS [deg]", True),
     "rudder_max_deg": ("max rudder [deg]", True),
@@ -117,6 +122,33 @@ def _max_into(acc, v, a):
         np.copyto(acc, np.maximum(acc, v), where=a)
 
 
+#: the interval of the cross-track errors kept for the job's :func:`xte_split` [s] (8 bytes per
+#: replicate and kept instant: 4.8 kB a replicate of the default job, 48 MB for 10,000)
+SPLIT_EVERY_S = 1.0
+
+
+def xte_split(dy: np.ndarray, live: np.ndarray, counted: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Each replicate's cross-track error split into its track-locked part, the ensemble mean over
+    the counted replicates at each instant m(t) (what every replicate of the cell does alike: the
+    track's geometry, the sea's mean drift along it, the start-up), and its random part, dy_i(t) -
+    m(t).  ``dy`` (n_t, n) [m] on a common time grid, ``live`` (n_t, n) 1 while a replicate was
+    integrated, ``counted`` (n,) the replicates that did not diverge.  Returns per replicate the RMS
+    over its live instants of m and of dy_i - m [m] (NaN where not counted).  Over the counted
+    replicates, live throughout, the mean of the squares of the two parts is the mean square dy
+    exactly (at each instant mean_i dy_i^2 = m^2 + mean_i (dy_i - m)^2).  m is estimated from the
+    n replicates: its mean square exceeds the true locked part's by about random^2 / n (0.4 m^2 at
+    5 m random and 64 replicates)."""
+    use = (live > 0) & counted[None, :]
+    n = use.sum(axis=1)
+    m = np.where(n > 0, np.where(use, dy, 0.0).sum(axis=1) / np.maximum(n, 1), np.nan)
+    k = use.sum(axis=0)
+
+    def rms(e):
+        return np.where(k > 0, np.sqrt(np.where(use, e * e, 0.0).sum(axis=0) / np.maximum(k, 1)), np.nan)
+
+    return rms(np.broadcast_to(m[:, None], dy.shape)), rms(dy - m[:, None])
+
+
 @dataclass
 class MetricSettings:
     """Thresholds of the metrics and of divergence (from ``metrics`` and ``sim``)."""
@@ -151,10 +183,14 @@ class Metrics:
         self.prev_delta = None
         self.sigma = np.zeros(N)  #: track parameter reached
         self.t = 0.0
+        self.k = -1  #: the sample instant's number
+        self.dy_kept = []  #: dy every SPLIT_EVERY_S in the scored run, NaN where not integrated
 
     def update(self, sig, dt, counted):
-        """Add the instant t = sig.t over the replicates ``counted`` (a mask, or True for all)."""
+        """Add the instant t = sig.t over the replicates ``counted`` (a mask, or True for all);
+        ``sig.live`` is 1 where a replicate is integrated (0: frozen, diverged or done before)."""
         t = self.t = sig.t
+        self.k += 1
         dy, delta, e1 = sig.dy, sig.delta, sig.e1
         if self.prev_delta is None:
             self.prev_delta, self.extremum = delta.copy(), delta.copy()
@@ -183,6 +219,8 @@ class Metrics:
         self.sum_dy2 += wgt * dy2
         self.sum_abs_dy += wgt * ady
         _max_into(self.dy_max, ady, a)
+        if self.k % max(1, round(SPLIT_EVERY_S / dt)) == 0:  # the instants a 1 s Trace keeps
+            self.dy_kept.append(np.where(sig.live > 0, dy, np.nan))
         if t >= self.ms.steady_after:
             self.t_counted_steady += wgt
             self.sum_dy2_steady += wgt * dy2
@@ -225,6 +263,10 @@ class Metrics:
         extend = ((newdir > 0) & (delta > self.extremum)) | ((newdir < 0) & (delta < self.extremum))
         self.extremum = np.where(c & ((newdir != self.direction) | extend), delta, self.extremum)
         self.direction = newdir
+
+    def kept_dy(self) -> np.ndarray:
+        """The kept cross-track errors, (n_t, N) [m], NaN where a replicate was not integrated."""
+        return np.array(self.dy_kept).reshape(-1, self.N)
 
     def result(self, monitor) -> dict:
         """Per-replicate metrics (arrays (N,)), units in the names, with the status columns of
