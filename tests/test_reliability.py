@@ -536,6 +536,32 @@ def test_a_full_disk_is_refused_before_simulating_in_one_line(tmpfs):
 
 
 @pytest.mark.slow
+def test_a_disk_that_fills_mid_job_is_one_error_line_without_the_recorders_own(tmpfs):
+    """The disk fills once the recording has started: the job ends with one error line (exit 1),
+    at most one warning each for the log file and the recording, and none of the Rerun SDK's own
+    log lines (quiet unless RUST_LOG says otherwise: shipmc/__main__.py)."""
+    disk = tmpfs("filling", "size=16m")
+    env = {k: v for k, v in os.environ.items() if k != "RUST_LOG"}
+    job = subprocess.Popen(
+        [sys.executable, "-m", "shipmc", "mc.runs=4", "sim.duration=300", f"hydra.run.dir={disk}/job"],
+        cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env,
+    )  # fmt: skip
+    deadline = time.time() + 60
+    while not (disk / "job" / "replicate_000.rrd").exists() and time.time() < deadline:
+        time.sleep(0.05)
+    with open(disk / "fill", "wb") as f, contextlib.suppress(OSError):
+        while True:
+            f.write(bytes(1 << 20))
+    out, err = job.communicate(timeout=120)
+    lines = err.strip().splitlines()
+    assert job.returncode == 1 and lines[-1].startswith("error: cannot write the results to"), err
+    assert "No space left on device" in lines[-1] and "Traceback" not in err
+    assert sum("cannot write the log" in x for x in lines) <= 1, err
+    assert sum("recording failed" in x for x in (out + err).splitlines()) <= 1
+    assert "re_sdk" not in err and "re_log_encoding" not in err, err
+
+
+@pytest.mark.slow
 def test_a_job_that_would_not_fit_in_memory_is_refused_before_simulating(monkeypatch):
     from shipmc.running import app
 

@@ -154,6 +154,11 @@ _IN_WORKER = False  #: this process is a worker of run()
 _SHARES = None  #: in a worker: the fraction done of each chunk, shared with the parent
 
 
+def in_worker() -> bool:
+    """Whether this process is a worker of :func:`run`."""
+    return _IN_WORKER
+
+
 def _run_chunk(cfg, idx, outputs, j):
     def report(frac, _elapsed):
         _SHARES[j] = frac

@@ -294,7 +294,8 @@ def log_file_stops_when_full() -> None:
 
         def once(record, h=h):
             root.removeHandler(h)
-            say(f"warning: {h.baseFilename}: cannot write the log ({sys.exc_info()[1]}); the terminal keeps it")
+            if not montecarlo.in_worker():  # the job says it once, not once more per worker process
+                say(f"warning: {h.baseFilename}: cannot write the log ({sys.exc_info()[1]}); the terminal keeps it")
 
         h.handleError = once
 
