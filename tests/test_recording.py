@@ -150,17 +150,22 @@ def test_a_metric_cell_says_never_reached_and_no_such_quantity_apart():
     assert metric_cell({**ok, "status": "diverged"}, "s_conv_time_s") == "—"
 
 
-def test_series_have_short_readable_names(recorded):
-    """A legend of one or two words a line (the view's title has the quantity and unit), so that at
-    1600 x 900 it covers little of its plot; plots of one line show none (recording.ONE_LINE)."""
-    from shipmc.reporting.recording import ONE_LINE, blueprint
+def test_series_have_short_readable_names_and_a_key_in_words_not_a_legend(recorded):
+    """A series name of one or two words (the view's title has the quantity and unit); the plots
+    show no legend, which at 1600 x 900 hides lines in its corner: the recording's ``meta/key``
+    says each line of the plots with several (all but recording.ONE_LINE) by its colour."""
+    from shipmc.reporting.recording import COLOUR_NAMES, ONE_LINE, blueprint
 
     out, _, _ = recorded
     data = read_back(out / "replicate_000.rrd")
     assert data["/plots/heading/psi_hat_deg"]["SeriesLines:names"][1][0] == ["filtered"]
     assert all(len(name) <= 16 and "[" not in name for _, _, name, _ in SERIES.values())
     assert {e.split("/")[1] for e in SERIES} >= ONE_LINE
-    assert blueprint() is not None  # the legends' settings are valid blueprint components
+    key = str(data["/meta/key"]["TextDocument:text"][1][0])
+    for entity, (_, _, name, colour) in SERIES.items():
+        assert (f"{COLOUR_NAMES[colour]} {name}" in key) == (entity.split("/")[1] not in ONE_LINE), entity
+    assert "orange filtered" in key and "blue true h" in key
+    assert blueprint() is not None  # the views' settings are valid blueprint components
 
 
 @pytest.mark.slow  # over 2 s: the fast tier stays under a minute
@@ -245,3 +250,16 @@ def test_a_comparison_recording_puts_each_controller_on_one_map_and_one_set_of_p
     assert max(np.abs(np.array(h[0], float)).max() for h in (hulls[0], hulls[-1])) < 126.0
     (entry,) = __import__("rerun.chunk", fromlist=["RrdReader"]).RrdReader(str(path)).recordings()
     assert entry.recording_id.endswith("-compare")
+
+
+def test_the_comparisons_legend_sits_above_the_lines_of_its_plot():
+    """comparison.legend_room: the legend's plot shows its data's range below the share of the plot
+    the legend's rows take at 1600 x 900, so that the legend, drawn over the upper left corner,
+    covers no line."""
+    from shipmc.reporting.comparison import LEGEND_ROW_PX, PLOT_PX, legend_room
+
+    for lo, hi, n in ((-3.0, 3.0, 5), (0.0, 1e-4, 2), (-30.0, 2.0, 8)):
+        bottom, top = legend_room(lo, hi, n).range.as_arrow_array().to_pylist()[0]
+        rows = min(0.8 * PLOT_PX, LEGEND_ROW_PX * n + 12.0)
+        assert bottom < lo and (top - hi) / (top - bottom) >= rows / PLOT_PX - 1e-9, (lo, hi, n)
+        assert (hi - lo) / (top - bottom) > 0.15  # the lines keep a fifth of the plot or more

@@ -46,10 +46,25 @@ def entity_name(key: str) -> str:
     return re.sub(r"[^A-Za-z0-9_]+", "_", key).strip("_") or "run"
 
 
-def comparison_blueprint(ship_length: float, names, first_label: str, duration: float = 600.0):
+#: the plot that carries the one legend, its lines pushed down to leave the legend's corner empty
+LEGEND_PLOT = "rudder_rate"
+LEGEND_ROW_PX, PLOT_PX = 21.0, 210.0  #: a legend row and a plot's height at 1600 x 900 [px]
+
+
+def legend_room(lo: float, hi: float, n: int):
+    """The y-axis of the legend's plot: the data's range [lo, hi] in its lower part, the legend's
+    n rows (the viewer draws them over the plot, in its upper left corner) above it."""
+    share = min(0.8, (LEGEND_ROW_PX * n + 12.0) / PLOT_PX)  # of the plot's height, at 1600 x 900
+    span = max(hi - lo, 1e-9)
+    below = lo - 0.05 * span  # a margin under the lines
+    return rrb.ScalarAxis(range=(below, hi + (hi - below) * share / (1.0 - share)), zoom_lock=False)
+
+
+def comparison_blueprint(ship_length: float, names, first_label: str, duration: float = 600.0, legend_y=None):
     """The map with every compared ship's path so far, a view centred on the first ship with every
     hull and cross-track segment relative to it, the metrics side by side and events, and one time
-    series view per quantity with a line per compared run."""
+    series view per quantity with a line per compared run; the one legend on :data:`LEGEND_PLOT`,
+    whose y-axis is ``legend_y`` (:func:`legend_room`) where given."""
     return drawing.layout(
         ship_length,
         (
@@ -67,10 +82,11 @@ def comparison_blueprint(ship_length: float, names, first_label: str, duration: 
                 origin=f"/plots/{g}",
                 name=v[3],
                 axis_x=drawing.whole_run(duration),
-                # one legend (the first plot's) for all: the runs' colours are the same in every view
-                plot_legend=rrb.PlotLegend(corner=rrb.Corner2D.LeftTop, visible=i == 0),
+                axis_y=legend_y if g == LEGEND_PLOT else None,
+                # one legend for all (the runs' colours are the same in every view), over no line
+                plot_legend=rrb.PlotLegend(corner=rrb.Corner2D.LeftTop, visible=g == LEGEND_PLOT),
             )
-            for i, (g, v) in enumerate(COMPARED.items())
+            for g, v in COMPARED.items()
         ],
         tab_share=2,  # the metrics side by side need the room to be read whole
     )
@@ -104,7 +120,11 @@ def write_comparison(
     centre = next((i for i, r in enumerate(runs) if r["row"]["status"] != "diverged"), 0)
     rid = hashlib.sha1(f"{path.resolve()}\n{config_yaml}\n{names}".encode()).hexdigest()[:12]
     rec = rr.RecordingStream("shipmc", recording_id=f"{rid}-compare")
-    rec.save(path, default_blueprint=comparison_blueprint(ship.L, names, runs[centre]["label"], duration))
+    sig, scale = COMPARED[LEGEND_PLOT][:2]
+    keyed = np.concatenate([r["arrays"][sig][r["arrays"]["live"] > 0] * scale for r in runs])
+    keyed = keyed[np.isfinite(keyed)]
+    room = legend_room(keyed.min(), keyed.max(), len(runs)) if keyed.size else None
+    rec.save(path, default_blueprint=comparison_blueprint(ship.L, names, runs[centre]["label"], duration, room))
     drawing.log_track(rec, track, extent)
     drawing.scale_bar(rec, track, extent)
     rec.log("meta/config", rr.TextDocument(config_yaml, media_type="text/plain"), static=True)

@@ -24,6 +24,7 @@ Entities (units in the names):
 ``plots/eso/z3_rad_s2``, ``h_rad_s2``  ESO estimate z3 and the true total disturbance h [rad/s^2]
 ``plots/waves/eta_m``                  wave elevation at the ship [m]
 ``meta/config``, ``meta/metrics``      the run's config (YAML) and final metrics (Markdown)
+``meta/key``                           the plots' line colours in words (Markdown; no legend in a plot)
 =====================================  ==================================================
 
 Comparison recordings (several runs of one replicate in one recording) are ``shipmc.reporting.comparison``'s;
@@ -79,8 +80,22 @@ SERIES = {
     "plots/waves/eta_m": ("eta", 1.0, "eta", "#1f77b4"),
     "plots/wave_yaw/psi_w_deg": ("psi_w", DEG, "psi_w", "#9467bd"),
 }
-#: the plots with one line: their title names it, so no legend hides any of it
+#: the plots with one line: their title names it
 ONE_LINE = {"cross_track", "rudder_rate", "sliding", "waves", "wave_yaw"}
+#: the lines' colours in words, for the key that replaces the plots' legends (a legend in a plot's
+#: corner hides its lines there at 1600 x 900, wherever the lines of a run happen to be)
+COLOUR_NAMES = {"#1f77b4": "blue", "#7f7f7f": "grey", "#ff7f0e": "orange", "#2ca02c": "green", "#9467bd": "purple"}
+
+
+def line_key() -> str:
+    """The key of the plots with several lines, in Markdown: each plot's lines by colour."""
+    groups: dict[str, list[str]] = {}
+    for entity, (_, _, name, colour) in SERIES.items():
+        groups.setdefault(entity.split("/")[1], []).append(f"{COLOUR_NAMES[colour]} {name}")
+    title = {"eso": "ESO"}
+    return "\n".join(f"- **{title.get(g, g)}**: {', '.join(v)}" for g, v in groups.items() if g not in ONE_LINE)
+
+
 #: a rudder command beyond the gear's limit is plotted clipped and its raw value told in an
 #: event at the start of each excursion, up to this many per replicate
 EXCURSION_EVENTS = 20
@@ -96,7 +111,7 @@ def blueprint(ship_length: float = 100.0, duration: float = 600.0):
             origin=f"/plots/{g}",
             name=name,
             axis_x=whole_run(duration),
-            plot_legend=rrb.PlotLegend(visible=g not in ONE_LINE, corner=rrb.Corner2D.LeftTop),
+            plot_legend=rrb.PlotLegend(visible=False),  # the key (line_key) says which line is which
         )
         for g, name in (
             ("cross_track", "cross-track error dy [m]"),
@@ -108,7 +123,7 @@ def blueprint(ship_length: float = 100.0, duration: float = 600.0):
             ("waves", "wave elevation at the ship eta [m]"),
             ("wave_yaw", "wave-frequency yaw psi_w [deg]"),
         )
-    ]
+    ] + [rrb.TextDocumentView(origin="/meta/key", name="line colours")]
     return layout(
         ship_length,
         (
@@ -157,6 +172,7 @@ class Recorder:
             else:  # connect (config.Sink: the schema admits no other)
                 rec.connect_grpc(url, default_blueprint=blueprint(ship.L, duration))
             rec.log("meta/config", rr.TextDocument(config_yaml, media_type="text/plain"), static=True)
+            rec.log("meta/key", rr.TextDocument(line_key(), media_type="text/markdown"), static=True)
             for entity, (_, _, name, colour) in SERIES.items():
                 rec.log(entity, rr.SeriesLines(names=name, colors=[rgb(colour)]), static=True)
             log_track(rec, track, extent)
