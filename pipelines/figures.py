@@ -108,6 +108,25 @@ def _failures(ax, pos, g, colour):
         note.set_in_layout(False)  # the notes never squeeze the axes' labels out of the figure
 
 
+def _apart(ax) -> None:
+    """The level notes of ``ax`` (:func:`_failures`) moved down, each in turn, until it overlaps
+    none before it: two cells' notes at one height in the same half read into each other."""
+    from matplotlib.text import Annotation
+
+    fig = ax.figure
+    renderer = fig.canvas.get_renderer()
+    placed = []
+    for note in [t for t in ax.texts if isinstance(t, Annotation) and t.get_rotation() == 0]:
+        for _ in range(len(placed)):
+            box = note.get_window_extent(renderer)
+            hit = next((p for p in placed if box.overlaps(p)), None)
+            if hit is None:
+                break
+            dx, dy = note.xyann  # [points]: below the note it hit, a point apart
+            note.xyann = (dx, dy - (box.y1 - hit.y0) * 72.0 / fig.dpi - 1.0)
+        placed.append(note.get_window_extent(renderer))
+
+
 def _mostly_lost(g) -> np.ndarray:
     """Cells whose mean stands on fewer than half of their replicates (the others diverged or never
     reached a value): drawn as a hollow point, out of the line, since the survivors' mean is not
@@ -212,7 +231,9 @@ def figures(sweep_dir) -> list[Path]:
             if ax.get_legend_handles_labels()[0] and x != "controller":
                 ax.legend(loc="best")
             suffix = "".join(f"__{k}-{v}" for k, v in panel.items())
-            written += save(fig, out / f"{metric}{suffix}.png")
+            fig.tight_layout()
+            _apart(ax)  # where the layout has put the notes
+            written += save(fig, out / f"{metric}{suffix}.png", tight=False)
     return written + tradeoff(rep[rep.status != "diverged"], swept, x, names, out)
 
 

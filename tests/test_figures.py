@@ -65,3 +65,22 @@ def test_a_metric_every_cell_of_which_stands_on_few_replicates_gets_no_figure(tm
     figures.figures(d)
     assert "s_conv_time_s: most replicates failed or never reached it" in capsys.readouterr().out
     assert not (d / "figures" / "s_conv_time_s.png").exists()
+
+
+def test_failure_notes_at_one_height_are_moved_apart():
+    """Two cells' notes that would overlap (Hs 5 and 6 m, both mostly unsettled, both reading
+    leftwards from points at nearly one height) end up one under the other, neither moved when
+    they do not touch."""
+    from pipelines.common import figure
+
+    fig, ax = figure(3.5, 2.8)
+    ax.plot([1, 5, 6], [0, 718, 728])
+    g = pd.DataFrame({"mean": [0.0, 718.0, 728.0], "n": [16, 9, 7], "n_diverged": 0, "n_undefined": [0, 7, 9]})
+    figures._failures(ax, np.array([1.0, 5.0, 6.0]), g, "C0")
+    fig.tight_layout()
+    before = [t.xyann for t in ax.texts]
+    figures._apart(ax)
+    r = fig.canvas.get_renderer()
+    boxes = [t.get_window_extent(r) for t in ax.texts]
+    assert len(boxes) == 2 and not boxes[0].overlaps(boxes[1])
+    assert ax.texts[0].xyann == before[0] and ax.texts[1].xyann[1] < before[1][1]  # the second moved down
