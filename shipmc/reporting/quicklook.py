@@ -10,8 +10,9 @@ the metrics do not score shaded grey (``metrics.run_in``):
   east stretched so that a few metres off the track show;
 - its cross-track error over the ensemble's 5-95 % band and median; a replicate that diverged is
   marked with a red x where it did, and counted in the panel's title;
-- its heading: the true low-frequency heading, the compass (``psi_meas``, with the WF yaw and the
-  sensor's error), the autopilot's filtered heading (``psi_hat``) and the desired one;
+- its heading: the true heading (on the physical sea with its wave-frequency yaw, docs/model.md), the
+  compass (``psi_meas``: that plus the sensor's error), the autopilot's filtered heading
+  (``psi_hat``) and the desired one;
 - its rudder angle and the command clipped to the gear's limit, over the ensemble's band.
 
 ``pipelines.plot`` draws the same panels (:func:`panels`) from a full-rate rerun of one replicate.
@@ -100,7 +101,7 @@ def panels(axes, cfg, a: dict, track) -> None:
     xte.plot(a["t"], a["dy"], color="C0", label="cross-track error")
     xte.set(xlabel="t [s]", ylabel="cross-track error [m]")
     for name, style, lab in (  # the compass over the true heading: its WF yaw and error show
-        ("psi", dict(color="C0", lw=1.4), "true (low-frequency)"),
+        ("psi", dict(color="C0", lw=1.4), "true"),  # on the physical sea with its wave-frequency yaw
         ("psi_meas", dict(color="0.35", lw=0.4), "compass"),
         ("psi_hat", dict(color="C1", lw=0.8), "filtered"),
         ("psi_d", dict(color="k", ls="--", lw=0.8), "desired"),
