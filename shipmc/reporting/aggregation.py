@@ -383,9 +383,9 @@ def aggregate(sweep_dir) -> dict:
             (tdir / f"{stale}.{ext}").unlink(missing_ok=True)
     for name, (numeric, t) in paper.items():
         write_csv(numeric, tdir / f"{name}.csv")
-        caption = tables.caption(name, rep, CONFIDENCE, marked=not paired.empty)
-        (tdir / f"{name}.tex").write_text(typeset.to_latex(t, caption, f"tab:{name}"))
-        (tdir / f"{name}.md").write_text(typeset.to_markdown(t, caption))
+        caption, notes = tables.caption(name, rep, CONFIDENCE, marked=not paired.empty)
+        (tdir / f"{name}.tex").write_text(typeset.to_latex(t, caption, f"tab:{name}", notes))
+        (tdir / f"{name}.md").write_text(typeset.to_markdown(t, caption, notes))
     if not paired.empty:
         write_csv(paired, sweep_dir / files.PAIRED)
     if "controller" in rep:  # names, colours and order of the controllers, for the figures

@@ -246,10 +246,11 @@ def controller_names(keys, targets=None) -> pd.DataFrame:
     )
 
 
-def caption(name: str, rep: pd.DataFrame, confidence: float, marked: bool = False) -> str:
-    """Table ``name``'s caption in words, for the replicates ``rep`` (``aggregation.collect``'s, with
-    its attrs): what it shows, how failures count, what a 0 or a dash means, the marks (``marked``:
-    the table has those of :func:`significance`) and the setting."""
+def caption(name: str, rep: pd.DataFrame, confidence: float, marked: bool = False) -> tuple[str, str]:
+    """Table ``name``'s caption in words and its notes, for the replicates ``rep``
+    (``aggregation.collect``'s, with its attrs): the caption, two sentences, what it shows and the
+    setting; the notes, under the table, how failures count, what a 0 or a dash means and the marks
+    (``marked``: the table has those of :func:`significance`)."""
     swept = rep.attrs["swept"]
     what = "Controllers compared" if name == "comparison" else TABLE_METRICS.get(name)
     if name.startswith(PER_CONTROLLER):  # one controller's headline metrics (the paper's Table 1)
@@ -287,4 +288,5 @@ def caption(name: str, rep: pd.DataFrame, confidence: float, marked: bool = Fals
         or str(target or "").rsplit(".", 1)[-1]
     )
     setting = setting_in_words(rep.attrs["config"], swept, labels.label(key, target))
-    return f"{what}: mean [{confidence:.0%} CI] over the replicates that did not diverge ({notes}); {setting}"
+    what = f"{what}: mean [{confidence:.0%} CI] over the replicates that did not diverge."
+    return f"{what} {setting[:1].upper()}{setting[1:]}.", f"Notes: {notes}."

@@ -142,7 +142,7 @@ def layout(t: pd.DataFrame) -> tuple[str, bool, list[list]]:
     return "table*", True, _chunks(t, True)
 
 
-def to_latex(t: pd.DataFrame, caption: str, label: str) -> str:
+def to_latex(t: pd.DataFrame, caption: str, label: str, notes: str = "") -> str:
     """``t`` (row labels in its index, one string per cell) as a booktabs table that fits a column
     or the page: on one line a cell where that fits, else the CI under the mean, else the columns
     split over several tabulars (:func:`layout`)."""
@@ -169,13 +169,15 @@ def to_latex(t: pd.DataFrame, caption: str, label: str) -> str:
             rf"\caption{{{esc(caption)}}}",
             rf"\label{{{label}}}",
             "\n\\medskip\n".join(parts),
+            *([rf"\par\smallskip{{\scriptsize\raggedright {esc(notes)}\par}}"] if notes else []),
             rf"\end{{{env}}}",
             "",
         ]
     )
 
 
-def to_markdown(t: pd.DataFrame, caption: str) -> str:
-    """``t`` as a Markdown table under its caption, the row labels' names in the header row."""
+def to_markdown(t: pd.DataFrame, caption: str, notes: str = "") -> str:
+    """``t`` as a Markdown table under its caption, the row labels' names in the header row, its
+    notes under it."""
     flat = t.reset_index()
-    return f"**{caption}**\n\n" + flat.to_markdown(index=False) + "\n"
+    return f"**{caption}**\n\n" + flat.to_markdown(index=False) + "\n" + (f"\n{notes}\n" if notes else "")
