@@ -72,6 +72,14 @@ def _colour(key, i, names=None) -> str:
 DECADE = 10.0
 
 
+def plain_log_ticks(axis) -> None:
+    """A log axis ticked at 1, 2, 5 x 10^k and labelled as plain numbers (2, 5, 10, not 2 x 10^0):
+    the default minor labels overlapped on a short range."""
+    axis.set_major_locator(LogLocator(subs=(1.0, 2.0, 5.0)))
+    axis.set_major_formatter(FormatStrFormatter("%g"))
+    axis.set_minor_formatter(NullFormatter())
+
+
 def _log_axis(s) -> bool:
     v = s[["mean", "ci_lo", "ci_hi"]].to_numpy(float)
     v = v[np.isfinite(v)]
@@ -144,6 +152,7 @@ def _plot(ax, s, x, hue, style, names=None):
     width = 0.6 / max(1, len(hues) * len(styles))  # dodge of the categorical points, so none hide
     if _log_axis(s):
         ax.set_yscale("log")
+        plain_log_ticks(ax.yaxis)
     for (i, h), (j, st) in itertools.product(enumerate(hues), enumerate(styles)):
         keep = np.ones(len(s), bool)
         for k, v in ((hue, h), (style, st)):
@@ -255,10 +264,7 @@ def tradeoff(ok: pd.DataFrame, swept, x, names, out: Path) -> list[Path]:
         label = _label(key, v, names) if key else None
         ax.scatter(g.xte_rms_m, g.rudder_travel_deg, s=6, alpha=0.7, color=c, label=label)
     ax.set(xscale="log", xlabel="cross-track RMS [m] (one point per replicate)", ylabel="rudder travel [deg]")
-    # labelled at 1, 2 and 5 of each decade, plainly: the default minor labels overlapped on a short range
-    ax.xaxis.set_major_locator(LogLocator(subs=(1.0, 2.0, 5.0)))
-    ax.xaxis.set_major_formatter(FormatStrFormatter("%g"))
-    ax.xaxis.set_minor_formatter(NullFormatter())
+    plain_log_ticks(ax.xaxis)
     if key is not None:
         ax.legend(loc="best", fontsize="x-small", markerscale=2)
     return save(fig, out / "tradeoff.png")

@@ -84,3 +84,27 @@ def test_failure_notes_at_one_height_are_moved_apart():
     boxes = [t.get_window_extent(r) for t in ax.texts]
     assert len(boxes) == 2 and not boxes[0].overlaps(boxes[1])
     assert ax.texts[0].xyann == before[0] and ax.texts[1].xyann[1] < before[1][1]  # the second moved down
+
+
+def test_a_log_axis_is_labelled_in_plain_numbers():
+    """A metric spanning more than a decade gets a log axis labelled 2, 5, 10, not 2 x 10^0."""
+    from pipelines.common import figure
+
+    s = pd.DataFrame(
+        {
+            "waves.Hs": [1.0, 3.0, 6.0],
+            "metric": "xte_rms_m",
+            "mean": [1.8, 4.6, 14.0],
+            "ci_lo": [1.5, 4.3, 12.2],
+            "ci_hi": [2.2, 5.0, 15.8],
+            "n": 16,
+            "n_diverged": 0,
+            "n_undefined": 0,
+        }
+    )
+    fig, ax = figure(3.5, 2.8)
+    figures._plot(ax, s, "waves.Hs", None, None)
+    fig.canvas.draw()
+    assert ax.get_yscale() == "log"
+    shown = [t.get_text() for t in ax.get_yticklabels() if t.get_text()]
+    assert {"2", "5", "10"} <= set(shown) and not any("times" in x or "^" in x for x in shown), shown
