@@ -98,10 +98,11 @@ def main(argv=None) -> int:
     p.add_argument("--every", type=int, default=10, help="keep every n-th sample in the ensemble")
     args = p.parse_args(argv)
     f = args.run_dir / files.CONFIG
-    if not f.exists():
-        print(f"error: {f} does not exist: not a job folder", file=sys.stderr)
+    try:
+        cfg = files.read_config(args.run_dir)
+    except ConfigError as e:
+        print(f"error: {e}", file=sys.stderr)
         return 2
-    cfg = OmegaConf.load(f)
     for name, value, top in (
         ("--replicate", args.replicate, cfg.mc.runs - 1),
         ("--ensemble", args.ensemble, cfg.mc.runs),

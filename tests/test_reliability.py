@@ -729,6 +729,54 @@ def test_a_folder_without_manifests_is_read_only_where_whole(tmp_path, damage):
 
 
 @pytest.mark.slow
+@pytest.mark.parametrize("text", ["controller: {_target_: [", "- a list, not settings"])
+def test_a_job_whose_config_no_longer_reads_is_damaged_not_a_traceback(tmp_path, text):
+    """An edited or truncated config.yaml: the sweep's aggregate leaves the job out as damaged (its
+    manifest no longer holds), and pipelines.plot refuses the folder in one line naming the file."""
+    from shipmc.reporting import aggregation
+
+    out = tmp_path / "sweep"
+    assert _sweep(out, "mc.runs=3").returncode == 0
+    job = next(out.glob("1_*"))
+    (job / "config.yaml").write_text(text)
+    rep = aggregation.collect(out)
+    assert rep.attrs["damaged"] == [job.name] and set(rep.job) == {0} and len(rep) == 3
+    p = subprocess.run(
+        [sys.executable, "-m", "pipelines.plot", str(job)], cwd=ROOT, capture_output=True, text=True, timeout=120
+    )
+    assert p.returncode == 2 and p.stderr.count("\n") == 1 and "Traceback" not in p.stderr, p.stderr
+    assert (
+        p.stderr.startswith(f"error: {job / 'config.yaml'}: not a")
+        and "allowed: the config.yaml a job wrote" in p.stderr
+    )
+
+
+def test_a_config_file_that_does_not_read_is_one_config_error_naming_it(tmp_path):
+    from shipmc.storage import files
+
+    for text, why in (("a: [", "not a readable config"), ("- a\n- b\n", "not a config"), ("\xff\xfe", "not a")):
+        (tmp_path / "config.yaml").write_bytes(text.encode("latin-1"))
+        for read in (lambda: files.read_config(tmp_path), lambda: files.config_dict(tmp_path / "config.yaml")):
+            with pytest.raises(ConfigError, match=re.escape(f"{tmp_path / 'config.yaml'}: {why}")) as e:
+                read()
+            assert "\n" not in str(e.value)
+    with pytest.raises(ConfigError, match="does not exist: not a job folder"):
+        files.read_config(tmp_path / "nowhere")
+
+
+def test_paired_comparisons_of_an_older_sweep_skip_the_metrics_it_lacks():
+    from shipmc.reporting import aggregation
+
+    rows = [
+        {"controller": c, "replicate": i, "status": "ok", "xte_rms_m": 5.0 + i + (c == "b"), "rudder_travel_deg": 300.0}
+        for c in "ab"
+        for i in range(8)
+    ]
+    p = aggregation.paired_comparisons(pd.DataFrame(rows), ["controller"])  # no xte_random_m: written before it
+    assert set(p.metric) == {"xte_rms_m", "rudder_travel_deg"}
+
+
+@pytest.mark.slow
 def test_without_hydra_subdirs_the_cells_stay_apart(tmp_path):
     out = tmp_path / "sweep"
     assert _sweep(out, "mc.runs=2", "hydra.output_subdir=null").returncode == 0

@@ -15,7 +15,6 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
-import yaml
 from omegaconf import OmegaConf
 
 from shipmc.base import labels
@@ -130,7 +129,9 @@ def collect(sweep_dir) -> pd.DataFrame:
     for job in jobs:
         if not legacy and manifest.state(job) != "finished":
             damaged.append(job.name)
-            log.warning("%s: damaged (metrics.csv does not match its manifest, or has none): left out", job)
+            log.warning(
+                "%s: damaged (metrics.csv or config.yaml does not match its manifest, or it has none): left out", job
+            )
             continue
         df = files.read_metrics(job)
         if legacy and (why := _not_whole(job, df)):
@@ -195,7 +196,7 @@ def job_number(folder: str):
 
 def _load_config(path: Path) -> dict:
     """A job's resolved config.yaml as a dict ({} for a folder written without one)."""
-    return (yaml.safe_load(path.read_text()) or {}) if path.exists() else {}
+    return files.config_dict(path) if path.exists() else {}
 
 
 #: a replicate's status in metrics.csv (``shipmc.simulation.monitor``)
@@ -212,7 +213,7 @@ def _not_whole(job: Path, df: pd.DataFrame) -> str:
     if not df["status"].isin(STATUSES).all():
         return f"row {int((~df['status'].isin(STATUSES)).to_numpy().argmax()) + 1} has no known status"
     cfg = next((f for f in (job / files.CONFIG, job / ".hydra" / files.CONFIG) if f.exists()), None)
-    runs = OmegaConf.load(cfg).mc.runs if cfg is not None else len(df)
+    runs = (files.config_dict(cfg).get("mc") or {}).get("runs", len(df)) if cfg is not None else len(df)
     if sorted(df["replicate"].tolist()) != list(range(runs)):
         return f"{len(df)} rows for the {runs} replicates of mc.runs"
     return ""
@@ -330,7 +331,7 @@ def paired_comparisons(rep: pd.DataFrame, swept, label: str = "controller") -> p
         for i, a in enumerate(names):
             for b in names[i + 1 :]:
                 A, B = g[g[label] == a], g[g[label] == b]
-                for metric in PAIRED_METRICS:
+                for metric in (m for m in PAIRED_METRICS if m in g):  # a sweep of an older version has fewer
                     d = paired_differences(A, B, metric)
                     lo, hi = bootstrap_ci(d)
                     p = wilcoxon(d).pvalue if d.size >= 6 and np.any(d != 0) else np.nan

@@ -32,7 +32,10 @@ import os
 from pathlib import Path
 
 import pandas as pd
+import yaml
 from omegaconf import DictConfig, OmegaConf
+
+from shipmc.base.errors import ConfigError
 
 METRICS = "metrics.csv"
 SUMMARY = "summary.csv"
@@ -97,8 +100,31 @@ def read_metrics(job: Path) -> pd.DataFrame:
     return pd.read_csv(Path(job) / METRICS)
 
 
+def _config(path: Path, load):
+    """``load(path)``, a job's config, or one ConfigError naming the file: missing, not YAML, not a
+    mapping (a results folder is input: it is checked where it enters, as the command line is)."""
+    try:
+        out = load(path)
+    except FileNotFoundError:
+        raise ConfigError(f"{path} does not exist: not a job folder") from None
+    except (yaml.YAMLError, UnicodeDecodeError, ValueError) as e:
+        first = (str(e).strip().splitlines() or [type(e).__name__])[0]
+        raise ConfigError(f"{path}: not a readable config ({first}); allowed: the config.yaml a job wrote") from None
+    if not isinstance(out, dict | DictConfig):
+        raise ConfigError(
+            f"{path}: not a config (no mapping of settings at its top); allowed: the config.yaml a job wrote"
+        )
+    return out
+
+
 def read_config(job: Path) -> DictConfig:
-    return OmegaConf.load(Path(job) / CONFIG)
+    """A job folder's config.yaml (:func:`_config`'s checks)."""
+    return _config(Path(job) / CONFIG, OmegaConf.load)
+
+
+def config_dict(path: Path) -> dict:
+    """A config file as plain data (an empty file: {}; :func:`_config`'s checks)."""
+    return _config(Path(path), lambda p: yaml.safe_load(p.read_text()) or {})
 
 
 def write_atomic(path: Path, write) -> None:

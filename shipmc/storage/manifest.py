@@ -36,7 +36,8 @@ import re
 from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 
-from omegaconf import OmegaConf
+import yaml
+from omegaconf import DictConfig, OmegaConf
 
 from shipmc.base.errors import ConfigError
 from shipmc.storage.files import CONFIG, LOCK, MANIFEST, METRICS, recordings, write_atomic
@@ -90,8 +91,8 @@ def read(job_dir: Path) -> dict | None:
         if not all((job_dir / name).is_file() for name in m.get("recordings", [])):
             return None  # a recording the job wrote is gone: resume writes it again
         return m
-    except (OSError, ValueError, KeyError):
-        return None
+    except (OSError, ValueError, KeyError, yaml.YAMLError, ConfigError):
+        return None  # an unreadable manifest or config (edited, truncated) holds nothing
 
 
 def _rows(csv: Path) -> int:
@@ -118,6 +119,8 @@ def config_sha256(config_text: str) -> str:
     """SHA-256 of the config without the :data:`PERFORMANCE_ONLY` settings, and of the content of
     every data file it names (a route CSV, a plug-in's table): an edited file is another config."""
     c = OmegaConf.create(config_text)
+    if not isinstance(c, DictConfig):
+        raise ConfigError("a config is a mapping of settings")
     for group, key in PERFORMANCE_ONLY:
         if key in c.get(group, {}):
             del c[group][key]
