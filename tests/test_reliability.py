@@ -562,6 +562,38 @@ def test_a_disk_that_fills_mid_job_is_one_error_line_without_the_recorders_own(t
 
 
 @pytest.mark.slow
+def test_a_sweep_folder_that_stops_taking_files_ends_in_one_line_per_lost_job(tmp_path):
+    """The sweep's folder stops taking new entries once its first job has finished (chattr +i,
+    as a disk remounted read-only: jobs cannot make their folders): each lost job says so in one
+    line, the sweep's last line says what is kept and that missing.csv and the tables could not be
+    written, exit 3, no traceback (Hydra's own mkdir, the launcher's list, the sweep's lock)."""
+    out = tmp_path / "sweep"
+    out.mkdir()
+    if subprocess.run(["chattr", "+i", str(out)], capture_output=True).returncode:
+        pytest.skip("chattr +i needs root on a file system that has it (ext4)")
+    subprocess.run(["chattr", "-i", str(out)], check=True)
+    args = ["-m", "waves.Hs=1,2,3,4", "mc.runs=2", "sim.duration=60", "hydra.launcher.n_jobs=1"]
+    job = subprocess.Popen(
+        [sys.executable, "-m", "shipmc", *args, f"hydra.sweep.dir={out}"],
+        cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+    )  # fmt: skip
+    deadline = time.time() + 120
+    while not list(out.glob("0_*/manifest.json")) and time.time() < deadline:
+        time.sleep(0.05)
+    subprocess.run(["chattr", "+i", str(out)], check=True)
+    try:
+        _, err = job.communicate(timeout=300)
+    finally:
+        subprocess.run(["chattr", "-i", str(out)], check=True)
+    lines = [x for x in err.splitlines() if "% simulated" not in x]
+    lost = [x for x in lines if "cannot write the job's folder" in x]
+    assert job.returncode == 3 and "Traceback" not in err, err
+    assert 2 <= len(lost) <= 3 and all(x.startswith(f"error: {out}/") for x in lost), err
+    assert lines[-1].startswith(f"error: {len(lost)} of 4 jobs ended without results")
+    assert "missing.csv could not be written" in lines[-1] and "finish with: python -m pipelines.aggregate" in lines[-1]
+
+
+@pytest.mark.slow
 def test_a_job_that_would_not_fit_in_memory_is_refused_before_simulating(monkeypatch):
     from shipmc.running import app
 

@@ -19,6 +19,7 @@ also stops the jobs running beside it.  Here, instead:
 
 from __future__ import annotations
 
+import contextlib
 import logging
 import os
 import sys
@@ -46,13 +47,21 @@ def _job(i, idx, overrides, hydra_context, config, task_function, singleton_stat
     """One job in a worker: marked as running while it runs; a job that exits (its one line said
     why) returns its exit code instead of ending the sweep."""
     mark = Path(marks) / str(idx)
-    mark.write_text(f"pid {os.getpid()}\n")
     try:
+        mark.write_text(f"pid {os.getpid()}\n")
         return i, execute_job(idx, overrides, hydra_context, config, task_function, singleton_state), 0
     except SystemExit as e:
         return i, None, e.code if isinstance(e.code, int) else 1
+    except OSError as e:  # Hydra's own folder and files, before the job: a disk gone read-only or full
+        where = e.filename or marks.parent
+        print(
+            f"error: {where}: cannot write the job's folder ({e.strerror or e}); finished jobs are kept",
+            file=sys.stderr,
+        )
+        return i, None, 1
     finally:
-        mark.unlink(missing_ok=True)
+        with contextlib.suppress(OSError):
+            mark.unlink(missing_ok=True)
 
 
 class LocalLauncher(JoblibLauncher):
@@ -95,7 +104,8 @@ class LocalLauncher(JoblibLauncher):
                 for i in dead:
                     (marks / str(initial_job_idx + i)).unlink()
                     missing.append(_missing(initial_job_idx + i, "KILLED", KILLED, todo.pop(i)))
-        marks.rmdir()
+        with contextlib.suppress(OSError):  # a folder gone read-only keeps it; it marks nothing now
+            marks.rmdir()
         report_missing(sweep_dir, sorted(missing, key=lambda m: m["job"]), len(job_overrides))
         return [results[i] for i in sorted(results)]
 
@@ -112,17 +122,27 @@ def report_missing(sweep_dir: Path, missing: list[dict], n: int) -> None:
     if not missing:
         path.unlink(missing_ok=True)
         return
-    files.write_csv(pd.DataFrame(missing), path)
+    try:
+        files.write_csv(pd.DataFrame(missing), path)
+        listed = "missing.csv lists the others"
+    except OSError as e:  # the sweep's folder can no longer be written: the line says what it holds
+        listed = f"missing.csv could not be written ({e.strerror or e})"
     for m in missing:
         log.error("job #%d ended %s (%s) without results", m["job"], m["state"], m["reason"])
     finished = n - len(missing)
-    if finished:
-        aggregation.aggregate(sweep_dir)
-    which = ", ".join(f"#{m['job']} {m['state']}" for m in missing)
     kept = f"{finished} finished jobs aggregated into {sweep_dir}" if finished else f"none finished in {sweep_dir}"
+    if finished:
+        try:
+            aggregation.aggregate(sweep_dir)
+        except OSError as e:
+            kept = (
+                f"{finished} finished jobs kept in {sweep_dir}, their tables not written ({e.strerror or e}; "
+                f"finish with: python -m pipelines.aggregate {sweep_dir})"
+            )
+    which = ", ".join(f"#{m['job']} {m['state']}" for m in missing)
     print(
-        f"error: {len(missing)} of {n} jobs ended without results ({which}); {kept}; missing.csv lists the "
-        "others; rerun with resume=true to run only them",
+        f"error: {len(missing)} of {n} jobs ended without results ({which}); {kept}; {listed}; rerun with "
+        "resume=true to run only them",
         file=sys.stderr,
     )
     raise SystemExit(3)

@@ -201,7 +201,8 @@ def lock(folder: Path, instead: str = "another hydra.run.dir / hydra.sweep.dir")
         yield
     finally:
         _HELD.remove(f)
-        path.unlink(missing_ok=True)
+        with contextlib.suppress(OSError):  # a folder gone read-only keeps the file; the lock ends with f
+            path.unlink(missing_ok=True)
         f.close()
 
 
