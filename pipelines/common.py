@@ -33,6 +33,7 @@ matplotlib.rcParams.update(
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
+from matplotlib.ticker import FormatStrFormatter, LogLocator, NullFormatter  # noqa: E402
 
 import shipmc  # noqa: E402
 from shipmc.assembly.progress import eta  # noqa: E402
@@ -86,9 +87,17 @@ def save(fig, path, tight: bool = True):
     if tight:
         fig.tight_layout()
     fig.savefig(path.with_suffix(".png"), dpi=300)
-    fig.savefig(path.with_suffix(".pdf"))
+    fig.savefig(path.with_suffix(".pdf"), metadata={"CreationDate": None})  # the same figure, the same file
     plt.close(fig)
     return [path.with_suffix(".png"), path.with_suffix(".pdf")]
+
+
+def plain_log_ticks(axis) -> None:
+    """A log axis ticked at 1, 2, 5 x 10^k and labelled as plain numbers (2, 5, 10, not 2 x 10^0):
+    the default minor labels overlapped on a short range."""
+    axis.set_major_locator(LogLocator(subs=(1.0, 2.0, 5.0)))
+    axis.set_major_formatter(FormatStrFormatter("%g"))
+    axis.set_minor_formatter(NullFormatter())
 
 
 def deg(a):

@@ -169,6 +169,10 @@ def hs_figure(table: pd.DataFrame, path: Path) -> None:
                 label=LABELS.get(name, name),
             )
         ax.set(xlabel="Hs [m]", ylabel={"failure_rate": "failure rate [-]"}.get(m, metric_label(m)))
+    if not t.n_diverged.any():  # every bar is then an upper bound, not a failure: said on the panel
+        n = int(t.n.min()) if (t.n == t.n.min()).all() else None
+        of = f"0/{n}" if n else "none"
+        axes[2].set_title(f"{of} failed in every cell\nbars: Wilson 95 % upper bounds", fontsize=6.5)
     handles, labels_ = axes[0].get_legend_handles_labels()
     fig.legend(handles, labels_, loc="upper center", ncol=len(names), frameon=False)
     fig.suptitle(f"waves at {DEFAULT_CHI:g} deg; 95 % CI", y=0.0, va="bottom", fontsize=7)
@@ -234,6 +238,11 @@ def main(argv=None) -> None:
         default=None,
         help="another comparison's folder (e.g. results/compare): the rankings side by side in the finding",
     )
+    ap.add_argument(
+        "--from-csv",
+        action="store_true",
+        help="the report of a finished comparison in --out again (table, figures, finding), nothing re-run",
+    )
     ap.add_argument("overrides", nargs="*", help="shipmc overrides applied to every run")
     args = ap.parse_args(argv)
     if args.beside is not None and not (args.beside / files.PAIRED).is_file():
@@ -264,15 +273,20 @@ def main(argv=None) -> None:
         refuse(f"--add: {', '.join(same)} is a baseline here; allowed: controllers other than {', '.join(ctrls)}")
     choose = {c: args.tuning for c in ctrls} | mine
     ctrls = [*ctrls, *(c for c in mine if c not in ctrls)]
-    cs = cells(args.quick, geometry_of(args.geometry), build.norrbin_truth(cfg_of(*extra).ship))
-    jobs = [(c, name, over, args.runs, extra, choose[c]) for name, (_, _, over) in cs.items() for c in ctrls]
-    print(f"comparing {len(ctrls)} tuned controllers in {len(cs)} cells, {args.runs} replicates each", flush=True)
-    rep = run_cells(run_cell, jobs)
-    args.out.mkdir(parents=True, exist_ok=True)
-    table = cell_table(rep, ["cell", "controller"], METRICS)
-    table.to_csv(args.out / "cells.csv", index=False)
-    paired = aggregation.paired_comparisons(rep, ["cell", "controller"])
-    paired.to_csv(args.out / files.PAIRED, index=False)
+    if args.from_csv:  # its cells and pairs as the comparison wrote them: only the report is redone
+        if need := [f for f in ("cells.csv", files.PAIRED) if not (args.out / f).is_file()]:
+            refuse(f"--from-csv: {args.out} has no {', '.join(need)}; allowed: the folder of a finished comparison")
+        table, paired = pd.read_csv(args.out / "cells.csv"), pd.read_csv(args.out / files.PAIRED)
+    else:
+        cs = cells(args.quick, geometry_of(args.geometry), build.norrbin_truth(cfg_of(*extra).ship))
+        jobs = [(c, name, over, args.runs, extra, choose[c]) for name, (_, _, over) in cs.items() for c in ctrls]
+        print(f"comparing {len(ctrls)} tuned controllers in {len(cs)} cells, {args.runs} replicates each", flush=True)
+        rep = run_cells(run_cell, jobs)
+        args.out.mkdir(parents=True, exist_ok=True)
+        table = cell_table(rep, ["cell", "controller"], METRICS)
+        table.to_csv(args.out / "cells.csv", index=False)
+        paired = aggregation.paired_comparisons(rep, ["cell", "controller"])
+        paired.to_csv(args.out / files.PAIRED, index=False)
     (args.out / "table.md").write_text(table_md(table, paired))
     fronts = pd.concat(
         [pd.read_csv(f) for f in [args.fronts, *(d / "fronts.csv" for d in args.add)]], ignore_index=True

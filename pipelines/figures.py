@@ -26,10 +26,9 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 from matplotlib import colormaps
-from matplotlib.ticker import FormatStrFormatter, LogLocator, NullFormatter
 
 from pipelines.args import ArgumentParser
-from pipelines.common import COLUMN, LABELS, figure, save
+from pipelines.common import COLUMN, LABELS, figure, plain_log_ticks, save
 from shipmc.base import labels
 from shipmc.reporting import aggregation
 from shipmc.storage import files
@@ -70,14 +69,6 @@ def _colour(key, i, names=None) -> str:
 
 #: values spanning more than this ratio go on a log axis
 DECADE = 10.0
-
-
-def plain_log_ticks(axis) -> None:
-    """A log axis ticked at 1, 2, 5 x 10^k and labelled as plain numbers (2, 5, 10, not 2 x 10^0):
-    the default minor labels overlapped on a short range."""
-    axis.set_major_locator(LogLocator(subs=(1.0, 2.0, 5.0)))
-    axis.set_major_formatter(FormatStrFormatter("%g"))
-    axis.set_minor_formatter(NullFormatter())
 
 
 def _log_axis(s) -> bool:

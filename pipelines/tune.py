@@ -54,7 +54,7 @@ import pandas as pd
 from omegaconf import OmegaConf
 
 from pipelines.args import ArgumentParser
-from pipelines.common import COLOURS, CORES, LABELS, PAGE, figure, save
+from pipelines.common import COLOURS, CORES, LABELS, PAGE, figure, plain_log_ticks, save
 from shipmc.assembly import build
 from shipmc.assembly.progress import eta
 from shipmc.base import labels
@@ -405,15 +405,19 @@ def figure_fronts(
             ax.axvline(budget, color="0.4", ls="--", lw=0.8, label=f"budget {budget:g} deg")
         ax.set(xlabel=f"rudder travel [deg per {scored:.0f} s run]", ylabel="cross-track RMS [m]")
     axes[0].set_yscale("log")
+    plain_log_ticks(axes[0].yaxis)
     if len(stars):  # the zoom: around the stars, every front point there
         x0, x1 = 0.6 * stars.rudder_travel_deg.min(), 1.3 * max(stars.rudder_travel_deg.max(), budget or 0)
         near = ok[ok.rudder_travel_deg.between(x0, x1)]
         y0 = min(near.xte_rms_m_ci_lo.min(), stars.xte_rms_m.min()) if len(near) else stars.xte_rms_m.min()
         axes[1].set(xlim=(x0, x1), ylim=(0.95 * y0, 2.0 * y0), title="near the tuned points")
     axes[0].set_title("whole fronts")
-    axes[0].legend(ncol=2)
+    # the legend above the panels: inside, it hid the fronts' low-travel end (50-250 m at 50-150 deg)
+    handles, names = axes[0].get_legend_handles_labels()
+    fig.legend(handles, names, loc="upper center", ncol=len(names), frameon=False, bbox_to_anchor=(0.5, 0.94))
     fig.suptitle(title, fontsize=8)
-    save(fig, path)
+    fig.tight_layout(rect=(0, 0, 1, 0.86))
+    save(fig, path, tight=False)
 
 
 def command(args) -> str:

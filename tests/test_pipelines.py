@@ -214,6 +214,11 @@ def test_compare_pipeline(tmp_path):
     assert "Does the paper's ESO-BFTSM beat the others" in text and "against PID" in text
     for f in ("table.md", "fig_fronts.png", "fig_vs_hs.png"):
         assert (tmp_path / f).exists()
+    # the report again from its CSVs, nothing re-run: the same tables, finding and figures
+    before = {f: (tmp_path / f).read_bytes() for f in ("table.md", "finding.md", "fig_vs_hs.png", "fig_vs_hs.pdf")}
+    (tmp_path / "fig_vs_hs.png").unlink()
+    run("pipelines.compare", "--quick", "--from-csv", "--out", str(tmp_path))
+    assert {f: (tmp_path / f).read_bytes() for f in before} == before
 
 
 def test_compare_pipeline_runs_the_tuning_it_is_given(tmp_path):
