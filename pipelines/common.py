@@ -100,6 +100,15 @@ def plain_log_ticks(axis) -> None:
     axis.set_minor_formatter(NullFormatter())
 
 
+def no_failures_said(ax, cells: pd.DataFrame, marks: str = "bars") -> None:
+    """A failure-rate panel's title where no cell of ``cells`` (``n``, ``n_diverged``) had a failure:
+    every interval drawn is then an upper bound (Wilson 95 %), not a failure, and the title says so."""
+    if cells.n_diverged.any():
+        return
+    of = f"0/{int(cells.n.iloc[0])}" if cells.n.nunique() == 1 else "none"
+    ax.set_title(f"{of} failed in every cell\n{marks}: Wilson 95 % upper bounds", fontsize=6.5)
+
+
 def deg(a):
     return np.rad2deg(a)
 

@@ -40,7 +40,7 @@ import pandas as pd
 
 from pipelines import finding, tune
 from pipelines.args import ArgumentParser, refuse
-from pipelines.common import COLOURS, LABELS, PAGE, cfg_of, figure, run_cells, save
+from pipelines.common import COLOURS, LABELS, PAGE, cfg_of, figure, no_failures_said, run_cells, save
 from pipelines.tune import CONTROLLERS, PRESETS, ROOT
 from shipmc.assembly import build, montecarlo
 from shipmc.reporting import aggregation, tables
@@ -169,10 +169,7 @@ def hs_figure(table: pd.DataFrame, path: Path) -> None:
                 label=LABELS.get(name, name),
             )
         ax.set(xlabel="Hs [m]", ylabel={"failure_rate": "failure rate [-]"}.get(m, metric_label(m)))
-    if not t.n_diverged.any():  # every bar is then an upper bound, not a failure: said on the panel
-        n = int(t.n.min()) if (t.n == t.n.min()).all() else None
-        of = f"0/{n}" if n else "none"
-        axes[2].set_title(f"{of} failed in every cell\nbars: Wilson 95 % upper bounds", fontsize=6.5)
+    no_failures_said(axes[2], t)
     handles, labels_ = axes[0].get_legend_handles_labels()
     fig.legend(handles, labels_, loc="upper center", ncol=len(names), frameon=False)
     fig.suptitle(f"waves at {DEFAULT_CHI:g} deg; 95 % CI", y=0.0, va="bottom", fontsize=7)

@@ -23,7 +23,18 @@ import numpy as np
 import pandas as pd
 
 from pipelines.args import ArgumentParser
-from pipelines.common import COLOURS, CORES, LABELS, PAGE, cfg_of, figure, run_cells, save
+from pipelines.common import (
+    COLOURS,
+    CORES,
+    LABELS,
+    PAGE,
+    cfg_of,
+    figure,
+    no_failures_said,
+    plain_log_ticks,
+    run_cells,
+    save,
+)
 
 # every controller with the gains pipelines.tune gave it on the default sea (the same tuning effort,
 # docs/compare.md); the hand-tuned eso_bftsm_robust and the paper's gains are not ranked here
@@ -134,6 +145,8 @@ def wear_figure(c: pd.DataFrame, x: str, xlabel: str, path: Path):
         ax.set(xlabel=xlabel, ylabel=label)
         if m == "xte_rms_m":
             ax.set_yscale("log")
+            plain_log_ticks(ax.yaxis)
+    no_failures_said(axes[2], c, "bands")
     handles, labels = axes[0].get_legend_handles_labels()
     fig.legend(
         handles,

@@ -108,3 +108,14 @@ def test_a_log_axis_is_labelled_in_plain_numbers():
     assert ax.get_yscale() == "log"
     shown = [t.get_text() for t in ax.get_yticklabels() if t.get_text()]
     assert {"2", "5", "10"} <= set(shown) and not any("times" in x or "^" in x for x in shown), shown
+
+
+def test_a_failure_panel_without_failures_says_its_bars_are_upper_bounds():
+    from pipelines.common import figure, no_failures_said
+
+    fig, ax = figure(3.5, 2.8)
+    no_failures_said(ax, pd.DataFrame({"n": [64, 64], "n_diverged": [0, 0]}))
+    assert ax.get_title().startswith("0/64 failed in every cell") and "upper bounds" in ax.get_title()
+    fig, ax = figure(3.5, 2.8)
+    no_failures_said(ax, pd.DataFrame({"n": [64, 64], "n_diverged": [0, 3]}))
+    assert ax.get_title() == ""  # a failure somewhere: the bars are intervals around it
