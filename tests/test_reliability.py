@@ -599,7 +599,8 @@ def test_a_job_that_would_not_fit_in_memory_is_refused_before_simulating(monkeyp
 
     monkeypatch.setattr(app, "available_memory", lambda: 1e9)
     cfg = shipmc.compose(["mc.runs=10000", "mc.batch=4096", "waves.n_components=1024"])
-    with pytest.raises(ConfigError, match=r"mc.batch=4096: the job needs about 2.31 GB \(2 worker\(s\)"):
+    # chunks of 2500 on 2 workers: 2 x (250 MB + 2500 x (25 kB + 1024 x 330 B)) + 3 x 8 B x 10,000 x 751 = 2.49 GB
+    with pytest.raises(ConfigError, match=r"mc.batch=4096: the job needs about 2.49 GB \(2 worker\(s\)"):
         app.check_memory(cfg, 2)
     app.check_memory(shipmc.compose(["mc.runs=10000", "mc.batch=256"]), 2)  # the same replicates in smaller chunks
 

@@ -37,6 +37,7 @@ from shipmc.base import labels
 from shipmc.base.errors import ConfigError, raise_interrupted
 from shipmc.reporting import aggregation, quicklook
 from shipmc.reporting.outputs import JobOutputs
+from shipmc.simulation.metrics import SPLIT_EVERY_S
 from shipmc.storage import files, manifest
 
 log = logging.getLogger("shipmc")
@@ -235,7 +236,10 @@ def memory_bytes(cfg: DictConfig, n_workers: int) -> float:
     parts = montecarlo.chunks(cfg.mc.runs, cfg.mc.batch, n_workers)
     batch = max(len(p) for p in parts)
     per_worker = MEM_FIXED + batch * (MEM_PER_REPLICATE + MEM_PER_COMPONENT * cfg.waves.n_components)
-    return min(n_workers, len(parts)) * per_worker
+    # the kept cross-track errors of every replicate, in the job's process until the split: the
+    # batches' arrays, their concatenation and its padded copy (montecarlo.with_xte_split)
+    kept = 3 * 8.0 * cfg.mc.runs * (cfg.sim.duration / SPLIT_EVERY_S + 1)
+    return min(n_workers, len(parts)) * per_worker + kept
 
 
 def available_memory() -> float:
