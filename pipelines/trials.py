@@ -47,7 +47,7 @@ import numpy as np
 import pandas as pd
 from omegaconf import OmegaConf
 
-from pipelines.args import ArgumentParser
+from pipelines.args import ArgumentParser, refuse
 from pipelines.common import PAGE, cfg_of, figure, save
 from shipmc.assembly.build import make_truth, windage
 from shipmc.base.errors import ConfigError
@@ -263,16 +263,15 @@ def main(argv=None) -> int:
     ap.add_argument("--jobs", type=int, default=2, help="fits at a time with --fit-mmg")
     a = ap.parse_args(argv)
     if not a.folder.is_dir():
-        ap.exit(2, f"{a.folder}: no such folder (the measured trials: ../shared/data/esso_osaka, or SHIPMC_DATA)\n")
+        refuse(f"{a.folder}: no such folder; allowed: the measured trials (../shared/data/esso_osaka, or SHIPMC_DATA)")
     if a.out.exists() and not a.out.is_dir():
-        ap.exit(2, f"--out {a.out}: a file, not a folder\n")
+        refuse(f"--out {a.out}: a file, not a folder; allowed: a folder (or a path not yet taken)")
     trials = load(a.folder)
     zigzags = [t for t in trials if t.kind == "zigzag"]
     if len(zigzags) < 2:  # each zig-zag is replayed with the model of the others
-        ap.exit(
-            2,
+        refuse(
             f"{a.folder}: {len(zigzags)} zig-zag among {len(trials)} trials; allowed: two or more, for the "
-            "leave-one-out design model\n",
+            "leave-one-out design model"
         )
     base = cfg_of(f"ship={a.ship}").ship
     ident = identify(zigzags, base.L)

@@ -512,7 +512,8 @@ def test_the_trials_pipeline_on_ordinary_folders_says_what_is_wrong(tmp_path, ca
     (tmp_path / "a_file").write_text("")
     with pytest.raises(SystemExit) as e:
         pipeline.main([str(folder), "--out", str(tmp_path / "a_file")])
-    assert e.value.code == 2 and "a file, not a folder" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert e.value.code == 2 and err.startswith("error: --out") and "a file, not a folder" in err
     # a plant that cannot be built: the tables of what ran are written, and the exit says not all did
     assert pipeline.main([str(folder), "--plants", "bogus", "--out", str(tmp_path / "out")]) == 3
     err = capsys.readouterr().err
@@ -521,7 +522,9 @@ def test_the_trials_pipeline_on_ordinary_folders_says_what_is_wrong(tmp_path, ca
     (folder / "zz_0.45.csv").unlink()  # one zig-zag: no other to design its model from
     with pytest.raises(SystemExit) as e:
         pipeline.main([str(folder), "--out", str(tmp_path / "out")])
-    assert e.value.code == 2 and "1 zig-zag among 1 trials; allowed: two or more" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    last = err.splitlines()[-1]
+    assert e.value.code == 2 and last.startswith("error: ") and "1 zig-zag among 1 trials; allowed: two or more" in last
 
 
 def test_a_long_zigzag_has_every_reversal_found_once_each():
