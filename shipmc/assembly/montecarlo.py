@@ -72,14 +72,19 @@ def run_batch(
     return df
 
 
+def stack_in_time(parts) -> np.ndarray:
+    """The chunks' (n_t, n_i) arrays side by side, (n_t, sum n_i): a chunk whose replicates all
+    diverged or finished early stopped there and has fewer instants, NaN after them."""
+    n_t = max(p.shape[0] for p in parts)
+    return np.concatenate([np.pad(p, ((0, n_t - p.shape[0]), (0, 0)), constant_values=np.nan) for p in parts], axis=1)
+
+
 def with_xte_split(frames, kept) -> pd.DataFrame:
     """The batches' metrics ``frames`` as one job, with the cross-track error's track-locked and
     random parts over all its replicates (``metrics.xte_split`` of the batches' ``kept`` errors,
     in the same order) after the steady window's columns: the same for any chunking."""
     df = pd.concat(frames, ignore_index=True)
-    # a batch whose replicates all diverged or finished early kept fewer instants: NaN after them
-    n_t = max(k.shape[0] for k in kept)
-    dy = np.concatenate([np.pad(k, ((0, n_t - k.shape[0]), (0, 0)), constant_values=np.nan) for k in kept], axis=1)
+    dy = stack_in_time(kept)
     locked, random = xte_split(dy, np.isfinite(dy), (df.status != "diverged").to_numpy())
     at = df.columns.get_loc("xte_max_steady_m") + 1
     df.insert(at, "xte_locked_m", locked)

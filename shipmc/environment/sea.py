@@ -344,7 +344,7 @@ class HullSea:
             u, last = float(propulsion.steady_speed(X)), u
             if abs(u - last) <= 1e-6 * propulsion.U:
                 break
-        return u, 0.0 - X
+        return u, 0.0 - X  # +0.0, not -0.0, in calm water
 
     def advisories(self, ship: Ship) -> list[str]:
         """A ship faster than its hydrodynamic data."""

@@ -41,6 +41,12 @@ COMPARED = {
 }
 
 
+def compared(g: str, a: dict) -> np.ndarray:
+    """Plot group ``g``'s quantity of a run's arrays ``a`` ({signal: (T,)}), in the plot's unit."""
+    sig, scale = COMPARED[g][:2]
+    return (sig(a) if callable(sig) else a[sig]) * scale
+
+
 def entity_name(key: str) -> str:
     """A compared run's key (``eso_bftsm``, ``waves.Hs=3``) as one entity-path part."""
     return re.sub(r"[^A-Za-z0-9_]+", "_", key).strip("_") or "run"
@@ -120,8 +126,8 @@ def write_comparison(
     centre = next((i for i, r in enumerate(runs) if r["row"]["status"] != "diverged"), 0)
     rid = hashlib.sha1(f"{path.resolve()}\n{config_yaml}\n{names}".encode()).hexdigest()[:12]
     rec = rr.RecordingStream("shipmc", recording_id=f"{rid}-compare")
-    sig, scale = COMPARED[LEGEND_PLOT][:2]
-    keyed = np.concatenate([r["arrays"][sig][r["arrays"]["live"] > 0] * scale for r in runs])
+    live = [{k: v if k == "t" else v[:, 0] for k, v in r["arrays"].items()} for r in runs]
+    keyed = np.concatenate([compared(LEGEND_PLOT, a)[a["live"] > 0] for a in live])
     keyed = keyed[np.isfinite(keyed)]
     room = legend_room(keyed.min(), keyed.max(), len(runs)) if keyed.size else None
     rec.save(path, default_blueprint=comparison_blueprint(ship.L, names, runs[centre]["label"], duration, room))
@@ -151,8 +157,8 @@ def write_comparison(
         # relative to the centre ship at the same instant (absolute where it has stopped)
         origin = np.array([ref.get(t, p) for t, p in zip(a["t"], pos)])
         drawing.send_ship(rec, times, f"follow/{n}", a, ship, origin=origin, arrow=False)
-        for g, (sig, scale, _, _) in COMPARED.items():
-            v = (sig(a) if callable(sig) else a[sig]) * scale
+        for g in COMPARED:
+            v = compared(g, a)
             if not np.isfinite(v).any():
                 continue  # not this controller's (no ESO estimate for PID, no s for backstepping)
             rec.log(f"plots/{g}/{n}", rr.SeriesLines(colors=[rgb], names=r["label"]), static=True)

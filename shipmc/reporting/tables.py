@@ -13,7 +13,7 @@ import pandas as pd
 
 from shipmc.base import labels
 from shipmc.base.labels import KEY_LABELS
-from shipmc.reporting.typeset import BEST
+from shipmc.reporting.typeset import BEST, split_note
 from shipmc.simulation.metrics import label, run_in, steady_after
 
 DASH = "—"  #: a metric the controller does not have (no sliding variable, no ESO)
@@ -152,8 +152,8 @@ def significance(long: pd.DataFrame, paired: pd.DataFrame, keys, label: str = "c
 
 def marked(cell_text: str, mark: str) -> str:
     """A cell with its mark: bold (its note outside) for BEST, WORSE after the value."""
-    m = re.fullmatch(r"(.*?)( \(\d+/\d+ .*\))?", cell_text)
-    value, note = m[1], m[2] or ""
+    value, note = split_note(cell_text)
+    note = f" ({note})" if note else ""
     return f"{BEST}{value}{BEST}{note}" if mark == BEST else f"{value}{mark}{note}"
 
 
@@ -259,7 +259,7 @@ def caption(name: str, rep: pd.DataFrame, confidence: float, marked: bool = Fals
         what = f"{who} headline metrics"
     notes = "k/n failed: replicates that diverged, left out"
     notes += f"; {DASH}: the controller has no such quantity" if "controller" in swept else ""
-    if {"xte_locked_m", "xte_random_m"} & {name} or name == "comparison" or name.startswith(PER_CONTROLLER):
+    if name in ("xte_locked_m", "xte_random_m", "comparison") or name.startswith(PER_CONTROLLER):
         notes += (
             "; track-locked: RMS of the replicates' mean error at each instant, what the track and the sea's "
             "mean drift do to all alike (one number per cell, no CI, unmarked; its square is high by about "

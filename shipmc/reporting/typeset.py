@@ -52,14 +52,19 @@ def _unbold(text: str) -> tuple[str, bool]:
     return (text[n:-n] if bold else text), bold
 
 
+def split_note(cell) -> tuple[str, str]:
+    """(value, note) of a cell's text: ``9.7 [9.0, 10.5] (1/8 failed)`` -> the value and ``1/8 failed``."""
+    m = re.fullmatch(r"(.*?) \((\d+/\d+ .*)\)", str(cell))
+    return (m[1], m[2]) if m else (str(cell), "")
+
+
 def _cell_lines(cell, compact: bool) -> tuple[list[str], str]:
     """(lines, note) of a cell: ``9.7 [9.0, 10.5] (1/8 failed)`` -> ``["9.7 [9.0, 10.5]"]``,
     ``1/8 failed``; compact: the CI under the mean, ``["9.7", "[9.0, 10.5]"]``; a bold cell
     (:data:`BEST`) bold on each line (its width counted with the marks: bold is wider)."""
-    m = re.fullmatch(r"(.*?) \((\d+/\d+ .*)\)", str(cell))
-    value, note = (m[1], m[2]) if m else (str(cell), "")
+    value, note = split_note(cell)
     value, bold = _unbold(value)
-    ci = re.fullmatch(r"(\S+) (\[.*\]\*?)", value) if compact else None
+    ci = re.fullmatch(r"(\S+) (\[.*\]\S*)", value) if compact else None  # a mark stays with the CI
     lines = [ci[1], ci[2]] if ci else [value]
     return ([f"{BEST}{x}{BEST}" for x in lines] if bold else lines), note
 

@@ -147,11 +147,9 @@ def ensemble(run: Sequence[str] | DictConfig = (), every_s: float = 1.0) -> tupl
         tr = Trace(range(len(idx)), every=max(1, round(every_s / step)))
         frames.append(montecarlo.run_batch(cfg, idx, trace=tr, kept=kept))
         parts.append(tr.arrays())
-    # a chunk whose replicates all diverged or finished early stopped there: NaN after it, not live
+    # a chunk that stopped early (its replicates all diverged or done): NaN after it, not live
     t = max((p["t"] for p in parts), key=len)
-    keys = [k for k in parts[0] if k != "t"]
-    pad = {k: [np.pad(p[k], ((0, len(t) - len(p["t"])), (0, 0)), constant_values=np.nan) for p in parts] for k in keys}
-    arrays = {k: np.concatenate(v, axis=1) for k, v in pad.items()}
+    arrays = {k: montecarlo.stack_in_time([p[k] for p in parts]) for k in parts[0] if k != "t"}
     arrays["live"] = np.nan_to_num(arrays["live"])
     return montecarlo.with_xte_split(frames, kept), {"t": t, **arrays}
 

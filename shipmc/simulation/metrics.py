@@ -184,6 +184,7 @@ class Metrics:
         self.sigma = np.zeros(N)  #: track parameter reached
         self.t = 0.0
         self.k = -1  #: the sample instant's number
+        self.every = None  #: the sample instants between two kept errors (SPLIT_EVERY_S / dt)
         self.dy_kept = []  #: dy every SPLIT_EVERY_S in the scored run, NaN where not integrated
 
     def update(self, sig, dt, counted):
@@ -219,7 +220,9 @@ class Metrics:
         self.sum_dy2 += wgt * dy2
         self.sum_abs_dy += wgt * ady
         _max_into(self.dy_max, ady, a)
-        if self.k % max(1, round(SPLIT_EVERY_S / dt)) == 0:  # the instants a 1 s Trace keeps
+        if self.every is None:
+            self.every = max(1, round(SPLIT_EVERY_S / dt))
+        if self.k % self.every == 0:  # the instants a 1 s Trace keeps
             self.dy_kept.append(np.where(sig.live > 0, dy, np.nan))
         if t >= self.ms.steady_after:
             self.t_counted_steady += wgt
