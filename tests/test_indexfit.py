@@ -116,13 +116,24 @@ def test_the_kvlcc2_simman_config_holds_the_fit_to_every_manoeuvre():
     assert cfg.mmg == base.mmg and (cfg.L, cfg.U, cfg.rate_max_deg_s) == (base.L, base.U, base.rate_max_deg_s)
 
 
-def test_the_kvlcc2_problem_is_the_default_one_in_ship_lengths_and_times():
-    """experiment=kvlcc2_simman scales the default problem to KVLCC2: the sinusoid, the route and
-    the tanh guidance gains, the run and its run-in, made dimensionless with each ship's own L and
-    L / U, equal the default's on YULONG (to the four digits the configs keep)."""
-    y, k = api.compose([]), api.compose(["experiment=kvlcc2_simman"])
-    yr, kr = api.compose(["track=route"]), api.compose(["experiment=kvlcc2_simman", "track=route_kvlcc2"])
-    assert k.ship.name == "kvlcc2_simman" and k.ship.model == "mmg" and k.ship.rate_max_deg_s == 2.32
+_ESSO = trials.data_dir() / "esso_osaka"
+_needs_esso = pytest.mark.skipif(not _ESSO.is_dir(), reason=f"the measured Esso Osaka trials are not at {_ESSO}")
+
+
+@pytest.mark.parametrize(
+    "experiment, ship, model, rate, route",
+    [
+        ("kvlcc2_simman", "kvlcc2_simman", "mmg", 2.32, "route_kvlcc2"),
+        pytest.param("esso_osaka", "esso_osaka_full", "mmg", 2.32, "route_esso", marks=_needs_esso),
+    ],
+)
+def test_another_ships_problem_is_the_default_one_in_ship_lengths_and_times(experiment, ship, model, rate, route):
+    """experiment=kvlcc2_simman and esso_osaka scale the default problem to their ship: the
+    sinusoid, the route and the tanh guidance gains, the run and its run-in, made dimensionless with
+    each ship's own L and L / U, equal the default's on YULONG (to the four digits the configs keep)."""
+    y, k = api.compose([]), api.compose([f"experiment={experiment}"])
+    yr, kr = api.compose(["track=route"]), api.compose([f"experiment={experiment}", f"track={route}"])
+    assert (k.ship.name, k.ship.model, k.ship.rate_max_deg_s) == (ship, model, rate)
 
     def groups(c, route):
         L, t = c.ship.L, c.ship.L / c.ship.U  # [m], [s]

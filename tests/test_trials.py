@@ -269,8 +269,29 @@ def test_an_osaka_coefficient_set_becomes_a_crossflow_mmg_plant(tmp_path):
     missing = ["ship=esso_osaka", "ship.model=mmg", f"ship.mmg_data={tmp_path / 'nowhere'}"]
     with pytest.raises(ConfigError, match=r"ship.mmg_data: .*nowhere/MMG_params.csv not found"):
         api.compose(missing)
-    with pytest.raises(ConfigError, match=r"lpp 3 m is not ship.L = 3.5 m; allowed: within 1 %"):
+    with pytest.raises(ConfigError, match=r"lpp / draft 14.93 is not ship.L / ship.d = 17.41; allowed: within 1 %"):
         api.compose([*ship, "ship.L=3.5"])
+
+
+@pytest.mark.slow  # 5 s: two zig-zags
+def test_an_osaka_set_at_full_scale_keeps_froude_similarity(tmp_path):
+    """The files' model and the same hull 100 times larger at sqrt(100) times the speed, each with
+    its gear at the same rate in its own time unit (L / U), steer the same 10/10 zig-zag: the heading
+    against t U / L and the overshoots agree (only the water's density and the scale differ, and
+    both cancel in the dimensionless equations); the propeller rate falls by sqrt(100)."""
+    folder = _osaka_folder(tmp_path)
+    ship = ["ship=esso_osaka", "ship.model=mmg", f"ship.mmg_data={folder}", "ship.mmg_fit=null", "ship.T_E=0"]
+    lam = 100.0
+    model = _truth(*ship, "ship.U=0.4", "ship.rate_max_deg_s=100")
+    full = _truth(*ship, "ship.L=300", "ship.B=49", "ship.d=20.1", "ship.U=4", "ship.rate_max_deg_s=10")
+    assert (model.plant.rho, full.plant.rho) == (998.0, 1025.0)
+    assert full.plant.n == pytest.approx(model.plant.n / np.sqrt(lam), rel=1e-9)
+    a = manoeuvres.zigzag(model, np.deg2rad(10), np.deg2rad(10), dt=0.075, reversals=2)
+    b = manoeuvres.zigzag(full, np.deg2rad(10), np.deg2rad(10), dt=0.75, reversals=2)
+    np.testing.assert_allclose(a["overshoots_deg"], b["overshoots_deg"], rtol=1e-6)
+    np.testing.assert_allclose(np.array(b["t_reversals_s"]) / np.array(a["t_reversals_s"]), np.sqrt(lam))
+    n = min(len(a["trace"]["t"]), len(b["trace"]["t"]))
+    np.testing.assert_allclose(a["trace"]["psi"][:n], b["trace"]["psi"][:n], atol=1e-7)
 
 
 @needs_data
@@ -282,6 +303,21 @@ def test_the_esso_osaka_mmg_follows_a_measured_20_20_zigzag():
     zz = ESSO / "zigzag" / "zigzag_31-Jul-2020_13_04_24.csv"
     df = shipmc.replay(zz, ["ship=esso_osaka", "ship.model=mmg", "ship.mmg_fit=null"])
     assert df.attrs["comparison"]["heading_rms_deg"] < 10.0
+
+
+@needs_data
+@pytest.mark.slow  # a 10/10 zig-zag of a VLCC with a 2.32 deg/s gear
+def test_the_full_scale_esso_osaka_is_the_models_plant_with_its_own_design_model():
+    """conf/ship/esso_osaka_full.yaml is esso_osaka.yaml's fitted MMG at Froude scale 325 / 3 (its
+    L / d, U / sqrt(L) and mmg_fit the model's), and its K, T are what the documented procedure
+    (manoeuvres.nomoto_from_zigzag) gives on that plant (1 %)."""
+    model, full = (shipmc.compose([f"ship={s}"]).ship for s in ("esso_osaka", "esso_osaka_full"))
+    lam = full.L / model.L
+    assert full.d / model.d == pytest.approx(lam, rel=1e-3) and full.B / model.B == pytest.approx(lam, rel=1e-3)
+    assert full.U / model.U == pytest.approx(np.sqrt(lam), rel=1e-4) and full.mmg_fit == model.mmg_fit
+    tr = _truth("ship=esso_osaka_full")
+    f = manoeuvres.nomoto_from_zigzag(tr)
+    assert f["K"] == pytest.approx(tr.ship.K, rel=0.01) and f["T"] == pytest.approx(tr.ship.T, rel=0.01)
 
 
 def test_the_esso_osaka_config_holds_the_mmg_fit_to_all_the_trials():

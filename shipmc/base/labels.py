@@ -35,6 +35,7 @@ SHIPS = {
     "kvlcc2": "KVLCC2",
     "kvlcc2_simman": "KVLCC2 (SIMMAN fit)",
     "esso_osaka": "Esso Osaka",
+    "esso_osaka_full": "Esso Osaka (trial fit, full scale)",
     "s175": "S175",
     "mariner": "Mariner",
     "frigate": "frigate",

@@ -28,6 +28,11 @@ Their model, and how it maps onto shipmc's MMG (``shipmc/plants/mmg.py``) [choic
                gamma_R_plus = gammaN_rudder
     wind       their wind areas (:func:`windage`) with Blendermann's coefficients (``shipmc.environment.windload``)
                in place of their Fujiwara's
+    scale      a ship config longer than the files' model (ship=esso_osaka_full) takes their hull at
+               Froude similarity, lambda = ship.L / lpp: the coefficients as they are (no Reynolds
+               correction: the model's friction and self-propulsion point at full scale), D_P x lambda,
+               A_R and the wind areas x lambda^2, rho of sea water (1025 kg/m^3) in place of the pond's;
+               ship.L / ship.d must be the files' lpp / draft (1 %): one hull at any scale
 """
 
 from __future__ import annotations
@@ -38,6 +43,7 @@ import numpy as np
 import pandas as pd
 
 from shipmc.base.errors import ConfigError
+from shipmc.plants.vessel import RHO_WATER
 
 K_ZZ = 0.25  #: the yaw radius of gyration / L that splits their I_zz + J_z (any value gives the same I_z)
 
@@ -52,29 +58,37 @@ def _table(path: Path, column: str) -> dict:
     return {str(k).strip(): float(v) for k, v in zip(df.iloc[:, 0], df[column])}
 
 
+def scale(pp: dict, L: float, d: float, folder) -> float:
+    """The Froude scale lambda = L / lpp of the ship of length L and draught d [m] on the hull of
+    the principal particulars ``pp`` (module docstring): its L / d must be theirs to 1 %."""
+    ours, theirs = L / d, pp["lpp"] / pp["draft"]
+    if abs(theirs / ours - 1) > 0.01:
+        raise ConfigError(
+            f"ship.mmg_data: {folder}'s lpp / draft {theirs:.4g} is not ship.L / ship.d = {ours:.4g}; "
+            "allowed: within 1 % (coefficients belong to one hull, at any scale)"
+        )
+    return L / pp["lpp"]
+
+
 def read(folder, L: float, d: float) -> dict:
     """The MMGParams fields (a dict) of the coefficient set in ``folder`` (module docstring) for
-    the ship of length L and draught d [m] (the plant's scales: the files' must agree to 1 %)."""
+    the ship of length L and draught d [m], at the Froude scale :func:`scale`."""
     folder = Path(folder)
     c = _table(folder / "MMG_params.csv", "params_init")
     pp = _table(folder / "principal_particulars.csv", "value")
-    for key, name, ours in (("lpp", "L", L), ("draft", "d", d)):
-        if abs(pp[key] / ours - 1) > 0.01:
-            raise ConfigError(
-                f"ship.mmg_data: {folder}'s {key} {pp[key]:g} m is not ship.{name} = {ours:g} m; allowed: within 1 % "
-                "(coefficients belong to one hull)"
-            )
-    lam, A_R = pp["lambda_rudder"], pp["area_rudder"]
+    lam = scale(pp, L, d, folder)
+    model = abs(lam - 1) <= 0.01  # the files' own model, in their pond's water
+    aspect, A_R = pp["lambda_rudder"], pp["area_rudder"] * lam**2
     zero = dict.fromkeys(["X_vv", "X_rr", "X_vvvv", "Y_vvv", "Y_vvr", "Y_vrr", "Y_rrr"], 0.0)
     zero |= dict.fromkeys(["N_vvv", "N_vvr", "N_vrr", "N_rrr", "C1", "C2_plus", "C2_minus"], 0.0)
     return zero | {
         "hull": "crossflow",
         "wake": "quadratic",
-        "rho": pp["rho_fresh"],
+        "rho": pp["rho_fresh"] if model else RHO_WATER,
         "nabla": pp["mass_nd"] * 0.5 * L * L * d,
         "x_G": pp["x_lcg"] * L,
-        "D_P": pp["dia_prop"],
-        "H_R": float(np.sqrt(A_R * lam)),
+        "D_P": pp["dia_prop"] * lam,
+        "H_R": float(np.sqrt(A_R * aspect)),
         "A_R": A_R,
         "m_x": c["massx_nd"],
         "m_y": c["massy_nd"],
@@ -102,11 +116,11 @@ def read(folder, L: float, d: float) -> dict:
         "t_R": c["t_rudder"],
         "a_H": c["ah_rudder"],
         "x_H": c["xh_rudder_nd"],
-        "x_R": pp["x_location_rudder"] / L,
+        "x_R": pp["x_location_rudder"] / pp["lpp"],
         "l_R": c["lr_rudder_nd"],
         "epsilon": c["epsilon_rudder"],
         "kappa": c["kx_rudder"] / c["epsilon_rudder"],
-        "f_alpha": 6.13 * lam / (2.25 + lam),
+        "f_alpha": 6.13 * aspect / (2.25 + aspect),
         "gamma_R_minus": c["gammaP_rudder"],
         "gamma_R_plus": c["gammaN_rudder"],
     }
@@ -139,9 +153,12 @@ def bounds(folder, names) -> dict:
     return out
 
 
-def windage(folder) -> dict:
-    """The wind areas of the files' principal particulars: A_F, A_L [m^2] (projected transverse and
-    lateral) and x_AL [m] (their LCW, midship to the lateral area's centre, taken as forward-positive:
-    -0.013 m on the Esso Osaka model, 0.4 % of L, so the sign hardly matters)."""
+def windage(folder, L: float) -> dict:
+    """The wind areas of the files' principal particulars for the ship of length L [m] (at the
+    scale L / lpp): A_F, A_L [m^2] (projected transverse and lateral) and x_AL [m] (their LCW, midship
+    to the lateral area's centre, taken as forward-positive: -0.013 m on the 3 m Esso Osaka model,
+    0.4 % of L, so the sign hardly matters)."""
     pp = _table(Path(folder) / "principal_particulars.csv", "value")
-    return {"A_F": pp["area_projected_trans"], "A_L": pp["area_projected_lateral"], "x_AL": pp["LCW"]}
+    lam = L / pp["lpp"]
+    A_F, A_L = pp["area_projected_trans"] * lam**2, pp["area_projected_lateral"] * lam**2
+    return {"A_F": A_F, "A_L": A_L, "x_AL": pp["LCW"] * lam}
