@@ -458,6 +458,21 @@ def per_condition(selected, by_condition) -> list[str]:
     return lines
 
 
+#: how near a bound a tuned gain is flagged, as a fraction of its range (log-scaled where searched so)
+EDGE = 0.05
+
+
+def at_bounds(space: dict, gains: dict) -> list[str]:
+    """The gains of ``gains`` within EDGE of a bound of their ``space`` range: ["tau (upper)", ...]."""
+    out = []
+    for k, t in space.items():
+        lo, hi, v = (np.log(x) for x in (t.lo, t.hi, gains[k])) if t.log else (t.lo, t.hi, gains[k])
+        where = (v - lo) / (hi - lo)
+        if where <= EDGE or where >= 1 - EDGE:
+            out.append(f"{k} ({'lower' if where <= EDGE else 'upper'})")
+    return out
+
+
 def report(trials, heldout, selected, args, by_condition=None) -> str:
     extra = f" with {' '.join(args.overrides)}" if args.overrides else ""
     if args.w0_below_waves:
@@ -491,12 +506,18 @@ def report(trials, heldout, selected, args, by_condition=None) -> str:
     if by_condition is not None and len(selected):
         lines += per_condition(selected, by_condition)
     lines += ["", "Search ranges (log-uniform; `SEARCH` in shipmc/control/controllers.py) and fixed settings:", ""]
+    edges = []
     for name in args.controllers:
         cls, _, space, fixed = problem(name, args.overrides, args.w0_below_waves)
         ranges = ", ".join(f"{k} [{t.lo:g}, {t.hi:g}]" for k, t in space.items())
         lines.append(
             f"- {LABELS.get(name, name)} ({cls.__name__}): {ranges}" + (f"; {', '.join(fixed)}" if fixed else "")
         )
+        chosen = selected[selected.controller == name]
+        if len(chosen):
+            row = trials[(trials.controller == name) & (trials.trial == chosen.trial.iloc[0])].iloc[0]
+            if at := at_bounds(space, {k: row[f"gain.{k}"] for k in space}):
+                edges.append(f"{LABELS.get(name, name)} {', '.join(at)}")
     ship = build.make_ship(api.compose(list(args.overrides)).ship)
     if ship.L / ship.U != controllers.SEARCH_L_OVER_U:
         lines += [
@@ -505,6 +526,13 @@ def report(trials, heldout, selected, args, by_condition=None) -> str:
             f"(`SEARCH` is set for {controllers.SEARCH_L_OVER_U:g} s, YULONG's): each bound times "
             f"{ship.L / ship.U / controllers.SEARCH_L_OVER_U:.4g}^p, p the power of seconds in the gain's unit.",
         ]
+    lines += [
+        "",
+        f"Tuned gains within {EDGE * 100:g} % of their range from a bound (the range, not the controller, may limit "
+        f"them): {'; '.join(edges)}."
+        if edges
+        else f"No tuned gain lies within {EDGE * 100:g} % of its range from a bound.",
+    ]
     missing = [c for c in args.controllers if c not in set(selected.controller)]
     if missing:
         lines += ["", f"No feasible tuned point: {', '.join(LABELS.get(c, c) for c in missing)}."]

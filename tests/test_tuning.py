@@ -358,3 +358,14 @@ def test_the_searches_rerun_the_tuning_with_only_the_seed_changed(tmp_path):
     assert t[(t.row == "search") & (t.search_seed == 3)].xte_rms_m.iloc[0] == again.xte_rms_m.iloc[0]
     assert "seed 3" in (out / "seed_3" / "tuning.md").read_text()
     assert (out / "seed_3" / "presets" / "pid.yaml").exists()  # its presets beside it, conf/tuned/ untouched
+
+
+def test_a_tuned_gain_near_a_bound_of_its_range_is_named():
+    """tuning.md names a tuned gain within 5 % of its range from a bound: log-scaled where the range
+    is searched so (1.2 in [1, 100] is 4 % of the way up), linear where not."""
+    from pipelines import tune
+    from shipmc.control.controllers import Tune
+
+    space = {"a": Tune(1.0, 100.0), "b": Tune(1.0, 100.0), "c": Tune(0.3, 3.0, log=False), "d": Tune(1.0, 100.0)}
+    assert tune.at_bounds(space, {"a": 1.2, "b": 10.0, "c": 0.4, "d": 80.0}) == ["a (lower)", "c (lower)", "d (upper)"]
+    assert tune.at_bounds(space, {"a": 1.3, "b": 70.0, "c": 2.8, "d": 10.0}) == []
