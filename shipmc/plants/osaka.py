@@ -28,7 +28,7 @@ Their model, and how it maps onto shipmc's MMG (``shipmc/plants/mmg.py``) [choic
                gamma_R_plus = gammaN_rudder
     wind       their wind areas (:func:`windage`) with Blendermann's coefficients (``shipmc.environment.windload``)
                in place of their Fujiwara's
-    scale      a ship config longer than the files' model (ship=esso_osaka_full) takes their hull at
+    scale      a ship config of another length than the files' model (ship=esso_osaka_full) takes their hull at
                Froude similarity, lambda = ship.L / lpp: the coefficients as they are (no Reynolds
                correction: the model's friction and self-propulsion point at full scale), D_P x lambda,
                A_R and the wind areas x lambda^2, rho of sea water (1025 kg/m^3) in place of the pond's;
