@@ -55,7 +55,7 @@ from omegaconf import OmegaConf
 
 from pipelines.args import ArgumentParser
 from pipelines.common import COLOURS, CORES, LABELS, PAGE, figure, plain_log_ticks, save
-from shipmc.assembly import build
+from shipmc.assembly import build, config
 from shipmc.assembly.progress import eta
 from shipmc.base import labels
 from shipmc.base.errors import ConfigError
@@ -321,14 +321,18 @@ def select(heldout: pd.DataFrame, budget: float) -> pd.DataFrame:
 
 def commit() -> str:
     """The checkout's commit, marked ``+changes`` where tracked files other than the outputs
-    (results/, conf/tuned/) differ from it."""
+    (results/, conf/tuned/) differ from it, and ``+other-configs`` where the configs composed are not
+    this checkout's (an editable install of another clone maps ``shipmc.conf`` there: a worktree's
+    runs would compose the other clone's conf/)."""
 
     def git(*a):
         return subprocess.run(["git", "-C", str(ROOT), *a], capture_output=True, text=True, check=True).stdout.strip()
 
     try:
         dirty = git("status", "--porcelain", "-uno", "--", ".", ":!results", ":!conf/tuned")
-        return git("rev-parse", "--short", "HEAD") + ("+changes" if dirty else "")
+        elsewhere = Path(config.conf_dir()).resolve() != (ROOT / "conf").resolve()
+        marks = ("+changes" if dirty else "") + ("+other-configs" if elsewhere else "")
+        return git("rev-parse", "--short", "HEAD") + marks
     except (OSError, subprocess.CalledProcessError):
         return "unknown"
 

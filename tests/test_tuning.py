@@ -303,6 +303,17 @@ def test_every_tuned_preset_records_a_clean_commit_of_this_history():
         assert found.returncode == 0, f"{p}: commit {c} is not in this history"
 
 
+def test_a_tuning_composed_from_another_clones_configs_is_marked(monkeypatch, tmp_path):
+    """Run from a second checkout (a git worktree) while the editable install maps shipmc.conf to
+    the first, a tuning composes the first's configs: the preset's commit says so, and the test
+    above then refuses it."""
+    from shipmc.assembly import config
+
+    here = tune.commit()
+    monkeypatch.setattr(config, "conf_dir", lambda: str(tmp_path))
+    assert tune.commit() == here + "+other-configs"
+
+
 def test_a_damaged_journal_or_a_bad_setting_is_one_line_and_exit_2(tmp_path, capsys):
     (tmp_path / "optuna.journal").write_bytes(b'{"op_code": 0, "worker_id"\n\x00\xff')
     argv = ["--controllers", "pid", "--population", "2", "--generations", "1", "--runs", "1", "--heldout-runs", "1"]
