@@ -520,7 +520,7 @@ def report(trials, heldout, selected, args, by_condition=None) -> str:
         chosen = selected[selected.controller == name]
         if len(chosen):
             row = trials[(trials.controller == name) & (trials.trial == chosen.trial.iloc[0])].iloc[0]
-            if at := at_bounds(space, {k: row[f"gain.{k}"] for k in space}):
+            if at := at_bounds(space, gains_of(row)):
                 edges.append(f"{LABELS.get(name, name)} {', '.join(at)}")
     ship = build.make_ship(api.compose(list(args.overrides)).ship)
     if ship.L / ship.U != controllers.SEARCH_L_OVER_U:

@@ -183,7 +183,7 @@ def windage(c) -> dict:
     areas and centroid from the config, else from its ``mmg_data`` files, else the defaults
     (A_L = 0.1 L^2, A_F = A_L B / L, x_AL = 0)."""
     folder = mmg_folder(c)
-    files = osaka.windage(folder, c.L) if folder is not None else {}
+    files = osaka.windage(folder, c.L, c.d) if folder is not None else {}
     A_L = c.A_L if c.A_L is not None else files.get("A_L", 0.1 * c.L**2)
     A_F = c.A_F if c.A_F is not None else files.get("A_F", A_L * c.B / c.L)
     x_AL = c.x_AL if c.x_AL is not None else files.get("x_AL", 0.0)

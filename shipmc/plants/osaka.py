@@ -153,12 +153,12 @@ def bounds(folder, names) -> dict:
     return out
 
 
-def windage(folder, L: float) -> dict:
-    """The wind areas of the files' principal particulars for the ship of length L [m] (at the
-    scale L / lpp): A_F, A_L [m^2] (projected transverse and lateral) and x_AL [m] (their LCW, midship
-    to the lateral area's centre, taken as forward-positive: -0.013 m on the 3 m Esso Osaka model,
-    0.4 % of L, so the sign hardly matters)."""
+def windage(folder, L: float, d: float) -> dict:
+    """The wind areas of the files' principal particulars for the ship of length L and draught d
+    [m] (at the Froude scale :func:`scale`): A_F, A_L [m^2] (projected transverse and lateral) and
+    x_AL [m] (their LCW, midship to the lateral area's centre, taken as forward-positive: -0.013 m on
+    the 3 m Esso Osaka model, 0.4 % of L, so the sign hardly matters)."""
     pp = _table(Path(folder) / "principal_particulars.csv", "value")
-    lam = L / pp["lpp"]
+    lam = scale(pp, L, d, folder)
     A_F, A_L = pp["area_projected_trans"] * lam**2, pp["area_projected_lateral"] * lam**2
     return {"A_F": A_F, "A_L": A_L, "x_AL": pp["LCW"] * lam}
