@@ -199,8 +199,9 @@ def settings_of(args) -> dict:
 def recorded(args) -> dict:
     """What a tuning's problem and effort were (``settings.json``): a controller tuned later into
     another folder joins a comparison only if its tuning recorded the same (``pipelines.compare --add``)."""
-    keep = ("heldout_runs", "heldout_seed", "budget")
-    return {"controllers": list(args.controllers), **settings_of(args), **{k: getattr(args, k) for k in keep}}
+    keep = ("heldout_runs", "heldout_seed", "budget", "reversals_budget")
+    out = {"controllers": list(args.controllers), **settings_of(args), **{k: getattr(args, k) for k in keep}}
+    return {k: v for k, v in out.items() if not (k == "reversals_budget" and v is None)}  # older tunings had none
 
 
 def study(name: str, args) -> pd.DataFrame:
@@ -304,16 +305,17 @@ def held_out(name: str, front: pd.DataFrame, args) -> tuple[pd.DataFrame, pd.Dat
     return tabs[0], tabs[1]
 
 
-def select(heldout: pd.DataFrame, budget: float) -> pd.DataFrame:
+def select(heldout: pd.DataFrame, budget: float, reversals: float | None = None) -> pd.DataFrame:
     """Per controller, the tuned point: least held-out cross-track RMS among the front points with
-    no held-out divergence and mean rudder travel <= budget; ``within_budget`` False where none is
-    (then the least travel among those that never diverged)."""
+    no held-out divergence, mean rudder travel <= budget and (unless None) mean reversals <=
+    ``reversals``; ``within_budget`` False where none is (then the least travel among those that
+    never diverged)."""
     rows = []
     for _, g in heldout.groupby("controller", sort=False):
         ok = g[g.n_diverged == 0]
         if ok.empty:
             continue
-        within = ok[ok.rudder_travel_deg <= budget]
+        within = ok[(ok.rudder_travel_deg <= budget) & (reversals is None or ok.rudder_reversals <= reversals)]
         pick = within.nsmallest(1, "xte_rms_m") if len(within) else ok.nsmallest(1, "rudder_travel_deg")
         rows.append(pick.assign(within_budget=bool(len(within))))
     return pd.concat(rows, ignore_index=True) if rows else pd.DataFrame()
@@ -344,6 +346,12 @@ def where(args) -> str:
     return f"over the operating envelope (pipelines.tune.ENVELOPE, {len(ENVELOPE)} conditions, condition k on seed + k)"
 
 
+def wear_budget(args) -> str:
+    """The selection rule's wear budget in words."""
+    rev = "" if args.reversals_budget is None else f" and at most {args.reversals_budget:g} reversals"
+    return f"rudder travel <= {args.budget:g} deg{rev} per run"
+
+
 def write_preset(path: Path, name: str, row, trials: pd.DataFrame, args) -> None:
     """The tuned point of ``name`` as a controller preset with its provenance."""
     cls, _, space, _ = problem(name, args.overrides, args.w0_below_waves)
@@ -354,7 +362,7 @@ def write_preset(path: Path, name: str, row, trials: pd.DataFrame, args) -> None
         f"# Objective: mean cross-track RMS and rudder travel, {args.runs} replicates of mc.seed={args.train_seed};",
         "# any divergence infeasible; NSGA-II, "
         f"{args.population} x {args.generations} trials, seed {args.seed}; search ranges {cls.__name__}.SEARCH.",
-        f"# Chosen: least held-out cross-track RMS with rudder travel <= {args.budget:g} deg per run on "
+        f"# Chosen: least held-out cross-track RMS with {wear_budget(args)} on "
         f"{args.heldout_runs} replicates of mc.seed={args.heldout_seed}"
         + ("" if row.within_budget else " (no front point within the budget: the least travel)"),
         f"# Held out: cross-track RMS {row.xte_rms_m:.3g} m, rudder travel {row.rudder_travel_deg:.4g} deg, "
@@ -431,7 +439,8 @@ def command(args) -> str:
     if list(args.controllers) != list(CONTROLLERS):
         parts.append("--controllers " + " ".join(args.controllers))
     default = parse_args([])
-    for name in ("population", "generations", "runs", "train_seed", "heldout_runs", "heldout_seed", "budget", "seed"):
+    names = ("population", "generations", "runs", "train_seed", "heldout_runs", "heldout_seed", "budget")
+    for name in (*names, "reversals_budget", "seed"):
         if getattr(args, name) != getattr(default, name):  # what the search ran with, --quick expanded
             parts.append(f"--{name.replace('_', '-')} {getattr(args, name):g}")
     for flag, path, default in (("--out", args.out, ROOT / "results" / "tune"), ("--presets", args.presets, PRESETS)):
@@ -487,7 +496,7 @@ def report(trials, heldout, selected, args, by_condition=None) -> str:
         f"Every controller: NSGA-II, {args.population} x {args.generations} = {args.population * args.generations} "
         f"trials {where(args)}{extra}, {args.runs} training replicates of mc.seed={args.train_seed}; the front's "
         f"points re-run on {args.heldout_runs} replicates of mc.seed={args.heldout_seed}; the tuned point: least "
-        f"held-out cross-track RMS with rudder travel <= {args.budget:g} deg per run and no divergence. "
+        f"held-out cross-track RMS with {wear_budget(args)} and no divergence. "
         "Mean [95 % CI] on the held-out replicates; failures with their count.",
         "",
         "| controller | front points | feasible trials | tuned: cross-track RMS [m] | rudder travel [deg] "
@@ -608,6 +617,9 @@ def parse_args(argv=None) -> argparse.Namespace:
     ap.add_argument("--heldout-runs", type=count(1), default=128)
     ap.add_argument("--heldout-seed", type=count(0), default=2000)
     ap.add_argument("--budget", type=positive, default=400.0, help="rudder travel budget [deg per run]")
+    ap.add_argument(
+        "--reversals-budget", type=positive, default=None, help="and rudder reversals per run (default: no limit)"
+    )
     ap.add_argument("--seed", type=count(0), default=0, help="the samplers' seed")
     ap.add_argument(
         "--w0-below-waves",
@@ -705,7 +717,7 @@ def tune(args) -> None:
         by_condition.to_csv(args.out / "conditions.csv", index=False)
     train = trials.set_index(["controller", "trial"])[list(OBJECTIVES)].add_prefix("train_")
     heldout.join(train, on=["controller", "trial"]).to_csv(args.out / "fronts.csv", index=False)
-    selected = select(heldout, args.budget)
+    selected = select(heldout, args.budget, args.reversals_budget)
     selected.to_csv(args.out / "selected.csv", index=False)
     for _, r in selected.iterrows():
         write_preset(args.presets / f"{r.controller}.yaml", r.controller, r, trials, args)

@@ -159,6 +159,10 @@ def test_the_tuned_point_is_the_best_tracker_within_the_budget_that_never_failed
     s = tune.select(h, budget=400.0).set_index("controller")
     assert s.loc["a", "trial"] == 1 and s.loc["a", "within_budget"]  # trial 3 is better but failed once
     assert s.loc["b", "trial"] == 1 and not s.loc["b", "within_budget"]  # none within: the least travel
+    # a reversals budget as well (a calm-water setting's): trial 1 reverses too often, trial 2 does not
+    h["rudder_reversals"] = [10.0, 40.0, 20.0, 5.0, 10.0, 10.0]
+    s = tune.select(h, budget=400.0, reversals=30.0).set_index("controller")
+    assert s.loc["a", "trial"] == 2 and s.loc["a", "within_budget"]
 
 
 @pytest.mark.slow  # over 2 s: the fast tier stays under a minute
