@@ -584,3 +584,20 @@ def test_compare_on_kvlccs_problem_beside_yulongs(tmp_path):
     text = (tmp_path / "finding.md").read_text()
     assert text.splitlines()[0].endswith("experiment=kvlcc2_simman`)")
     assert "## Beside results/compare: does the ranking survive?" in text and "In short: it " in text
+
+
+def test_weather_pipeline_pairs_the_calm_setting_against_the_single_one(tmp_path):
+    run("pipelines.weather", "--quick", "--runs", "6", "--controllers", "pid", "--out", str(tmp_path))
+    cells = pd.read_csv(tmp_path / "cells.csv")
+    assert len(cells) == 2 * 2 and set(cells.setting) == {"single", "calm"} and (cells.n == 6).all()
+    paired = pd.read_csv(tmp_path / "paired.csv").set_index(["cell", "metric"])
+    assert (paired.A == "calm").all() and (paired.B == "single").all()
+    for cell, g in cells.groupby("cell"):
+        if g.n_diverged.sum():
+            continue
+        m = g.set_index("setting")
+        for metric in ("xte_rms_m", "rudder_travel_deg"):
+            # on the same replicates the mean paired difference is the difference of the means
+            want = m.loc["calm", metric] - m.loc["single", metric]
+            assert paired.loc[(cell, metric), "mean_diff"] == pytest.approx(want, rel=1e-9, abs=1e-9)
+    assert "calm - single" in (tmp_path / "table.md").read_text()

@@ -190,6 +190,20 @@ def test_tuning_notch_is_pid_tuned_with_the_notch_and_that_filter(cfg):
     assert {k: notch.controller[k] for k in preset} == preset and notch.controller.wn != kalman.controller.wn
 
 
+@pytest.mark.slow  # over 2 s: ten compositions
+def test_tuning_calm_is_each_controllers_calm_water_setting_and_changes_nothing_else(cfg):
+    """tuning=calm gives every controller the gains tuned in calm water to the calm wear budget
+    (travel and reversals), and leaves the sea to the user: the weather setting is the gains."""
+    for name in tune.CONTROLLERS:
+        text = (tune.ROOT / f"conf/tuned/calm/{name}.yaml").read_text()
+        assert "# Extra overrides: waves=calm" in text and "at most 30 reversals per run" in text
+        calm, single = cfg(f"controller={name}", "tuning=calm"), cfg(f"controller={name}")
+        preset = yaml.safe_load(text)
+        assert {k: calm.controller[k] for k in preset} == preset
+        assert any(calm.controller[k] != single.controller[k] for k in preset)
+        assert calm.waves == single.waves and calm.sensors == single.sensors and calm.autopilot == single.autopilot
+
+
 def _trials(out, name):
     st = optuna.load_study(study_name=name, storage=tune.storage(out))
     done = [t for t in st.trials if t.state == optuna.trial.TrialState.COMPLETE]
