@@ -19,9 +19,10 @@ The same problem and the same effort for every controller (docs/compare.md):
 - **Held out**: each controller's feasible Pareto front is re-run on ``--heldout-runs`` replicates
   of ``--heldout-seed`` (seeds the search never saw), with 95 % CIs.  The tuned point is the
   front point with the least held-out cross-track RMS among those that never diverged and whose
-  held-out mean rudder travel is within ``--budget`` [deg per run], the same budget for every
-  controller; it is written as ``<presets>/<controller>.yaml`` with its provenance
-  (``controller=<c> tuning=physical``, the default).
+  held-out mean rudder travel is within ``--budget`` [deg per run] (and mean reversals within
+  ``--reversals-budget`` where given), the same budget for every controller; it is written as
+  ``<presets>/<controller>.yaml`` with its provenance (``controller=<c> tuning=physical``, the
+  default).
 
 Deterministic with ``--seed``: each generation's sampler is seeded from (seed, controller,
 generation), so an interrupted study resumes (Optuna journal storage in ``<out>/optuna.journal``;
