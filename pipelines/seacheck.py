@@ -57,12 +57,20 @@ def band_std(x, dt, lo, hi=np.inf):
 WAVE_BAND = 0.5
 
 
+def heading_error(tr: pd.DataFrame) -> np.ndarray:
+    """The autopilot's heading psi_hat minus the low-frequency heading [rad], per trace row: the
+    trace's psi is the total heading, the LF heading plus the WF yaw psi_w (``shipmc.simulation.
+    tracing``; psi_w NaN where there is no sea: 0), so a wave filter that removes the WF yaw
+    exactly and adds nothing scores 0, where psi_hat - psi would score the WF yaw itself."""
+    return wrap(tr.psi_hat.to_numpy() - (tr.psi.to_numpy() - np.nan_to_num(tr.psi_w.to_numpy())))
+
+
 def trace_figures(over, replicates, steady_after):
     """Over the replicates' steady part: the WF rudder std [deg] above 0.3 rad/s (``wf``), the
     half-width of its 95 % confidence interval over the replicates (``wf_ci95``), its part above
     ``WAVE_BAND`` (``wave``), the share of the sway drift velocity's variance below 0.05 rad/s
-    (``slow``) and the heading estimate's error psi_hat - psi against the low-frequency heading
-    [deg]: its mean (``heading_bias``) and RMS (``heading_rms``)."""
+    (``slow``) and the heading estimate's error against the low-frequency heading
+    (:func:`heading_error`) [deg]: its mean (``heading_bias``) and RMS (``heading_rms``)."""
     tr = api.trace(over, replicates=replicates)
     tr = tr[tr.t > steady_after]
     wf, wave, lo, tot = [], [], 0.0, 0.0
@@ -73,7 +81,7 @@ def trace_figures(over, replicates, steady_after):
         v = g.v.to_numpy()
         lo += band_std(v, dt, 1e-9, 0.05) ** 2
         tot += band_std(v, dt, 1e-9) ** 2
-    err = wrap(tr.psi_hat.to_numpy() - tr.psi.to_numpy())
+    err = heading_error(tr)
     return {
         "wf": float(np.mean(wf)),
         "wf_ci95": 1.96 * float(np.std(wf, ddof=1)) / np.sqrt(len(wf)) if len(wf) > 1 else np.nan,

@@ -426,6 +426,21 @@ def test_the_sea_checks_band_std_recovers_a_sinusoid_beside_a_slow_trend():
     assert band_std(x, dt, 0.5, 0.8) < 0.01 * A  # and nothing where there is nothing
 
 
+def test_the_sea_checks_heading_error_is_against_the_low_frequency_heading():
+    """The trace's psi is the total heading (the ideal compass reads it: psi_meas = psi with a
+    nonzero WF yaw psi_w), so the heading estimate's error takes psi_w out: an estimate equal to
+    the LF heading scores 0, one 0.1 deg off scores 0.1 deg."""
+    from pipelines.seacheck import heading_error
+    from shipmc.running import api
+
+    tr = api.trace(["sensors=ideal", "sim.duration=60"], replicates=[0])
+    assert np.abs(tr.psi_w).max() > np.deg2rad(0.05)
+    assert np.allclose(tr.psi_meas, tr.psi, atol=1e-12)
+    lf = tr.psi - tr.psi_w
+    assert np.abs(heading_error(tr.assign(psi_hat=lf))).max() < 1e-12
+    assert heading_error(tr.assign(psi_hat=lf + np.deg2rad(0.1))) == pytest.approx(np.deg2rad(0.1), abs=1e-12)
+
+
 def test_a_mistyped_pipeline_flag_is_one_line_that_names_the_nearest_flag():
     p = subprocess.run(
         [sys.executable, "-m", "pipelines.tune", "--popluation", "4"], cwd=ROOT, capture_output=True, text=True
