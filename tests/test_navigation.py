@@ -56,7 +56,7 @@ def test_the_position_filter_learns_a_set_and_smooths_the_fix_noise():
 def test_the_gnss_velocity_has_its_white_and_slow_errors_on_a_stream_of_its_own():
     n_rep, white, gm, tau = 4000, 0.05, 0.02, 60.0
     phi = np.exp(-1.0 / tau)
-    spec = SensorSpec(0.0, 0.0, 0.3, 0.0, 1, velocity_std=white, velocity_gm_std=gm, velocity_gm_phi=phi)
+    spec = SensorSpec(0.0, 0.0, 0.3, 0.0, 1, velocity=True, velocity_std=white, velocity_gm_std=gm, velocity_gm_phi=phi)
     s = Sensors(spec, rngs(0, range(n_rep), 4), None, rngs(0, range(n_rep), 6))
     plain = Sensors(SensorSpec(0.0, 0.0, 0.3, 0.0, 1), rngs(0, range(n_rep), 4))
     z, v = np.zeros(n_rep), np.full(n_rep, 3.0)
@@ -124,6 +124,22 @@ def test_the_velocity_aided_filter_learns_a_set_within_seconds():
         _, _, _, vy_plain = plain.update(*fix, psi, k % 10 == 0)
     assert np.mean(vy) == pytest.approx(set_e, abs=0.005) and np.std(vy) < 0.05
     assert np.mean(vy_plain) < 0.8 * set_e  # the position filter alone is still learning it (2/omega_n = 40 s)
+
+
+def test_a_velocity_without_noise_is_exact_and_only_the_flag_removes_it():
+    """``sensors.velocity`` says whether the receiver outputs its velocity; zero noise on it is an
+    exact velocity (the study of the other errors), not a receiver of positions only: the filter
+    keeps the velocity, and its set innovation then passes almost whole (R_v -> 0: K_cc -> 1)."""
+    from conftest import make_cfg
+
+    from shipmc.assembly.build import build_loop
+
+    exact = build_loop(make_cfg("sensors.velocity_std=0", "sensors.velocity_gm_std=0"), [0]).navigation
+    marine = build_loop(make_cfg(), [0]).navigation
+    positions = build_loop(make_cfg("sensors.velocity=false"), [0]).navigation
+    assert isinstance(exact, VelocityAidedFilter) and isinstance(marine, VelocityAidedFilter)
+    assert isinstance(positions, PositionFilter)
+    assert exact.K[1, 1] > 0.99 > 0.5 > marine.K[1, 1]
 
 
 def _reconstructed_order(tr, ship):

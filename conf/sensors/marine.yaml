@@ -18,6 +18,7 @@ position_period: 1.0
 position_gm_std: 1.4
 position_gm_tau: 300.0
 position_filter_wn: 0.05
+velocity: true
 velocity_std: 0.05
 velocity_gm_std: 0.02
 velocity_gm_tau: 60.0

@@ -322,9 +322,8 @@ def build_loop(cfg: DictConfig, indices, controller=None) -> Loop:
     navigation, spec = None, sensor_spec(cfg)
     dt_p = spec.position_every * cfg.sim.Ts
     if cfg.sensors.position_filter_wn > 0 and spec.velocity:
-        sigma_p = float(np.hypot(spec.position_std, spec.position_gm_std))
-        sigma_v = float(np.hypot(spec.velocity_std, spec.velocity_gm_std))
-        navigation = VelocityAidedFilter(ship.U, cfg.sim.Ts, dt_p, sigma_p, sigma_v)
+        sigma = (np.hypot(spec.position_std, spec.position_gm_std), np.hypot(spec.velocity_std, spec.velocity_gm_std))
+        navigation = VelocityAidedFilter(ship.U, cfg.sim.Ts, dt_p, *map(float, sigma))
     elif cfg.sensors.position_filter_wn > 0:
         navigation = PositionFilter(ship.U, cfg.sim.Ts, dt_p, cfg.sensors.position_filter_wn)
     loop = Loop(
@@ -376,6 +375,7 @@ def sensor_spec(c) -> SensorSpec:
         position_every=every,
         position_gm_std=s.position_gm_std,
         position_gm_phi=float(np.exp(-every * c.sim.Ts / s.position_gm_tau)),
+        velocity=s.velocity,
         velocity_std=s.velocity_std,
         velocity_gm_std=s.velocity_gm_std,
         velocity_gm_phi=float(np.exp(-every * c.sim.Ts / s.velocity_gm_tau)),

@@ -190,14 +190,14 @@ class SensorsConf:
     # the slow GNSS error: a first-order Gauss-Markov process per axis (shipmc/control/sensors.py)
     position_gm_std: A[float, between(0, 1e4, "m")] = 0.0
     position_gm_tau: A[float, positive("s")] = 300.0  # its correlation time
-    # the receiver's Doppler ground velocity (speed and course over ground), white and slow parts
-    # per axis (shipmc/control/sensors.py); both 0: a receiver of positions only
+    # whether the receiver outputs its Doppler ground velocity (speed and course over ground), and
+    # its white and slow errors per axis (shipmc/control/sensors.py; both 0: an exact velocity)
+    velocity: bool = False
     velocity_std: A[float, between(0, 10, "m/s")] = 0.0
     velocity_gm_std: A[float, between(0, 10, "m/s")] = 0.0
     velocity_gm_tau: A[float, positive("s")] = 60.0
     # the autopilot's position filter (shipmc/control/navigation.py): its bandwidth without the velocity (with
-    # it, the Kalman gain); 0: none (the guidance takes the fix as it is and the plant's true ground
-    # velocity)
+    # it, the Kalman gain); 0: none (the guidance takes the fix as it is and the true ground velocity)
     position_filter_wn: A[float, between(0, 1, "rad/s", "0: no filter")] = 0.0
 
 

@@ -21,8 +21,9 @@ RMC/VTG), at the fixes' rate.  Velocity accuracy of a current single-frequency r
 (u-blox NEO-M8 data sheet, UBX-15031086, "velocity accuracy 0.05 m/s", 50 % at 30 m/s; 0.1 kn =
 0.05 m/s for marine receivers' SOG): ``sensors=marine`` takes 0.05 m/s white per axis and a slow
 part of 0.02 m/s over 60 s [choice: multipath and the atmosphere change the Doppler bias slowly;
-no figure for it is published beside the total].  ``velocity_std = velocity_gm_std = 0``: no
-velocity output (a receiver of positions only).
+no figure for it is published beside the total].  ``sensors.velocity`` says whether the
+receiver outputs it at all (false: a receiver of positions only); with it, ``velocity_std =
+velocity_gm_std = 0`` is an exact velocity (a study of the other errors).
 
 The heading sensor's error is mostly slow, as a gyrocompass's or a fibre-optic gyro (FOG)
 compass's is: g_psi, a Gauss-Markov process at every autopilot sample (Ts), carries the stated
@@ -62,16 +63,12 @@ class SensorSpec:
     position_every: int  #: GNSS update every n autopilot samples
     position_gm_std: float = 0.0  #: stationary std of the slow (Gauss-Markov) GNSS error per axis [m]
     position_gm_phi: float = 0.0  #: its correlation from one GNSS update to the next, exp(-dt_p/tau) [-]
+    velocity: bool = False  #: whether the receiver outputs its (Doppler) ground velocity
     velocity_std: float = 0.0  #: GNSS (Doppler) velocity white noise per axis [m/s]
     velocity_gm_std: float = 0.0  #: its slow (Gauss-Markov) part per axis [m/s]
     velocity_gm_phi: float = 0.0  #: its correlation from one update to the next [-]
     heading_gm_std: float = 0.0  #: stationary std of the slow (Gauss-Markov) heading error [rad]
     heading_gm_phi: float = 0.0  #: its correlation from one autopilot sample to the next [-]
-
-    @property
-    def velocity(self) -> bool:
-        """Whether the receiver outputs a ground velocity."""
-        return self.velocity_std > 0 or self.velocity_gm_std > 0
 
     @property
     def noisy(self) -> bool:
