@@ -604,15 +604,16 @@ def test_compare_on_kvlccs_problem_beside_yulongs(tmp_path):
 def test_weather_pipeline_pairs_the_calm_setting_against_the_single_one(tmp_path):
     run("pipelines.weather", "--quick", "--runs", "6", "--controllers", "pid", "--out", str(tmp_path))
     cells = pd.read_csv(tmp_path / "cells.csv")
-    assert len(cells) == 2 * 2 and set(cells.setting) == {"single", "calm"} and (cells.n == 6).all()
-    paired = pd.read_csv(tmp_path / "paired.csv").set_index(["cell", "metric"])
-    assert (paired.A == "calm").all() and (paired.B == "single").all()
+    assert len(cells) == 2 * 3 and set(cells.setting) == {"single", "envelope", "calm"} and (cells.n == 6).all()
+    paired = pd.read_csv(tmp_path / "paired.csv").set_index(["cell", "A", "metric"])
+    assert (paired.B == "single").all() and set(paired.index.get_level_values("A")) == {"envelope", "calm"}
     for cell, g in cells.groupby("cell"):
         if g.n_diverged.sum():
             continue
         m = g.set_index("setting")
-        for metric in ("xte_rms_m", "rudder_travel_deg"):
-            # on the same replicates the mean paired difference is the difference of the means
-            want = m.loc["calm", metric] - m.loc["single", metric]
-            assert paired.loc[(cell, metric), "mean_diff"] == pytest.approx(want, rel=1e-9, abs=1e-9)
-    assert "calm - single" in (tmp_path / "table.md").read_text()
+        for setting in ("envelope", "calm"):
+            for metric in ("xte_rms_m", "rudder_travel_deg"):
+                # on the same replicates the mean paired difference is the difference of the means
+                want = m.loc[setting, metric] - m.loc["single", metric]
+                assert paired.loc[(cell, setting, metric), "mean_diff"] == pytest.approx(want, rel=1e-9, abs=1e-9)
+    assert "- single: xte" in (tmp_path / "table.md").read_text()
