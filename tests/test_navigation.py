@@ -136,7 +136,8 @@ def test_a_velocity_without_noise_is_exact_and_only_the_flag_removes_it():
 
     exact = build_loop(make_cfg("sensors.velocity_std=0", "sensors.velocity_gm_std=0"), [0]).navigation
     marine = build_loop(make_cfg(), [0]).navigation
-    positions = build_loop(make_cfg("sensors.velocity=false"), [0]).navigation
+    none = ("sensors.velocity=false", "sensors.velocity_std=0", "sensors.velocity_gm_std=0")
+    positions = build_loop(make_cfg(*none), [0]).navigation
     assert isinstance(exact, VelocityAidedFilter) and isinstance(marine, VelocityAidedFilter)
     assert isinstance(positions, PositionFilter)
     assert exact.K[1, 1] > 0.99 > 0.5 > marine.K[1, 1]
@@ -257,6 +258,10 @@ def test_drift_with_inertia_keeps_the_mean_and_moves_the_variance_below_the_sway
         ("autopilot.rudder_deadband_deg=-1", "autopilot.rudder_deadband_deg=-1.0 is out of range: allowed [0, 5] deg"),
         ("sensors.position_filter_wn=2", "sensors.position_filter_wn=2.0 is out of range: allowed [0, 1] rad/s"),
         ("sensors.position_gm_tau=0", "sensors.position_gm_tau=0.0 is out of range"),
+        (
+            "sensors.velocity=false",  # marine's velocity errors without the velocity: refused, not ignored
+            "sensors.velocity_std=0.05 is out of range: allowed 0 unless sensors.velocity=true",
+        ),
         (
             "scenario=paper autopilot.rudder_deadband_deg=1",
             "sim.mode='continuous' is out of range: allowed sampled with",

@@ -280,6 +280,8 @@ def test_current_is_held_with_the_crab_angle():
         "waves=calm",
         "sensors.position_gm_std=0",
         "sensors.velocity=false",  # the position filter of the fixes alone: its set from them
+        "sensors.velocity_std=0",
+        "sensors.velocity_gm_std=0",
         "autopilot.yaw_deadband_deg=0",
         "autopilot.rudder_deadband_deg=0",
         "controller=eso_bftsm_robust",

@@ -253,6 +253,10 @@ def validate(cfg: DictConfig) -> None:
         w.yaw_model,
         "none with waves.sea (the sea acts through the hull; waves.sea=null for a calibrated sea)",
     )
+    for k in ("velocity_std", "velocity_gm_std"):  # errors of a velocity the receiver does not output
+        _check(
+            cfg.sensors.velocity or not cfg.sensors[k], f"sensors.{k}", cfg.sensors[k], "0 unless sensors.velocity=true"
+        )
     measured = (
         w.get("sea") is not None
         or cfg.wave_filter.kind != "none"
