@@ -193,10 +193,8 @@ def table_md(table: pd.DataFrame, paired: pd.DataFrame) -> str:
     for _, r in table.iterrows():
 
         def ci(m, fmt):
-            if not np.isfinite(r[m]):
-                return "n/a"
-            text = f"{r[m]:{fmt}} [{r[m + '_ci_lo']:{fmt}}, {r[m + '_ci_hi']:{fmt}}]"
-            return tables.marked(text, mk.get((m, r.cell, r.controller), ""))
+            text = tables.mean_ci(r, m, fmt)
+            return text if text == "n/a" else tables.marked(text, mk.get((m, r.cell, r.controller), ""))
 
         lines.append(
             f"| {r.cell} | {LABELS.get(r.controller, r.controller)} | {int(r.n_diverged)}/{int(r.n)} | "

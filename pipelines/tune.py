@@ -62,6 +62,7 @@ from shipmc.base import labels
 from shipmc.base.errors import ConfigError
 from shipmc.control import controllers
 from shipmc.reporting.aggregation import cell_table
+from shipmc.reporting.tables import mean_ci
 from shipmc.running import api
 from shipmc.simulation.metrics import TRACKING_AND_WEAR, run_in
 from shipmc.storage import manifest
@@ -509,7 +510,7 @@ def report(trials, heldout, selected, args, by_condition=None) -> str:
         nf = int((heldout.controller == r.controller).sum())
 
         def ci(m, fmt):
-            return f"{r[m]:{fmt}} [{r[m + '_ci_lo']:{fmt}}, {r[m + '_ci_hi']:{fmt}}]"
+            return mean_ci(r, m, fmt)
 
         lines.append(
             f"| {LABELS.get(r.controller, r.controller)} | {nf} | {int((t.n_diverged == 0).sum())}/{len(t)} | "

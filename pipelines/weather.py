@@ -23,11 +23,13 @@ Writes ``cells.csv``, ``paired.csv`` and ``table.md`` into ``--out`` (results/co
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
+from pipelines import tune
 from pipelines.args import ArgumentParser
 from pipelines.common import LABELS, cfg_of, run_cells
 from pipelines.compare import DEFAULT_CHI, METRICS
@@ -35,7 +37,7 @@ from pipelines.tune import CONTROLLERS, ROOT, count, scored_s
 from shipmc.assembly import montecarlo
 from shipmc.reporting import aggregation
 from shipmc.reporting.aggregation import cell_table
-from shipmc.reporting.tables import ALPHA
+from shipmc.reporting.tables import ALPHA, mean_ci
 from shipmc.storage import files
 
 OUT = ROOT / "results" / "compare" / "weather"  #: the default output folder (--out)
@@ -46,9 +48,19 @@ CELLS = {
     "calm water": ["waves=calm"],
     **{f"Hs {h:g} m, {DEFAULT_CHI:g} deg": [f"waves.Hs={h}"] for h in (0.5, 1.0, 2.0, 3.0)},
 }
-#: the calm-water target the calm setting is tuned to (per run of 600 s scored): travel [deg], reversals
-TARGET = (20.0, 30.0)
+#: the calm-water target the calm setting was tuned to (per run of 600 s scored): travel [deg] and
+#: reversals, the wear budget its tuning recorded
+_CALM = json.loads((ROOT / "results" / "tune" / "calm" / tune.SETTINGS_FILE).read_text())
+TARGET = (_CALM["budget"], _CALM["reversals_budget"])
 TRAVEL = "rudder_travel_deg"
+#: the table's metrics and their formats
+SHOWN = (
+    ("xte_rms_m", ".2f"),
+    ("xte_locked_m", ".2f"),
+    ("xte_random_m", ".2f"),
+    (TRAVEL, ".0f"),
+    ("rudder_reversals", ".0f"),
+)
 
 
 def run_cell(job) -> pd.DataFrame:
@@ -71,9 +83,6 @@ def argv_of(a) -> list[str]:
 
 def table_md(table: pd.DataFrame, paired: pd.DataFrame, command: str, scored: float, runs: int) -> str:
     """One row per cell, controller and setting: tracking and wear, and the paired difference."""
-
-    def ci(r, m, fmt):
-        return f"{r[m]:{fmt}} [{r[m + '_ci_lo']:{fmt}}, {r[m + '_ci_hi']:{fmt}}]" if np.isfinite(r[m]) else "n/a"
 
     def diff(cell, ctrl, setting, m, fmt):
         d = paired[(paired.cell == cell) & (paired.controller == ctrl) & (paired.A == setting) & (paired.metric == m)]
@@ -100,10 +109,10 @@ def table_md(table: pd.DataFrame, paired: pd.DataFrame, command: str, scored: fl
     for (cell, ctrl), g in table.groupby(["cell", "controller"], sort=False):
         for k, (_, r) in enumerate(g.iterrows()):
             d = [diff(cell, ctrl, r.setting, m, f) if k else "" for m, f in (("xte_rms_m", ".2f"), (TRAVEL, ".0f"))]
+            cis = " | ".join(mean_ci(r, m, f) for m, f in SHOWN)
             lines.append(
-                f"| {cell} | {LABELS.get(ctrl, ctrl)} | {r.setting} | {int(r.n_diverged)}/{int(r.n)} | "
-                f"{ci(r, 'xte_rms_m', '.2f')} | {ci(r, 'xte_locked_m', '.2f')} | {ci(r, 'xte_random_m', '.2f')} | "
-                f"{ci(r, 'rudder_travel_deg', '.0f')} | {ci(r, 'rudder_reversals', '.0f')} | {d[0]} | {d[1]} |"
+                f"| {cell} | {LABELS.get(ctrl, ctrl)} | {r.setting} | {int(r.n_diverged)}/{int(r.n)} | {cis} | "
+                f"{d[0]} | {d[1]} |"
             )
     lines.append("")
     for setting in SETTINGS:

@@ -102,6 +102,14 @@ def setting_in_words(cfg, swept=(), controller_label: str = "") -> str:
     return "; ".join(parts)
 
 
+def mean_ci(row, m: str, fmt: str) -> str:
+    """Metric ``m`` of a row of ``aggregation.cell_table`` (its ``m``, ``m_ci_lo``, ``m_ci_hi``) as
+    mean [lo, hi] in the format ``fmt`` (``cell`` rounds to the CI instead); n/a where it has none."""
+    if not np.isfinite(row[m]):
+        return "n/a"
+    return f"{row[m]:{fmt}} [{row[m + '_ci_lo']:{fmt}}, {row[m + '_ci_hi']:{fmt}}]"
+
+
 def cell(mean, lo, hi, n_div=0, n=0, n_undef=0) -> str:
     """A table cell, mean [lo, hi], rounded to the CI's precision (two significant digits of its
     width), with the failures (diverged) and the replicates without a value (e.g. never settled)
